@@ -1,0 +1,37 @@
+# perigran_render: off-screen sphere renderer (OSMesa, GL 3.3 core), PNG I/O, frame reading.
+# Links libOSMesa only: no libGL, no X. VTK is used for its XML readers/writers alone.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+endif()
+if(OSMESA_FOUND)
+  set(PERIGRAN_OSMESA_TARGET PkgConfig::OSMESA)
+else()
+  find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
+  find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+  add_library(perigran_osmesa INTERFACE)
+  target_link_libraries(perigran_osmesa INTERFACE ${OSMESA_LIBRARY})
+  target_include_directories(perigran_osmesa INTERFACE ${OSMESA_INCLUDE_DIR})
+  set(PERIGRAN_OSMESA_TARGET perigran_osmesa)
+endif()
+find_package(PNG REQUIRED)
+
+add_library(perigran_render STATIC
+  ambient_occlusion.cpp
+  bitmap_font.cpp
+  frame_series.cpp
+  gl_context_osmesa.cpp
+  gl_functions.cpp
+  png_io.cpp
+  sphere_instances.cpp
+  sphere_renderer.cpp
+  annotations.cpp
+  montage.cpp
+  image_compare.cpp
+  render_job.cpp
+  compare_job.cpp)
+target_include_directories(perigran_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_features(perigran_render PUBLIC cxx_std_20)
+target_link_libraries(perigran_render
+  PUBLIC VTK::CommonCore VTK::CommonDataModel VTK::IOXML
+  PRIVATE ${PERIGRAN_OSMESA_TARGET} PNG::PNG)

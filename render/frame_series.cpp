@@ -1,0 +1,258 @@
+#include "render/frame_series.h"
+
+#include "render/input_error.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace perigran::render {
+
+namespace {
+
+// Returns the value of attribute `name` inside one XML start tag, if present.
+std::optional<std::string> tag_attribute(const std::string& tag, const std::string& name) {
+  std::size_t pos = 0;
+  while ((pos = tag.find(name, pos)) != std::string::npos) {
+    const bool starts_word = pos > 0 && std::isspace(static_cast<unsigned char>(tag[pos - 1]));
+    std::size_t p = pos + name.size();
+    while (p < tag.size() && std::isspace(static_cast<unsigned char>(tag[p]))) ++p;
+    if (starts_word && p < tag.size() && tag[p] == '=') {
+      ++p;
+      while (p < tag.size() && std::isspace(static_cast<unsigned char>(tag[p]))) ++p;
+      if (p < tag.size() && (tag[p] == '"' || tag[p] == '\'')) {
+        const char quote = tag[p];
+        const std::size_t end = tag.find(quote, p + 1);
+        if (end == std::string::npos) return std::nullopt;
+        return tag.substr(p + 1, end - p - 1);
+      }
+    }
+    pos += name.size();
+  }
+  return std::nullopt;
+}
+
+// Collects VTK error events of one reader instead of letting them go to the global output
+// window, so a corrupt file becomes one clear message.
+class ErrorCollector {
+public:
+  explicit ErrorCollector(vtkObject* observed) {
+    callback_->SetClientData(this);
+    callback_->SetCallback([](vtkObject*, unsigned long, void* client, void* call_data) {
+      auto* self = static_cast<ErrorCollector*>(client);
+      if (self->message_.empty() && call_data) self->message_ = static_cast<const char*>(call_data);
+      if (self->message_.empty()) self->message_ = "unknown VTK error";
+    });
+    observed->AddObserver(vtkCommand::ErrorEvent, callback_);
+    observed->AddObserver(vtkCommand::WarningEvent, callback_);
+  }
+  const std::string& message() const { return message_; }
+
+private:
+  vtkNew<vtkCallbackCommand> callback_;
+  std::string message_;
+};
+
+double field_scalar(vtkFieldData* fields, const char* name, bool* found = nullptr) {
+  vtkDataArray* array = fields ? vtkDataArray::SafeDownCast(fields->GetAbstractArray(name)) : nullptr;
+  if (found) *found = array && array->GetNumberOfTuples() > 0;
+  return (array && array->GetNumberOfTuples() > 0) ? array->GetTuple1(0) : 0.0;
+}
+
+bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+
+} // namespace
+
+std::vector<CollectionEntry> read_collection(const fs::path& pvd) {
+  std::ifstream in(pvd);
+  if (!in) throw InputError("cannot open collection " + pvd.string());
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  if (text.find("<VTKFile") == std::string::npos || text.find("Collection") == std::string::npos)
+    throw InputError(pvd.string() + " is not a ParaView collection (.pvd) file");
+  std::vector<CollectionEntry> entries;
+  std::size_t pos = 0;
+  while ((pos = text.find("<DataSet", pos)) != std::string::npos) {
+    const std::size_t end = text.find('>', pos);
+    if (end == std::string::npos) throw InputError(pvd.string() + ": unterminated <DataSet> element");
+    const std::string tag = text.substr(pos, end - pos);
+    const auto time = tag_attribute(tag, "timestep");
+    const auto file = tag_attribute(tag, "file");
+    if (!time || !file) throw InputError(pvd.string() + ": <DataSet> without timestep or file attribute");
+    CollectionEntry entry;
+    try {
+      std::size_t used = 0;
+      entry.time = std::stod(*time, &used);
+      if (used != time->size()) throw std::invalid_argument(*time);
+    } catch (const std::exception&) {
+      throw InputError(pvd.string() + ": timestep \"" + *time + "\" is not a number");
+    }
+    entry.file = fs::path(*file).is_absolute() ? fs::path(*file) : pvd.parent_path() / *file;
+    entries.push_back(entry);
+    pos = end;
+  }
+  std::stable_sort(entries.begin(), entries.end(),
+                   [](const CollectionEntry& a, const CollectionEntry& b) { return a.time < b.time; });
+  return entries;
+}
+
+std::vector<FrameFiles> list_run_frames(const fs::path& run_dir) {
+  if (!fs::is_directory(run_dir)) throw InputError("run folder " + run_dir.string() + " does not exist");
+  const fs::path particles_pvd = run_dir / "particles.pvd";
+  if (!fs::exists(particles_pvd))
+    throw InputError(run_dir.string() + " holds no particles.pvd (is it the --out folder of perigran run?)");
+  const std::vector<CollectionEntry> particles = read_collection(particles_pvd);
+  std::vector<CollectionEntry> walls;
+  if (fs::exists(run_dir / "wall.pvd")) walls = read_collection(run_dir / "wall.pvd");
+  std::vector<FrameFiles> frames;
+  std::size_t w = 0;
+  for (const CollectionEntry& p : particles) {
+    FrameFiles f{p.time, p.file, std::nullopt};
+    if (!walls.empty()) {
+      while (w < walls.size() && walls[w].time < p.time && !same_time(walls[w].time, p.time)) ++w;
+      if (w >= walls.size() || !same_time(walls[w].time, p.time)) {
+        std::ostringstream message;
+        message << run_dir.string() << "/wall.pvd has no frame at t = " << p.time << ", which particles.pvd lists";
+        throw InputError(message.str());
+      }
+      f.wall = walls[w].file;
+    }
+    frames.push_back(f);
+  }
+  return frames;
+}
+
+SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out) {
+  if (!fs::is_regular_file(vtp)) throw InputError("missing frame file " + vtp.string());
+  vtkNew<vtkXMLPolyDataReader> reader;
+  ErrorCollector errors(reader);
+  reader->SetFileName(vtp.c_str());
+  reader->Update();
+  vtkPolyData* data = reader->GetOutput();
+  if (!errors.message().empty() || !data)
+    throw InputError("cannot read frame file " + vtp.string() + " (truncated or corrupt): " + errors.message());
+  SphereSet set;
+  const vtkIdType n = data->GetNumberOfPoints();
+  vtkPointData* point_data = data->GetPointData();
+  vtkDataArray* radius = point_data->GetArray("radius");
+  vtkDataArray* id = point_data->GetArray("id");
+  vtkDataArray* velocity = point_data->GetArray("velocity");
+  if (n > 0 && (!radius || radius->GetNumberOfTuples() != n))
+    throw InputError(vtp.string() + " lacks the point array \"radius\"");
+  if (velocity && (velocity->GetNumberOfComponents() != 3 || velocity->GetNumberOfTuples() != n))
+    throw InputError(vtp.string() + ": point array \"velocity\" is not one 3-vector per point");
+  if (id && id->GetNumberOfTuples() != n) throw InputError(vtp.string() + ": point array \"id\" has the wrong length");
+  set.centres.resize(n);
+  set.radii.resize(n);
+  set.ids.resize(n);
+  if (velocity) set.velocities.resize(n);
+  for (vtkIdType i = 0; i < n; ++i) {
+    double p[3];
+    data->GetPoint(i, p);
+    set.centres[i] = {p[0], p[1], p[2]};
+    set.radii[i] = radius->GetTuple1(i);
+    set.ids[i] = id ? static_cast<std::int64_t>(id->GetTuple1(i)) : std::int64_t(i);
+    if (velocity) {
+      const double* v = velocity->GetTuple3(i);
+      set.velocities[i] = {v[0], v[1], v[2]};
+    }
+    if (!std::isfinite(p[0] + p[1] + p[2] + set.radii[i]) || set.radii[i] < 0)
+      throw InputError(vtp.string() + ": point " + std::to_string(i) + " has a non-finite position or radius");
+  }
+  if (labels_out) {
+    vtkFieldData* fields = data->GetFieldData();
+    labels_out->time = field_scalar(fields, "TIME");
+    labels_out->step = static_cast<std::int64_t>(field_scalar(fields, "step"));
+    labels_out->j_over_jtilde = field_scalar(fields, "J_over_Jtilde", &labels_out->has_j_over_jtilde);
+  }
+  return set;
+}
+
+ParticleFrame read_frame(const FrameFiles& files) {
+  ParticleFrame frame;
+  frame.transported = read_sphere_file(files.particles, &frame);
+  if (files.wall) frame.wall = read_sphere_file(*files.wall);
+  return frame;
+}
+
+void write_sphere_file(const fs::path& vtp, const SphereSet& spheres, double time, std::int64_t step,
+                       double j_over_jtilde) {
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkCellArray> verts;
+  vtkNew<vtkDoubleArray> radius, velocity;
+  vtkNew<vtkTypeInt64Array> id;
+  radius->SetName("radius");
+  velocity->SetName("velocity");
+  velocity->SetNumberOfComponents(3);
+  id->SetName("id");
+  for (std::size_t i = 0; i < spheres.size(); ++i) {
+    const Vec3 c = spheres.centres[i];
+    points->InsertNextPoint(c.x, c.y, c.z);
+    verts->InsertNextCell(1);
+    verts->InsertCellPoint(vtkIdType(i));
+    radius->InsertNextValue(spheres.radii[i]);
+    id->InsertNextValue(spheres.ids.empty() ? std::int64_t(i) : spheres.ids[i]);
+    const Vec3 v = spheres.velocities.empty() ? Vec3{} : spheres.velocities[i];
+    velocity->InsertNextTuple3(v.x, v.y, v.z);
+  }
+  vtkNew<vtkPolyData> data;
+  data->SetPoints(points);
+  data->SetVerts(verts);
+  data->GetPointData()->AddArray(id);
+  data->GetPointData()->AddArray(radius);
+  data->GetPointData()->AddArray(velocity);
+  vtkNew<vtkDoubleArray> time_array, j_array;
+  vtkNew<vtkTypeInt64Array> step_array;
+  time_array->SetName("TIME");
+  time_array->InsertNextValue(time);
+  step_array->SetName("step");
+  step_array->InsertNextValue(step);
+  j_array->SetName("J_over_Jtilde");
+  j_array->InsertNextValue(j_over_jtilde);
+  data->GetFieldData()->AddArray(time_array);
+  data->GetFieldData()->AddArray(step_array);
+  data->GetFieldData()->AddArray(j_array);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(vtp.c_str());
+  writer->SetInputData(data);
+  writer->SetDataModeToAppended();
+  writer->EncodeAppendedDataOff();
+  writer->SetHeaderTypeToUInt64();
+  writer->SetCompressorTypeToNone();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + vtp.string());
+}
+
+void write_collection(const fs::path& pvd, const std::vector<CollectionEntry>& entries) {
+  std::ofstream out(pvd);
+  if (!out) throw std::runtime_error("cannot write " + pvd.string());
+  out.precision(17);
+  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
+         "  <Collection>\n";
+  for (const CollectionEntry& e : entries)
+    out << "    <DataSet timestep=\"" << e.time << "\" group=\"\" part=\"0\" file=\"" << e.file.generic_string()
+        << "\"/>\n";
+  out << "  </Collection>\n</VTKFile>\n";
+}
+
+} // namespace perigran::render

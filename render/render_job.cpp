@@ -1,0 +1,207 @@
+#include "render/render_job.h"
+
+#include "render/annotations.h"
+#include "render/frame_series.h"
+#include "render/input_error.h"
+#include "render/montage.h"
+#include "render/png_io.h"
+#include "render/sphere_instances.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <ostream>
+
+namespace fs = std::filesystem;
+
+namespace perigran::render {
+
+namespace {
+
+bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+
+std::string numbered(const char* stem, std::size_t index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%06zu.png", stem, index);
+  return name;
+}
+
+void make_folder(const fs::path& folder) {
+  std::error_code error;
+  fs::create_directories(folder, error);
+  if (error || !fs::is_directory(folder)) throw InputError("cannot create output folder " + folder.string());
+}
+
+// Pairs frames of the second run with those of the first at the same times.
+std::vector<std::optional<FrameFiles>> match_beside(const std::vector<FrameFiles>& first,
+                                                    const std::vector<FrameFiles>& second) {
+  std::vector<std::optional<FrameFiles>> matched(first.size());
+  for (std::size_t i = 0; i < first.size(); ++i)
+    for (const FrameFiles& f : second)
+      if (same_time(f.time, first[i].time)) {
+        matched[i] = f;
+        break;
+      }
+  return matched;
+}
+
+void widen(ValueRange& range, const SphereSet& spheres, ColourBy colour_by) {
+  for (const Vec3& v : spheres.velocities) {
+    const double value = colour_value(colour_by, v);
+    range.low = std::min(range.low, value);
+    range.high = std::max(range.high, value);
+  }
+}
+
+const char* colour_title(ColourBy c) { return c == ColourBy::speed ? "speed" : c == ColourBy::vz ? "vz" : ""; }
+
+} // namespace
+
+SceneBounds frame_bounds_of(const ParticleFrame& frame) {
+  const double inf = std::numeric_limits<double>::infinity();
+  SceneBounds b{{inf, inf, inf}, {-inf, -inf, -inf}};
+  double r_max = 0.0;
+  for (const SphereSet* set : {&frame.wall, &frame.transported})
+    for (std::size_t i = 0; i < set->size(); ++i) {
+      const Vec3 c = set->centres[i];
+      b.lower = {std::min(b.lower.x, c.x), std::min(b.lower.y, c.y), std::min(b.lower.z, c.z)};
+      b.upper = {std::max(b.upper.x, c.x), std::max(b.upper.y, c.y), std::max(b.upper.z, c.z)};
+      r_max = std::max(r_max, set->radii[i]);
+    }
+  if (!(b.lower.x <= b.upper.x)) return tube_bounds(2.0, 50.0, 0.5);  // empty scene: the paper's tube
+  // Symmetric about the axis, so the side view centres the tube even if the frame does not fill it.
+  const double radial = std::max({std::abs(b.lower.x), std::abs(b.upper.x), std::abs(b.lower.y), std::abs(b.upper.y)});
+  return {{-radial - r_max, -radial - r_max, b.lower.z - r_max}, {radial + r_max, radial + r_max, b.upper.z + r_max}};
+}
+
+Camera make_camera(const CameraRequest& request, const SceneBounds& bounds, double aspect) {
+  if (!(request.zoom > 0.0)) throw InputError("--zoom must be positive");
+  if (!(request.fov_y_degrees > 0.0 && request.fov_y_degrees < 180.0)) throw InputError("--fov must be in (0, 180) degrees");
+  try {
+    if (request.eye)
+      return explicit_camera(*request.eye, request.target.value_or(bounds.centre()), request.up.value_or(Vec3{0, 0, -1}),
+                             request.projection, bounds, aspect, request.zoom, request.fov_y_degrees);
+    Camera camera = preset_camera(request.preset, bounds, aspect, request.projection, request.zoom, request.target);
+    if (request.up) {
+      camera.up = *request.up;
+      (void)camera_basis(camera);
+    }
+    if (request.projection == Projection::perspective && request.fov_y_degrees != camera.fov_y_degrees) {
+      camera.fov_y_degrees = request.fov_y_degrees;
+      frame_bounds(camera, bounds, aspect, request.zoom);
+    }
+    return camera;
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("impossible camera: ") + e.what());
+  }
+}
+
+Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame, const Camera& camera,
+                           const RenderRequest& request, const ValueRange& range) {
+  SceneStyle style;
+  style.colour_by = request.colour_by;
+  style.colour_range = range;
+  style.cutaway.half_angle_degrees = request.cutaway_degrees;
+  style.draw_wall = request.draw_wall;
+  Image image = renderer.render(frame, camera, request.width, request.height, style);
+  if (request.labels) draw_corner_label(image, frame_label(frame.time, frame.has_j_over_jtilde, frame.j_over_jtilde));
+  if (request.colour_by != ColourBy::none) draw_colour_bar(image, range, colour_title(request.colour_by));
+  return image;
+}
+
+RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer, std::ostream& log) {
+  const auto started = std::chrono::steady_clock::now();
+  const int limit = renderer.max_image_size();
+  if (request.width < 1 || request.height < 1 || request.width > limit || request.height > limit)
+    throw InputError("--size " + std::to_string(request.width) + "x" + std::to_string(request.height) +
+                     " is outside what the renderer can draw (1 to " + std::to_string(limit) + " pixels per side)");
+  if (request.cutaway_degrees < 0.0 || request.cutaway_degrees > 180.0)
+    throw InputError("--cutaway must be between 0 and 180 degrees");
+
+  const std::vector<FrameFiles> all = list_run_frames(request.run_dir);
+  std::vector<std::optional<FrameFiles>> beside_all;
+  if (request.beside_run_dir) {
+    beside_all = match_beside(all, list_run_frames(*request.beside_run_dir));
+    if (std::none_of(beside_all.begin(), beside_all.end(), [](const auto& f) { return f.has_value(); }))
+      throw InputError("the runs " + request.run_dir.string() + " and " + request.beside_run_dir->string() +
+                       " saved no frame at a common time");
+  }
+  std::vector<double> times;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (!request.beside_run_dir || beside_all[i]) times.push_back(all[i].time);
+  std::vector<std::size_t> usable;  // indices into `all` of the frames `times` lists
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (!request.beside_run_dir || beside_all[i]) usable.push_back(i);
+  std::vector<std::size_t> chosen;
+  for (std::size_t k : select_frames(times, request.selection)) chosen.push_back(usable[k]);
+
+  // One camera and one colour range for the whole sequence, so frames are comparable.
+  const ParticleFrame first = read_frame(all[chosen.front()]);
+  const SceneBounds bounds = frame_bounds_of(first);
+  const double aspect = double(request.width) / double(request.height);
+  const Camera camera = make_camera(request.camera, bounds, aspect);
+  ValueRange range{0.0, 1.0};
+  if (request.colour_by != ColourBy::none) {
+    if (request.colour_range) {
+      range = *request.colour_range;
+    } else {
+      // Only the small particle files are read for this pass; the wall files are not needed.
+      range = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+      for (std::size_t i : chosen) {
+        widen(range, read_sphere_file(all[i].particles), request.colour_by);
+        if (request.beside_run_dir) widen(range, read_sphere_file(beside_all[i]->particles), request.colour_by);
+      }
+      if (!(range.low <= range.high)) range = {0.0, 1.0};
+    }
+  }
+
+  const bool montage = request.selection.montage > 0;
+  fs::path montage_file;
+  if (montage && request.out.extension() == ".png") {
+    montage_file = request.out;
+    if (montage_file.has_parent_path()) make_folder(montage_file.parent_path());
+  } else {
+    make_folder(request.out);
+    montage_file = request.out / "montage.png";
+  }
+
+  const std::string name_a = request.run_dir.filename().empty() ? request.run_dir.parent_path().filename().string()
+                                                                 : request.run_dir.filename().string();
+  const std::string name_b = request.beside_run_dir ? request.beside_run_dir->filename().string() : "";
+
+  RenderSummary summary;
+  std::vector<Image> tiles;
+  std::vector<std::string> tile_captions;
+  for (std::size_t n = 0; n < chosen.size(); ++n) {
+    const std::size_t i = chosen[n];
+    const ParticleFrame frame = n == 0 ? first : read_frame(all[i]);
+    Image image = draw_annotated_frame(renderer, frame, camera, request, range);
+    ++summary.frames_drawn;
+    if (request.beside_run_dir) {
+      const Image other = draw_annotated_frame(renderer, read_frame(*beside_all[i]), camera, request, range);
+      ++summary.frames_drawn;
+      image = compose_row({image, other}, 4, {235, 235, 235}, {name_a, name_b});
+    }
+    if (montage) {
+      tiles.push_back(std::move(image));
+      continue;
+    }
+    const fs::path file = request.out / numbered("frame", n);
+    write_png(file, image);
+    summary.images.push_back(file);
+  }
+  if (montage) {
+    write_png(montage_file, compose_row(tiles, 6, {255, 255, 255}));
+    summary.images.push_back(montage_file);
+  }
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  log << "rendered " << summary.frames_drawn << " frame(s) at " << request.width << "x" << request.height << " in "
+      << format_number(summary.seconds, 3) << " s (" << format_number(summary.frames_drawn / summary.seconds, 3)
+      << " frames/s, " << renderer.gl_renderer() << ") into "
+      << (montage ? montage_file.string() : request.out.string()) << "\n";
+  return summary;
+}
+
+} // namespace perigran::render
