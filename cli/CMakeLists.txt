@@ -1,0 +1,12 @@
+set(PERIGRAN_CLI_SOURCES main.cpp run_command.cpp info_command.cpp bench_command.cpp)
+if(PERIGRAN_RENDER)
+  list(APPEND PERIGRAN_CLI_SOURCES render_command.cpp compare_command.cpp)
+endif()
+add_executable(perigran ${PERIGRAN_CLI_SOURCES})
+target_link_libraries(perigran PRIVATE perigran_sim CLI11::CLI11)
+if(PERIGRAN_RENDER)
+  target_link_libraries(perigran PRIVATE perigran_render)
+  target_compile_definitions(perigran PRIVATE PERIGRAN_HAVE_RENDER)
+endif()
+# The executable lives at build/perigran, where the scripts and README point.
+set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,112 @@
+// perigran bench [SCENE] [--steps N]: steps/s on one core, outputs off and outputs on
+// (time series every step, crossings, a VTK frame of particles and wall every 100 steps),
+// and the peak resident memory.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sys/resource.h>
+
+#include "commands.h"
+#include "io/run_file.h"
+#include "io/vtk_frames.h"
+#include "observe/section_crossings.h"
+#include "observe/timeseries.h"
+#include "run/simulation.h"
+#include "run_options.h"
+
+namespace perigran::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BenchArgs {
+  std::string scene_path = "examples/scenes/paper.toml";
+  std::vector<std::string> overrides;
+  std::int64_t steps = 100000;
+  std::int64_t frame_every = 100;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int bench(const BenchArgs& args) {
+  Scene scene;
+  if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
+  std::printf("scene %s: N = %lld, N_wall = %lld, %s, dt = %g, %lld steps per measurement\n",
+              scene.source.c_str(), static_cast<long long>(scene.derived.N),
+              static_cast<long long>(scene.derived.N_wall), to_string(scene.run.integrator),
+              scene.run.dt, static_cast<long long>(args.steps));
+
+  // Both measurements start from the same placed state after a short warm-up into the flow.
+  Simulation warm(scene);
+  warm.run(2000);
+  const ParticleState start = warm.state();
+
+  Simulation bare(scene, start);
+  auto t0 = std::chrono::steady_clock::now();
+  bare.run(args.steps);
+  const double bare_s = seconds_since(t0);
+  const double bare_rate = args.steps / bare_s;
+  std::printf("outputs off : %10.0f steps/s  %12.0f particle-steps/s\n", bare_rate,
+              bare_rate * scene.derived.N);
+
+  // Outputs on, in three layers, so that the cost of each shows.
+  const fs::path dir = fs::temp_directory_path() / ("perigran-bench-" + std::to_string(::getpid()));
+  auto measure = [&](bool particle_frames, bool wall_frames) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    double rate = 0;
+    {
+      RunFile file((dir / "run.h5").string(), scene);
+      Simulation sim(scene, start);
+      sim.attach(std::make_shared<TimeseriesRecorder>(file), {1});
+      sim.attach(std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
+                                                    [&file](const CrossingEvent& e) { file.append(e); }),
+                 {1});
+      if (particle_frames) {
+        Scene with_frames = scene;
+        with_frames.output.wall_frames = wall_frames;
+        sim.attach(std::make_shared<FrameWriter>(dir.string(), with_frames), {args.frame_every});
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      sim.run(args.steps);
+      sim.finish_observers();
+      file.close();
+      rate = args.steps / seconds_since(t0);
+    }
+    std::uintmax_t bytes = 0;
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      if (e.is_regular_file()) bytes += e.file_size();
+    std::printf("%-44s %10.0f steps/s  %5.1f%% slower  %6.1f MB written\n",
+                particle_frames ? (wall_frames ? "+ particle and wall frames" : "+ particle frames")
+                                : "time series every step + crossings",
+                rate, 100.0 * (1 - rate / bare_rate), bytes / 1e6);
+  };
+  std::printf("outputs on (frames every %lld steps):\n", static_cast<long long>(args.frame_every));
+  measure(false, false);
+  measure(true, false);
+  measure(true, true);
+  fs::remove_all(dir);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  std::printf("peak memory : %.1f MB (resident)\n", usage.ru_maxrss / 1024.0);
+  return 0;
+}
+
+} // namespace
+
+void add_bench_command(CLI::App& app, int& exit_status) {
+  auto args = std::make_shared<BenchArgs>();
+  auto* cmd = app.add_subcommand("bench", "Measure steps/s on one core, with outputs off and on");
+  cmd->add_option("scene", args->scene_path, "Scene file (default examples/scenes/paper.toml)");
+  cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value");
+  cmd->add_option("--steps", args->steps, "Steps per measurement")->check(CLI::PositiveNumber);
+  cmd->add_option("--frame-every", args->frame_every, "Steps between frames in the outputs-on run")
+      ->check(CLI::PositiveNumber);
+  cmd->callback([args, &exit_status] { exit_status = bench(*args); });
+}
+
+} // namespace perigran::cli

@@ -1,0 +1,14 @@
+// The perigran subcommands. Each adds itself to the app; its callback stores the process exit
+// status (0 success, 1 failure of the run or comparison, 2 bad input) in exit_status.
+#pragma once
+#include <CLI/CLI.hpp>
+
+namespace perigran::cli {
+void add_run_command(CLI::App& app, int& exit_status);
+void add_info_command(CLI::App& app, int& exit_status);
+void add_bench_command(CLI::App& app, int& exit_status);
+#ifdef PERIGRAN_HAVE_RENDER
+void add_render_command(CLI::App& app, int& exit_status);
+void add_compare_command(CLI::App& app, int& exit_status);
+#endif
+} // namespace perigran::cli

@@ -1,0 +1,13 @@
+add_library(perigran_sim
+  scene/scene.cpp
+  wall/wall_lattice.cpp
+  neighbor/cell_list.cpp
+  setup/placement.cpp
+  run/simulation.cpp
+  io/run_file.cpp
+  io/vtk_frames.cpp
+)
+target_include_directories(perigran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+target_link_libraries(perigran_sim
+  PUBLIC Eigen3::Eigen HDF5::HDF5
+  PRIVATE tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

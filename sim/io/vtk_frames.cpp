@@ -1,0 +1,192 @@
+#include "io/vtk_frames.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include <vtkAOSDataArrayTemplate.h>
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include "observe/diagnostics.h"
+
+namespace perigran {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Writes to PATH.tmp, then renames: a reader sees the old file or the whole new one.
+void write_file_atomically(const fs::path& path, const char* data, std::size_t size) {
+  const fs::path temporary = path.string() + ".tmp";
+  std::FILE* f = std::fopen(temporary.c_str(), "wb");
+  if (!f) throw std::runtime_error(temporary.string() + ": cannot create the file");
+  const bool ok = std::fwrite(data, 1, size, f) == size;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(temporary.string() + ": write failed");
+  fs::rename(temporary, path);
+}
+
+} // namespace
+
+// Arrays that do not change between frames of one series (ids, radii, Verts), built once.
+struct FrameSeries::Cache {
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  vtkSmartPointer<vtkTypeInt64Array> ids;
+  vtkSmartPointer<vtkDataArray> radii;
+  vtkSmartPointer<vtkCellArray> verts;
+  std::int64_t size = -1;
+  double radius = -1;
+};
+
+FrameSeries::FrameSeries(const std::string& directory, const std::string& name, bool lz4)
+    : directory_(directory), name_(name), cache_(std::make_unique<Cache>()) {
+  fs::create_directories(fs::path(directory_) / "frames");
+  // The run is one core's work: VTK's threaded (TBB) backend would spin helper threads
+  // alongside it for arrays this small.
+  // (vtkSMPTools.h of VTK 9.1 does not compile as C++20, so the backend is chosen by the
+  // environment variable VTK reads when its SMP layer first starts; a user's choice wins.)
+  setenv("VTK_SMP_BACKEND_IN_USE", "Sequential", 0);
+  auto& w = cache_->writer;
+  w->WriteToOutputStringOn();
+  w->SetDataModeToAppended();
+  w->EncodeAppendedDataOff(); // raw binary
+  w->SetHeaderTypeToUInt64();
+  if (lz4) w->SetCompressorTypeToLZ4();
+  else w->SetCompressorTypeToNone();
+}
+
+FrameSeries::~FrameSeries() = default;
+
+template <class Scalar>
+void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
+                        const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
+                        const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius) {
+  using Array = vtkAOSDataArrayTemplate<Scalar>;
+  const std::int64_t n = position.cols();
+  Cache& c = *cache_;
+  if (c.size != n || c.radius != radius) {
+    c.size = n;
+    c.radius = radius;
+    c.ids = vtkSmartPointer<vtkTypeInt64Array>::New();
+    c.ids->SetName("id");
+    c.ids->SetNumberOfTuples(n);
+    auto radii = vtkSmartPointer<Array>::New();
+    radii->SetName("radius");
+    radii->SetNumberOfTuples(n);
+    for (std::int64_t i = 0; i < n; ++i) radii->SetValue(i, static_cast<Scalar>(radius));
+    c.radii = radii;
+    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    offsets->SetNumberOfTuples(n + 1);
+    connectivity->SetNumberOfTuples(n);
+    for (std::int64_t i = 0; i < n; ++i) {
+      c.ids->SetValue(i, i);
+      offsets->SetValue(i, i);
+      connectivity->SetValue(i, i);
+    }
+    offsets->SetValue(n, n);
+    c.verts = vtkSmartPointer<vtkCellArray>::New();
+    c.verts->SetData(offsets, connectivity);
+  }
+  // Positions and velocities are handed over without copies (save = 1: VTK must not free them).
+  vtkNew<Array> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetArray(const_cast<Scalar*>(position.data()), 3 * n, 1);
+  vtkNew<vtkPoints> points;
+  points->SetData(xyz);
+  vtkNew<Array> vel;
+  vel->SetName("velocity");
+  vel->SetNumberOfComponents(3);
+  vel->SetArray(const_cast<Scalar*>(velocity.data()), 3 * n, 1);
+
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(c.verts);
+  poly->GetPointData()->AddArray(c.ids);
+  poly->GetPointData()->AddArray(c.radii);
+  poly->GetPointData()->AddArray(vel);
+  poly->GetPointData()->SetActiveScalars("radius");
+  auto field = [&](const char* name, double value) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(1);
+    a->SetValue(0, value);
+    poly->GetFieldData()->AddArray(a);
+  };
+  field("TIME", time);
+  field("J_over_Jtilde", J_over_Jtilde);
+  vtkNew<vtkTypeInt64Array> step_array;
+  step_array->SetName("step");
+  step_array->SetNumberOfTuples(1);
+  step_array->SetValue(0, step);
+  poly->GetFieldData()->AddArray(step_array);
+
+  char file[64];
+  std::snprintf(file, sizeof file, "frames/%s_%010lld.vtp", name_.c_str(), static_cast<long long>(step));
+  const fs::path final_path = fs::path(directory_) / file;
+  const fs::path temporary = final_path.string() + ".tmp";
+  // VTK's writer emits many small writes and seeks back to patch offsets; writing into its
+  // output string and then the file in one call makes a frame several times cheaper.
+  c.writer->SetInputData(poly);
+  if (c.writer->Write() != 1)
+    throw std::runtime_error(final_path.string() + ": VTK could not write the frame");
+  const std::string& bytes = c.writer->GetOutputString();
+  write_file_atomically(final_path, bytes.data(), bytes.size());
+  entries_.emplace_back(time, file);
+}
+
+template void FrameSeries::write<double>(std::int64_t, double, double, const Eigen::Matrix3Xd&,
+                                         const Eigen::Matrix3Xd&, double);
+template void FrameSeries::write<float>(std::int64_t, double, double, const Eigen::Matrix3Xf&,
+                                        const Eigen::Matrix3Xf&, double);
+
+void FrameSeries::write_collection() const {
+  std::ostringstream out;
+  {
+    out << "<?xml version=\"1.0\"?>\n"
+           "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\" "
+           "header_type=\"UInt64\">\n  <Collection>\n";
+    out.precision(17);
+    for (const auto& [time, file] : entries_)
+      out << "    <DataSet timestep=\"" << time << "\" group=\"\" part=\"0\" file=\"" << file
+          << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+  }
+  const std::string text = out.str();
+  write_file_atomically(fs::path(directory_) / (name_ + ".pvd"), text.data(), text.size());
+}
+
+FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
+    : particles_(directory, "particles") {
+  if (scene.output.wall_frames) wall_ = std::make_unique<FrameSeries>(directory, "wall");
+}
+
+void FrameWriter::observe(const Snapshot& snap) {
+  const double Jn = snap.scene.derived.J_tilde > 0
+                        ? flux(snap.scene, snap.state) / snap.scene.derived.J_tilde
+                        : 0.0;
+  const double radius = 0.5 * snap.scene.particles.diameter;
+  particles_.write(snap.state.step, snap.state.time, Jn, snap.state.position, snap.state.velocity,
+                   radius);
+  if (wall_) {
+    snap.wall.fill(wall_position_, wall_velocity_);
+    wall_->write(snap.state.step, snap.state.time, Jn, wall_position_, wall_velocity_, radius);
+  }
+}
+
+void FrameWriter::flush() {
+  particles_.write_collection();
+  if (wall_) wall_->write_collection();
+}
+
+} // namespace perigran

@@ -1,0 +1,51 @@
+// VTK frame series for ParaView: NAME.pvd (a Collection with one DataSet per frame and its time)
+// and frames/NAME_<step>.vtp written by vtkXMLPolyDataWriter in appended raw binary with UInt64
+// headers (no compression by default, LZ4 optional). Each frame is written to a temporary name
+// and renamed, so a reader never sees half a frame; the .pvd is rewritten the same way.
+// Point arrays: id (Int64), radius (Float64), velocity (Float64 × 3); one Verts cell per point;
+// field data TIME, step, J_over_Jtilde. Mobile spheres are Float64; the wall is Float32.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "run/observer.h"
+
+namespace perigran {
+
+class FrameSeries {
+public:
+  FrameSeries(const std::string& directory, const std::string& name, bool lz4 = false);
+  ~FrameSeries();
+  // Scalar double (mobile spheres: the exact state) or float (the wall: 10^4 prescribed spheres,
+  // where half the bytes matter more than digits beyond the 7th).
+  template <class Scalar>
+  void write(std::int64_t step, double time, double J_over_Jtilde,
+             const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
+             const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius);
+  void write_collection() const; // NAME.pvd
+  std::size_t frames() const { return entries_.size(); }
+
+private:
+  struct Cache;
+  std::string directory_, name_;
+  std::unique_ptr<Cache> cache_;
+  std::vector<std::pair<double, std::string>> entries_; // time, relative file name
+};
+
+// Writes a particles frame (and a wall frame if the scene asks) each time it observes.
+class FrameWriter : public Observer {
+public:
+  FrameWriter(const std::string& directory, const Scene& scene);
+  void observe(const Snapshot& snapshot) override;
+  void flush() override;
+
+private:
+  FrameSeries particles_;
+  std::unique_ptr<FrameSeries> wall_;
+  Eigen::Matrix3Xf wall_position_, wall_velocity_;
+};
+
+} // namespace perigran

@@ -1,0 +1,22 @@
+// Diagnostics read from the state. Fluxes are reported along the direction the wave travels:
+// the paper's wall r(t; z) = (a + d/2) + b sin(2π(ct + z)/λ) moves toward −z, so
+//   J(t) = (1/L) Σ_i p_i · ŝ,   ŝ = −ẑ   (Eq. flow rate, with m = 1),
+// and a plug moving with the wall has J = J̃ = N c / L.
+#pragma once
+#include "scene/scene.h"
+#include "state/particle_state.h"
+
+namespace perigran {
+
+// Unit vector of the wave's travel along z (−1: toward −z).
+inline constexpr double kWaveDirection = -1.0;
+
+inline double flux(const Scene& scene, const ParticleState& s) {
+  return kWaveDirection * scene.particles.mass * s.velocity.row(2).sum() / scene.tube.length;
+}
+
+inline double kinetic_energy(const Scene& scene, const ParticleState& s) {
+  return 0.5 * scene.particles.mass * s.velocity.squaredNorm();
+}
+
+} // namespace perigran

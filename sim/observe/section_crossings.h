@@ -1,0 +1,75 @@
+// Signed crossings of the section z = z' (Eq. another flow rate). Counted along the wave's
+// direction: +1 when a sphere passes z' moving with the wave (toward −z), −1 against it. The
+// observer must run every step; it compares each sphere's unwrapped height z + image·L with the
+// previous step's, so a crossing through the periodic boundary is never missed or doubled.
+// Σ directions over a run = (net displacement along the wave) / L, to within one crossing.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "observe/diagnostics.h"
+#include "run/observer.h"
+
+namespace perigran {
+
+struct CrossingEvent {
+  double t;              // linearly interpolated crossing time
+  std::int64_t particle; // sphere id (0-based)
+  int direction;         // +1 along the wave, −1 against it
+};
+
+class SectionCrossings : public Observer {
+public:
+  using Sink = std::function<void(const CrossingEvent&)>;
+  SectionCrossings(double section_z, double length, Sink sink)
+      : section_(section_z), length_(length), sink_(std::move(sink)) {}
+
+  void observe(const Snapshot& snap) override {
+    const auto& s = snap.state;
+    const std::int64_t n = s.size();
+    if (previous_.size() != static_cast<std::size_t>(n)) { // first call: remember, no events
+      previous_.resize(n);
+      cell_.resize(n);
+      for (std::int64_t i = 0; i < n; ++i) {
+        previous_[i] = unwrapped(s, i);
+        cell_[i] = cell_of(previous_[i]);
+      }
+      previous_time_ = s.time;
+      return;
+    }
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double now = unwrapped(s, i), before = previous_[i];
+      previous_[i] = now;
+      // Cell c spans [z' + cL, z' + (c+1)L): leaving it means crossing a copy of the section.
+      const double low = section_ + length_ * static_cast<double>(cell_[i]);
+      if (now >= low && now < low + length_) continue; // the common case: two comparisons
+      const std::int64_t cell_before = cell_[i], cell_now = cell_of(now);
+      cell_[i] = cell_now;
+      const int dz_sign = cell_now > cell_before ? +1 : -1; // +1: moved toward +z
+      const int direction = static_cast<int>(kWaveDirection) * dz_sign;
+      for (std::int64_t c = cell_before; c != cell_now; c += dz_sign) {
+        const double plane = section_ + length_ * static_cast<double>(dz_sign > 0 ? c + 1 : c);
+        const double fraction = (plane - before) / (now - before);
+        sink_({previous_time_ + fraction * (s.time - previous_time_), i, direction});
+      }
+    }
+    previous_time_ = s.time;
+  }
+
+private:
+  double unwrapped(const ParticleState& s, std::int64_t i) const {
+    return s.position(2, i) + static_cast<double>(s.image[i]) * length_;
+  }
+  std::int64_t cell_of(double z) const {
+    return static_cast<std::int64_t>(std::floor((z - section_) / length_));
+  }
+  double section_, length_;
+  Sink sink_;
+  std::vector<double> previous_;
+  std::vector<std::int64_t> cell_; // periodic copy of the section interval each sphere is in
+  double previous_time_ = 0;
+};
+
+} // namespace perigran

@@ -1,0 +1,26 @@
+// The time-series observer: J, J/J̃, kinetic energy, largest overlap and contacts, one row per
+// observation, handed to the run file.
+#pragma once
+#include "io/run_file.h"
+#include "observe/diagnostics.h"
+#include "run/observer.h"
+
+namespace perigran {
+
+class TimeseriesRecorder : public Observer {
+public:
+  explicit TimeseriesRecorder(RunFile& file) : file_(file) {}
+  void observe(const Snapshot& snap) override {
+    const double J = flux(snap.scene, snap.state);
+    const double Jt = snap.scene.derived.J_tilde;
+    file_.append(TimeseriesRow{snap.state.time, snap.state.step, J, Jt > 0 ? J / Jt : 0.0,
+                               kinetic_energy(snap.scene, snap.state), snap.contacts.max_overlap,
+                               snap.contacts.contacts});
+  }
+  void flush() override { file_.flush(); }
+
+private:
+  RunFile& file_;
+};
+
+} // namespace perigran

@@ -1,0 +1,37 @@
+// Observers attach to the step loop with a schedule and only read state (HOOMD's Analyzer +
+// Trigger). Writers are observers too. An observer sees an immutable Snapshot.
+#pragma once
+#include <cstdint>
+#include <memory>
+
+#include "scene/scene.h"
+#include "state/particle_state.h"
+#include "wall/wall_lattice.h"
+
+namespace perigran {
+
+struct Snapshot {
+  const Scene& scene;
+  const ParticleState& state;
+  const WallLattice& wall; // at state.time
+  const ContactStats& contacts; // of the force evaluation at state.time
+};
+
+class Observer {
+public:
+  virtual ~Observer() = default;
+  // Called at step 0 (after setup) and after every step whose index is a multiple of the period.
+  virtual void observe(const Snapshot& snapshot) = 0;
+  // Make everything observed so far durable (called on the wall-clock flush interval and at the end).
+  virtual void flush() {}
+  // Called once after the last step.
+  virtual void finish(const Snapshot& snapshot) { (void)snapshot; flush(); }
+};
+
+// Every `period` steps (period 0: never).
+struct Schedule {
+  std::int64_t period = 1;
+  bool due(std::int64_t step) const { return period > 0 && step % period == 0; }
+};
+
+} // namespace perigran

@@ -1,0 +1,350 @@
+#include "scene/scene.h"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+namespace perigran {
+
+const char* to_string(Integrator i) {
+  switch (i) {
+  case Integrator::ExplicitEuler: return "explicit_euler";
+  case Integrator::SemiImplicitEuler: return "semi_implicit_euler";
+  case Integrator::VelocityVerlet: return "velocity_verlet";
+  }
+  return "?";
+}
+
+const char* to_string(InitialCondition c) {
+  return c == InitialCondition::Rest ? "rest" : "comoving";
+}
+
+namespace {
+
+std::string describe(const toml::node& node) {
+  std::ostringstream out;
+  if (auto s = node.as_string()) out << '"' << s->get() << '"';
+  else if (auto t = node.as_table()) out << "a table";
+  else if (auto a = node.as_array()) out << "an array";
+  else node.visit([&](auto&& v) { out << v; });
+  return out.str();
+}
+
+[[noreturn]] void fail(const std::string& key, const toml::node& node, const std::string& expected) {
+  throw SceneError(key + " = " + describe(node) + ": expected " + expected);
+}
+
+double as_double(const std::string& key, const toml::node& node) {
+  if (auto v = node.value<double>()) return *v; // integers convert too
+  fail(key, node, "a number");
+}
+
+std::int64_t as_int(const std::string& key, const toml::node& node) {
+  if (node.is_integer()) return *node.value<std::int64_t>();
+  if (auto d = node.as_floating_point()) {
+    const double v = d->get();
+    if (std::isfinite(v) && v == std::floor(v) && std::fabs(v) < 9.0e15)
+      return static_cast<std::int64_t>(v);
+  }
+  fail(key, node, "an integer");
+}
+
+std::string as_string(const std::string& key, const toml::node& node) {
+  if (auto s = node.value<std::string>()) return *s;
+  fail(key, node, "a string");
+}
+
+bool as_bool(const std::string& key, const toml::node& node) {
+  if (auto b = node.value<bool>()) return *b;
+  fail(key, node, "true or false");
+}
+
+// One entry per accepted key: how to read it into the Scene and how to print it back.
+struct KeyBinding {
+  std::string key;
+  std::function<void(Scene&, const toml::node&)> read;
+  std::function<std::string(const Scene&)> print;
+};
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
+template <class Get> KeyBinding real(const std::string& key, Get get) {
+  return {key, [key, get](Scene& s, const toml::node& n) { get(s) = as_double(key, n); },
+          [get](const Scene& s) { return fmt(get(const_cast<Scene&>(s))); }};
+}
+template <class Get> KeyBinding integer(const std::string& key, Get get) {
+  return {key,
+          [key, get](Scene& s, const toml::node& n) {
+            get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(as_int(key, n));
+          },
+          [get](const Scene& s) { return std::to_string(get(const_cast<Scene&>(s))); }};
+}
+
+const std::vector<KeyBinding>& bindings() {
+  static const std::vector<KeyBinding> all = [] {
+    std::vector<KeyBinding> b;
+    b.push_back(real("tube.a", [](Scene& s) -> double& { return s.tube.a; }));
+    b.push_back(real("tube.length", [](Scene& s) -> double& { return s.tube.length; }));
+    b.push_back(real("tube.wavelength", [](Scene& s) -> double& { return s.tube.wavelength; }));
+    b.push_back(
+        real("tube.lattice_constant", [](Scene& s) -> double& { return s.tube.lattice_constant; }));
+    b.push_back(
+        real("tube.lattice_radius", [](Scene& s) -> double& { return s.tube.lattice_radius; }));
+    b.push_back(
+        real("particles.diameter", [](Scene& s) -> double& { return s.particles.diameter; }));
+    b.push_back(real("particles.mass", [](Scene& s) -> double& { return s.particles.mass; }));
+    b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
+    b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
+    b.push_back(real("control.w", [](Scene& s) -> double& { return s.control.w; }));
+    b.push_back(
+        real("control.strain_rate", [](Scene& s) -> double& { return s.control.strain_rate; }));
+    b.push_back(real("control.density", [](Scene& s) -> double& { return s.control.density; }));
+    b.push_back(integer("control.N", [](Scene& s) -> std::int64_t& { return s.control.N; }));
+    b.push_back(integer("run.steps", [](Scene& s) -> std::int64_t& { return s.run.steps; }));
+    b.push_back(real("run.dt", [](Scene& s) -> double& { return s.run.dt; }));
+    b.push_back({"run.seed",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_int("run.seed", n);
+                   if (v < 0) fail("run.seed", n, "an integer >= 0");
+                   s.run.seed = static_cast<std::uint64_t>(v);
+                 },
+                 [](const Scene& s) { return std::to_string(s.run.seed); }});
+    b.push_back({"run.initial",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_string("run.initial", n);
+                   if (v == "rest") s.run.initial = InitialCondition::Rest;
+                   else if (v == "comoving") s.run.initial = InitialCondition::Comoving;
+                   else fail("run.initial", n, "\"rest\" or \"comoving\"");
+                 },
+                 [](const Scene& s) { return std::string(to_string(s.run.initial)); }});
+    b.push_back({"run.integrator",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_string("run.integrator", n);
+                   if (v == "explicit_euler") s.run.integrator = Integrator::ExplicitEuler;
+                   else if (v == "semi_implicit_euler")
+                     s.run.integrator = Integrator::SemiImplicitEuler;
+                   else if (v == "velocity_verlet") s.run.integrator = Integrator::VelocityVerlet;
+                   else
+                     fail("run.integrator", n,
+                          "\"semi_implicit_euler\", \"velocity_verlet\" or \"explicit_euler\"");
+                 },
+                 [](const Scene& s) { return std::string(to_string(s.run.integrator)); }});
+    b.push_back(integer("setup.relax_iterations",
+                        [](Scene& s) -> int& { return s.setup.relax_iterations; }));
+    b.push_back(
+        real("setup.relax_tolerance", [](Scene& s) -> double& { return s.setup.relax_tolerance; }));
+    b.push_back(integer("output.timeseries_every",
+                        [](Scene& s) -> std::int64_t& { return s.output.timeseries_every; }));
+    b.push_back(integer("output.frame_every",
+                        [](Scene& s) -> std::int64_t& { return s.output.frame_every; }));
+    b.push_back({"output.wall_frames",
+                 [](Scene& s, const toml::node& n) {
+                   s.output.wall_frames = as_bool("output.wall_frames", n);
+                 },
+                 [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
+    b.push_back(
+        real("output.flush_seconds", [](Scene& s) -> double& { return s.output.flush_seconds; }));
+    b.push_back(real("output.section_z", [](Scene& s) -> double& { return s.output.section_z; }));
+    return b;
+  }();
+  return all;
+}
+
+const KeyBinding* find_binding(const std::string& key) {
+  for (const auto& b : bindings())
+    if (b.key == key) return &b;
+  return nullptr;
+}
+
+std::string known_sections() { return "tube, particles, contact, control, run, setup, output"; }
+
+// Walks the parsed document; every leaf must be a known "section.key".
+void read_table(Scene& scene, const toml::table& root, const std::string& origin) {
+  for (const auto& [section_key, section_node] : root) {
+    const std::string section(section_key.str());
+    const auto* section_table = section_node.as_table();
+    if (!section_table)
+      throw SceneError(origin + ": top-level key '" + section +
+                       "' is not a section; expected one of the sections " + known_sections());
+    for (const auto& [key, node] : *section_table) {
+      const std::string full = section + "." + std::string(key.str());
+      const auto* binding = find_binding(full);
+      if (!binding)
+        throw SceneError(origin + ": unknown key '" + full + "' (sections: " + known_sections() +
+                         "; see examples/scenes/paper.toml for every key)");
+      binding->read(scene, node);
+    }
+  }
+}
+
+void apply_override(Scene& scene, const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw SceneError("--set " + assignment + ": expected section.key=value");
+  const std::string key = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  const auto* binding = find_binding(key);
+  if (!binding)
+    throw SceneError("--set " + key + ": unknown key (sections: " + known_sections() + ")");
+  // The value is read as TOML so that numbers and booleans keep their type; a bare word is a
+  // string (so --set run.initial=comoving works without quotes).
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", value}};
+  }
+  binding->read(scene, *parsed.get("v"));
+}
+
+Scene load(const toml::table& root, const std::vector<std::string>& overrides,
+           const std::string& source) {
+  Scene scene;
+  scene.source = source;
+  read_table(scene, root, source);
+  for (const auto& o : overrides) apply_override(scene, o);
+  validate_and_derive(scene);
+  return scene;
+}
+
+void require(bool ok, const std::string& key, double value, const std::string& expected) {
+  if (!ok) throw SceneError(key + " = " + fmt(value) + ": expected " + expected);
+}
+
+} // namespace
+
+Scene load_scene_string(const std::string& text, const std::vector<std::string>& overrides,
+                        const std::string& source_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source_name);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream msg;
+    msg << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
+        << ": not valid TOML: " << e.description();
+    throw SceneError(msg.str());
+  }
+  return load(root, overrides, source_name);
+}
+
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SceneError(path + ": cannot open the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return load_scene_string(buffer.str(), overrides, path);
+}
+
+void validate_and_derive(Scene& s) {
+  const double inf = std::numeric_limits<double>::infinity();
+  auto finite_positive = [&](const char* key, double v) {
+    require(std::isfinite(v) && v > 0, key, v, "a finite number > 0");
+  };
+  finite_positive("tube.a", s.tube.a);
+  finite_positive("tube.length", s.tube.length);
+  finite_positive("tube.wavelength", s.tube.wavelength);
+  finite_positive("tube.lattice_constant", s.tube.lattice_constant);
+  finite_positive("tube.lattice_radius", s.tube.lattice_radius);
+  require(s.particles.diameter == 1.0, "particles.diameter", s.particles.diameter,
+          "1 (lengths are in units of d)");
+  require(s.particles.mass == 1.0, "particles.mass", s.particles.mass,
+          "1 (masses are in units of m)");
+  require(s.contact.k == 1.0, "contact.k", s.contact.k, "1 (stiffness is the unit of k)");
+  require(std::isfinite(s.contact.eta) && s.contact.eta >= 0 && s.contact.eta < std::sqrt(2.0),
+          "contact.eta", s.contact.eta, "0 <= eta < sqrt(2) (an underdamped contact)");
+  const double a = s.tube.a, d = s.particles.diameter;
+  require(a > d / 2, "tube.a", a, "a > d/2 = 0.5 (the tube must hold a sphere)");
+  require(s.tube.length >= 4 * d, "tube.length", s.tube.length, ">= 4 (several diameters)");
+  require(s.tube.lattice_constant <= 0.5 * d, "tube.lattice_constant", s.tube.lattice_constant,
+          "<= 0.5 so that spheres cannot pass between wall spheres");
+  require(s.tube.lattice_constant * 1e5 >= s.tube.length, "tube.lattice_constant",
+          s.tube.lattice_constant, "a lattice with fewer than 1e5 layers");
+  require(s.tube.lattice_radius <= 100 * a, "tube.lattice_radius", s.tube.lattice_radius,
+          "<= 100 a");
+  require(std::isfinite(s.control.w) && s.control.w > 0 && s.control.w < 2 * a, "control.w",
+          s.control.w, "0 < w < 2a = " + fmt(2 * a));
+  require(std::isfinite(s.control.strain_rate) && s.control.strain_rate >= 0 &&
+              s.control.strain_rate <= 10,
+          "control.strain_rate", s.control.strain_rate, "0 <= strain_rate <= 10");
+
+  auto& D = s.derived;
+  D.b = a - s.control.w / 2;
+  D.c = s.control.strain_rate * s.tube.wavelength;
+  const double tube_volume_unit = 6 * a * a * s.tube.length; // N at ρ̄ = 1
+  // Beyond ρ̄ = 1 the spheres' own volume exceeds the tube's: no relaxation can place them.
+  const auto N_max = static_cast<std::int64_t>(std::floor(tube_volume_unit));
+  if (s.control.N > 0) {
+    D.N = s.control.N;
+  } else if (s.control.N == -1) {
+    require(std::isfinite(s.control.density) && s.control.density > 0 && s.control.density <= 1,
+            "control.density", s.control.density, "0 < density <= 1");
+    D.N = std::llround(tube_volume_unit * s.control.density);
+  } else {
+    require(false, "control.N", static_cast<double>(s.control.N),
+            "an integer 1 <= N <= " + std::to_string(N_max) + " (or leave it out and give density)");
+  }
+  require(D.N >= 1 && D.N <= N_max, "control.N", static_cast<double>(D.N),
+          "1 <= N <= " + std::to_string(N_max) + " (density <= 1)");
+  D.rho_bar = static_cast<double>(D.N) / tube_volume_unit;
+  D.J_tilde = static_cast<double>(D.N) * D.c / s.tube.length;
+  D.phi = D.b / a;
+  D.period = D.c > 0 ? s.tube.wavelength / D.c : inf;
+
+  // Appendix, Eqs. (nw), (nl): N'_w = floor(2π R_lat / l), N_l = 2 floor(L / (√3 l)).
+  D.per_layer = static_cast<int>(std::floor(2 * M_PI * s.tube.lattice_radius / s.tube.lattice_constant));
+  D.layers = 2 * static_cast<int>(std::floor(s.tube.length / (std::sqrt(3.0) * s.tube.lattice_constant)));
+  require(D.per_layer >= 6, "tube.lattice_radius", s.tube.lattice_radius,
+          "a circumference holding at least 6 wall spheres");
+  D.N_wall = static_cast<std::int64_t>(D.per_layer) * D.layers;
+
+  const double eta = s.contact.eta;
+  D.restitution = std::exp(-M_PI * eta / std::sqrt(2 - eta * eta));
+
+  // Stability bound. A mobile pair is an oscillator with ω² = 2k/m; a sphere pressed into the
+  // wall touches many overlapping wall spheres at once. With wall spheres at areal density
+  // 1/A (A = l_θ l_z) a sphere pressed a depth δ into the wall overlaps the spheres within
+  // ρ² < 2δ − δ², so its stiffness is about k π(2δ − δ²)/A. We take the stiffest contact to be
+  // that at δ = 0.2 d (far beyond normal overlaps) plus six mobile neighbours (2k each), and the
+  // bound of the symplectic schemes for a linear oscillator, dt < 2/ω.
+  const double layer_spacing = s.tube.length / D.layers;
+  const double arc_spacing = 2 * M_PI * (a + d / 2) / D.per_layer;
+  const double depth = 0.2;
+  const double k_wall = s.contact.k * M_PI * (2 * depth - depth * depth) / (arc_spacing * layer_spacing);
+  const double k_stiffest = k_wall + 6 * 2 * s.contact.k;
+  D.dt_stable = 2.0 / std::sqrt(k_stiffest / s.particles.mass);
+
+  require(s.run.steps >= 0 && s.run.steps <= 1000000000000LL, "run.steps",
+          static_cast<double>(s.run.steps), "0 <= steps <= 1e12");
+  require(std::isfinite(s.run.dt) && s.run.dt > 0 && s.run.dt < D.dt_stable, "run.dt", s.run.dt,
+          "0 < dt < " + fmt(D.dt_stable) +
+              " (2/omega of the stiffest contact: a sphere pressed 0.2 d into the wall)");
+  require(s.setup.relax_iterations >= 0 && s.setup.relax_iterations <= 10000000,
+          "setup.relax_iterations", s.setup.relax_iterations, "0 ... 1e7");
+  require(std::isfinite(s.setup.relax_tolerance) && s.setup.relax_tolerance > 0,
+          "setup.relax_tolerance", s.setup.relax_tolerance, "a number > 0");
+  require(s.output.timeseries_every >= 0, "output.timeseries_every",
+          static_cast<double>(s.output.timeseries_every), ">= 0 (0: no time series)");
+  require(s.output.frame_every >= 0, "output.frame_every", static_cast<double>(s.output.frame_every),
+          ">= 0 (0: no frames)");
+  require(std::isfinite(s.output.flush_seconds) && s.output.flush_seconds >= 0,
+          "output.flush_seconds", s.output.flush_seconds, ">= 0 seconds");
+  require(std::isfinite(s.output.section_z), "output.section_z", s.output.section_z,
+          "a finite z");
+}
+
+std::vector<std::pair<std::string, std::string>> Scene::resolved() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& b : bindings()) out.emplace_back(b.key, b.print(*this));
+  return out;
+}
+
+} // namespace perigran

@@ -1,0 +1,29 @@
+// State of the mobile spheres: one contiguous array per property (structure of arrays), so that
+// HDF5, VTK and the renderer take the columns without copies.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+
+namespace perigran {
+
+struct ParticleState {
+  Eigen::Matrix3Xd position; // column i: (x, y, z) of sphere i, z wrapped into [0, L)
+  Eigen::Matrix3Xd velocity;
+  Eigen::Matrix3Xd force;           // total contact force at the last evaluation
+  Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1> image; // periodic images crossed: z_unwrapped = z + image L
+  double time = 0;
+  std::int64_t step = 0;
+
+  explicit ParticleState(std::int64_t n = 0)
+      : position(Eigen::Matrix3Xd::Zero(3, n)), velocity(Eigen::Matrix3Xd::Zero(3, n)),
+        force(Eigen::Matrix3Xd::Zero(3, n)), image(Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>::Zero(n)) {}
+  std::int64_t size() const { return position.cols(); }
+};
+
+// What the last force evaluation saw, for the diagnostics.
+struct ContactStats {
+  std::int64_t contacts = 0;     // overlapping pairs, mobile–mobile and mobile–wall
+  double max_overlap = 0;        // largest ξ = d − |r_ij| over those pairs (units of d)
+};
+
+} // namespace perigran

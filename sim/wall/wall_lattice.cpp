@@ -1,0 +1,88 @@
+#include "wall/wall_lattice.h"
+
+#include <cmath>
+
+namespace perigran {
+
+WallLattice::WallLattice(const Scene& scene)
+    : layers_(scene.derived.layers), per_layer_(scene.derived.per_layer),
+      length_(scene.tube.length), wavelength_(scene.tube.wavelength), speed_(scene.derived.c),
+      amplitude_(scene.derived.b), mean_radius_(scene.tube.a + scene.particles.diameter / 2),
+      layer_spacing_(scene.tube.length / scene.derived.layers),
+      angle_step_(2 * M_PI / scene.derived.per_layer) {
+  phase_cos_.resize(layers_);
+  phase_sin_.resize(layers_);
+  radius_.resize(layers_);
+  radial_velocity_.resize(layers_);
+  for (int k = 0; k < layers_; ++k) {
+    const double phase = 2 * M_PI * layer_z(k) / wavelength_;
+    phase_cos_[k] = std::cos(phase);
+    phase_sin_[k] = std::sin(phase);
+  }
+  for (int parity = 0; parity < 2; ++parity) {
+    cos_[parity].resize(per_layer_);
+    sin_[parity].resize(per_layer_);
+    for (int j = 0; j < per_layer_; ++j) {
+      const double theta = (j + 0.5 * parity) * angle_step_;
+      cos_[parity][j] = std::cos(theta);
+      sin_[parity][j] = std::sin(theta);
+    }
+  }
+  update(0.0);
+}
+
+void WallLattice::update(double t) {
+  time_ = t;
+  // sin(A + B_k) = sin A cos B_k + cos A sin B_k, A = 2π c t / λ (reduced mod λ for precision).
+  const double omega = 2 * M_PI / wavelength_;
+  const double A = omega * std::fmod(speed_ * t, wavelength_);
+  const double sA = std::sin(A), cA = std::cos(A);
+  const double velocity_amplitude = amplitude_ * omega * speed_;
+  for (int k = 0; k < layers_; ++k) {
+    const double s = sA * phase_cos_[k] + cA * phase_sin_[k];
+    const double c = cA * phase_cos_[k] - sA * phase_sin_[k];
+    radius_[k] = mean_radius_ + amplitude_ * s;
+    radial_velocity_[k] = velocity_amplitude * c;
+  }
+}
+
+double WallLattice::radius_formula(double t, double z) const {
+  return mean_radius_ + amplitude_ * std::sin(2 * M_PI * (speed_ * t + z) / wavelength_);
+}
+
+Eigen::Vector3d WallLattice::position(std::int64_t index) const {
+  const int k = static_cast<int>(index / per_layer_), j = static_cast<int>(index % per_layer_);
+  return {radius_[k] * cos_[k & 1][j], radius_[k] * sin_[k & 1][j], layer_z(k)};
+}
+
+Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
+  const int k = static_cast<int>(index / per_layer_), j = static_cast<int>(index % per_layer_);
+  return {radial_velocity_[k] * cos_[k & 1][j], radial_velocity_[k] * sin_[k & 1][j], 0.0};
+}
+
+void WallLattice::fill_positions(Eigen::Matrix3Xd& out) const {
+  out.resize(3, size());
+  for (std::int64_t i = 0; i < size(); ++i) out.col(i) = position(i);
+}
+
+void WallLattice::fill_velocities(Eigen::Matrix3Xd& out) const {
+  out.resize(3, size());
+  for (std::int64_t i = 0; i < size(); ++i) out.col(i) = velocity(i);
+}
+
+void WallLattice::fill(Eigen::Matrix3Xf& position, Eigen::Matrix3Xf& velocity) const {
+  position.resize(3, size());
+  velocity.resize(3, size());
+  std::int64_t i = 0;
+  for (int k = 0; k < layers_; ++k) {
+    const auto& c = cos_[k & 1];
+    const auto& s = sin_[k & 1];
+    const double R = radius_[k], Rdot = radial_velocity_[k], z = layer_z(k);
+    for (int j = 0; j < per_layer_; ++j, ++i) {
+      position.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]), static_cast<float>(z);
+      velocity.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]), 0.0f;
+    }
+  }
+}
+
+} // namespace perigran

@@ -1,0 +1,17 @@
+include(GoogleTest)
+add_executable(sim_tests
+  sim/scene_test.cpp
+  sim/wall_lattice_test.cpp
+  sim/contact_test.cpp
+  sim/crossings_test.cpp
+  sim/simulation_test.cpp
+  sim/outputs_test.cpp
+)
+target_link_libraries(sim_tests PRIVATE perigran_sim GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(sim_tests PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PERIGRAN_EXECUTABLE="$<TARGET_FILE:perigran>")
+add_dependencies(sim_tests perigran)
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
+if(PERIGRAN_RENDER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render/CMakeLists.txt)
+  add_subdirectory(render)
+endif()

@@ -1,0 +1,105 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "observe/diagnostics.h"
+#include "observe/section_crossings.h"
+#include "run/simulation.h"
+#include "test_scenes.h"
+
+using namespace perigran;
+using perigran::testing::straight_tube;
+
+namespace {
+
+// Counts, by brute force, the copies z' + mL strictly between two unwrapped heights.
+int copies_between(double from, double to, double section, double L) {
+  int count = 0;
+  for (int m = -100; m <= 100; ++m) {
+    const double plane = section + m * L;
+    if ((plane > std::min(from, to)) && (plane < std::max(from, to))) ++count;
+  }
+  return count;
+}
+
+} // namespace
+
+TEST(SectionCrossings, SphereCarriedAcrossThePeriodicBoundary) {
+  for (double section : {0.0, 12.5}) {
+    for (double v : {-0.7, +0.45}) {
+      Scene scene = straight_tube(1);
+      ParticleState s(1);
+      s.position.col(0) << 0, 0, 25.0;
+      s.velocity.col(0) << 0, 0, v;
+      Simulation sim(scene, s);
+      std::vector<CrossingEvent> events;
+      sim.attach(std::make_shared<SectionCrossings>(section, 50.0,
+                                                    [&](const CrossingEvent& e) { events.push_back(e); }),
+                 {1});
+      const std::int64_t steps = 6000; // 6000 × 0.0548 × |v|: several lengths L
+      sim.run(steps);
+      const double z_end = sim.state().position(2, 0) + sim.state().image[0] * 50.0;
+      // The sphere moved freely: its unwrapped displacement is v t.
+      EXPECT_NEAR(z_end - 25.0, v * steps * scene.run.dt, 1e-8);
+      int net = 0;
+      for (const auto& e : events) net += e.direction;
+      const int expected = copies_between(25.0, z_end, section, 50.0);
+      ASSERT_GE(expected, 3);
+      // Moving toward −z is moving with the wave: positive crossings.
+      EXPECT_EQ(net, v < 0 ? expected : -expected);
+      EXPECT_EQ(static_cast<int>(events.size()), expected); // no double counting at the seam
+      // Crossing times are interpolated: the m-th crossing happens when z = z' + mL exactly.
+      for (const auto& e : events) {
+        const double z_at = 25.0 + v * e.t;
+        const double r = std::remainder(z_at - section, 50.0);
+        EXPECT_NEAR(r, 0.0, 1e-9);
+      }
+    }
+  }
+}
+
+TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
+  // Scripted motion: spheres with different constant velocities, advanced by hand. J from momenta
+  // is (1/L) Σ v_i (wave direction); J_z'(0, Δt) = ΔN/Δt from the crossings. Each sphere crosses
+  // |v_i| Δt / L times give or take one, so |J_z' − J| ≤ N / Δt.
+  Scene scene = straight_tube(30);
+  const std::int64_t n = 30;
+  ParticleState s(n);
+  for (std::int64_t i = 0; i < n; ++i) {
+    s.position.col(i) << 0, 0, std::fmod(17.3 * i, 50.0);
+    s.velocity.col(i) << 0, 0, -1.5 + 0.1 * i; // both directions
+  }
+  std::vector<CrossingEvent> events;
+  SectionCrossings crossings(0.0, 50.0, [&](const CrossingEvent& e) { events.push_back(e); });
+  const WallLattice wall(scene);
+  const ContactStats stats;
+  const double dt = 0.05;
+  crossings.observe({scene, s, wall, stats});
+  const double J = flux(scene, s);
+  for (int k = 0; k < 40000; ++k) { // Δt = 2000
+    s.position += dt * s.velocity;
+    s.time += dt;
+    ++s.step;
+    for (std::int64_t i = 0; i < n; ++i) {
+      double& z = s.position(2, i);
+      if (z >= 50.0) z -= 50.0, ++s.image[i];
+      else if (z < 0) z += 50.0, --s.image[i];
+    }
+    crossings.observe({scene, s, wall, stats});
+  }
+  int net = 0;
+  for (const auto& e : events) net += e.direction;
+  const double J_section = net / s.time;
+  EXPECT_NEAR(J_section, J, n / s.time);
+  EXPECT_GT(std::fabs(J), 0.1); // not a trivial zero
+  // And exactly, per sphere: crossings = floor count of section copies passed.
+  for (std::int64_t i = 0; i < n; ++i) {
+    int mine = 0;
+    for (const auto& e : events)
+      if (e.particle == i) mine += e.direction;
+    const double z0 = std::fmod(17.3 * i, 50.0), z1 = z0 + s.velocity(2, i) * s.time;
+    const int passed = copies_between(z0, z1, 0.0, 50.0) + (z0 == 0.0 && s.velocity(2, i) < 0 ? 1 : 0);
+    EXPECT_EQ(std::abs(mine), passed) << "sphere " << i;
+  }
+}

@@ -1,0 +1,185 @@
+// run.h5 and the VTK series, read back with HDF5 and with VTK's own readers (those ParaView uses),
+// and the command line's handling of bad input and of a killed run.
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include "io/run_file.h"
+#include "test_scenes.h"
+
+namespace fs = std::filesystem;
+using namespace perigran;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("perigran-test-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+int run_cli(const std::string& args) {
+  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " " + args + " >/dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string scene_path() { return perigran::testing::paper_scene_path(); }
+
+// The DataSet entries of a .pvd, parsed with VTK's XML parser.
+std::vector<std::pair<double, std::string>> read_collection(const fs::path& pvd) {
+  vtkNew<vtkXMLDataParser> parser;
+  parser->SetFileName(pvd.c_str());
+  EXPECT_EQ(parser->Parse(), 1) << pvd;
+  std::vector<std::pair<double, std::string>> out;
+  vtkXMLDataElement* root = parser->GetRootElement();
+  if (!root) return out;
+  EXPECT_STREQ(root->GetAttribute("type"), "Collection");
+  vtkXMLDataElement* collection = root->FindNestedElementWithName("Collection");
+  for (int i = 0; collection && i < collection->GetNumberOfNestedElements(); ++i) {
+    vtkXMLDataElement* e = collection->GetNestedElement(i);
+    out.emplace_back(std::stod(e->GetAttribute("timestep")), e->GetAttribute("file"));
+  }
+  return out;
+}
+
+} // namespace
+
+TEST(Outputs, RunFileAndFramesReadBack) {
+  const fs::path dir = fresh_dir("outputs");
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
+                     " --set run.steps=300 --set output.timeseries_every=10 --set output.frame_every=100"),
+            0);
+
+  const RunFileContents c = read_run_file((dir / "run.h5").string());
+  EXPECT_EQ(c.attribute("N"), "200");
+  EXPECT_EQ(c.attribute("N_wall"), "9984");
+  EXPECT_EQ(c.attribute("b"), "0.5");
+  EXPECT_EQ(c.attribute("integrator"), "semi_implicit_euler");
+  EXPECT_EQ(c.attribute("seed"), "1");
+  EXPECT_EQ(c.attribute("format_version"), "1");
+  EXPECT_FALSE(c.attribute("perigran_version").empty());
+  EXPECT_EQ(c.attribute("control.w"), "2");
+  EXPECT_NEAR(std::stod(c.attribute("J_tilde")), 7.32, 1e-12);
+  EXPECT_NEAR(std::stod(c.attribute("dt")), 0.0548, 1e-15);
+  EXPECT_NEAR(std::stod(c.attribute("c")), 1.83, 1e-12);
+
+  ASSERT_EQ(c.t.size(), 31u); // steps 0, 10, …, 300
+  for (std::size_t i = 0; i < c.t.size(); ++i) {
+    EXPECT_EQ(c.step[i], static_cast<std::int64_t>(10 * i));
+    EXPECT_NEAR(c.t[i], 10 * i * 0.0548, 1e-9);
+    EXPECT_NEAR(c.J_over_Jtilde[i], c.J[i] / 7.32, 1e-12);
+    EXPECT_GE(c.kinetic_energy[i], 0.0);
+  }
+  EXPECT_EQ(c.J[0], 0.0); // the rest start
+  EXPECT_GT(c.contacts.back(), 0);
+  ASSERT_GE(c.log.size(), 3u);
+  EXPECT_EQ(c.log.front().kind, "start");
+  EXPECT_EQ(c.log.back().kind, "end");
+  EXPECT_EQ(c.log.back().step, 300);
+  for (const auto& e : c.crossings) {
+    EXPECT_TRUE(e.direction == 1 || e.direction == -1);
+    EXPECT_GE(e.particle, 0);
+    EXPECT_LT(e.particle, 200);
+    EXPECT_LE(e.t, 300 * 0.0548 + 1e-9);
+  }
+
+  for (const char* name : {"particles", "wall"}) {
+    const auto entries = read_collection(dir / (std::string(name) + ".pvd"));
+    ASSERT_EQ(entries.size(), 4u) << name; // steps 0, 100, 200, 300
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+      EXPECT_NEAR(entries[k].first, 100 * k * 0.0548, 1e-9);
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName((dir / entries[k].second).c_str());
+      reader->Update();
+      vtkPolyData* poly = reader->GetOutput();
+      const vtkIdType expected_points = std::string(name) == "wall" ? 9984 : 200;
+      ASSERT_EQ(poly->GetNumberOfPoints(), expected_points) << entries[k].second;
+      EXPECT_EQ(poly->GetNumberOfVerts(), expected_points);
+      for (const char* array : {"id", "radius", "velocity"})
+        ASSERT_NE(poly->GetPointData()->GetArray(array), nullptr) << array;
+      EXPECT_EQ(poly->GetPointData()->GetArray("velocity")->GetNumberOfComponents(), 3);
+      EXPECT_DOUBLE_EQ(poly->GetPointData()->GetArray("radius")->GetTuple1(7), 0.5);
+      EXPECT_DOUBLE_EQ(poly->GetPointData()->GetArray("id")->GetTuple1(7), 7.0);
+      vtkDataArray* time = poly->GetFieldData()->GetArray("TIME");
+      ASSERT_NE(time, nullptr);
+      EXPECT_NEAR(time->GetTuple1(0), entries[k].first, 1e-9);
+    }
+  }
+  // No temporary files are left behind.
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  fs::remove_all(dir);
+}
+
+TEST(Outputs, BadInputExitsTwoAndWritesNothing) {
+  const fs::path dir = fresh_dir("bad");
+  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set control.w=3.5"), 2);
+  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set control.N=-3"), 2);
+  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.dt=2"), 2);
+  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set bogus.key=1"), 2);
+  EXPECT_EQ(run_cli("run /nonexistent.toml --out " + dir.string()), 2);
+  EXPECT_EQ(run_cli("run " + scene_path()), 2); // --out missing
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(run_cli("info /nonexistent/run.h5"), 2);
+}
+
+TEST(Outputs, ExistingOutputIsNeverOverwrittenWithoutForce) {
+  const fs::path dir = fresh_dir("force");
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=20"), 0);
+  const auto written = fs::last_write_time(dir / "run.h5");
+  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=20"), 2);
+  EXPECT_EQ(fs::last_write_time(dir / "run.h5"), written);
+  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=30 --force"), 0);
+  EXPECT_EQ(read_run_file((dir / "run.h5").string()).step.back(), 30);
+  EXPECT_EQ(run_cli("info " + (dir / "run.h5").string()), 0);
+  fs::remove_all(dir);
+}
+
+TEST(Outputs, RunKilledWithSigkillLeavesAReadableFile) {
+  const fs::path dir = fresh_dir("kill");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // Flush at every opportunity (every 256 steps) so the test does not wait.
+    const std::string out = dir.string();
+    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", scene_path().c_str(), "--out", out.c_str(),
+          "--set", "run.steps=100000000", "--set", "output.flush_seconds=0", "--set",
+          "output.frame_every=0", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until a few flushes have happened, then kill without warning.
+  for (int i = 0; i < 100; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (fs::exists(dir / "run.h5") && fs::file_size(dir / "run.h5") > 60000) break;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const RunFileContents c = read_run_file((dir / "run.h5").string());
+  EXPECT_GT(c.t.size(), 10u);
+  EXPECT_EQ(c.t.size(), c.J.size());
+  EXPECT_EQ(c.t.size(), c.contacts.size());
+  for (std::size_t i = 1; i < c.t.size(); ++i) ASSERT_GT(c.t[i], c.t[i - 1]);
+  EXPECT_EQ(c.log.front().kind, "start"); // and no "end": it was killed
+  EXPECT_NE(c.log.back().kind, "end");
+  fs::remove_all(dir);
+}

@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scene/scene.h"
+#include "test_scenes.h"
+
+using namespace perigran;
+using perigran::testing::paper_scene;
+
+namespace {
+
+std::string error_of(const std::string& toml, const std::vector<std::string>& overrides = {}) {
+  try {
+    load_scene_string(toml, overrides, "test.toml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+} // namespace
+
+TEST(Scene, PaperSceneDerivesThePapersNumbers) {
+  const Scene s = paper_scene();
+  EXPECT_EQ(s.derived.N, 200);        // round(6 · 1.5² · 50 · 0.296) = round(199.8)
+  EXPECT_EQ(s.derived.N_wall, 9984);  // the paper's N_w
+  EXPECT_EQ(s.derived.per_layer, 52);
+  EXPECT_EQ(s.derived.layers, 192);
+  EXPECT_DOUBLE_EQ(s.derived.b, 0.5); // b = a − w/2
+  EXPECT_DOUBLE_EQ(s.derived.c, 1.83); // c = ε̇ λ
+  EXPECT_DOUBLE_EQ(s.derived.J_tilde, 200 * 1.83 / 50);
+  EXPECT_DOUBLE_EQ(s.derived.phi, 0.5 / 1.5);
+  EXPECT_NEAR(s.derived.restitution, 0.988, 5e-4);
+  EXPECT_EQ(s.run.integrator, Integrator::SemiImplicitEuler);
+  EXPECT_NEAR(s.derived.period, 5.48, 0.02); // T = 1/ε̇, the paper's "T = 5.48"
+}
+
+TEST(Scene, AppendixLatticeRadiusGivesTheFormulasCount) {
+  // 2π(a + d/2)/l = 41.9 → 41 per layer: 41 × 192 = 7872, not the quoted 9984.
+  const Scene s = load_scene_string("[tube]\nlattice_radius = 2.0\n");
+  EXPECT_EQ(s.derived.per_layer, 41);
+  EXPECT_EQ(s.derived.N_wall, 7872);
+}
+
+TEST(Scene, NGivenDirectlyOverridesDensity) {
+  const Scene s = load_scene_string("[control]\nN = 600\n");
+  EXPECT_EQ(s.derived.N, 600);
+  EXPECT_NEAR(s.derived.rho_bar, 600 / (6 * 1.5 * 1.5 * 50.0), 1e-15);
+}
+
+TEST(Scene, OverridesKeepTheirTypes) {
+  const Scene s = paper_scene({"control.w=2.2", "run.steps=123", "run.initial=comoving",
+                               "run.integrator=velocity_verlet", "output.wall_frames=false"});
+  EXPECT_DOUBLE_EQ(s.control.w, 2.2);
+  EXPECT_NEAR(s.derived.b, 0.4, 1e-15);
+  EXPECT_EQ(s.run.steps, 123);
+  EXPECT_EQ(s.run.initial, InitialCondition::Comoving);
+  EXPECT_EQ(s.run.integrator, Integrator::VelocityVerlet);
+  EXPECT_FALSE(s.output.wall_frames);
+}
+
+TEST(Scene, BadInputNamesKeyValueAndRange) {
+  EXPECT_NE(error_of("[control]\nw = 0.0\n").find("control.w = 0: expected 0 < w < 2a = 3"), std::string::npos)
+      << error_of("[control]\nw = 0.0\n");
+  EXPECT_NE(error_of("[control]\nw = 3.0\n").find("control.w = 3"), std::string::npos);
+  EXPECT_NE(error_of("[control]\nN = -5\n").find("control.N = -5"), std::string::npos);
+  EXPECT_NE(error_of("[control]\nN = 100000\n").find("control.N = 100000: expected an integer 1 <= N <= 675"),
+            std::string::npos)
+      << error_of("[control]\nN = 100000\n");
+  EXPECT_NE(error_of("[control]\nwidth = 2.0\n").find("unknown key 'control.width'"), std::string::npos);
+  EXPECT_NE(error_of("[camera]\nx = 1\n").find("unknown key 'camera.x'"), std::string::npos);
+  EXPECT_NE(error_of("[run]\ninitial = \"moving\"\n").find("run.initial = \"moving\": expected \"rest\" or \"comoving\""),
+            std::string::npos);
+  EXPECT_NE(error_of("[run]\nsteps = \"many\"\n").find("run.steps = \"many\": expected an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of("[run\n").find("not valid TOML"), std::string::npos);
+  EXPECT_NE(error_of("", {"nokey"}).find("expected section.key=value"), std::string::npos);
+  EXPECT_NE(error_of("", {"run.bogus=1"}).find("unknown key"), std::string::npos);
+}
+
+TEST(Scene, TimeStepBeyondTheStabilityBoundIsRejected) {
+  const Scene s = paper_scene();
+  EXPECT_GT(s.derived.dt_stable, s.run.dt); // the paper's step is well inside
+  const std::string message = error_of("[run]\ndt = 1.0\n");
+  EXPECT_NE(message.find("run.dt = 1: expected 0 < dt < "), std::string::npos) << message;
+  EXPECT_NE(message.find("stiffest contact"), std::string::npos);
+  // The bound is below the free pair's 2/ω = √2, since the wall is stiffer.
+  EXPECT_LT(s.derived.dt_stable, std::sqrt(2.0));
+}
+
+TEST(Scene, ResolvedListsEveryKeyInStableOrder) {
+  const auto r = paper_scene().resolved();
+  ASSERT_FALSE(r.empty());
+  EXPECT_EQ(r.front().first, "tube.a");
+  bool has_w = false;
+  for (const auto& [k, v] : r)
+    if (k == "control.w") has_w = (v == "2");
+  EXPECT_TRUE(has_w);
+}

@@ -1,0 +1,108 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "observe/diagnostics.h"
+#include "run/simulation.h"
+#include "setup/placement.h"
+#include "test_scenes.h"
+
+using namespace perigran;
+using perigran::testing::paper_scene;
+
+namespace {
+
+// Largest distance from the axis a centre may have at (t, z) and still be inside the wall's
+// inner surface: r(t; z) − d/2 (the wall spheres' inner surface), with a margin for overlaps.
+bool inside_tube(const Scene& scene, const WallLattice& wall, const ParticleState& s, double margin) {
+  for (std::int64_t i = 0; i < s.size(); ++i) {
+    const double r = std::hypot(s.position(0, i), s.position(1, i));
+    if (!(r < wall.radius_formula(s.time, s.position(2, i)) - 0.5 * scene.particles.diameter + margin)) return false;
+  }
+  return true;
+}
+
+} // namespace
+
+TEST(Placement, WorksWithoutTuningFrom50To600Spheres) {
+  for (int N : {50, 200, 400, 600}) {
+    const Scene scene = paper_scene({"control.N=" + std::to_string(N)});
+    const Placement p = place_spheres(scene);
+    const WallLattice wall(scene);
+    ASSERT_EQ(p.state.size(), N);
+    EXPECT_TRUE(p.state.position.allFinite());
+    EXPECT_TRUE(inside_tube(scene, wall, p.state, 0.0)) << "N = " << N;
+    for (std::int64_t i = 0; i < N; ++i) {
+      EXPECT_GE(p.state.position(2, i), 0.0);
+      EXPECT_LT(p.state.position(2, i), 50.0);
+    }
+    if (N <= 400) {
+      EXPECT_TRUE(p.converged) << "N = " << N << ": largest overlap " << p.max_overlap;
+      EXPECT_LT(p.max_overlap, scene.setup.relax_tolerance);
+    } else {
+      // ρ̄ = 0.889 is denser than hard spheres can pack here: soft overlaps remain, but small.
+      EXPECT_LT(p.max_overlap, 0.3) << "N = " << N;
+    }
+  }
+}
+
+TEST(Placement, InitialConditions) {
+  const Scene rest = paper_scene({"run.initial=rest"});
+  const Scene moving = paper_scene({"run.initial=comoving"});
+  Simulation a(rest), b(moving);
+  EXPECT_EQ(flux(rest, a.state()), 0.0); // J(0) = 0
+  EXPECT_DOUBLE_EQ(flux(moving, b.state()) / moving.derived.J_tilde, 1.0); // J(0) = J̃
+  // Same seed: the same positions whatever the velocities.
+  EXPECT_EQ(a.state().position, b.state().position);
+}
+
+TEST(Simulation, SameSeedSameBitsDifferentSeedDifferentRun) {
+  auto run = [](int seed) {
+    Simulation sim(paper_scene({"run.seed=" + std::to_string(seed)}));
+    sim.run(1500);
+    return sim.state();
+  };
+  const ParticleState a = run(7), b = run(7), c = run(8);
+  EXPECT_EQ(a.position, b.position); // bitwise
+  EXPECT_EQ(a.velocity, b.velocity);
+  EXPECT_EQ(a.image, b.image);
+  EXPECT_NE(a.position, c.position);
+}
+
+TEST(Simulation, JammedFlowMovesWithTheWave) {
+  // A narrow bottleneck, started with the wave: the spheres stay stuck in the wall's pockets and
+  // ride with it, J/J̃ → 1 (measured along the wave's direction, −z).
+  const Scene scene = paper_scene({"control.w=1.4", "run.initial=comoving"});
+  Simulation sim(scene);
+  double sum = 0;
+  int samples = 0;
+  for (int k = 0; k < 40; ++k) {
+    sim.run(100);
+    if (k >= 20) sum += flux(scene, sim.state()) / scene.derived.J_tilde, ++samples;
+  }
+  EXPECT_NEAR(sum / samples, 1.0, 0.05);
+  const WallLattice& wall = sim.wall();
+  EXPECT_TRUE(inside_tube(scene, wall, sim.state(), 0.3));
+}
+
+TEST(Simulation, WideTubeFromRestStaysSlow) {
+  // A wide bottleneck (w = 2.9, b = 0.05) barely pushes the spheres: J stays far below J̃.
+  const Scene scene = paper_scene({"control.w=2.9"});
+  Simulation sim(scene);
+  sim.run(3000);
+  EXPECT_LT(std::fabs(flux(scene, sim.state()) / scene.derived.J_tilde), 0.2);
+}
+
+TEST(Simulation, DenseAndNarrowCasesStayFiniteAndInside) {
+  for (const auto& overrides : std::vector<std::vector<std::string>>{
+           {"control.N=600"}, {"control.w=1.2"}, {"control.strain_rate=0.365"}}) {
+    const Scene scene = paper_scene(overrides);
+    Simulation sim(scene);
+    sim.run(3000);
+    EXPECT_TRUE(sim.state().position.allFinite()) << overrides[0];
+    EXPECT_TRUE(sim.state().velocity.allFinite()) << overrides[0];
+    EXPECT_TRUE(inside_tube(scene, sim.wall(), sim.state(), 0.5)) << overrides[0];
+    // Bounded energy: below that of every sphere moving at 3 c.
+    EXPECT_LT(kinetic_energy(scene, sim.state()), 0.5 * scene.derived.N * std::pow(3 * scene.derived.c, 2));
+  }
+}

@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "test_scenes.h"
+#include "wall/wall_lattice.h"
+
+using namespace perigran;
+
+TEST(WallLattice, CountsAndPositionsFollowTheAppendix) {
+  for (double lattice_radius : {2.5, 2.0}) {
+    const Scene s = load_scene_string("[tube]\nlattice_radius = " + std::to_string(lattice_radius) + "\n");
+    WallLattice wall(s);
+    const int per_layer = static_cast<int>(std::floor(2 * M_PI * lattice_radius / 0.3));
+    EXPECT_EQ(wall.per_layer(), per_layer);
+    EXPECT_EQ(wall.layers(), 2 * static_cast<int>(std::floor(50 / (std::sqrt(3.0) * 0.3))));
+    EXPECT_EQ(wall.size(), static_cast<std::int64_t>(per_layer) * 192);
+    const double dz = 50.0 / 192, dtheta = 2 * M_PI / per_layer;
+    for (std::int64_t i = 0; i < wall.size(); i += 37) {
+      const int k = static_cast<int>(i / per_layer), j = static_cast<int>(i % per_layer);
+      const Eigen::Vector3d p = wall.position(i);
+      EXPECT_NEAR(p.z(), k * dz, 1e-12);
+      // Alternate layers are shifted by half the azimuthal step.
+      double theta = std::atan2(p.y(), p.x());
+      if (theta < -1e-12) theta += 2 * M_PI;
+      EXPECT_NEAR(theta, (j + 0.5 * (k % 2)) * dtheta, 1e-9);
+    }
+  }
+}
+
+TEST(WallLattice, LatticeIsNearlyHexagonal) {
+  // l' = (2√3/3) L / N_l, the oblique spacing, and l_θ = 2π(a + d/2)/N'_w are both close to l.
+  const Scene s = perigran::testing::paper_scene();
+  WallLattice wall(s);
+  const double l_prime = 2 * std::sqrt(3.0) / 3 * 50.0 / wall.layers();
+  EXPECT_NEAR(l_prime, 0.3, 0.01);
+  const double l_theta = 2 * M_PI * 2.0 / wall.per_layer();
+  EXPECT_NEAR(l_theta, 0.2417, 1e-3); // with R_lat = a + d the arc at the centres is below l
+}
+
+TEST(WallLattice, RadiusAndVelocityFollowTheSinusoidExactly) {
+  const Scene s = perigran::testing::paper_scene({"control.w=1.7"});
+  WallLattice wall(s);
+  const double b = s.derived.b, c = s.derived.c;
+  for (double t : {0.0, 0.1, 3.7, 1234.5, 2.0e5}) {
+    wall.update(t);
+    for (std::int64_t i = 0; i < wall.size(); i += 101) {
+      const Eigen::Vector3d p = wall.position(i);
+      const double z = p.z();
+      const double expected = 2.0 + b * std::sin(2 * M_PI * (c * t + z) / 10.0);
+      EXPECT_NEAR(std::hypot(p.x(), p.y()), expected, 1e-9 * (1 + t * 1e-3)) << "t=" << t;
+      const double expected_rate = b * (2 * M_PI * c / 10.0) * std::cos(2 * M_PI * (c * t + z) / 10.0);
+      const Eigen::Vector3d v = wall.velocity(i);
+      EXPECT_NEAR(v.head<2>().dot(p.head<2>()) / p.head<2>().norm(), expected_rate, 1e-9 * (1 + t * 1e-3));
+      EXPECT_DOUBLE_EQ(v.z(), 0.0); // θ and z never change
+    }
+  }
+}
+
+TEST(WallLattice, WaveTravelsTowardMinusZ) {
+  const Scene s = perigran::testing::paper_scene();
+  WallLattice wall(s);
+  // The narrowest layer (r minimal) moves to smaller z as time goes on.
+  auto narrowest_z = [&](double t) {
+    wall.update(t);
+    int best = 0;
+    for (int k = 0; k < wall.layers(); ++k)
+      if (wall.layer_radius(k) < wall.layer_radius(best)) best = k;
+    return wall.layer_z(best);
+  };
+  const double z0 = narrowest_z(0.0), z1 = narrowest_z(0.5);
+  double shift = z1 - z0;
+  if (shift > 5) shift -= 10; // the pattern repeats every λ = 10
+  EXPECT_NEAR(shift, -s.derived.c * 0.5, 0.27); // within one layer spacing
+}
