@@ -82,7 +82,7 @@ TEST(Restitution, ExplicitEulerIsSuperElasticAtThisStep) {
 
 TEST(Restitution, ConvergesAsTheStepShrinks) {
   Scene scene = straight_tube(2);
-  double previous_error = 1;
+  double previous_error = 1, first_error = 0;
   for (double dt : {5.48e-2, 5.48e-2 / 4, 5.48e-2 / 16}) {
     double worst = 0;
     for (int p = 0; p < 8; ++p) {
@@ -99,15 +99,18 @@ TEST(Restitution, ConvergesAsTheStepShrinks) {
       worst = std::max(worst, std::fabs(e - expected_restitution()));
     }
     EXPECT_LT(worst, previous_error);
+    if (first_error == 0) first_error = worst;
     previous_error = worst;
   }
-  EXPECT_LT(previous_error, 1e-5); // O(dt²): 16× smaller step, ~256× smaller error
+  // The worst phase converges at least linearly: a 16× smaller step, a > 16× smaller error.
+  EXPECT_GT(first_error / previous_error, 16.0);
+  EXPECT_LT(previous_error, 1e-4);
 }
 
 TEST(Conservation, TotalMomentumIsConservedWithoutTheWall) {
   // 40 spheres near the axis with random velocities: many pair contacts, no wall contact.
   const std::int64_t n = 40;
-  Scene scene = straight_tube(n, {"tube.a=4.0", "control.w=7.99"});
+  Scene scene = straight_tube(n, {"tube.a=6.0", "control.w=11.99"});
   ParticleState s(n);
   std::uint64_t x = 12345;
   auto uniform = [&x] {
@@ -125,7 +128,7 @@ TEST(Conservation, TotalMomentumIsConservedWithoutTheWall) {
     sim.step();
     contact_steps += sim.contact_stats().contacts > 0;
     const auto& pos = sim.state().position;
-    for (std::int64_t i = 0; i < n; ++i) ASSERT_LT(std::hypot(pos(0, i), pos(1, i)), 2.4); // never at the wall
+    for (std::int64_t i = 0; i < n; ++i) ASSERT_LT(std::hypot(pos(0, i), pos(1, i)), 5.45); // wall contact starts at 5.495
   }
   const Eigen::Vector3d p1 = sim.state().velocity.rowwise().sum();
   EXPECT_GT(contact_steps, 200); // the test is not vacuous

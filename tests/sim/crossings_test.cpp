@@ -67,8 +67,8 @@ TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
   const std::int64_t n = 30;
   ParticleState s(n);
   for (std::int64_t i = 0; i < n; ++i) {
-    s.position.col(i) << 0, 0, std::fmod(17.3 * i, 50.0);
-    s.velocity.col(i) << 0, 0, -1.5 + 0.1 * i; // both directions
+    s.position.col(i) << 0, 0, std::fmod(17.3 * i + 0.37, 50.0);
+    s.velocity.col(i) << 0, 0, -1.5 + 0.07 * i; // both directions, more toward −z
   }
   std::vector<CrossingEvent> events;
   SectionCrossings crossings(0.0, 50.0, [&](const CrossingEvent& e) { events.push_back(e); });
@@ -98,8 +98,8 @@ TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
     int mine = 0;
     for (const auto& e : events)
       if (e.particle == i) mine += e.direction;
-    const double z0 = std::fmod(17.3 * i, 50.0), z1 = z0 + s.velocity(2, i) * s.time;
-    const int passed = copies_between(z0, z1, 0.0, 50.0) + (z0 == 0.0 && s.velocity(2, i) < 0 ? 1 : 0);
+    const double z0 = std::fmod(17.3 * i + 0.37, 50.0), z1 = z0 + s.velocity(2, i) * s.time;
+    const int passed = copies_between(z0, z1, 0.0, 50.0);
     EXPECT_EQ(std::abs(mine), passed) << "sphere " << i;
   }
 }

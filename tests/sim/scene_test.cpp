@@ -65,7 +65,7 @@ TEST(Scene, BadInputNamesKeyValueAndRange) {
       << error_of("[control]\nw = 0.0\n");
   EXPECT_NE(error_of("[control]\nw = 3.0\n").find("control.w = 3"), std::string::npos);
   EXPECT_NE(error_of("[control]\nN = -5\n").find("control.N = -5"), std::string::npos);
-  EXPECT_NE(error_of("[control]\nN = 100000\n").find("control.N = 100000: expected an integer 1 <= N <= 675"),
+  EXPECT_NE(error_of("[control]\nN = 100000\n").find("control.N = 100000: expected 1 <= N <= 675"),
             std::string::npos)
       << error_of("[control]\nN = 100000\n");
   EXPECT_NE(error_of("[control]\nwidth = 2.0\n").find("unknown key 'control.width'"), std::string::npos);

@@ -70,7 +70,6 @@ TEST(WallLattice, WaveTravelsTowardMinusZ) {
     return wall.layer_z(best);
   };
   const double z0 = narrowest_z(0.0), z1 = narrowest_z(0.5);
-  double shift = z1 - z0;
-  if (shift > 5) shift -= 10; // the pattern repeats every λ = 10
+  const double shift = std::remainder(z1 - z0, 10.0); // the pattern repeats every λ = 10
   EXPECT_NEAR(shift, -s.derived.c * 0.5, 0.27); // within one layer spacing
 }

@@ -1,0 +1,69 @@
+// The neighbour search (slab cells for mobile pairs, direct lattice indexing for the wall) must
+// find exactly the contacts a brute-force search over all pairs finds.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "contact/contact_forces.h"
+#include "contact/spring_dashpot.h"
+#include "setup/random.h"
+#include "test_scenes.h"
+
+using namespace perigran;
+
+namespace {
+
+// O(N² + N N_w) reference: every pair, minimum image along z.
+void brute_force(const Scene& scene, const WallLattice& wall, const ParticleState& s,
+                 const SpringDashpot& law, Eigen::Matrix3Xd& F, std::int64_t& contacts) {
+  const double L = scene.tube.length;
+  F = Eigen::Matrix3Xd::Zero(3, s.size());
+  contacts = 0;
+  auto add = [&](std::int64_t i, Eigen::Vector3d dx, const Eigen::Vector3d& dv, std::int64_t j) {
+    dx.z() = std::remainder(dx.z(), L);
+    const double r2 = dx.squaredNorm();
+    if (r2 >= 1.0) return;
+    double f[3];
+    law(dx.data(), dv.data(), r2, f);
+    F.col(i) += Eigen::Vector3d(f[0], f[1], f[2]);
+    if (j >= 0) F.col(j) -= Eigen::Vector3d(f[0], f[1], f[2]);
+    ++contacts;
+  };
+  for (std::int64_t i = 0; i < s.size(); ++i) {
+    for (std::int64_t j = i + 1; j < s.size(); ++j)
+      add(i, s.position.col(i) - s.position.col(j), s.velocity.col(i) - s.velocity.col(j), j);
+    for (std::int64_t w = 0; w < wall.size(); ++w)
+      add(i, s.position.col(i) - wall.position(w), s.velocity.col(i) - wall.velocity(w), -1);
+  }
+}
+
+} // namespace
+
+TEST(NeighbourSearch, FindsExactlyTheBruteForceContacts) {
+  for (double w : {2.0, 1.2, 2.8}) {
+    const Scene scene = perigran::testing::paper_scene({"control.w=" + std::to_string(w), "control.N=300"});
+    WallLattice wall(scene);
+    wall.update(3.21);
+    SplitMix64 rng(99);
+    ParticleState s(scene.derived.N);
+    for (std::int64_t i = 0; i < s.size(); ++i) {
+      // Anywhere from the axis to beyond the wall's centres (escaped spheres must still be seen),
+      // including the periodic seam.
+      const double z = 50.0 * rng.uniform();
+      const double r = (wall.radius_formula(3.21, z) + 0.6) * std::sqrt(rng.uniform());
+      const double th = 2 * M_PI * rng.uniform();
+      s.position.col(i) << r * std::cos(th), r * std::sin(th), z;
+      s.velocity.col(i) << rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5;
+    }
+    const SpringDashpot law{1.0, 5.48e-3, 1.0};
+    SlabCellList cells(50.0, 1.0);
+    ContactStats stats;
+    compute_contact_forces(s, wall, cells, law, 50.0, stats);
+    Eigen::Matrix3Xd F;
+    std::int64_t contacts = 0;
+    brute_force(scene, wall, s, law, F, contacts);
+    EXPECT_GT(contacts, 1000);
+    EXPECT_EQ(stats.contacts, contacts) << "w = " << w;
+    EXPECT_LT((s.force - F).cwiseAbs().maxCoeff(), 1e-11) << "w = " << w;
+  }
+}
