@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 namespace perigran::render {
 
@@ -15,7 +16,7 @@ constexpr Rgb8 kLabelBox{255, 255, 255};
 
 std::string format_number(double v, int digits) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v + 0.0);  // + 0.0 turns -0 into 0
   return buffer;
 }
 
@@ -30,8 +31,29 @@ int label_scale(const Image& image) { return std::max(1, (image.height + 399) / 
 void draw_corner_label(Image& image, const std::string& text) {
   const int scale = label_scale(image);
   const int pad = 2 * scale;
-  fill_rect(image, 0, 0, text_width(text, scale) + 2 * pad, text_height(scale) + 2 * pad, kLabelBox);
-  draw_text(image, pad, pad, text, kInk, scale);
+  // Too wide for the image: one line per double-space separated part (narrow montage tiles).
+  std::vector<std::string> lines{text};
+  if (text_width(text, scale) + 2 * pad > image.width) {
+    lines.clear();
+    std::size_t start = 0, cut;
+    while ((cut = text.find("  ", start)) != std::string::npos) {
+      lines.push_back(text.substr(start, cut - start));
+      start = cut + 2;
+    }
+    lines.push_back(text.substr(start));
+  }
+  int box_w = 0;
+  for (const std::string& line : lines) box_w = std::max(box_w, text_width(line, scale));
+  const int line_h = text_height(scale) + 2 * scale;
+  fill_rect(image, 0, 0, box_w + 2 * pad, int(lines.size()) * line_h + 2 * pad - 2 * scale, kLabelBox);
+  for (std::size_t i = 0; i < lines.size(); ++i) draw_text(image, pad, pad + int(i) * line_h, lines[i], kInk, scale);
+}
+
+Image with_colour_bar_strip(const Image& image, const ValueRange& range, const std::string& title) {
+  Image out(image.width + colour_bar_width(image.height), image.height, {255, 255, 255});
+  blit(out, image, 0, 0);
+  draw_colour_bar(out, range, title);
+  return out;
 }
 
 int colour_bar_width(int image_height) {

@@ -99,7 +99,7 @@ Camera make_camera(const CameraRequest& request, const SceneBounds& bounds, doub
 }
 
 Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame, const Camera& camera,
-                           const RenderRequest& request, const ValueRange& range) {
+                           const RenderRequest& request, const ValueRange& range, bool with_colour_bar) {
   SceneStyle style;
   style.colour_by = request.colour_by;
   style.colour_range = range;
@@ -107,7 +107,7 @@ Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame,
   style.draw_wall = request.draw_wall;
   Image image = renderer.render(frame, camera, request.width, request.height, style);
   if (request.labels) draw_corner_label(image, frame_label(frame.time, frame.has_j_over_jtilde, frame.j_over_jtilde));
-  if (request.colour_by != ColourBy::none) draw_colour_bar(image, range, colour_title(request.colour_by));
+  if (with_colour_bar && request.colour_by != ColourBy::none) draw_colour_bar(image, range, colour_title(request.colour_by));
   return image;
 }
 
@@ -177,12 +177,16 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   for (std::size_t n = 0; n < chosen.size(); ++n) {
     const std::size_t i = chosen[n];
     const ParticleFrame frame = n == 0 ? first : read_frame(all[i]);
-    Image image = draw_annotated_frame(renderer, frame, camera, request, range);
+    // Montages and side-by-side pairs get one colour bar for the whole picture instead.
+    const bool bar_per_frame = !montage && !request.beside_run_dir;
+    Image image = draw_annotated_frame(renderer, frame, camera, request, range, bar_per_frame);
     ++summary.frames_drawn;
     if (request.beside_run_dir) {
-      const Image other = draw_annotated_frame(renderer, read_frame(*beside_all[i]), camera, request, range);
+      const Image other = draw_annotated_frame(renderer, read_frame(*beside_all[i]), camera, request, range, false);
       ++summary.frames_drawn;
       image = compose_row({image, other}, 4, {235, 235, 235}, {name_a, name_b});
+      if (!montage && request.colour_by != ColourBy::none)
+        image = with_colour_bar_strip(image, range, colour_title(request.colour_by));
     }
     if (montage) {
       tiles.push_back(std::move(image));
@@ -193,7 +197,9 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
     summary.images.push_back(file);
   }
   if (montage) {
-    write_png(montage_file, compose_row(tiles, 6, {255, 255, 255}));
+    Image picture = compose_row(tiles, 6, {255, 255, 255});
+    if (request.colour_by != ColourBy::none) picture = with_colour_bar_strip(picture, range, colour_title(request.colour_by));
+    write_png(montage_file, picture);
     summary.images.push_back(montage_file);
   }
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -55,6 +55,6 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
 
 // Draws one frame with its label and colour bar as the request asks (used by run_render).
 Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame, const Camera& camera,
-                           const RenderRequest& request, const ValueRange& range);
+                           const RenderRequest& request, const ValueRange& range, bool with_colour_bar = true);
 
 } // namespace perigran::render

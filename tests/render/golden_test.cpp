@@ -1,0 +1,96 @@
+// Golden images: small synthetic runs rendered end to end (files → PNG) at 320×240 and
+// compared with tests/data/render/*.png by the metric `perigran compare` uses. On failure the
+// actual, expected and diff images are left in render_test_output/golden_<name>/.
+//
+// Regenerate after an intended change (and commit the PNGs and GL_RENDERER.txt):
+//   PERIGRAN_UPDATE_GOLDENS=1 LP_NUM_THREADS=1 build-render/tests/render/render_gl_tests --gtest_filter='Golden*'
+#include "fixture_run.h"
+#include "render/compare_job.h"
+#include "render/png_io.h"
+#include "render/render_job.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+using namespace perigran::render;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kGoldenDir = fs::path(PERIGRAN_SOURCE_DIR) / "tests/data/render";
+
+SphereRenderer& shared_renderer() {
+  static SphereRenderer renderer;
+  return renderer;
+}
+
+// The tolerance absorbs llvmpipe versions' rounding; a moved or missing sphere exceeds it.
+const CompareTolerance kGoldenTolerance{2.0, 0.002, 32};
+
+void check_against_golden(const std::string& name, RenderRequest request) {
+  const fs::path work = fixtures::fresh_folder("golden_" + name);
+  const fs::path run = work / "run";
+  fixtures::write_fixture_run(run, {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(4.0, 400, 5),
+                                   fixtures::make_small_frame(8.0, 800, 9)});
+  request.run_dir = run;
+  request.out = work / "actual.png";
+  std::ostringstream log;
+  const RenderSummary summary = run_render(request, shared_renderer(), log);
+  ASSERT_EQ(summary.images.size(), 1u);
+  const fs::path actual = summary.images.front();
+  const fs::path expected = kGoldenDir / (name + ".png");
+  if (std::getenv("PERIGRAN_UPDATE_GOLDENS")) {
+    fs::create_directories(kGoldenDir);
+    write_png(expected, read_png(actual), 9);  // best compression for the files kept in git
+    std::ofstream(kGoldenDir / "GL_RENDERER.txt") << shared_renderer().gl_renderer() << "\n"
+                                                  << shared_renderer().gl_version() << "\n";
+    GTEST_SKIP() << "regenerated " << expected;
+  }
+  ASSERT_TRUE(fs::exists(expected)) << "no golden image " << expected << "; regenerate with PERIGRAN_UPDATE_GOLDENS=1";
+  std::ostringstream report_log;
+  const CompareReport report = compare_paths(expected, actual, std::nullopt, kGoldenTolerance, report_log);
+  if (!report.all_within()) {
+    fs::copy_file(expected, work / "expected.png", fs::copy_options::overwrite_existing);
+    compare_paths(work / "expected.png", actual, work, kGoldenTolerance, report_log);
+    ADD_FAILURE() << name << ": " << report_log.str() << "see " << work << " (actual.png, expected.png, *_diff.png)";
+  }
+}
+
+// A single frame: --from/--to pick t = 4, montage of one keeps the output a single file.
+RenderRequest single_frame(ViewPreset preset, Projection projection) {
+  RenderRequest r;
+  r.camera.preset = preset;
+  r.camera.projection = projection;
+  r.selection.from = 4.0;
+  r.selection.to = 4.0;
+  r.selection.montage = 1;
+  r.width = 320;
+  r.height = 240;
+  return r;
+}
+
+TEST(Golden, SideViewOrthographicWithCutaway) {
+  check_against_golden("side_ortho", single_frame(ViewPreset::side, Projection::orthographic));
+}
+
+TEST(Golden, ObliquePerspectiveColouredBySpeed) {
+  RenderRequest r = single_frame(ViewPreset::oblique, Projection::perspective);
+  r.colour_by = ColourBy::speed;
+  check_against_golden("oblique_perspective_speed", r);
+}
+
+TEST(Golden, EndOnView) { check_against_golden("end_on", single_frame(ViewPreset::end_on, Projection::orthographic)); }
+
+TEST(Golden, MontageOfThreeFramesColouredByVz) {
+  RenderRequest r;
+  r.selection.montage = 3;
+  r.colour_by = ColourBy::vz;
+  r.width = 100;
+  r.height = 240;
+  check_against_golden("montage_vz", r);
+}
+
+} // namespace

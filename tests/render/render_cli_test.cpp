@@ -1,0 +1,98 @@
+// The perigran render / compare commands end to end: outputs and exit statuses.
+#include "fixture_run.h"
+#include "render/png_io.h"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+using namespace perigran::render;
+namespace fs = std::filesystem;
+
+namespace {
+
+int perigran(const std::string& arguments) {
+  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " " + arguments + " > /dev/null 2>&1";
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path fixture(const std::string& name) {
+  const fs::path dir = fixtures::fresh_folder("cli_" + name);
+  fixtures::write_fixture_run(dir / "run", {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(1.0, 100),
+                                           fixtures::make_small_frame(2.0, 200)});
+  return dir;
+}
+
+TEST(RenderCommand, WritesOneNumberedPngPerSelectedFrame) {
+  const fs::path dir = fixture("frames");
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "png").string() + " --size 64x48"), 0);
+  EXPECT_TRUE(fs::exists(dir / "png/frame_000000.png"));
+  EXPECT_TRUE(fs::exists(dir / "png/frame_000002.png"));
+  EXPECT_FALSE(fs::exists(dir / "png/frame_000003.png"));
+  const Image first = read_png(dir / "png/frame_000000.png");
+  EXPECT_EQ(first.width, 64);
+  EXPECT_EQ(first.height, 48);
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "every").string() +
+                     " --size 64x48 --every 2 --from 0.5"),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "every/frame_000000.png"));
+  EXPECT_FALSE(fs::exists(dir / "every/frame_000001.png"));
+}
+
+TEST(RenderCommand, MontageAndSideBySideRuns) {
+  const fs::path dir = fixture("montage");
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "m.png").string() +
+                     " --size 40x100 --montage 3 --color-by speed"),
+            0);
+  const Image montage = read_png(dir / "m.png");
+  EXPECT_GT(montage.width, 3 * 40);
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --beside " + (dir / "run").string() + " --out " +
+                     (dir / "pair").string() + " --size 50x60 --view oblique --perspective"),
+            0);
+  const Image pair = read_png(dir / "pair/frame_000001.png");
+  EXPECT_GE(pair.width, 2 * 50);
+}
+
+TEST(RenderCommand, BadInputGivesExitStatusTwo) {
+  const fs::path dir = fixture("bad");
+  const std::string run = (dir / "run").string(), out = " --out " + (dir / "out").string();
+  EXPECT_EQ(perigran("render " + (dir / "nowhere").string() + out), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --view top"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --size 0x100"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --size 100000x100"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --size big"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --color-by pressure"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --montage 9"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --eye 1,2"), 2);
+  EXPECT_EQ(perigran("render " + run + out + " --every x"), 2);
+  const fs::path frame = dir / "run" / fixtures::frame_file_name("particles", 100);
+  fs::resize_file(frame, fs::file_size(frame) / 3);
+  EXPECT_EQ(perigran("render " + run + out + " --size 32x32"), 2);
+  fs::remove(frame);
+  EXPECT_EQ(perigran("render " + run + out + " --size 32x32"), 2);
+}
+
+TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
+  const fs::path dir = fixtures::fresh_folder("cli_compare");
+  fs::create_directories(dir / "a");
+  fs::create_directories(dir / "b");
+  Image grey(40, 30, {128, 128, 128});
+  write_png(dir / "a/x.png", grey);
+  write_png(dir / "b/x.png", grey);
+  EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "b/x.png").string()), 0);
+  fill_rect(grey, 0, 0, 20, 30, {0, 0, 0});
+  write_png(dir / "b/x.png", grey);
+  EXPECT_EQ(perigran("compare " + (dir / "a").string() + " " + (dir / "b").string() + " --out " +
+                     (dir / "report").string()),
+            1);
+  EXPECT_TRUE(fs::exists(dir / "report/x_diff.png"));
+  EXPECT_TRUE(fs::exists(dir / "report/x_panel.png"));
+  EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "b/x.png").string() +
+                     " --tolerance 100 --max-share 0.6"),
+            0);
+  EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "missing.png").string()), 2);
+  EXPECT_EQ(perigran("compare " + (dir / "a").string() + " " + (dir / "b/x.png").string()), 2);
+}
+
+} // namespace
