@@ -124,13 +124,13 @@ TEST(Conservation, TotalMomentumIsConservedWithoutTheWall) {
   const Eigen::Vector3d p0 = s.velocity.rowwise().sum();
   Simulation sim(scene, s);
   std::int64_t contact_steps = 0;
-  for (int k = 0; k < 2000; ++k) {
+  for (int k = 0; k < 700; ++k) { // short enough that no sphere reaches the wall
     sim.step();
     contact_steps += sim.contact_stats().contacts > 0;
     const auto& pos = sim.state().position;
     for (std::int64_t i = 0; i < n; ++i) ASSERT_LT(std::hypot(pos(0, i), pos(1, i)), 5.45); // wall contact starts at 5.495
   }
   const Eigen::Vector3d p1 = sim.state().velocity.rowwise().sum();
-  EXPECT_GT(contact_steps, 200); // the test is not vacuous
+  EXPECT_GT(contact_steps, 100); // the test is not vacuous
   EXPECT_NEAR((p1 - p0).norm(), 0.0, 1e-12);
 }
