@@ -12,6 +12,21 @@
 
 namespace perigran {
 
+// atan2 to within 2.1e-4 rad (a 7th-order polynomial on [0, 1] and octant folding), about
+// four times cheaper than std::atan2. It only places the azimuth window, which is widened by
+// kAzimuthSlack; the contacts themselves use exact distances.
+inline double approximate_atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  const double big = std::max(ax, ay), small = std::min(ax, ay);
+  const double a = big > 0 ? small / big : 0.0;
+  const double s = a * a;
+  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  if (ay > ax) r = M_PI_2 - r;
+  if (x < 0) r = M_PI - r;
+  return y < 0 ? -r : r;
+}
+inline constexpr double kAzimuthSlack = 1e-3; // rad, far above the approximation's error
+
 template <class Law>
 void compute_contact_forces(ParticleState& state, const WallLattice& wall, SlabCellList& cells,
                             const Law& law, double length, ContactStats& stats) {
@@ -48,7 +63,7 @@ void compute_contact_forces(ParticleState& state, const WallLattice& wall, SlabC
   for (std::int64_t i = 0; i < n; ++i) {
     const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
     const double r = std::sqrt(x * x + y * y);
-    const double theta = std::atan2(y, x);
+    const double theta = approximate_atan2(y, x);
     const int k_lo = static_cast<int>(std::ceil((z - reach) / dz));
     const int k_hi = static_cast<int>(std::floor((z + reach) / dz));
     double fx = 0, fy = 0, fz = 0;
@@ -67,7 +82,7 @@ void compute_contact_forces(ParticleState& state, const WallLattice& wall, SlabC
       } else {
         // Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2: an upper bound without asin.
         const double u = std::sqrt(s2);
-        const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u);
+        const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
         const double offset = wall.layer_angle_offset(layer);
         j_lo = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
         j_hi = static_cast<int>(std::floor((theta + half_window - offset) * inv_step));

@@ -67,3 +67,16 @@ TEST(NeighbourSearch, FindsExactlyTheBruteForceContacts) {
     EXPECT_LT((s.force - F).cwiseAbs().maxCoeff(), 1e-11) << "w = " << w;
   }
 }
+
+TEST(NeighbourSearch, ApproximateAzimuthIsWithinItsSlack) {
+  double worst = 0;
+  for (int k = 0; k < 100000; ++k) {
+    const double th = -M_PI + 2 * M_PI * (k + 0.5) / 100000;
+    for (double r : {1e-6, 0.3, 2.0}) {
+      const double err = std::remainder(approximate_atan2(r * std::sin(th), r * std::cos(th)) - th, 2 * M_PI);
+      worst = std::max(worst, std::fabs(err));
+    }
+  }
+  EXPECT_LT(worst, 2.1e-4);
+  EXPECT_LT(worst, kAzimuthSlack / 4);
+}
