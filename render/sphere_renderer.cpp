@@ -175,7 +175,7 @@ struct SphereRenderer::Impl {
       const auto projection = projection_matrix(camera, double(width) / double(height)).as_floats();
       gl.UniformMatrix4fv(gl.GetUniformLocation(p, "u_view"), 1, GL_FALSE, view.data());
       gl.UniformMatrix4fv(gl.GetUniformLocation(p, "u_projection"), 1, GL_FALSE, projection.data());
-      if (!id_pass) gl.Uniform1f(gl.GetUniformLocation(p, "u_occlusion_strength"), 2.5f);
+      if (!id_pass) gl.Uniform1f(gl.GetUniformLocation(p, "u_occlusion_strength"), 1.5f);
       gl.BindVertexArray(vertex_array);
       gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
       gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(SphereInstance)), instances.data(),

@@ -94,7 +94,7 @@ void main() {
   float diffuse = max(dot(normal, light), 0.0);
   vec3 reflected = reflect(-light, normal);
   float specular = pow(max(dot(reflected, to_eye), 0.0), 32.0);
-  float occlusion = clamp(dot(normal, v_occlusion) * u_occlusion_strength, 0.0, 0.8);
+  float occlusion = clamp(dot(normal, v_occlusion) * u_occlusion_strength, 0.0, 0.6);
   float ambient = 0.38 * (1.0 - occlusion);
   float lit = ambient + 0.62 * diffuse * (1.0 - 0.5 * occlusion);
   out_colour = vec4(v_colour * lit + vec3(0.22 * specular * (1.0 - occlusion)), 1.0);
