@@ -41,6 +41,7 @@ public:
   FrameWriter(const std::string& directory, const Scene& scene);
   void observe(const Snapshot& snapshot) override;
   void flush() override;
+  bool reads_wall() const override { return static_cast<bool>(wall_); }
 
 private:
   FrameSeries particles_;

@@ -24,6 +24,8 @@ public:
   virtual void observe(const Snapshot& snapshot) = 0;
   // Make everything observed so far durable (called on the wall-clock flush interval and at the end).
   virtual void flush() {}
+  // Observers that look at snap.wall say so; the wall is brought to the state's time only for them.
+  virtual bool reads_wall() const { return false; }
   // Called once after the last step.
   virtual void finish(const Snapshot& snapshot) { (void)snapshot; flush(); }
 };

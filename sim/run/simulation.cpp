@@ -72,7 +72,7 @@ void Simulation::notify(bool initial) {
     if (!initial && !schedule.due(state_.step)) continue;
     // The last force evaluation left the wall at its own time (the start of the step for the
     // Euler schemes); observers see it at the state's time. Done only when someone looks.
-    if (!wall_current) wall_.update(state_.time), wall_current = true;
+    if (!wall_current && observer->reads_wall()) wall_.update(state_.time), wall_current = true;
     observer->observe(snapshot());
   }
 }
@@ -113,6 +113,7 @@ void Simulation::flush_observers() {
 }
 
 void Simulation::finish_observers() {
+  wall_.update(state_.time);
   const Snapshot snap = snapshot();
   for (auto& entry : observers_) entry.first->finish(snap);
 }
