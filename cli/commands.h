@@ -7,6 +7,11 @@ namespace perigran::cli {
 void add_run_command(CLI::App& app, int& exit_status);
 void add_info_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);
+// Ensembles, sweeps and their analysis (sim/analysis/).
+void add_ensemble_command(CLI::App& app, int& exit_status);
+void add_sweep_command(CLI::App& app, int& exit_status);
+void add_collect_command(CLI::App& app, int& exit_status);
+void add_analyze_command(CLI::App& app, int& exit_status);
 #ifdef PERIGRAN_HAVE_RENDER
 void add_render_command(CLI::App& app, int& exit_status);
 void add_compare_command(CLI::App& app, int& exit_status);
