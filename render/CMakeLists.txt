@@ -4,16 +4,14 @@ find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
 endif()
-if(OSMESA_FOUND)
-  set(PERIGRAN_OSMESA_TARGET PkgConfig::OSMESA)
-else()
-  find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED)
-  find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
-  add_library(perigran_osmesa INTERFACE)
-  target_link_libraries(perigran_osmesa INTERFACE ${OSMESA_LIBRARY})
-  target_include_directories(perigran_osmesa INTERFACE ${OSMESA_INCLUDE_DIR})
-  set(PERIGRAN_OSMESA_TARGET perigran_osmesa)
-endif()
+# libOSMesa is opened with dlopen at the first render (gl_context_osmesa.cpp), so only its
+# header is needed at build time; the library must be installed to render.
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h HINTS ${OSMESA_INCLUDE_DIRS} REQUIRED)
+find_library(OSMESA_LIBRARY NAMES OSMesa REQUIRED) # present, so rendering works once built
+add_library(perigran_osmesa INTERFACE)
+target_include_directories(perigran_osmesa INTERFACE ${OSMESA_INCLUDE_DIR})
+target_link_libraries(perigran_osmesa INTERFACE ${CMAKE_DL_LIBS})
+set(PERIGRAN_OSMESA_TARGET perigran_osmesa)
 find_package(PNG REQUIRED)
 
 add_library(perigran_render STATIC
