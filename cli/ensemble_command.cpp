@@ -1,0 +1,107 @@
+// perigran ensemble SCENE.toml --runs M [--jobs J] --out DIR [--set section.key=value ...]
+// M runs of the scene differing only in the seed (run k: the scene's run.seed + k), J at a time,
+// each in DIR/run-KKK/ (run.h5, run.log); then DIR/ensemble.h5 (sim/analysis/ensemble.h).
+// Running it again in the same DIR finishes what is missing and redoes interrupted runs.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "analysis/ensemble.h"
+#include "analysis/run_pool.h"
+#include "analysis/sweep_plan.h"
+#include "analysis/sweep_store.h"
+#include "commands.h"
+
+namespace perigran::cli {
+
+namespace fs = std::filesystem;
+using namespace perigran::analysis;
+
+namespace {
+
+struct EnsembleArgs {
+  std::string scene_path, out_dir;
+  int runs = 0, jobs = 1;
+  std::vector<std::string> overrides;
+};
+
+std::string run_directory(const std::string& out_dir, int k) {
+  char name[32];
+  std::snprintf(name, sizeof name, "run-%03d", k);
+  return (fs::path(out_dir) / name).string();
+}
+
+int run_ensemble(const EnsembleArgs& args) {
+  if (args.jobs < 1) {
+    std::cerr << "perigran: --jobs " << args.jobs << ": expected an integer >= 1\n";
+    return 2;
+  }
+  SweepPlan plan;
+  try {
+    plan = ensemble_plan(args.scene_path, args.runs, args.overrides);
+    adopt_plan(args.out_dir, plan);
+  } catch (const SweepError& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 2;
+  } catch (const fs::filesystem_error& e) {
+    std::cerr << "perigran: --out " << args.out_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  std::vector<RunJob> jobs;
+  std::vector<std::string> files;
+  for (int k = 0; k < plan.runs; ++k) {
+    RunJob job = plan.job(args.out_dir, static_cast<std::size_t>(k));
+    job.directory = run_directory(args.out_dir, k);
+    files.push_back((fs::path(job.directory) / "run.h5").string());
+    jobs.push_back(std::move(job));
+  }
+  try {
+    int done = 0;
+    for (const auto& j : jobs) done += run_finished(j.directory);
+    if (done) std::cerr << "perigran: " << done << " of " << plan.runs << " runs already finished in " << args.out_dir << "\n";
+    const int failures = run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
+      std::cerr << "perigran: run " << index + 1 << "/" << plan.runs << " (seed " << plan.base_seed + index << ") "
+                << (status == 0 ? "finished" : "failed with status " + std::to_string(status) + ", see " +
+                                                   jobs[index].directory + "/run.log")
+                << "\n";
+    });
+    if (interrupted()) {
+      std::cerr << "perigran: interrupted; run the same command again to finish the ensemble\n";
+      return 130;
+    }
+    if (failures) {
+      std::cerr << "perigran: " << failures << " of " << plan.runs << " runs failed; ensemble.h5 not written\n";
+      return 1;
+    }
+    const EnsembleSummary s = summarize_runs(files);
+    const std::string path = (fs::path(args.out_dir) / "ensemble.h5").string();
+    write_ensemble_file(path, s);
+    std::fprintf(stderr,
+                 "perigran: %s\n  w = %g, strain rate = %g, density = %g, initial = %s\n"
+                 "  transitions %d/%zu, <tau> = %.4g, chi_tau = %.4g, J_st/J~ = %.4f +- %.4f, "
+                 "chi_J max = %.4g at t = %.4g\n",
+                 path.c_str(), s.parameters.w, s.parameters.strain_rate, s.parameters.density,
+                 s.parameters.initial.c_str(), s.tau.transitions, s.runs.size(), s.tau.tau_mean, s.tau.chi_tau,
+                 s.J_st_mean, std::isfinite(s.J_st_sem) ? s.J_st_sem : 0.0, s.chi_J_max, s.t_chi_J_max);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+} // namespace
+
+void add_ensemble_command(CLI::App& app, int& exit_status) {
+  auto args = std::make_shared<EnsembleArgs>();
+  auto* cmd = app.add_subcommand("ensemble", "Run M seeds of one scene; write their runs and ensemble.h5 into --out");
+  cmd->add_option("scene", args->scene_path, "Scene file (TOML)")->required();
+  cmd->add_option("--runs", args->runs, "Number of runs (seeds run.seed, run.seed + 1, ...)")->required();
+  cmd->add_option("--jobs", args->jobs, "Runs at a time (default 1)");
+  cmd->add_option("--out", args->out_dir, "Output directory")->required();
+  cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value (repeatable)");
+  cmd->callback([args, &exit_status] { exit_status = run_ensemble(*args); });
+}
+
+} // namespace perigran::cli

@@ -1,0 +1,216 @@
+// perigran sweep SWEEP.toml --out DIR [--jobs J] [--shard i/n] [--set section.key=value ...]
+// Runs every (point, run) unit of the sweep (sim/analysis/sweep_plan.h) that is not finished yet,
+// J at a time. A whole sweep (no --shard) ends with DIR/sweep.h5; shard i of n ends with
+// DIR/shards/shard-i-of-n.txt, and `perigran collect DIR` merges the shards.
+// Built with MPI and started by mpirun with K >= 2 ranks: rank 0 hands out units one at a time
+// to the K − 1 others as they become free (each runs one `perigran run` child at a time) and
+// writes the same sweep.h5 at the end.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#ifdef PERIGRAN_HAVE_MPI
+#include <mpi.h>
+#endif
+
+#include "analysis/run_pool.h"
+#include "analysis/sweep_plan.h"
+#include "analysis/sweep_store.h"
+#include "commands.h"
+
+namespace perigran::cli {
+
+namespace fs = std::filesystem;
+using namespace perigran::analysis;
+
+namespace {
+
+struct SweepArgs {
+  std::string sweep_path, out_dir, shard = "0/1";
+  int jobs = 1;
+  std::vector<std::string> overrides;
+};
+
+struct Prepared {
+  SweepPlan plan;
+  int shard = 0, shards = 1;
+  std::vector<std::size_t> units; // this shard's, in order
+};
+
+// Loads the plan and selects this shard's units; returns 2 on bad input (message printed).
+int prepare(const SweepArgs& args, Prepared& p, bool adopt) {
+  try {
+    std::tie(p.shard, p.shards) = parse_shard(args.shard);
+    if (args.jobs < 1) throw SweepError("--jobs " + std::to_string(args.jobs) + ": expected an integer >= 1");
+    p.plan = load_sweep_file(args.sweep_path, args.overrides);
+    if (adopt) adopt_plan(args.out_dir, p.plan);
+  } catch (const SweepError& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 2;
+  } catch (const fs::filesystem_error& e) {
+    std::cerr << "perigran: --out " << args.out_dir << ": " << e.what() << "\n";
+    return 2;
+  }
+  for (std::size_t u = 0; u < p.plan.units(); ++u)
+    if (u % static_cast<std::size_t>(p.shards) == static_cast<std::size_t>(p.shard)) p.units.push_back(u);
+  return 0;
+}
+
+// The end of a shard: its manifest, and for the whole sweep, sweep.h5.
+int finish(const SweepArgs& args, const Prepared& p) {
+  write_shard_manifest(args.out_dir, p.plan, p.shard, p.shards);
+  if (p.shards > 1) {
+    std::cerr << "perigran: shard " << p.shard << "/" << p.shards << " finished (" << p.units.size()
+              << " runs); when every shard has, run: perigran collect " << args.out_dir << "\n";
+    return 0;
+  }
+  try {
+    std::cerr << "perigran: " << collect_sweep(args.out_dir) << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+std::string describe(const SweepPlan& plan, std::size_t unit) {
+  std::string text = "point " + std::to_string(plan.point_of(unit));
+  const auto& values = plan.points[plan.point_of(unit)];
+  for (std::size_t j = 0; j < values.size(); ++j) text += (j ? ", " : " (") + plan.grid_keys[j] + " = " + values[j];
+  if (!values.empty()) text += ")";
+  return text + ", run " + std::to_string(plan.run_of(unit));
+}
+
+int run_local(const SweepArgs& args) {
+  Prepared p;
+  if (const int status = prepare(args, p, true)) return status;
+  std::vector<RunJob> jobs;
+  for (std::size_t u : p.units) jobs.push_back(p.plan.job(args.out_dir, u));
+  std::size_t finished_before = 0;
+  for (const auto& j : jobs) finished_before += run_finished(j.directory);
+  std::cerr << "perigran: sweep of " << p.plan.points.size() << " points x " << p.plan.runs << " runs; shard "
+            << p.shard << "/" << p.shards << " has " << jobs.size() << " runs, " << finished_before
+            << " already finished\n";
+  try {
+    const int failures = run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
+      std::cerr << "perigran: " << describe(p.plan, p.units[index])
+                << (status == 0 ? " finished" : " failed with status " + std::to_string(status) + ", see " +
+                                                    jobs[index].directory + "/run.log")
+                << "\n";
+    });
+    if (interrupted()) {
+      std::cerr << "perigran: interrupted; run the same command again to resume\n";
+      return 130;
+    }
+    if (failures) {
+      std::cerr << "perigran: " << failures << " runs failed; run the same command again to retry them\n";
+      return 1;
+    }
+    return finish(args, p);
+  } catch (const std::exception& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+#ifdef PERIGRAN_HAVE_MPI
+bool launched_by_mpirun() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"})
+    if (std::getenv(v)) return true;
+  return false;
+}
+
+constexpr int kTagRequest = 1, kTagWork = 2;
+
+int run_mpi(const SweepArgs& args, int rank, int size) {
+  // Every rank reads the plan (it is deterministic); only rank 0 writes into DIR.
+  Prepared p;
+  int status = prepare(args, p, rank == 0);
+  MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (status) return status;
+  if (rank == 0) {
+    std::size_t next = 0, failures = 0;
+    int active = size - 1;
+    std::cerr << "perigran: MPI sweep of " << p.plan.points.size() << " points x " << p.plan.runs << " runs on "
+              << size - 1 << " worker ranks; shard " << p.shard << "/" << p.shards << " has " << p.units.size()
+              << " runs\n";
+    while (active > 0) {
+      // A worker asks for work and reports the result of its last unit: {unit, status} or {-1, 0}.
+      long long report[2];
+      MPI_Status from;
+      MPI_Request request;
+      MPI_Irecv(report, 2, MPI_LONG_LONG, MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &request);
+      int arrived = 0;
+      while (!arrived) { // poll with a pause: a blocking receive would spin a core the runs need
+        MPI_Test(&request, &arrived, &from);
+        if (!arrived) usleep(20000);
+      }
+      if (report[0] >= 0) {
+        std::cerr << "perigran: " << describe(p.plan, static_cast<std::size_t>(report[0]))
+                  << (report[1] == 0 ? " finished" : " failed with status " + std::to_string(report[1])) << " (rank "
+                  << from.MPI_SOURCE << ")\n";
+        if (report[1] != 0) ++failures;
+      }
+      while (next < p.units.size() && run_finished(p.plan.job(args.out_dir, p.units[next]).directory)) ++next;
+      long long unit = -1;
+      if (next < p.units.size()) unit = static_cast<long long>(p.units[next++]);
+      else --active;
+      MPI_Send(&unit, 1, MPI_LONG_LONG, from.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
+    }
+    if (failures) {
+      std::cerr << "perigran: " << failures << " runs failed; run the same command again to retry them\n";
+      return 1;
+    }
+    return finish(args, p);
+  }
+  const std::string executable = own_executable();
+  long long report[2] = {-1, 0};
+  while (true) {
+    MPI_Send(report, 2, MPI_LONG_LONG, 0, kTagRequest, MPI_COMM_WORLD);
+    long long unit = -1;
+    MPI_Recv(&unit, 1, MPI_LONG_LONG, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (unit < 0) return 0;
+    report[0] = unit;
+    report[1] = run_job(executable, p.plan.job(args.out_dir, static_cast<std::size_t>(unit)));
+  }
+}
+#endif
+
+int run_sweep(const SweepArgs& args) {
+#ifdef PERIGRAN_HAVE_MPI
+  if (launched_by_mpirun()) {
+    MPI_Init(nullptr, nullptr);
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    int status = 0;
+    if (size < 2) {
+      status = rank == 0 ? run_local(args) : 0;
+    } else {
+      status = run_mpi(args, rank, size);
+    }
+    // The sweep's status is rank 0's; every rank returns it, so mpirun reports it.
+    MPI_Bcast(&status, 1, MPI_INT, 0, MPI_COMM_WORLD);
+    MPI_Finalize();
+    return status;
+  }
+#endif
+  return run_local(args);
+}
+
+} // namespace
+
+void add_sweep_command(CLI::App& app, int& exit_status) {
+  auto args = std::make_shared<SweepArgs>();
+  auto* cmd = app.add_subcommand("sweep", "Run a sweep of ensembles (resumable, shardable, MPI); write DIR/sweep.h5");
+  cmd->add_option("sweep", args->sweep_path, "Sweep file (TOML)")->required();
+  cmd->add_option("--out", args->out_dir, "Output directory")->required();
+  cmd->add_option("--jobs", args->jobs, "Runs at a time on this machine (default 1; one per rank under MPI)");
+  cmd->add_option("--shard", args->shard, "Run only part i of n (0 <= i < n), e.g. 0/4; then perigran collect DIR");
+  cmd->add_option("--set", args->overrides, "Override a scene key for every run: section.key=value (repeatable)");
+  cmd->callback([args, &exit_status] { exit_status = run_sweep(*args); });
+}
+
+} // namespace perigran::cli

@@ -1,0 +1,198 @@
+#include "analysis/ensemble.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "analysis/h5_tables.h"
+#include "io/run_file.h"
+
+namespace perigran::analysis {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double number(const RunFileContents& run, const std::string& file, const std::string& key) {
+  const std::string text = run.attribute(key);
+  if (text.empty()) throw std::runtime_error(file + ": /scene has no attribute " + key);
+  return std::stod(text);
+}
+
+// Scene attributes that may differ between the members of an ensemble.
+bool differs_between_members(const std::string& key) {
+  return key == "run.seed" || key == "seed" || key == "source" || key == "output.flush_seconds";
+}
+
+std::vector<double> line_row(const Line& l) { return {l.slope, l.intercept, l.t_begin, l.t_end}; }
+Line line_from(const std::vector<double>& row) {
+  Line l;
+  l.slope = row.at(0), l.intercept = row.at(1), l.t_begin = row.at(2), l.t_end = row.at(3);
+  return l;
+}
+} // namespace
+
+EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
+  if (run_files.empty()) throw std::runtime_error("an ensemble needs at least one run");
+  EnsembleSummary s;
+  std::vector<std::pair<std::string, std::string>> first_scene;
+  std::vector<std::vector<double>> times;
+  for (std::size_t k = 0; k < run_files.size(); ++k) {
+    const std::string& file = run_files[k];
+    const RunFileContents run = read_run_file(file);
+    if (run.t.size() < 2) throw std::runtime_error(file + ": fewer than two time-series rows");
+    if (k == 0) {
+      first_scene = run.scene;
+      auto& p = s.parameters;
+      p.w = number(run, file, "control.w");
+      p.strain_rate = number(run, file, "control.strain_rate");
+      p.density = number(run, file, "rho_bar");
+      p.N = static_cast<std::int64_t>(number(run, file, "N"));
+      p.J_tilde = number(run, file, "J_tilde");
+      p.period = number(run, file, "period");
+      p.initial = run.attribute("initial");
+    } else {
+      for (const auto& [key, value] : first_scene) {
+        if (differs_between_members(key)) continue;
+        const std::string other = run.attribute(key);
+        if (other != value)
+          throw std::runtime_error(file + ": scene parameter " + key + " = " + other + ", but " + run_files[0] +
+                                   " has " + value + " (an ensemble's runs differ only in the seed)");
+      }
+    }
+    RunSummary r;
+    r.seed = static_cast<std::int64_t>(number(run, file, "seed"));
+    s.runs.push_back(r);
+    s.J_runs.push_back(run.J_over_Jtilde);
+    times.push_back(run.t);
+  }
+  // The common grid is the shortest run's (a run stopped early shortens it); on it, every run's
+  // sample i must be at t_i (same dt and time-series interval).
+  std::size_t length = times[0].size();
+  for (const auto& t : times) length = std::min(length, t.size());
+  s.t.assign(times[0].begin(), times[0].begin() + static_cast<std::ptrdiff_t>(length));
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    for (std::size_t i = 0; i < length; ++i)
+      if (std::abs(times[k][i] - s.t[i]) > 1e-9 * std::max(1.0, std::abs(s.t[i])))
+        throw std::runtime_error(run_files[k] + ": time grid differs from " + run_files[0] + " at row " +
+                                 std::to_string(i));
+    s.J_runs[k].resize(length);
+  }
+
+  TransitionOptions options;
+  options.period = s.parameters.period;
+  std::vector<double> taus;
+  double sum = 0;
+  for (std::size_t k = 0; k < s.runs.size(); ++k) {
+    auto& r = s.runs[k];
+    r.transition = find_transition(s.t, s.J_runs[k], options);
+    r.J_st = stationary_mean(s.t, s.J_runs[k], options.stationary_fraction);
+    taus.push_back(r.transition.found ? r.transition.tau : kNaN);
+    sum += r.J_st;
+  }
+  const double M = static_cast<double>(s.runs.size());
+  s.J_st_mean = sum / M;
+  double ss = 0;
+  for (const auto& r : s.runs) ss += (r.J_st - s.J_st_mean) * (r.J_st - s.J_st_mean);
+  // Standard error of the mean over runs: sqrt(Σ(J_st,k − mean)² / (M (M − 1))).
+  s.J_st_sem = s.runs.size() > 1 ? std::sqrt(ss / (M * (M - 1))) : kNaN;
+  s.tau = tau_statistics(taus);
+  const double dt = (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
+  const EnsembleMoments m = ensemble_moments(s.t, s.J_runs, period_window(s.parameters.period, dt));
+  s.J_mean = m.J_mean;
+  s.chi_J = m.chi_J;
+  s.chi_J_max = m.chi_J_max;
+  s.t_chi_J_max = m.t_chi_J_max;
+  return s;
+}
+
+void write_ensemble(hid_t group, const EnsembleSummary& s) {
+  h5::write(group, "t", s.t);
+  h5::write(group, "J_mean", s.J_mean);
+  h5::write(group, "chi_J", s.chi_J);
+  h5::write(group, "J_runs", s.J_runs);
+  std::vector<std::int64_t> seeds, transition;
+  std::vector<double> tau, J_st;
+  std::vector<std::vector<double>> gentle, steep;
+  for (const auto& r : s.runs) {
+    seeds.push_back(r.seed);
+    transition.push_back(r.transition.found ? 1 : 0);
+    tau.push_back(r.transition.found ? r.transition.tau : kNaN);
+    J_st.push_back(r.J_st);
+    gentle.push_back(line_row(r.transition.gentle));
+    steep.push_back(line_row(r.transition.steep));
+  }
+  h5::write(group, "seed", seeds);
+  h5::write(group, "tau", tau);
+  h5::write(group, "transition", transition);
+  h5::write(group, "J_st", J_st);
+  h5::write(group, "fit_gentle", gentle);
+  h5::write(group, "fit_steep", steep);
+  h5::set_attribute(group, "chi_J_max", s.chi_J_max);
+  h5::set_attribute(group, "t_chi_J_max", s.t_chi_J_max);
+  h5::set_attribute(group, "tau_mean", s.tau.tau_mean);
+  h5::set_attribute(group, "chi_tau", s.tau.chi_tau);
+  h5::set_attribute(group, "transitions", static_cast<std::int64_t>(s.tau.transitions));
+  h5::set_attribute(group, "runs", static_cast<std::int64_t>(s.runs.size()));
+  h5::set_attribute(group, "J_st_mean", s.J_st_mean);
+  h5::set_attribute(group, "J_st_sem", s.J_st_sem);
+  const auto& p = s.parameters;
+  h5::set_attribute(group, "w", p.w);
+  h5::set_attribute(group, "strain_rate", p.strain_rate);
+  h5::set_attribute(group, "density", p.density);
+  h5::set_attribute(group, "N", p.N);
+  h5::set_attribute(group, "initial", p.initial);
+  h5::set_attribute(group, "J_tilde", p.J_tilde);
+  h5::set_attribute(group, "period", p.period);
+}
+
+EnsembleSummary read_ensemble(hid_t group) {
+  EnsembleSummary s;
+  s.t = h5::read_doubles(group, "t");
+  s.J_mean = h5::read_doubles(group, "J_mean");
+  s.chi_J = h5::read_doubles(group, "chi_J");
+  s.J_runs = h5::read_matrix(group, "J_runs");
+  const auto seeds = h5::read_int64s(group, "seed");
+  const auto transition = h5::read_int64s(group, "transition");
+  const auto tau = h5::read_doubles(group, "tau");
+  const auto J_st = h5::read_doubles(group, "J_st");
+  const auto gentle = h5::read_matrix(group, "fit_gentle");
+  const auto steep = h5::read_matrix(group, "fit_steep");
+  for (std::size_t k = 0; k < seeds.size(); ++k) {
+    RunSummary r;
+    r.seed = seeds[k];
+    r.transition.found = transition.at(k) != 0;
+    r.transition.tau = tau.at(k);
+    r.transition.gentle = line_from(gentle.at(k));
+    r.transition.steep = line_from(steep.at(k));
+    r.J_st = J_st.at(k);
+    s.runs.push_back(r);
+  }
+  s.chi_J_max = h5::double_attribute(group, "chi_J_max");
+  s.t_chi_J_max = h5::double_attribute(group, "t_chi_J_max");
+  s.tau.tau_mean = h5::double_attribute(group, "tau_mean");
+  s.tau.chi_tau = h5::double_attribute(group, "chi_tau");
+  s.tau.transitions = static_cast<int>(h5::int_attribute(group, "transitions"));
+  s.J_st_mean = h5::double_attribute(group, "J_st_mean");
+  s.J_st_sem = h5::double_attribute(group, "J_st_sem");
+  auto& p = s.parameters;
+  p.w = h5::double_attribute(group, "w");
+  p.strain_rate = h5::double_attribute(group, "strain_rate");
+  p.density = h5::double_attribute(group, "density");
+  p.N = h5::int_attribute(group, "N");
+  p.initial = h5::string_attribute(group, "initial");
+  p.J_tilde = h5::double_attribute(group, "J_tilde");
+  p.period = h5::double_attribute(group, "period");
+  return s;
+}
+
+void write_ensemble_file(const std::string& path, const EnsembleSummary& summary) {
+  h5::Handle file = h5::create_file(path);
+  write_ensemble(file, summary);
+}
+
+EnsembleSummary read_ensemble_file(const std::string& path) {
+  h5::Handle file = h5::open_file_read(path);
+  return read_ensemble(file);
+}
+
+} // namespace perigran::analysis

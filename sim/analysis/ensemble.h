@@ -1,0 +1,52 @@
+// An ensemble: M runs of one scene differing only in the seed, summarized on their common time
+// grid. Layout of the summary (ensemble.h5, and each point group of sweep.h5):
+//   datasets   t, J_mean (⟨J⟩/J̃), chi_J ((⟨J²⟩ − ⟨J⟩²)/J̃²), J_runs (M × len(t), J/J̃ of each run)
+//              per run: seed, tau (NaN where no transition), transition (0/1), J_st (J_st/J̃),
+//              fit_gentle / fit_steep (M × 4: slope, intercept, t_begin, t_end of the τ lines)
+//   attributes chi_J_max, t_chi_J_max, tau_mean, chi_tau, transitions, runs, J_st_mean,
+//              J_st_sem (standard error over runs), and the point's parameters w, strain_rate,
+//              density, N, initial, J_tilde, period
+#pragma once
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/flux_statistics.h"
+
+namespace perigran::analysis {
+
+struct RunSummary {
+  std::int64_t seed = 0;
+  Transition transition; // tau is NaN when !transition.found
+  double J_st = 0;       // J_st/J̃, stationary mean (last quarter of the run)
+};
+
+struct EnsembleParameters {
+  double w = 0, strain_rate = 0, density = 0, J_tilde = 0, period = 0;
+  std::int64_t N = 0;
+  std::string initial;
+};
+
+struct EnsembleSummary {
+  EnsembleParameters parameters;
+  std::vector<double> t, J_mean, chi_J;
+  std::vector<std::vector<double>> J_runs;
+  std::vector<RunSummary> runs;
+  double chi_J_max = 0, t_chi_J_max = 0;
+  TauStatistics tau;
+  double J_st_mean = 0, J_st_sem = 0;
+};
+
+// Reads the run.h5 files (in this order) and summarizes them. Throws std::runtime_error naming
+// the file when a run's scene differs from the first's in anything but the seed, or its time
+// grid does.
+EnsembleSummary summarize_runs(const std::vector<std::string>& run_files);
+
+void write_ensemble(hid_t group, const EnsembleSummary& summary);
+EnsembleSummary read_ensemble(hid_t group);
+void write_ensemble_file(const std::string& path, const EnsembleSummary& summary);
+EnsembleSummary read_ensemble_file(const std::string& path);
+
+} // namespace perigran::analysis

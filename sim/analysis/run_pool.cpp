@@ -1,0 +1,144 @@
+#include "analysis/run_pool.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+extern char** environ;
+
+namespace perigran::analysis {
+
+namespace fs = std::filesystem;
+
+namespace {
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void remember_signal(int sig) { g_signal = sig; }
+
+struct SignalGuard { // installs remember_signal for SIGINT/SIGTERM, restores the old handlers
+  struct sigaction old_int {}, old_term {};
+  SignalGuard() {
+    struct sigaction sa {};
+    sa.sa_handler = remember_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+pid_t spawn(const std::string& executable, const RunJob& job) {
+  std::error_code ec;
+  fs::remove(fs::path(job.directory) / "done", ec);
+  fs::create_directories(job.directory, ec);
+  if (ec) throw std::runtime_error(job.directory + ": cannot create the run directory: " + ec.message());
+  std::vector<std::string> args = {executable, "run", job.scene_path, "--out", job.directory, "--force"};
+  for (const auto& o : job.overrides) args.push_back("--set"), args.push_back(o);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const std::string log = (fs::path(job.directory) / "run.log").string();
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error(executable + ": cannot start: " + std::string(strerror(rc)));
+  return pid;
+}
+
+int status_of(int wait_status) {
+  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
+  if (WIFSIGNALED(wait_status)) return 128 + WTERMSIG(wait_status);
+  return 1;
+}
+
+void mark_finished(const RunJob& job) {
+  // Written after the child's exit: run.h5 is complete and closed by then.
+  std::ofstream(fs::path(job.directory) / "done") << "finished\n";
+}
+} // namespace
+
+bool run_finished(const std::string& directory) {
+  std::error_code ec;
+  return fs::exists(fs::path(directory) / "done", ec) && fs::exists(fs::path(directory) / "run.h5", ec);
+}
+
+std::string own_executable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw std::runtime_error("cannot find the perigran executable (/proc/self/exe): " + ec.message());
+  return p.string();
+}
+
+bool interrupted() { return g_signal != 0; }
+
+int run_job(const std::string& executable, const RunJob& job) {
+  SignalGuard guard;
+  const pid_t pid = spawn(executable, job);
+  int wait_status = 0;
+  while (waitpid(pid, &wait_status, 0) < 0) {
+    if (errno != EINTR) return 1;
+    if (g_signal) kill(pid, g_signal); // pass the signal on; the child writes what it has and stops
+  }
+  const int status = status_of(wait_status);
+  if (status == 0) mark_finished(job);
+  return status;
+}
+
+int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int parallel,
+             const std::function<void(std::size_t, int)>& on_exit) {
+  SignalGuard guard;
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  int failures = 0;
+  bool forwarded = false;
+  parallel = std::max(1, parallel);
+  while (true) {
+    while (!g_signal && running.size() < static_cast<std::size_t>(parallel) && next < jobs.size()) {
+      const std::size_t index = next++;
+      if (run_finished(jobs[index].directory)) continue; // resume: never run a finished run again
+      running[spawn(executable, jobs[index])] = index;
+    }
+    if (running.empty()) break;
+    int wait_status = 0;
+    const pid_t pid = waitpid(-1, &wait_status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        if (g_signal && !forwarded) {
+          for (const auto& [child, index] : running) kill(child, g_signal);
+          forwarded = true;
+        }
+        continue;
+      }
+      break;
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t index = it->second;
+    running.erase(it);
+    const int status = status_of(wait_status);
+    if (status == 0) mark_finished(jobs[index]);
+    else ++failures;
+    if (on_exit) on_exit(index, status);
+  }
+  for (std::size_t i = next; i < jobs.size(); ++i)
+    if (!run_finished(jobs[i].directory)) ++failures; // not started because of a signal
+  return failures;
+}
+
+} // namespace perigran::analysis

@@ -1,0 +1,35 @@
+// Runs of `perigran run` as child processes, a few at a time. Each run writes its own directory
+// (run.h5, run.log with the child's output) and, once the child has exited with status 0, an
+// empty file `done`: a run is finished exactly when `done` exists, so an interrupted run (killed,
+// crashed, machine lost) is recognised and redone from scratch.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace perigran::analysis {
+
+struct RunJob {
+  std::string scene_path;             // absolute
+  std::vector<std::string> overrides; // "section.key=value", in order
+  std::string directory;              // its own output directory
+};
+
+bool run_finished(const std::string& directory);
+
+// The path of the running executable (/proc/self/exe), to start `perigran run` children with.
+std::string own_executable();
+
+// Runs one job and waits for it. Returns the child's exit status (128 + signal if killed).
+int run_job(const std::string& executable, const RunJob& job);
+
+// Runs the jobs that are not finished, `parallel` at a time. on_exit(index, status) is called as
+// each child ends. SIGINT/SIGTERM received meanwhile are passed on to the running children and no
+// new child is started. Returns the number of jobs that did not finish with status 0.
+int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int parallel,
+             const std::function<void(std::size_t index, int status)>& on_exit = {});
+
+// True once SIGINT or SIGTERM arrived during run_jobs / run_job.
+bool interrupted();
+
+} // namespace perigran::analysis
