@@ -119,10 +119,18 @@ int run(const RunArgs& args) {
                    flux(scene, s) / scene.derived.J_tilde, clock_text((total - s.step) / rate).c_str());
       return true;
     };
-    sim.run(total, progress, 500);
+    const GuardTrip trip = sim.run(total, progress, 500);
     sim.finish_observers();
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const auto& s = sim.state();
+    if (trip) {
+      file.log(s.time, s.step, "error", "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
+      file.close();
+      if (terminal) std::fprintf(stderr, "\n");
+      std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
+                << "\n  outputs in " << args.out_dir << " hold everything up to that step\n";
+      return 3;
+    }
     if (g_signal) {
       file.log(s.time, s.step, "end",
                std::string("interrupted by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") +

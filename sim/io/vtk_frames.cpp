@@ -71,11 +71,12 @@ FrameSeries::~FrameSeries() = default;
 template <class Scalar>
 void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
                         const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
-                        const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius) {
+                        const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius,
+                        const Eigen::VectorXd* diameters) {
   using Array = vtkAOSDataArrayTemplate<Scalar>;
   const std::int64_t n = position.cols();
   Cache& c = *cache_;
-  if (c.size != n || c.radius != radius) {
+  if (c.size != n || c.radius != radius || diameters) {
     c.size = n;
     c.radius = radius;
     c.ids = vtkSmartPointer<vtkTypeInt64Array>::New();
@@ -84,7 +85,8 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
     auto radii = vtkSmartPointer<Array>::New();
     radii->SetName("radius");
     radii->SetNumberOfTuples(n);
-    for (std::int64_t i = 0; i < n; ++i) radii->SetValue(i, static_cast<Scalar>(radius));
+    for (std::int64_t i = 0; i < n; ++i)
+      radii->SetValue(i, static_cast<Scalar>(diameters ? 0.5 * (*diameters)[i] : radius));
     c.radii = radii;
     vtkNew<vtkIdTypeArray> offsets, connectivity;
     offsets->SetNumberOfTuples(n + 1);
@@ -146,9 +148,9 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
 }
 
 template void FrameSeries::write<double>(std::int64_t, double, double, const Eigen::Matrix3Xd&,
-                                         const Eigen::Matrix3Xd&, double);
+                                         const Eigen::Matrix3Xd&, double, const Eigen::VectorXd*);
 template void FrameSeries::write<float>(std::int64_t, double, double, const Eigen::Matrix3Xf&,
-                                        const Eigen::Matrix3Xf&, double);
+                                        const Eigen::Matrix3Xf&, double, const Eigen::VectorXd*);
 
 void FrameSeries::write_collection() const {
   std::ostringstream out;
@@ -176,8 +178,9 @@ void FrameWriter::observe(const Snapshot& snap) {
                         ? flux(snap.scene, snap.state) / snap.scene.derived.J_tilde
                         : 0.0;
   const double radius = 0.5 * snap.scene.particles.diameter;
+  const bool poly = snap.scene.particles.distribution == SizeDistribution::Uniform;
   particles_.write(snap.state.step, snap.state.time, Jn, snap.state.position, snap.state.velocity,
-                   radius);
+                   radius, poly ? &snap.state.diameter : nullptr);
   if (wall_) {
     snap.wall.fill(wall_position_, wall_velocity_);
     wall_->write(snap.state.step, snap.state.time, Jn, wall_position_, wall_velocity_, radius);

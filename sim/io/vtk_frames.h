@@ -24,7 +24,8 @@ public:
   template <class Scalar>
   void write(std::int64_t step, double time, double J_over_Jtilde,
              const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
-             const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius);
+             const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius,
+             const Eigen::VectorXd* diameters = nullptr); // per-sphere sizes, if polydisperse
   void write_collection() const; // NAME.pvd
   std::size_t frames() const { return entries_.size(); }
 

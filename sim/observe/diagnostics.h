@@ -12,11 +12,21 @@ namespace perigran {
 inline constexpr double kWaveDirection = -1.0;
 
 inline double flux(const Scene& scene, const ParticleState& s) {
-  return kWaveDirection * scene.particles.mass * s.velocity.row(2).sum() / scene.tube.length;
+  return kWaveDirection * s.velocity.row(2).dot(s.mass.transpose()) / scene.tube.length;
 }
 
+// Translational plus, with friction, rotational kinetic energy (I = m d²/10).
 inline double kinetic_energy(const Scene& scene, const ParticleState& s) {
-  return 0.5 * scene.particles.mass * s.velocity.squaredNorm();
+  (void)scene;
+  double energy = 0.5 * s.velocity.colwise().squaredNorm().dot(s.mass.transpose());
+  if (s.rotates())
+    energy += 0.5 * s.angular_velocity.colwise()
+                        .squaredNorm()
+                        .cwiseProduct(s.mass.transpose())
+                        .cwiseProduct(s.diameter.cwiseAbs2().transpose())
+                        .sum() *
+              0.1;
+  return energy;
 }
 
 } // namespace perigran

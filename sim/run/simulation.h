@@ -7,13 +7,24 @@
 #include <string>
 #include <vector>
 
+#include "contact/frictional_contact.h"
+#include "contact/spring_dashpot.h"
 #include "neighbor/cell_list.h"
 #include "run/observer.h"
 #include "scene/scene.h"
 #include "state/particle_state.h"
+#include "wall/smooth_wall.h"
 #include "wall/wall_lattice.h"
 
 namespace perigran {
+
+// Why a run stopped before its last step.
+struct GuardTrip {
+  std::int64_t step = -1;
+  std::int64_t particle = -1;
+  std::string what; // empty: no trip
+  explicit operator bool() const { return !what.empty(); }
+};
 
 class Simulation {
 public:
@@ -26,8 +37,9 @@ public:
 
   // Runs `steps` steps. progress(state) is called about every `progress_every` steps; if it returns
   // false the run stops early. Observers see step 0 on the first call.
-  void run(std::int64_t steps, const std::function<bool(const ParticleState&)>& progress = {},
-           std::int64_t progress_every = 1000);
+  // Returns the guard that stopped the run, if one did (the state is then the one that tripped it).
+  GuardTrip run(std::int64_t steps, const std::function<bool(const ParticleState&)>& progress = {},
+                std::int64_t progress_every = 1000);
   void step();
   void flush_observers();
   void finish_observers();
@@ -39,16 +51,24 @@ public:
   Snapshot snapshot() const { return {scene_, state_, wall_, stats_}; }
   // Notes from setup (e.g. relaxation that stopped before reaching its tolerance).
   const std::vector<std::string>& setup_notes() const { return setup_notes_; }
+  // Checks the state against the scene's guards (NaN/Inf, overlap, escape); also used by run().
+  GuardTrip check_guards(bool check_escape) const;
+  // The friction law's tangential springs, for checkpoints (null without friction).
+  FrictionalSpringDashpot* friction_law() { return friction_.get(); }
 
 private:
   void prepare();
-  void evaluate_forces(ParticleState& s);
+  template <class Integrator, class Law, class Sizes, class Wall, bool kGravity, bool kMasses>
+  void bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall* wall);
   void wrap(ParticleState& s) const;
   void notify(bool initial);
 
   Scene scene_;
   WallLattice wall_;
+  std::unique_ptr<SmoothWall> smooth_wall_; // only when the scene asks for it
   SlabCellList cells_;
+  std::unique_ptr<SpringDashpot> normal_;
+  std::unique_ptr<FrictionalSpringDashpot> friction_;
   ParticleState state_;
   ContactStats stats_;
   std::function<void()> step_impl_; // integrator × law, chosen once in prepare()

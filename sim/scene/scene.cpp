@@ -23,13 +23,19 @@ const char* to_string(InitialCondition c) {
   return c == InitialCondition::Rest ? "rest" : "comoving";
 }
 
+const char* to_string(WallModel w) { return w == WallModel::Lattice ? "lattice" : "smooth"; }
+
+const char* to_string(SizeDistribution d) {
+  return d == SizeDistribution::Monodisperse ? "monodisperse" : "uniform";
+}
+
 namespace {
 
 std::string describe(const toml::node& node) {
   std::ostringstream out;
   if (auto s = node.as_string()) out << '"' << s->get() << '"';
-  else if (auto t = node.as_table()) out << "a table";
-  else if (auto a = node.as_array()) out << "an array";
+  else if (node.as_table()) out << "a table";
+  else if (node.as_array()) out << "an array";
   else node.visit([&](auto&& v) { out << v; });
   return out.str();
 }
@@ -102,8 +108,54 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back(
         real("particles.diameter", [](Scene& s) -> double& { return s.particles.diameter; }));
     b.push_back(real("particles.mass", [](Scene& s) -> double& { return s.particles.mass; }));
+    b.push_back({"particles.distribution",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_string("particles.distribution", n);
+                   if (v == "monodisperse") s.particles.distribution = SizeDistribution::Monodisperse;
+                   else if (v == "uniform") s.particles.distribution = SizeDistribution::Uniform;
+                   else fail("particles.distribution", n, "\"monodisperse\" or \"uniform\"");
+                 },
+                 [](const Scene& s) { return std::string(to_string(s.particles.distribution)); }});
+    b.push_back(real("particles.diameter_min", [](Scene& s) -> double& { return s.particles.diameter_min; }));
+    b.push_back(real("particles.diameter_max", [](Scene& s) -> double& { return s.particles.diameter_max; }));
     b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
     b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
+    b.push_back(real("contact.mu", [](Scene& s) -> double& { return s.contact.mu; }));
+    b.push_back(real("contact.k_t", [](Scene& s) -> double& { return s.contact.k_t; }));
+    b.push_back(real("contact.eta_t", [](Scene& s) -> double& { return s.contact.eta_t; }));
+    b.push_back({"effects.wall",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_string("effects.wall", n);
+                   if (v == "lattice") s.effects.wall = WallModel::Lattice;
+                   else if (v == "smooth") s.effects.wall = WallModel::Smooth;
+                   else fail("effects.wall", n, "\"lattice\" (the paper's wall of spheres) or \"smooth\"");
+                 },
+                 [](const Scene& s) { return std::string(to_string(s.effects.wall)); }});
+    b.push_back({"effects.gravity",
+                 [](Scene& s, const toml::node& n) {
+                   const auto* a = n.as_array();
+                   if (!a || a->size() != 3) fail("effects.gravity", n, "an array of 3 numbers [gx, gy, gz]");
+                   for (std::size_t k = 0; k < 3; ++k) {
+                     const auto v = (*a)[k].value<double>();
+                     if (!v || !std::isfinite(*v)) fail("effects.gravity", n, "an array of 3 finite numbers");
+                     s.effects.gravity[k] = *v;
+                   }
+                 },
+                 [](const Scene& s) {
+                   return "[" + fmt(s.effects.gravity[0]) + ", " + fmt(s.effects.gravity[1]) + ", " +
+                          fmt(s.effects.gravity[2]) + "]";
+                 }});
+    b.push_back({"effects.friction",
+                 [](Scene& s, const toml::node& n) { s.effects.friction = as_bool("effects.friction", n); },
+                 [](const Scene& s) { return std::string(s.effects.friction ? "true" : "false"); }});
+    b.push_back(real("guards.max_overlap", [](Scene& s) -> double& { return s.guards.max_overlap; }));
+    b.push_back({"guards.stop_on_escape",
+                 [](Scene& s, const toml::node& n) {
+                   s.guards.stop_on_escape = as_bool("guards.stop_on_escape", n);
+                 },
+                 [](const Scene& s) { return std::string(s.guards.stop_on_escape ? "true" : "false"); }});
+    b.push_back(integer("guards.escape_check_every",
+                        [](Scene& s) -> std::int64_t& { return s.guards.escape_check_every; }));
     b.push_back(real("control.w", [](Scene& s) -> double& { return s.control.w; }));
     b.push_back(
         real("control.strain_rate", [](Scene& s) -> double& { return s.control.strain_rate; }));
@@ -153,6 +205,8 @@ const std::vector<KeyBinding>& bindings() {
                  [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
     b.push_back(
         real("output.flush_seconds", [](Scene& s) -> double& { return s.output.flush_seconds; }));
+    b.push_back(integer("output.checkpoint_every",
+                        [](Scene& s) -> std::int64_t& { return s.output.checkpoint_every; }));
     b.push_back(real("output.section_z", [](Scene& s) -> double& { return s.output.section_z; }));
     return b;
   }();
@@ -165,7 +219,9 @@ const KeyBinding* find_binding(const std::string& key) {
   return nullptr;
 }
 
-std::string known_sections() { return "tube, particles, contact, control, run, setup, output"; }
+std::string known_sections() {
+  return "tube, particles, contact, effects, guards, control, run, setup, output";
+}
 
 // Walks the parsed document; every leaf must be a known "section.key".
 void read_table(Scene& scene, const toml::table& root, const std::string& origin) {
@@ -261,6 +317,24 @@ void validate_and_derive(Scene& s) {
   require(s.contact.k == 1.0, "contact.k", s.contact.k, "1 (stiffness is the unit of k)");
   require(std::isfinite(s.contact.eta) && s.contact.eta >= 0 && s.contact.eta < std::sqrt(2.0),
           "contact.eta", s.contact.eta, "0 <= eta < sqrt(2) (an underdamped contact)");
+  require(std::isfinite(s.contact.mu) && s.contact.mu >= 0 && s.contact.mu <= 100, "contact.mu",
+          s.contact.mu, "0 <= mu <= 100");
+  require(std::isfinite(s.contact.k_t) && s.contact.k_t > 0 && s.contact.k_t <= 10 * s.contact.k,
+          "contact.k_t", s.contact.k_t, "0 < k_t <= 10 k");
+  require(std::isfinite(s.contact.eta_t) && s.contact.eta_t >= 0 && s.contact.eta_t < 2,
+          "contact.eta_t", s.contact.eta_t, "0 <= eta_t < 2");
+  if (s.particles.distribution == SizeDistribution::Uniform) {
+    require(std::isfinite(s.particles.diameter_min) && s.particles.diameter_min >= 0.2,
+            "particles.diameter_min", s.particles.diameter_min, ">= 0.2 (smaller spheres would pass through the wall)");
+    require(std::isfinite(s.particles.diameter_max) && s.particles.diameter_max >= s.particles.diameter_min &&
+                s.particles.diameter_max <= 2,
+            "particles.diameter_max", s.particles.diameter_max,
+            "diameter_min <= diameter_max <= 2");
+  }
+  require(std::isfinite(s.guards.max_overlap) && s.guards.max_overlap > 0 && s.guards.max_overlap <= 1,
+          "guards.max_overlap", s.guards.max_overlap, "0 < share <= 1 of d");
+  require(s.guards.escape_check_every >= 1, "guards.escape_check_every",
+          static_cast<double>(s.guards.escape_check_every), ">= 1 step");
   const double a = s.tube.a, d = s.particles.diameter;
   require(a > d / 2, "tube.a", a, "a > d/2 = 0.5 (the tube must hold a sphere)");
   require(s.tube.length >= 4 * d, "tube.length", s.tube.length, ">= 4 (several diameters)");
@@ -295,7 +369,17 @@ void validate_and_derive(Scene& s) {
   require(D.N >= 1 && D.N <= N_max, "control.N", static_cast<double>(D.N),
           "1 <= N <= " + std::to_string(N_max) + " (density <= 1)");
   D.rho_bar = static_cast<double>(D.N) / tube_volume_unit;
-  D.J_tilde = static_cast<double>(D.N) * D.c / s.tube.length;
+  if (s.particles.distribution == SizeDistribution::Uniform) {
+    // ⟨d³⟩ for d uniform in [d0, d1] is (d1⁴ − d0⁴) / (4 (d1 − d0)).
+    const double d0 = s.particles.diameter_min, d1 = s.particles.diameter_max;
+    D.mean_mass = d1 > d0 ? (std::pow(d1, 4) - std::pow(d0, 4)) / (4 * (d1 - d0)) : d0 * d0 * d0;
+    D.max_diameter = d1;
+  } else {
+    D.mean_mass = s.particles.mass;
+    D.max_diameter = s.particles.diameter;
+  }
+  // J̃ = N ⟨m⟩ c / L: the flux of every sphere moving with the wave (N c / L for unit masses).
+  D.J_tilde = static_cast<double>(D.N) * D.mean_mass * D.c / s.tube.length;
   D.phi = D.b / a;
   D.period = D.c > 0 ? s.tube.wavelength / D.c : inf;
 
@@ -320,7 +404,12 @@ void validate_and_derive(Scene& s) {
   const double depth = 0.2;
   const double k_wall = s.contact.k * M_PI * (2 * depth - depth * depth) / (arc_spacing * layer_spacing);
   const double k_stiffest = k_wall + 6 * 2 * s.contact.k;
-  D.dt_stable = 2.0 / std::sqrt(k_stiffest / s.particles.mass);
+  // Tangential springs stiffen every contact by k_t/k; the lightest sphere sets ω.
+  const double stiffness = k_stiffest * (s.effects.friction ? 1 + s.contact.k_t / s.contact.k : 1.0);
+  const double lightest = s.particles.distribution == SizeDistribution::Uniform
+                              ? s.particles.mass * std::pow(s.particles.diameter_min, 3)
+                              : s.particles.mass;
+  D.dt_stable = 2.0 / std::sqrt(stiffness / lightest);
 
   require(s.run.steps >= 0 && s.run.steps <= 1000000000000LL, "run.steps",
           static_cast<double>(s.run.steps), "0 <= steps <= 1e12");
@@ -339,6 +428,30 @@ void validate_and_derive(Scene& s) {
           "output.flush_seconds", s.output.flush_seconds, ">= 0 seconds");
   require(std::isfinite(s.output.section_z), "output.section_z", s.output.section_z,
           "a finite z");
+  require(s.output.checkpoint_every >= 0, "output.checkpoint_every",
+          static_cast<double>(s.output.checkpoint_every), ">= 0 (0: only on SIGINT/SIGTERM)");
+}
+
+std::string Scene::to_toml() const {
+  // Each value is written as TOML: numbers, booleans and arrays as printed, strings quoted.
+  std::ostringstream out;
+  std::string section;
+  for (const auto& [key, value] : resolved()) {
+    const auto dot = key.find('.');
+    const std::string sec = key.substr(0, dot), name = key.substr(dot + 1);
+    if (sec != section) {
+      out << (section.empty() ? "" : "\n") << "[" << sec << "]\n";
+      section = sec;
+    }
+    bool literal = true;
+    try {
+      toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      literal = false;
+    }
+    out << name << " = " << (literal ? value : "\"" + value + "\"") << "\n";
+  }
+  return out.str();
 }
 
 std::vector<std::pair<std::string, std::string>> Scene::resolved() const {

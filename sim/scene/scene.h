@@ -17,9 +17,13 @@ struct SceneError : std::runtime_error {
 
 enum class Integrator { ExplicitEuler, SemiImplicitEuler, VelocityVerlet };
 enum class InitialCondition { Rest, Comoving };
+enum class SizeDistribution { Monodisperse, Uniform };
+enum class WallModel { Lattice, Smooth };
 
 const char* to_string(Integrator);
 const char* to_string(InitialCondition);
+const char* to_string(WallModel);
+const char* to_string(SizeDistribution);
 
 struct TubeParams {
   double a = 1.5;                // mean tube radius (wall surface), paper's a
@@ -32,13 +36,38 @@ struct TubeParams {
 };
 
 struct ParticleParams {
-  double diameter = 1.0; // d (monodisperse)
-  double mass = 1.0;     // m
+  double diameter = 1.0; // d, the unit of length (the wall spheres' diameter)
+  double mass = 1.0;     // m, the mass of a sphere of diameter d
+  // Polydisperse spheres: diameters uniform in [diameter_min, diameter_max], mass m (d_i/d)³.
+  SizeDistribution distribution = SizeDistribution::Monodisperse;
+  double diameter_min = 0.8;
+  double diameter_max = 1.2;
+};
+
+// The effects a scene declares; the Simulation composes only these (no per-pair test of an
+// effect that is off).
+struct EffectsParams {
+  WallModel wall = WallModel::Lattice; // the paper's sphere lattice, or a smooth sinusoid
+  double gravity[3] = {0, 0, 0};       // body acceleration (units d / (m/k)); zero: off
+  bool friction = false;               // tangential Cundall–Strack spring + Coulomb limit, rotation
+  bool has_gravity() const { return gravity[0] != 0 || gravity[1] != 0 || gravity[2] != 0; }
+};
+
+// Guards that stop a run with a reason instead of producing garbage.
+struct GuardParams {
+  double max_overlap = 0.999;  // stop when an overlap exceeds this share of d (centres nearly coincide)
+  bool stop_on_escape = true;  // stop when a sphere's centre is beyond the wall
+  std::int64_t escape_check_every = 10; // steps between escape checks (NaN/overlap: every step)
 };
 
 struct ContactParams {
   double k = 1.0;       // spring constant
   double eta = 5.48e-3; // viscosity η of the normal dashpot
+  // Tangential friction (only with effects.friction): Cundall–Strack spring k_t, dashpot eta_t,
+  // Coulomb limit |F_t| ≤ mu |F_n|.
+  double mu = 0.5;
+  double k_t = 2.0 / 7.0;
+  double eta_t = 0.0;
 };
 
 struct ControlParams {
@@ -65,6 +94,7 @@ struct OutputParams {
   std::int64_t timeseries_every = 10; // steps between time-series rows (0: none)
   std::int64_t frame_every = 0;       // steps between VTK frames (0: no frames)
   bool wall_frames = true;            // write wall.pvd beside particles.pvd
+  std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)
   double flush_seconds = 2.0;         // wall-clock interval between flushes of run.h5
   double section_z = 0.0;             // z' of the section whose crossings are logged
 };
@@ -83,12 +113,16 @@ struct Derived {
   double restitution = 0; // e = exp(−πη/√(2 − η²)) of a mobile pair
   double dt_stable = 0;   // stability bound of the stiffest contact (see derive())
   double period = 0;      // T = λ / c
+  double mean_mass = 1;   // ⟨m⟩ of the size distribution (1 for monodisperse)
+  double max_diameter = 1; // largest sphere diameter (the cell size)
 };
 
 struct Scene {
   TubeParams tube;
   ParticleParams particles;
   ContactParams contact;
+  EffectsParams effects;
+  GuardParams guards;
   ControlParams control;
   RunParams run;
   SetupParams setup;
@@ -98,6 +132,8 @@ struct Scene {
 
   // Every resolved parameter as (key, printable value), in a stable order, for /scene.
   std::vector<std::pair<std::string, std::string>> resolved() const;
+  // The resolved scene as TOML text that loads back to the same Scene (for --resume).
+  std::string to_toml() const;
 };
 
 // Loads a TOML scene, applies "section.key=value" overrides, validates and derives.

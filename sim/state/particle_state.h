@@ -9,15 +9,26 @@ namespace perigran {
 struct ParticleState {
   Eigen::Matrix3Xd position; // column i: (x, y, z) of sphere i, z wrapped into [0, L)
   Eigen::Matrix3Xd velocity;
-  Eigen::Matrix3Xd force;           // total contact force at the last evaluation
+  // Total force on each sphere at the last evaluation, divided by its mass when the spheres are
+  // polydisperse (so the integrators read it as the acceleration; for the paper's unit masses it
+  // is the force itself).
+  Eigen::Matrix3Xd force;
   Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1> image; // periodic images crossed: z_unwrapped = z + image L
+  Eigen::VectorXd diameter; // d_i (all 1 for the paper's monodisperse spheres)
+  Eigen::VectorXd mass;     // m_i = m (d_i / d)³
+  // Rotation, only with friction (zero columns otherwise): ω_i and torque / moment of inertia.
+  Eigen::Matrix3Xd angular_velocity;
+  Eigen::Matrix3Xd torque;
   double time = 0;
   std::int64_t step = 0;
 
   explicit ParticleState(std::int64_t n = 0)
       : position(Eigen::Matrix3Xd::Zero(3, n)), velocity(Eigen::Matrix3Xd::Zero(3, n)),
-        force(Eigen::Matrix3Xd::Zero(3, n)), image(Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>::Zero(n)) {}
+        force(Eigen::Matrix3Xd::Zero(3, n)),
+        image(Eigen::Matrix<std::int64_t, Eigen::Dynamic, 1>::Zero(n)),
+        diameter(Eigen::VectorXd::Ones(n)), mass(Eigen::VectorXd::Ones(n)) {}
   std::int64_t size() const { return position.cols(); }
+  bool rotates() const { return angular_velocity.cols() == position.cols() && size() > 0; }
 };
 
 // What the last force evaluation saw, for the diagnostics.

@@ -6,6 +6,8 @@
 // N_l multiply-adds (an angle-addition table), not N_w trigonometric evaluations.
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "scene/scene.h"
@@ -43,6 +45,14 @@ public:
   // Sphere index = layer * per_layer + j.
   Eigen::Vector3d position(std::int64_t index) const;
   Eigen::Vector3d velocity(std::int64_t index) const;
+  // Calls visit(wall_key, dx, r2, sigma, v_wall) for every wall sphere overlapping a mobile sphere
+  // of diameter d_i centred at (x, y, z) (z in [0, L)): dx = r_i − r_w (unwrapped along z),
+  // σ = (d_i + d)/2. Only layers with |z − z_k| < σ are visited and, in each, the azimuths with
+  //   |r_i − r_w|² = (R − r)² + 4 r R sin²(Δθ/2) + Δz²  <  σ²   ⇔   sin²(Δθ/2) < s2,
+  // a window bounded by Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2 (no asin per layer).
+  template <class Visit>
+  void for_each_contact(double x, double y, double z, double theta, double d_i, Visit&& visit) const;
+
   // All positions / velocities at the current time, as 3 × N_w columns (for frames).
   void fill_positions(Eigen::Matrix3Xd& out) const;
   void fill_velocities(Eigen::Matrix3Xd& out) const;
@@ -58,5 +68,64 @@ private:
   std::vector<double> radius_, radial_velocity_;
   std::vector<double> cos_[2], sin_[2];
 };
+
+// atan2 to within 2.1e-4 rad (a 7th-order polynomial on [0, 1] and octant folding), about
+// four times cheaper than std::atan2. It only places the azimuth window, which is widened by
+// kAzimuthSlack; the contacts themselves use exact distances.
+inline double approximate_atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  const double big = std::max(ax, ay), small = std::min(ax, ay);
+  const double a = big > 0 ? small / big : 0.0;
+  const double s = a * a;
+  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  if (ay > ax) r = M_PI_2 - r;
+  if (x < 0) r = M_PI - r;
+  return y < 0 ? -r : r;
+}
+inline constexpr double kAzimuthSlack = 1e-3; // rad, far above the approximation's error
+
+template <class Visit>
+void WallLattice::for_each_contact(double x, double y, double z, double theta, double d_i,
+                                   Visit&& visit) const {
+  const double sigma = 0.5 * (d_i + 1.0); // wall spheres have diameter d = 1
+  const double cut2 = sigma * sigma;
+  const double r = std::sqrt(x * x + y * y);
+  const double dz = layer_spacing_, inv_step = 1.0 / angle_step_;
+  const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
+  const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
+  for (int kk = k_lo; kk <= k_hi; ++kk) {
+    const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+    const double delta_z = z - kk * dz; // unwrapped layer height: no minimum image needed
+    const double R = radius_[layer];
+    const double dr = R - r;
+    const double remaining = cut2 - delta_z * delta_z - dr * dr;
+    if (remaining <= 0) continue;
+    int j_lo, j_hi;
+    const double s2 = r > 1e-12 ? remaining / (4 * r * R) : 2.0;
+    if (s2 >= 1.0) {
+      j_lo = 0, j_hi = per_layer_ - 1;
+    } else {
+      const double u = std::sqrt(s2);
+      const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
+      const double offset = layer_angle_offset(layer);
+      j_lo = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
+      j_hi = static_cast<int>(std::floor((theta + half_window - offset) * inv_step));
+      if (j_hi - j_lo + 1 >= per_layer_) j_lo = 0, j_hi = per_layer_ - 1;
+    }
+    const int parity = layer & 1;
+    const double Rdot = radial_velocity_[layer];
+    const double* cos_table = cos_[parity].data();
+    const double* sin_table = sin_[parity].data();
+    for (int j = j_lo; j <= j_hi; ++j) {
+      const int jj = j < 0 ? j + per_layer_ : (j >= per_layer_ ? j - per_layer_ : j);
+      const double c = cos_table[jj], s = sin_table[jj];
+      const double dx[3] = {x - R * c, y - R * s, delta_z};
+      const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+      if (r2 >= cut2) continue;
+      const double v_wall[3] = {Rdot * c, Rdot * s, 0.0};
+      visit(static_cast<std::int64_t>(layer) * per_layer_ + jj, dx, r2, sigma, v_wall);
+    }
+  }
+}
 
 } // namespace perigran

@@ -41,11 +41,11 @@ double expected_restitution() {
 } // namespace
 
 TEST(SpringDashpot, ForceIsTheFormula) {
-  SpringDashpot law{1.0, 0.1, 1.0};
+  SpringDashpot law{1.0, 0.1};
   const double dx[3] = {0.6, 0.0, 0.0}; // ξ = 0.4, n = x̂
   const double dv[3] = {-0.5, 0.3, 0.0}; // approaching at 0.5
   double f[3];
-  const double xi = law(dx, dv, 0.36, f);
+  const double xi = law.evaluate(dx, dv, 0.36, 1.0, f);
   EXPECT_DOUBLE_EQ(xi, 0.4);
   EXPECT_NEAR(f[0], 1.0 * 0.4 + 0.1 * 0.5, 1e-15); // k ξ − η (v·n)
   EXPECT_NEAR(f[1], 0.0, 1e-15); // no tangential force

@@ -24,7 +24,7 @@ void brute_force(const Scene& scene, const WallLattice& wall, const ParticleStat
     const double r2 = dx.squaredNorm();
     if (r2 >= 1.0) return;
     double f[3];
-    law(dx.data(), dv.data(), r2, f);
+    law.evaluate(dx.data(), dv.data(), r2, 1.0, f);
     F.col(i) += Eigen::Vector3d(f[0], f[1], f[2]);
     if (j >= 0) F.col(j) -= Eigen::Vector3d(f[0], f[1], f[2]);
     ++contacts;
@@ -55,10 +55,10 @@ TEST(NeighbourSearch, FindsExactlyTheBruteForceContacts) {
       s.position.col(i) << r * std::cos(th), r * std::sin(th), z;
       s.velocity.col(i) << rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5;
     }
-    const SpringDashpot law{1.0, 5.48e-3, 1.0};
+    SpringDashpot law{1.0, 5.48e-3};
     SlabCellList cells(50.0, 1.0);
     ContactStats stats;
-    compute_contact_forces(s, wall, cells, law, 50.0, stats);
+    compute_contact_forces(s, wall, cells, law, UniformSizes{1.0}, 50.0, stats);
     Eigen::Matrix3Xd F;
     std::int64_t contacts = 0;
     brute_force(scene, wall, s, law, F, contacts);
