@@ -10,3 +10,12 @@ if(PERIGRAN_RENDER)
 endif()
 # The executable lives at build/perigran, where the scripts and README point.
 set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+# Ensembles, sweeps and their analysis (sim/analysis/); MPI for `perigran sweep` when available.
+target_sources(perigran PRIVATE ensemble_command.cpp sweep_command.cpp collect_command.cpp analyze_command.cpp)
+target_link_libraries(perigran PRIVATE perigran_analysis)
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  target_link_libraries(perigran PRIVATE MPI::MPI_C)
+  # The C API only (OpenMPI would otherwise pull in its deprecated C++ bindings).
+  target_compile_definitions(perigran PRIVATE PERIGRAN_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+endif()

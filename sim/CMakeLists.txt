@@ -11,3 +11,4 @@ target_include_directories(perigran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PRO
 target_link_libraries(perigran_sim
   PUBLIC Eigen3::Eigen HDF5::HDF5
   PRIVATE tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+add_subdirectory(analysis)

@@ -49,6 +49,7 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
       p.N = static_cast<std::int64_t>(number(run, file, "N"));
       p.J_tilde = number(run, file, "J_tilde");
       p.period = number(run, file, "period");
+      p.a = number(run, file, "tube.a");
       p.initial = run.attribute("initial");
     } else {
       for (const auto& [key, value] : first_scene) {
@@ -143,6 +144,7 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::set_attribute(group, "initial", p.initial);
   h5::set_attribute(group, "J_tilde", p.J_tilde);
   h5::set_attribute(group, "period", p.period);
+  h5::set_attribute(group, "a", p.a);
 }
 
 EnsembleSummary read_ensemble(hid_t group) {
@@ -182,6 +184,7 @@ EnsembleSummary read_ensemble(hid_t group) {
   p.initial = h5::string_attribute(group, "initial");
   p.J_tilde = h5::double_attribute(group, "J_tilde");
   p.period = h5::double_attribute(group, "period");
+  p.a = h5::double_attribute(group, "a");
   return s;
 }
 

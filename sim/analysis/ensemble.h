@@ -5,7 +5,7 @@
 //              fit_gentle / fit_steep (M × 4: slope, intercept, t_begin, t_end of the τ lines)
 //   attributes chi_J_max, t_chi_J_max, tau_mean, chi_tau, transitions, runs, J_st_mean,
 //              J_st_sem (standard error over runs), and the point's parameters w, strain_rate,
-//              density, N, initial, J_tilde, period
+//              density, N, initial, J_tilde, period, a
 #pragma once
 #include <hdf5.h>
 
@@ -24,7 +24,7 @@ struct RunSummary {
 };
 
 struct EnsembleParameters {
-  double w = 0, strain_rate = 0, density = 0, J_tilde = 0, period = 0;
+  double w = 0, strain_rate = 0, density = 0, J_tilde = 0, period = 0, a = 0; // a: mean tube radius
   std::int64_t N = 0;
   std::string initial;
 };

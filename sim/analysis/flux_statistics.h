@@ -24,7 +24,7 @@ Line fit_line(const std::vector<double>& t, const std::vector<double>& y, double
 struct TransitionOptions {
   double period = 0;               // wave period T = λ/c: smoothing width and start-up to skip
   double stationary_fraction = 0.25; // the last quarter of the run is its stationary window
-  double min_jump = 0.25;          // |y_after − y_before| needed to call it a transition
+  double min_jump = 0.4;           // |y_after − y_before| needed to call it a transition
   double lower_fraction = 0.2;     // the steep fit covers the rise from 20 % …
   double upper_fraction = 0.8;     // … to 80 % of the jump
 };
@@ -35,7 +35,8 @@ struct TransitionOptions {
 //   ŷ = y smoothed over one wave period T (moving average);
 //   y_before = mean of y over [T, 3T] (after the start-up from the initial condition),
 //   y_after  = mean of y over the stationary window (last quarter of the run), Δ = y_after − y_before;
-//   no transition if |Δ| < min_jump (0.25 J̃), or if ŷ first reaches 80 % of the jump only inside
+//   no transition if |Δ| < min_jump (0.4 J̃: a slow creep of the unjammed flux is not one), or if
+//   ŷ first reaches 80 % of the jump only inside
 //   the stationary window (the run ended before the flow settled);
 //   steep window  = [t20, t80]: t80 the first time ŷ has covered 80 % of Δ, t20 the last time
 //                   before it that ŷ had covered at most 20 %;

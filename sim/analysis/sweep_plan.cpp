@@ -1,5 +1,7 @@
 #include "analysis/sweep_plan.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -27,9 +29,10 @@ std::string scalar_text(const toml::node& node, const std::string& where) {
   if (auto s = node.value<std::string>(); s && node.is_string()) return *s;
   if (node.is_integer()) return std::to_string(*node.value<std::int64_t>());
   if (node.is_floating_point()) {
+    // Shortest text that reads back as the same double (2.8, not 2.7999999999999998).
     char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.17g", *node.value<double>());
-    std::string text = buffer;
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, *node.value<double>()).ptr;
+    std::string text(buffer, end);
     if (text.find_first_of(".eEn") == std::string::npos) text += ".0"; // keep it a float in TOML
     return text;
   }

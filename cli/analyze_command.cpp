@@ -1,0 +1,36 @@
+// perigran analyze DIR: DIR/report.md and DIR/plots/*.png from DIR/sweep.h5 (or ensemble.h5).
+#include <fstream>
+#include <iostream>
+
+#include "analysis/report.h"
+#include "commands.h"
+
+namespace perigran::cli {
+
+void add_analyze_command(CLI::App& app, int& exit_status) {
+  auto dir = std::make_shared<std::string>();
+  auto* cmd = app.add_subcommand("analyze", "Estimate w_c, w_c', alpha; write DIR/report.md and DIR/plots/*.png");
+  cmd->add_option("dir", *dir, "Directory holding sweep.h5 or ensemble.h5")->required();
+  cmd->callback([dir, &exit_status] {
+    try {
+      const std::string report = analysis::write_report(*dir);
+      std::ifstream in(report);
+      std::string line;
+      bool summary = false;
+      while (std::getline(in, line)) { // echo the summary
+        if (line.rfind("## ", 0) == 0) summary = line == "## Summary";
+        else if (summary && line.rfind("    ", 0) == 0) std::cout << line.substr(4) << "\n";
+      }
+      std::cerr << "perigran: " << report << "\n";
+      exit_status = 0;
+    } catch (const analysis::SweepError& e) {
+      std::cerr << "perigran: " << e.what() << "\n";
+      exit_status = 2;
+    } catch (const std::exception& e) {
+      std::cerr << "perigran: " << e.what() << "\n";
+      exit_status = 1;
+    }
+  });
+}
+
+} // namespace perigran::cli

@@ -1,0 +1,49 @@
+// The paper's estimates of the critical width from a sweep's ensembles.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace perigran::analysis {
+
+// Stokes flow in an infinitely long peristaltic tube (Jaffrin & Shapiro; the paper's Eq. for
+// J_st^fluid): J/J̃ = 3φ/(2 + φ²) with φ = b/a = 1 − w/(2a).
+double stokes_flux(double w, double a);
+
+// w_c from the jump of J_st/J̃ over w: the largest change of the ensemble mean between
+// neighbouring widths (sorted), if it exceeds min_jump. w_c is bracketed by those two widths and
+// reported as their midpoint ± half their distance.
+struct JumpEstimate {
+  bool found = false;
+  double w_below = 0, w_above = 0; // the bracket
+  double J_below = 0, J_above = 0; // J_st/J̃ on either side
+  double w_c() const { return 0.5 * (w_below + w_above); }
+  double uncertainty() const { return 0.5 * (w_above - w_below); }
+};
+JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st, double min_jump = 0.25);
+
+// Weighted straight line y = slope x + intercept (weights 1/σ²; σ = 1 for all if sigma is empty).
+// Errors are the standard ones, scaled by sqrt(χ²/(n − 2)) when that exceeds 1 (scatter larger
+// than the error bars says), as usual for a fit whose error bars are themselves estimates.
+struct LinearFit {
+  bool ok = false;
+  double slope = 0, intercept = 0, slope_error = 0, intercept_error = 0, chi2 = 0;
+  int points = 0;
+};
+LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
+
+// ⟨τ⟩ ≈ A (w_c − w)^(−α), fitted to the widths where every run had a transition: for each trial
+// w_c on a fine grid above the largest such width, log⟨τ⟩ against log(w_c − w) is a weighted
+// straight line (slope −α; σ of log⟨τ⟩ = the standard error of ⟨τ⟩ over ⟨τ⟩); the w_c with the
+// least χ² wins. Errors: w_c from the range where χ² ≤ χ²_min + max(1, χ²_min/(n − 3)); α from the
+// line at the best w_c, in quadrature with half the spread of α over that range. Needs >= 4 widths.
+struct PowerLawFit {
+  bool ok = false;
+  double w_c = 0, w_c_error = 0, alpha = 0, alpha_error = 0, amplitude = 0;
+  bool w_c_at_bound = false; // the best w_c is at the end of the grid: the data do not fix it
+  int points = 0;
+  std::string note;
+};
+PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<double>& tau_mean,
+                              const std::vector<double>& tau_error);
+
+} // namespace perigran::analysis

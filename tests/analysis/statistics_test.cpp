@@ -1,0 +1,161 @@
+// τ extraction, ensemble moments and the w_c / α estimates on synthetic data with known answers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "analysis/critical_width.h"
+#include "analysis/flux_statistics.h"
+
+using namespace perigran::analysis;
+
+namespace {
+constexpr double kPeriod = 10.0 / 1.83; // T = λ/c of the paper's scene at ε̇ = 0.183
+
+// J/J̃ = 0.1 + 0.0005 t before t_kink, then rising at `slope` up to `top`, then flat; sampled at dt.
+struct PiecewiseFlux {
+  double t_kink, slope, top = 1.0;
+  double operator()(double t) const {
+    const double before = 0.1 + 0.0005 * t;
+    if (t < t_kink) return before;
+    const double at_kink = 0.1 + 0.0005 * t_kink;
+    return std::min(top, at_kink + slope * (t - t_kink));
+  }
+};
+
+void sample(const std::function<double(double)>& f, double dt, double t_end, double noise, unsigned seed,
+            std::vector<double>& t, std::vector<double>& y) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, noise);
+  for (double s = 0; s <= t_end; s += dt) t.push_back(s), y.push_back(f(s) + gauss(rng));
+}
+} // namespace
+
+TEST(TransitionTime, RecoversTheKinkOfANoisyPiecewiseLinearRise) {
+  // The gentle and steep lines of this curve cross exactly at the kink.
+  for (const double kink : {60.0, 150.0, 300.0}) {
+    std::vector<double> t, y;
+    sample(PiecewiseFlux{kink, 0.9 / 40}, 0.548, 600.0, 0.03, 7, t, y);
+    TransitionOptions o;
+    o.period = kPeriod;
+    const Transition tr = find_transition(t, y, o);
+    ASSERT_TRUE(tr.found) << tr.reason;
+    EXPECT_NEAR(tr.tau, kink, 2.0) << "kink at " << kink;
+    EXPECT_NEAR(tr.steep.slope, 0.9 / 40, 0.002);
+    EXPECT_NEAR(tr.gentle.slope, 0.0005, 0.0004);
+    EXPECT_LT(tr.gentle.t_end, tr.steep.t_begin);
+  }
+}
+
+TEST(TransitionTime, NoJumpMeansNoTransitionAndNaN) {
+  std::vector<double> t, y;
+  sample([](double s) { return 0.12 + 0.0002 * s; }, 0.548, 400.0, 0.03, 3, t, y);
+  TransitionOptions o;
+  o.period = kPeriod;
+  const Transition tr = find_transition(t, y, o);
+  EXPECT_FALSE(tr.found);
+  EXPECT_TRUE(std::isnan(tr.tau));
+  EXPECT_NE(tr.reason.find("no jump"), std::string::npos) << tr.reason;
+}
+
+TEST(TransitionTime, ARiseThatEndsInTheLastQuarterIsNotCounted) {
+  std::vector<double> t, y;
+  sample(PiecewiseFlux{330.0, 0.9 / 40}, 0.548, 400.0, 0.02, 5, t, y); // settles at t = 370 of 400
+  TransitionOptions o;
+  o.period = kPeriod;
+  const Transition tr = find_transition(t, y, o);
+  EXPECT_FALSE(tr.found);
+  EXPECT_NE(tr.reason.find("settled"), std::string::npos) << tr.reason;
+}
+
+TEST(TransitionTime, FindsTheDropOfAComovingStart) {
+  // Jammed start J/J̃ = 1 decaying slowly, then dropping to 0.15 from t = 120 at −0.85/30.
+  auto f = [](double s) { return s < 120 ? 1.0 - 0.0004 * s : std::max(0.15, 1.0 - 0.0004 * 120 - 0.85 / 30 * (s - 120)); };
+  std::vector<double> t, y;
+  sample(f, 0.548, 500.0, 0.03, 11, t, y);
+  TransitionOptions o;
+  o.period = kPeriod;
+  const Transition tr = find_transition(t, y, o);
+  ASSERT_TRUE(tr.found) << tr.reason;
+  EXPECT_NEAR(tr.tau, 120.0, 2.0);
+}
+
+TEST(StationaryFlux, IsTheMeanOverTheLastQuarter) {
+  std::vector<double> t, y;
+  for (int i = 0; i <= 400; ++i) t.push_back(i), y.push_back(i < 300 ? 0.0 : 2.0);
+  EXPECT_DOUBLE_EQ(stationary_mean(t, y), 2.0);
+}
+
+TEST(SecondMoment, TwoRunsAtZeroAndOneGiveAQuarter) {
+  const std::vector<double> t = {0, 1, 2};
+  const EnsembleMoments m = ensemble_moments(t, {{0, 0, 0}, {0, 1, 0}}, 1);
+  EXPECT_DOUBLE_EQ(m.J_mean[1], 0.5);
+  EXPECT_DOUBLE_EQ(m.chi_J[1], 0.25); // (⟨J²⟩ − ⟨J⟩²) = 0.5 − 0.25
+  EXPECT_DOUBLE_EQ(m.chi_J[0], 0.0);
+  EXPECT_DOUBLE_EQ(m.chi_J_max, 0.25);
+  EXPECT_DOUBLE_EQ(m.t_chi_J_max, 1.0);
+}
+
+TEST(SecondMoment, MatchesTheKnownVarianceOfASyntheticEnsemble) {
+  // y_k(t) = μ(t) + σ(t) ξ_k with ξ ~ N(0, 1): χ_J(t) = σ(t)² up to sampling error
+  // (relative standard error sqrt(2/M)); σ(t) peaks at t = 80 with σ² = 0.04.
+  const int M = 2000;
+  std::vector<double> t;
+  for (int i = 0; i <= 200; ++i) t.push_back(i);
+  auto sigma = [](double s) { return 0.2 * std::exp(-0.5 * std::pow((s - 80) / 15, 2)) + 0.01; };
+  std::mt19937_64 rng(42);
+  std::normal_distribution<double> gauss;
+  std::vector<std::vector<double>> runs(M, std::vector<double>(t.size()));
+  for (auto& run : runs)
+    for (std::size_t i = 0; i < t.size(); ++i) run[i] = 0.5 + 0.002 * t[i] + sigma(t[i]) * gauss(rng);
+  const EnsembleMoments m = ensemble_moments(t, runs, 5);
+  for (std::size_t i = 0; i < t.size(); i += 10) {
+    const double expected = sigma(t[i]) * sigma(t[i]);
+    EXPECT_NEAR(m.chi_J[i], expected, 4 * std::sqrt(2.0 / M) * expected) << "t = " << t[i];
+    EXPECT_NEAR(m.J_mean[i], 0.5 + 0.002 * t[i], 4 * sigma(t[i]) / std::sqrt(M));
+  }
+  EXPECT_NEAR(m.t_chi_J_max, 80.0, 3.0);
+  EXPECT_NEAR(m.chi_J_max, std::pow(0.21, 2), 0.1 * std::pow(0.21, 2));
+}
+
+TEST(TauStatistics, MeanAndFluctuationSkipRunsWithoutTransition) {
+  const TauStatistics s = tau_statistics({10.0, std::nan(""), 20.0, 30.0});
+  EXPECT_EQ(s.transitions, 3);
+  EXPECT_DOUBLE_EQ(s.tau_mean, 20.0);
+  EXPECT_NEAR(s.chi_tau, 200.0 / 3.0, 1e-12); // ⟨τ²⟩ − ⟨τ⟩² = (100 + 400 + 900)/3 − 400
+  EXPECT_TRUE(std::isnan(tau_statistics({std::nan("")}).tau_mean));
+}
+
+TEST(CriticalWidth, JumpIsBracketedByTheNeighbouringWidths) {
+  const JumpEstimate e = jump_critical_width({2.4, 2.0, 2.2, 2.3}, {0.12, 0.98, 0.97, 0.95});
+  ASSERT_TRUE(e.found);
+  EXPECT_DOUBLE_EQ(e.w_below, 2.3);
+  EXPECT_DOUBLE_EQ(e.w_above, 2.4);
+  EXPECT_NEAR(e.w_c(), 2.35, 1e-12);
+  EXPECT_NEAR(e.uncertainty(), 0.05, 1e-12);
+  EXPECT_FALSE(jump_critical_width({2.0, 2.2}, {0.98, 0.9}).found);
+}
+
+TEST(CriticalWidth, PowerLawFitRecoversAlphaAndWc) {
+  // τ = 5 (2.3 − w)^(−1) with 3 % noise and 3 % error bars.
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> gauss(0.0, 0.03);
+  std::vector<double> w, tau, error;
+  for (double wi : {1.8, 1.9, 2.0, 2.1, 2.15, 2.2, 2.25}) {
+    const double exact = 5.0 / (2.3 - wi);
+    w.push_back(wi), tau.push_back(exact * (1 + gauss(rng))), error.push_back(0.03 * exact);
+  }
+  const PowerLawFit fit = fit_tau_power_law(w, tau, error);
+  ASSERT_TRUE(fit.ok) << fit.note;
+  EXPECT_NEAR(fit.alpha, 1.0, 0.15);
+  EXPECT_NEAR(fit.w_c, 2.3, 0.03);
+  EXPECT_GT(fit.alpha_error, 0.0);
+  EXPECT_LT(fit.alpha_error, 0.3);
+  EXPECT_FALSE(fit.w_c_at_bound);
+  EXPECT_FALSE(fit_tau_power_law({2.0, 2.1, 2.2}, {10, 20, 50}, {1, 2, 5}).ok); // three widths: too few
+}
+
+TEST(StokesFlow, ThreePhiOverTwoPlusPhiSquared) {
+  EXPECT_NEAR(stokes_flux(2.0, 1.5), 3 * (1.0 / 3) / (2 + 1.0 / 9), 1e-12); // φ = 1 − 2/3
+  EXPECT_NEAR(stokes_flux(3.0, 1.5), 0.0, 1e-12);
+}

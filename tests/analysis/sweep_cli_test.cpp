@@ -1,0 +1,262 @@
+// The ensemble, sweep, collect and analyze commands on a fast scene (L = 20, N = 80, so
+// ρ̄ = 0.296 as in the paper; a few thousand steps): shards, resume, MPI and a whole sweep give
+// the same sweep.h5; collect rejects shards of another sweep; a real ensemble jams at w = 2.0 and
+// does not at w = 2.8.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "analysis/ensemble.h"
+#include "analysis/sweep_store.h"
+
+namespace fs = std::filesystem;
+using namespace perigran::analysis;
+
+namespace {
+
+const std::string kExe = PERIGRAN_EXECUTABLE;
+const std::string kScene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+const std::string kFast = "--set tube.length=20 --set control.N=80 ";
+
+const fs::path kScratchRoot = fs::temp_directory_path() / ("perigran-analysis-test-" + std::to_string(getpid()));
+struct RemoveScratchAtExit {
+  ~RemoveScratchAtExit() {
+    std::error_code ec;
+    fs::remove_all(kScratchRoot, ec);
+  }
+} remove_scratch_at_exit;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = kScratchRoot / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+// Runs a shell command; returns its exit status and its stderr+stdout in `output`.
+int shell(const std::string& command, std::string* output = nullptr) {
+  const std::string log = (fs::temp_directory_path() / ("perigran-analysis-cmd-" + std::to_string(getpid()))).string();
+  const int raw = std::system((command + " >" + log + " 2>&1").c_str());
+  if (output) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *output = s.str();
+  }
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
+}
+
+// A sweep file of two widths × `runs` seeds, in dir.
+std::string write_sweep(const fs::path& dir, int runs, int steps) {
+  fs::create_directories(dir);
+  const fs::path path = dir / "sweep.toml";
+  std::ofstream(path) << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.0, 2.8]\n"
+                      << "[ensemble]\nruns = " << runs << "\n[set]\n\"tube.length\" = 20.0\n\"control.N\" = 80\n"
+                      << "\"run.steps\" = " << steps << "\n";
+  return path.string();
+}
+
+void expect_same_results(const std::string& a_path, const std::string& b_path) {
+  const SweepResults a = read_sweep_file(a_path), b = read_sweep_file(b_path);
+  ASSERT_EQ(a.points.size(), b.points.size());
+  EXPECT_EQ(a.fingerprint, b.fingerprint);
+  EXPECT_EQ(a.values, b.values);
+  for (std::size_t p = 0; p < a.points.size(); ++p) {
+    const auto &x = a.points[p], &y = b.points[p];
+    EXPECT_EQ(x.J_mean, y.J_mean) << "point " << p;
+    EXPECT_EQ(x.chi_J, y.chi_J);
+    EXPECT_EQ(x.J_st_mean, y.J_st_mean);
+    EXPECT_EQ(x.chi_J_max, y.chi_J_max);
+    EXPECT_EQ(x.tau.transitions, y.tau.transitions);
+    ASSERT_EQ(x.runs.size(), y.runs.size());
+    for (std::size_t k = 0; k < x.runs.size(); ++k) {
+      EXPECT_EQ(x.runs[k].seed, y.runs[k].seed);
+      EXPECT_EQ(x.runs[k].J_st, y.runs[k].J_st);
+      EXPECT_TRUE(x.runs[k].transition.tau == y.runs[k].transition.tau ||
+                  (std::isnan(x.runs[k].transition.tau) && std::isnan(y.runs[k].transition.tau)));
+    }
+  }
+  // No timestamps in the file: the bytes agree too.
+  std::ifstream fa(a_path, std::ios::binary), fb(b_path, std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}), bytes_b((std::istreambuf_iterator<char>(fb)), {});
+  EXPECT_TRUE(bytes_a == bytes_b) << a_path << " and " << b_path << " differ in their bytes";
+}
+
+// One whole sweep, made once and compared against by the other tests.
+const fs::path& whole_sweep() {
+  static const fs::path dir = [] {
+    const fs::path d = scratch("whole");
+    const std::string sweep = write_sweep(d.parent_path() / "defs", 2, 3000);
+    EXPECT_EQ(shell(kExe + " sweep " + sweep + " --out " + d.string() + " --jobs 2"), 0);
+    return d;
+  }();
+  return dir;
+}
+
+} // namespace
+
+TEST(Ensemble, SmallRealEnsembleJamsAtSmallWidthAndNotAtLargeWidth) {
+  const fs::path narrow = scratch("ensemble-narrow"), wide = scratch("ensemble-wide");
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --jobs 2 --out " + narrow.string() + " " + kFast +
+                  "--set run.steps=3000 --set control.w=2.0"),
+            0);
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --jobs 2 --out " + wide.string() + " " + kFast +
+                  "--set run.steps=3000 --set control.w=2.8"),
+            0);
+  const EnsembleSummary n = read_ensemble_file((narrow / "ensemble.h5").string());
+  const EnsembleSummary w = read_ensemble_file((wide / "ensemble.h5").string());
+  ASSERT_EQ(n.runs.size(), 2u);
+  EXPECT_EQ(n.runs[0].seed, 1);
+  EXPECT_EQ(n.runs[1].seed, 2);
+  EXPECT_EQ(n.tau.transitions, 2);
+  EXPECT_GT(n.tau.tau_mean, 0.0);
+  EXPECT_LT(n.tau.tau_mean, 120.0);
+  EXPECT_GT(n.J_st_mean, 0.9); // jammed flow moves with the wave
+  EXPECT_EQ(w.tau.transitions, 0);
+  EXPECT_TRUE(std::isnan(w.runs[0].transition.tau));
+  EXPECT_TRUE(std::isnan(w.tau.tau_mean));
+  EXPECT_LT(w.J_st_mean, 0.3);
+  EXPECT_EQ(n.t.size(), n.J_mean.size());
+  EXPECT_EQ(n.t.size(), n.chi_J.size());
+  EXPECT_NEAR(n.t.back(), 3000 * 5.48e-2, 1e-9);
+  // The ensemble as run.h5 files: each run keeps its own.
+  EXPECT_TRUE(fs::exists(narrow / "run-000" / "run.h5"));
+  EXPECT_TRUE(fs::exists(narrow / "run-001" / "run.h5"));
+}
+
+TEST(Ensemble, BadInputExitsWithTwoAndNamesIt) {
+  std::string out;
+  EXPECT_EQ(shell(kExe + " ensemble " + kScene + " --runs 0 --out " + scratch("bad").string(), &out), 2);
+  EXPECT_NE(out.find("--runs 0"), std::string::npos) << out;
+  EXPECT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --out " + scratch("bad2").string() + " --set control.w=3.5", &out), 2);
+  EXPECT_NE(out.find("control.w = 3.5"), std::string::npos) << out;
+}
+
+TEST(Sweep, ShardUnionEqualsTheWholeSweep) {
+  const fs::path sharded = scratch("sharded");
+  const std::string sweep = write_sweep(sharded.parent_path() / "defs", 2, 3000);
+  ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + sharded.string() + " --shard 1/2"), 0);
+  ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + sharded.string() + " --shard 0/2"), 0);
+  EXPECT_FALSE(fs::exists(sharded / "sweep.h5")); // only collect merges shards
+  ASSERT_EQ(shell(kExe + " collect " + sharded.string()), 0);
+  expect_same_results((whole_sweep() / "sweep.h5").string(), (sharded / "sweep.h5").string());
+}
+
+TEST(Sweep, ResumeAfterAnInterruptionFinishesWithIdenticalResults) {
+  const fs::path dir = scratch("resumed");
+  const std::string sweep = write_sweep(dir.parent_path() / "defs", 2, 3000);
+  const fs::path first_run = fs::path(SweepPlan::run_directory(dir.string(), 0, 0));
+  // Start the sweep in its own process group, kill the whole group with SIGKILL once the first
+  // run has finished: the parent and whichever child runs are gone at once, mid-run.
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, 0);
+    const std::string log = (dir.parent_path() / "resumed.log").string();
+    freopen(log.c_str(), "w", stderr);
+    execl(kExe.c_str(), kExe.c_str(), "sweep", sweep.c_str(), "--out", dir.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  setpgid(pid, pid);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(first_run / "done") && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  kill(-pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(fs::exists(first_run / "done"));
+  ASSERT_FALSE(fs::exists(dir / "sweep.h5")) << "the sweep finished before it could be interrupted";
+  const auto first_time = fs::last_write_time(first_run / "run.h5");
+
+  std::string out;
+  ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + dir.string(), &out), 0) << out;
+  EXPECT_NE(out.find("already finished"), std::string::npos) << out;
+  EXPECT_EQ(fs::last_write_time(first_run / "run.h5"), first_time) << "a finished run was run again";
+  expect_same_results((whole_sweep() / "sweep.h5").string(), (dir / "sweep.h5").string());
+}
+
+TEST(Sweep, CollectRejectsShardsOfAnotherSweepAndMissingShards) {
+  const fs::path dir = scratch("mismatch"), other = scratch("mismatch-other");
+  const std::string sweep = write_sweep(dir.parent_path() / "defs-a", 2, 3000);
+  const std::string different = write_sweep(dir.parent_path() / "defs-b", 2, 2000); // other run.steps
+  ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + dir.string() + " --shard 0/2"), 0);
+  std::string out;
+  EXPECT_EQ(shell(kExe + " collect " + dir.string(), &out), 2);
+  EXPECT_NE(out.find("shard 1/2 has not finished"), std::string::npos) << out;
+
+  ASSERT_EQ(shell(kExe + " sweep " + different + " --out " + other.string() + " --shard 1/2"), 0);
+  fs::copy(other / "shards" / "shard-1-of-2.txt", dir / "shards" / "shard-1-of-2.txt");
+  EXPECT_EQ(shell(kExe + " collect " + dir.string(), &out), 2);
+  EXPECT_NE(out.find("shard-1-of-2.txt: fingerprint"), std::string::npos) << out;
+  EXPECT_NE(out.find("different sweep"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "sweep.h5"));
+
+  // A shard of the same sweep split another way.
+  fs::remove(dir / "shards" / "shard-1-of-2.txt");
+  ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + dir.string() + " --shard 2/3"), 0);
+  EXPECT_EQ(shell(kExe + " collect " + dir.string(), &out), 2);
+  EXPECT_NE(out.find("shards must split the sweep the same way"), std::string::npos) << out;
+
+  // The same --out for a different sweep is refused before anything runs.
+  EXPECT_EQ(shell(kExe + " sweep " + different + " --out " + dir.string(), &out), 2);
+  EXPECT_NE(out.find("holds a different sweep"), std::string::npos) << out;
+}
+
+TEST(Sweep, BadSweepFilesExitWithTwo) {
+  const fs::path dir = scratch("badsweep");
+  fs::create_directories(dir);
+  std::string out;
+  std::ofstream(dir / "a.toml") << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.0, 9.0]\n";
+  EXPECT_EQ(shell(kExe + " sweep " + (dir / "a.toml").string() + " --out " + (dir / "o").string(), &out), 2);
+  EXPECT_NE(out.find("control.w = 9"), std::string::npos) << out;
+  std::ofstream(dir / "b.toml") << "scene = \"missing.toml\"\n";
+  EXPECT_EQ(shell(kExe + " sweep " + (dir / "b.toml").string() + " --out " + (dir / "o").string(), &out), 2);
+  EXPECT_NE(out.find("no such file"), std::string::npos) << out;
+  EXPECT_EQ(shell(kExe + " sweep " + (dir / "b.toml").string() + " --out " + (dir / "o").string() + " --shard 2/2", &out), 2);
+  EXPECT_NE(out.find("--shard 2/2"), std::string::npos) << out;
+}
+
+#ifdef PERIGRAN_MPIRUN
+TEST(Sweep, MpiSweepGivesTheSameResults) {
+  const fs::path dir = scratch("mpi");
+  const std::string sweep = write_sweep(dir.parent_path() / "defs", 2, 3000);
+  std::string out;
+  // Root in containers and CI: OpenMPI refuses root unless told.
+  ASSERT_EQ(shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + std::string(PERIGRAN_MPIRUN) +
+                      " --oversubscribe -np 2 " + kExe + " sweep " + sweep + " --out " + dir.string(),
+                  &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("MPI sweep"), std::string::npos) << out;
+  expect_same_results((whole_sweep() / "sweep.h5").string(), (dir / "sweep.h5").string());
+}
+#endif
+
+TEST(Analyze, WritesTheReportWithWcAndThePlots) {
+  std::string out;
+  ASSERT_EQ(shell(kExe + " analyze " + whole_sweep().string(), &out), 0) << out;
+  std::ifstream in(whole_sweep() / "report.md");
+  std::stringstream report;
+  report << in.rdbuf();
+  // Widths 2.0 (jammed) and 2.8 (not): w_c is bracketed by them.
+  EXPECT_NE(report.str().find("w_c = 2.40 ± 0.40"), std::string::npos) << report.str();
+  for (const char* plot : {"flux_vs_time.png", "J_st_vs_w.png", "tau_vs_distance.png", "chi_J_vs_time.png", "hysteresis.png"}) {
+    const fs::path p = whole_sweep() / "plots" / plot;
+    ASSERT_TRUE(fs::exists(p)) << p;
+    std::ifstream png(p, std::ios::binary);
+    char magic[8] = {};
+    png.read(magic, 8);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << p;
+    EXPECT_GT(fs::file_size(p), 10000u) << p;
+  }
+  EXPECT_EQ(shell(kExe + " analyze " + scratch("empty").string(), &out), 2);
+  EXPECT_NE(out.find("neither sweep.h5 nor ensemble.h5"), std::string::npos) << out;
+}
