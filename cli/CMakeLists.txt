@@ -19,3 +19,7 @@ if(MPI_C_FOUND)
   # The C API only (OpenMPI would otherwise pull in its deprecated C++ bindings).
   target_compile_definitions(perigran PRIVATE PERIGRAN_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
 endif()
+# perigran accuracy: its study library is sim/accuracy/, built here beside the command.
+add_subdirectory(${PROJECT_SOURCE_DIR}/sim/accuracy ${CMAKE_BINARY_DIR}/sim/accuracy)
+target_sources(perigran PRIVATE accuracy_command.cpp)
+target_link_libraries(perigran PRIVATE perigran_accuracy)

@@ -7,6 +7,8 @@ namespace perigran::cli {
 void add_run_command(CLI::App& app, int& exit_status);
 void add_info_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);
+// What accuracy costs (sim/accuracy/).
+void add_accuracy_command(CLI::App& app, int& exit_status);
 // Ensembles, sweeps and their analysis (sim/analysis/).
 void add_ensemble_command(CLI::App& app, int& exit_status);
 void add_sweep_command(CLI::App& app, int& exit_status);

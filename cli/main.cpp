@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   perigran::cli::add_run_command(app, exit_status);
   perigran::cli::add_info_command(app, exit_status);
   perigran::cli::add_bench_command(app, exit_status);
+  perigran::cli::add_accuracy_command(app, exit_status);
   perigran::cli::add_ensemble_command(app, exit_status);
   perigran::cli::add_sweep_command(app, exit_status);
   perigran::cli::add_collect_command(app, exit_status);

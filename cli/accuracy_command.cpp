@@ -1,0 +1,99 @@
+// perigran accuracy [--quick] [--out DIR] [--scene FILE]: what accuracy costs. For time steps
+// dt/4 … 4dt (dt = 5.48e-2; --quick: dt/2, dt, 2dt with shorter runs), each integrator and each
+// wall model, measures the restitution error, the elastic energy drift, the deviation of J_st/J̃
+// from a small-step reference, wall penetrations and the wall-clock cost per unit of simulated
+// time (definitions: sim/accuracy/accuracy_study.h, docs/accuracy.md). Writes accuracy.csv,
+// accuracy.md and accuracy.png into --out (default: the current folder).
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "accuracy/accuracy_report.h"
+#include "accuracy/accuracy_study.h"
+#include "commands.h"
+
+namespace perigran::cli {
+
+namespace {
+
+struct AccuracyArgs {
+  bool quick = false;
+  bool tiny = false; // hidden: runs short enough for the test suite
+  std::string out = ".";
+  std::string scene_path; // empty: the built-in paper scene
+  std::vector<std::string> overrides;
+};
+
+int accuracy(const AccuracyArgs& args) {
+  namespace fs = std::filesystem;
+  using namespace perigran::accuracy;
+  BaseScene base;
+  if (!args.scene_path.empty()) {
+    std::ifstream in(args.scene_path, std::ios::binary);
+    if (!in) {
+      std::cerr << "perigran: " << args.scene_path << ": cannot open the scene file\n";
+      return 2;
+    }
+    std::stringstream text;
+    text << in.rdbuf();
+    base.toml = text.str();
+    base.name = args.scene_path;
+  }
+  base.overrides = args.overrides;
+  try {
+    base.load({});
+  } catch (const SceneError& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 2;
+  }
+  std::error_code error;
+  fs::create_directories(args.out, error);
+  if (error || !fs::is_directory(args.out)) {
+    std::cerr << "perigran: cannot create the output folder " << args.out << "\n";
+    return 2;
+  }
+  const StudyPlan plan = args.tiny ? StudyPlan::tiny() : args.quick ? StudyPlan::quick() : StudyPlan::full();
+  std::string command = "perigran accuracy";
+  if (args.tiny) command += " --tiny";
+  else if (args.quick) command += " --quick";
+  if (!args.scene_path.empty()) command += " --scene " + args.scene_path;
+  for (const auto& o : args.overrides) command += " --set " + o;
+  std::printf("%s: %s plan, %zu steps x %zu integrators x %zu wall models, on %s\n", command.c_str(),
+              plan.name.c_str(), plan.dt_factors.size(), plan.integrators.size(), plan.walls.size(),
+              base.name.c_str());
+  std::fflush(stdout);
+  const StudyResult study = run_study(base, plan, [](const std::string& line) {
+    std::printf("%s\n", line.c_str());
+    std::fflush(stdout);
+  });
+  const fs::path dir(args.out);
+  try {
+    write_csv(dir / "accuracy.csv", study);
+    write_markdown(dir / "accuracy.md", study, command);
+    if (!study.rows.empty()) write_plot(dir / "accuracy.png", study);
+  } catch (const std::exception& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 1;
+  }
+  std::printf("wrote %s, %s and %s (%.0f s)\n", (dir / "accuracy.md").c_str(), (dir / "accuracy.csv").c_str(),
+              (dir / "accuracy.png").c_str(), study.total_seconds);
+  return study.rows.empty() ? 1 : 0;
+}
+
+} // namespace
+
+void add_accuracy_command(CLI::App& app, int& exit_status) {
+  auto args = std::make_shared<AccuracyArgs>();
+  auto* cmd = app.add_subcommand(
+      "accuracy", "Measure what accuracy costs: errors and wall-clock cost per integrator, wall model and time step");
+  cmd->add_flag("--quick", args->quick, "dt/2, dt and 2dt with shorter runs (a few minutes)");
+  cmd->add_flag("--tiny", args->tiny, "Very short runs, for the test suite")->group("");
+  cmd->add_option("--out", args->out, "Folder for accuracy.md, accuracy.csv and accuracy.png (default: .)");
+  cmd->add_option("--scene", args->scene_path, "Scene file to start from (default: the paper's scene)");
+  cmd->add_option("--set", args->overrides, "Override a key of that scene: section.key=value (repeatable)");
+  cmd->callback([args, &exit_status] { exit_status = accuracy(*args); });
+}
+
+} // namespace perigran::cli
