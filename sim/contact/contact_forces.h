@@ -39,7 +39,7 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
   sizes.bind(state);
   const double half_length = 0.5 * length;
   std::int64_t contacts = 0;
-  double max_overlap = 0;
+  double max_overlap = 0, max_share = 0;
 
   cells.build(state.position);
   cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
@@ -55,6 +55,7 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
     F[3 * j] -= f[0], F[3 * j + 1] -= f[1], F[3 * j + 2] -= f[2];
     ++contacts;
     max_overlap = std::max(max_overlap, xi);
+    max_share = std::max(max_share, xi / sigma);
   });
 
   for (std::int64_t i = 0; i < n; ++i) {
@@ -68,12 +69,14 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
                             fx += f[0], fy += f[1], fz += f[2];
                             ++contacts;
                             max_overlap = std::max(max_overlap, xi);
+                            max_share = std::max(max_share, xi / sigma);
                           });
     F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
   }
   law.end_evaluation();
   stats.contacts = contacts;
   stats.max_overlap = max_overlap;
+  stats.max_overlap_share = max_share;
 }
 
 } // namespace perigran

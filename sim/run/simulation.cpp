@@ -120,10 +120,11 @@ GuardTrip Simulation::check_guards(bool check_escape) const {
       if (!s.position.col(i).allFinite() || !s.velocity.col(i).allFinite())
         return {s.step, i, "sphere " + std::to_string(i) + " has a non-finite position or velocity"};
   }
-  if (stats_.max_overlap > scene_.guards.max_overlap * scene_.particles.diameter) {
+  if (stats_.max_overlap_share > scene_.guards.max_overlap) {
     char buffer[160];
-    std::snprintf(buffer, sizeof buffer, "an overlap of %.4f d exceeds guards.max_overlap = %.4f d",
-                  stats_.max_overlap, scene_.guards.max_overlap);
+    std::snprintf(buffer, sizeof buffer,
+                  "an overlap of %.4f of the contact distance exceeds guards.max_overlap = %.4f",
+                  stats_.max_overlap_share, scene_.guards.max_overlap);
     return {s.step, -1, buffer};
   }
   if (check_escape && scene_.guards.stop_on_escape) {

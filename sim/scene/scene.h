@@ -55,7 +55,7 @@ struct EffectsParams {
 
 // Guards that stop a run with a reason instead of producing garbage.
 struct GuardParams {
-  double max_overlap = 0.999;  // stop when an overlap exceeds this share of d (centres nearly coincide)
+  double max_overlap = 0.999;  // stop when an overlap ξ exceeds this share of σ_ij (centres nearly coincide)
   bool stop_on_escape = true;  // stop when a sphere's centre is beyond the wall
   std::int64_t escape_check_every = 10; // steps between escape checks (NaN/overlap: every step)
 };

@@ -34,7 +34,8 @@ struct ParticleState {
 // What the last force evaluation saw, for the diagnostics.
 struct ContactStats {
   std::int64_t contacts = 0;     // overlapping pairs, mobile–mobile and mobile–wall
-  double max_overlap = 0;        // largest ξ = d − |r_ij| over those pairs (units of d)
+  double max_overlap = 0;        // largest ξ = σ_ij − |r_ij| over those pairs (units of d)
+  double max_overlap_share = 0;  // largest ξ / σ_ij (the guard's measure; = max_overlap for d = 1)
 };
 
 } // namespace perigran
