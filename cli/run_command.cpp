@@ -1,11 +1,14 @@
 // perigran run SCENE.toml --out DIR [--set section.key=value ...] [--force]
+// perigran run --resume DIR [--set run.steps=N]
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <unistd.h>
 
 #include "commands.h"
+#include "io/checkpoint.h"
 #include "io/run_file.h"
 #include "io/vtk_frames.h"
 #include "observe/section_crossings.h"
@@ -43,12 +46,196 @@ std::string clock_text(double seconds) {
 }
 
 struct RunArgs {
-  std::string scene_path, out_dir;
+  std::string scene_path, out_dir, resume_dir;
   std::vector<std::string> overrides;
   bool force = false;
+  std::int64_t halt_after = -1; // tests: stop as if interrupted after this many steps
 };
 
+// Everything attached to one run: the file, the observers, and the checkpoint that ties them.
+struct RunOutputs {
+  RunFile& file;
+  std::shared_ptr<SectionCrossings> crossings;
+  std::shared_ptr<FrameWriter> frames;
+};
+
+Checkpoint make_checkpoint(const Simulation& sim, RunOutputs& out) {
+  out.file.flush(); // the checkpoint records what is on disk
+  if (out.frames) out.frames->flush();
+  Checkpoint c;
+  c.scene_toml = sim.scene().to_toml();
+  c.state = sim.state();
+  c.stats = sim.contact_stats();
+  if (const auto* law = sim.friction_law()) {
+    c.springs = law->export_springs();
+    c.friction_evaluation = law->evaluation();
+  }
+  c.crossings = out.crossings->memory();
+  c.run_file = out.file.lengths();
+  if (out.frames) {
+    c.particle_frames = out.frames->particles().entries();
+    if (out.frames->wall()) c.wall_frames = out.frames->wall()->entries();
+  }
+  return c;
+}
+
+// Writes a checkpoint every output.checkpoint_every steps.
+class CheckpointWriter : public Observer {
+public:
+  CheckpointWriter(const Simulation& sim, RunOutputs& out, fs::path path)
+      : sim_(sim), out_(out), path_(std::move(path)) {}
+  void observe(const Snapshot& snap) override {
+    if (snap.state.step == last_) return; // not twice for one step (e.g. at a resume)
+    write_checkpoint(path_.string(), make_checkpoint(sim_, out_));
+    last_ = snap.state.step;
+  }
+
+private:
+  const Simulation& sim_;
+  RunOutputs& out_;
+  fs::path path_;
+  std::int64_t last_ = -1;
+};
+
+int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, std::int64_t halt_after) {
+  const bool terminal = isatty(STDERR_FILENO);
+  try {
+    std::unique_ptr<RunFile> file_holder;
+    std::unique_ptr<Simulation> sim_holder;
+    if (resume) {
+      file_holder = std::make_unique<RunFile>((dir / "run.h5").string(), resume->run_file);
+      file_holder->log(resume->state.time, resume->state.step, "resume",
+                       "resumed from checkpoint.h5 at step " + std::to_string(resume->state.step));
+      sim_holder = std::make_unique<Simulation>(scene, resume->state);
+      if (auto* law = sim_holder->friction_law()) law->import_springs(resume->springs, resume->friction_evaluation);
+      sim_holder->resume_from(resume->state, resume->stats);
+    } else {
+      file_holder = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
+      file_holder->log(0, 0, "start",
+                       "perigran " + std::string(kVersion) + " run of " + scene.source + " (N = " +
+                           std::to_string(scene.derived.N) + ", N_wall = " +
+                           std::to_string(scene.derived.N_wall) + ", " +
+                           to_string(scene.run.integrator) + ")");
+      sim_holder = std::make_unique<Simulation>(scene);
+      for (const auto& note : sim_holder->setup_notes()) file_holder->log(0, 0, "setup", note);
+      if (scene.run.integrator == Integrator::ExplicitEuler)
+        file_holder->log(0, 0, "warning",
+                         "explicit Euler is super-elastic for this contact at this time step (restitution > 1)");
+      if (scene.run.dt > 0.5 * scene.derived.dt_stable)
+        file_holder->log(0, 0, "warning",
+                         "dt is more than half the stability bound " + std::to_string(scene.derived.dt_stable));
+    }
+    RunFile& file = *file_holder;
+    Simulation& sim = *sim_holder;
+
+    RunOutputs out{file, nullptr, nullptr};
+    sim.attach(std::make_shared<TimeseriesRecorder>(file), {scene.output.timeseries_every});
+    out.crossings = std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
+                                                       [&file](const CrossingEvent& e) { file.append(e); });
+    if (resume) out.crossings->restore(resume->crossings);
+    sim.attach(out.crossings, {1});
+    if (scene.output.frame_every > 0) {
+      out.frames = std::make_shared<FrameWriter>(dir.string(), scene);
+      if (resume) {
+        out.frames->particles().restore(resume->particle_frames);
+        if (out.frames->wall()) out.frames->wall()->restore(resume->wall_frames);
+      }
+      sim.attach(out.frames, {scene.output.frame_every});
+    }
+    const fs::path checkpoint_path = dir / "checkpoint.h5";
+    auto checkpoints = std::make_shared<CheckpointWriter>(sim, out, checkpoint_path);
+    sim.attach(checkpoints, {scene.output.checkpoint_every});
+
+    g_signal = 0;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    const auto started = std::chrono::steady_clock::now();
+    auto last_print = started;
+    const std::int64_t total = scene.run.steps, first = sim.state().step;
+    bool halted = false;
+    auto progress = [&](const ParticleState& s) {
+      if (g_signal) return false;
+      if (halt_after >= 0 && s.step - first >= halt_after) return halted = true, false;
+      if (!terminal) return true;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_print < std::chrono::milliseconds(250)) return true;
+      last_print = now;
+      const double elapsed = std::chrono::duration<double>(now - started).count();
+      const double rate = (s.step - first) / std::max(elapsed, 1e-9);
+      std::fprintf(stderr, "\r  step %lld/%lld  %8.0f steps/s  t = %-9.1f  J/J~ = %+.3f  ETA %s ",
+                   static_cast<long long>(s.step), static_cast<long long>(total), rate, s.time,
+                   flux(scene, s) / scene.derived.J_tilde, clock_text((total - s.step) / rate).c_str());
+      return true;
+    };
+    const std::int64_t every = halt_after > 0 ? std::min<std::int64_t>(500, halt_after) : 500;
+    const GuardTrip trip = sim.run(std::max<std::int64_t>(0, total - first), progress, every);
+    sim.finish_observers();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const auto& s = sim.state();
+    if (trip) {
+      file.log(s.time, s.step, "error", "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
+      file.close();
+      if (terminal) std::fprintf(stderr, "\n");
+      std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
+                << "\n  outputs in " << dir.string() << " hold everything up to that step\n";
+      return 3;
+    }
+    if (g_signal || halted) {
+      const std::string why = halted ? std::string("--halt-after")
+                                     : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+      file.log(s.time, s.step, "end", "interrupted by " + why + " at step " + std::to_string(s.step) +
+                                          "; checkpoint written, continue with --resume");
+      write_checkpoint(checkpoint_path.string(), make_checkpoint(sim, out));
+      file.close();
+      if (terminal) std::fprintf(stderr, "\n");
+      std::cerr << "perigran: interrupted at step " << s.step << "; checkpoint written. Continue with: "
+                << "perigran run --resume " << dir.string() << "\n";
+      return halted ? 0 : 128 + static_cast<int>(g_signal);
+    }
+    file.log(s.time, s.step, "end",
+             "finished " + std::to_string(s.step) + " steps in " + std::to_string(elapsed) + " s");
+    file.close();
+    if (terminal) {
+      std::fprintf(stderr, "\r%100s\r", "");
+      std::cerr << "perigran: " << s.step << " steps in " << clock_text(elapsed) << " ("
+                << static_cast<long long>((s.step - first) / std::max(elapsed, 1e-9)) << " steps/s); J/J~ = "
+                << flux(scene, s) / scene.derived.J_tilde << "\n"
+                << "  " << (dir / "run.h5").string() << "\n";
+      if (out.frames)
+        std::cerr << "  " << (dir / "particles.pvd").string()
+                  << (scene.output.wall_frames ? " and wall.pvd" : "") << " (open in ParaView)\n";
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 int run(const RunArgs& args) {
+  if (!args.resume_dir.empty()) {
+    const fs::path dir = args.resume_dir;
+    Checkpoint checkpoint;
+    Scene scene;
+    try {
+      checkpoint = read_checkpoint((dir / "checkpoint.h5").string());
+      // Only the length of the run may change on resume; anything else would not continue it.
+      for (const auto& o : args.overrides)
+        if (o.rfind("run.steps=", 0) != 0)
+          throw SceneError("--set " + o + ": only run.steps may be changed with --resume");
+      scene = load_scene_string(checkpoint.scene_toml, args.overrides, (dir / "checkpoint.h5").string());
+      read_run_file((dir / "run.h5").string()); // fails clearly if run.h5 is damaged
+    } catch (const std::exception& e) {
+      std::cerr << "perigran: --resume " << dir.string() << ": " << e.what()
+                << "\n  nothing was changed\n";
+      return 2;
+    }
+    return execute(scene, dir, &checkpoint, args.halt_after);
+  }
+  if (args.scene_path.empty() || args.out_dir.empty()) {
+    std::cerr << "perigran: run needs SCENE.toml and --out DIR (or --resume DIR)\n";
+    return 2;
+  }
   Scene scene;
   if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
 
@@ -60,7 +247,9 @@ int run(const RunArgs& args) {
     }
     if (!fs::is_empty(args.out_dir, ec) && !args.force) {
       std::cerr << "perigran: --out " << args.out_dir
-                << ": directory exists and is not empty; pass --force to overwrite it\n";
+                << ": directory exists and is not empty; pass --force to overwrite it"
+                << (fs::exists(fs::path(args.out_dir) / "checkpoint.h5") ? " or --resume to continue it" : "")
+                << "\n";
       return 2;
     }
   }
@@ -70,95 +259,11 @@ int run(const RunArgs& args) {
     return 2;
   }
   if (args.force) { // remove what an earlier run wrote, nothing else
-    for (const char* old : {"run.h5", "particles.pvd", "wall.pvd"}) fs::remove(fs::path(args.out_dir) / old, ec);
+    for (const char* old : {"run.h5", "particles.pvd", "wall.pvd", "checkpoint.h5"})
+      fs::remove(fs::path(args.out_dir) / old, ec);
     fs::remove_all(fs::path(args.out_dir) / "frames", ec);
   }
-
-  const bool terminal = isatty(STDERR_FILENO);
-  try {
-    RunFile file((fs::path(args.out_dir) / "run.h5").string(), scene);
-    file.log(0, 0, "start",
-             "perigran " + std::string(kVersion) + " run of " + scene.source + " (N = " +
-                 std::to_string(scene.derived.N) + ", N_wall = " +
-                 std::to_string(scene.derived.N_wall) + ", " + to_string(scene.run.integrator) + ")");
-    Simulation sim(scene);
-    for (const auto& note : sim.setup_notes()) file.log(0, 0, "setup", note);
-    if (scene.run.integrator == Integrator::ExplicitEuler)
-      file.log(0, 0, "warning",
-               "explicit Euler is super-elastic for this contact at this time step (restitution > 1)");
-    if (scene.run.dt > 0.5 * scene.derived.dt_stable)
-      file.log(0, 0, "warning",
-               "dt is more than half the stability bound " + std::to_string(scene.derived.dt_stable));
-
-    sim.attach(std::make_shared<TimeseriesRecorder>(file), {scene.output.timeseries_every});
-    sim.attach(std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
-                                                  [&file](const CrossingEvent& e) { file.append(e); }),
-               {1});
-    std::shared_ptr<FrameWriter> frames;
-    if (scene.output.frame_every > 0) {
-      frames = std::make_shared<FrameWriter>(args.out_dir, scene);
-      sim.attach(frames, {scene.output.frame_every});
-    }
-
-    g_signal = 0;
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
-    const auto started = std::chrono::steady_clock::now();
-    auto last_print = started;
-    const std::int64_t total = scene.run.steps;
-    auto progress = [&](const ParticleState& s) {
-      if (g_signal) return false;
-      if (!terminal) return true;
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_print < std::chrono::milliseconds(250)) return true;
-      last_print = now;
-      const double elapsed = std::chrono::duration<double>(now - started).count();
-      const double rate = s.step / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "\r  step %lld/%lld  %8.0f steps/s  t = %-9.1f  J/J~ = %+.3f  ETA %s ",
-                   static_cast<long long>(s.step), static_cast<long long>(total), rate, s.time,
-                   flux(scene, s) / scene.derived.J_tilde, clock_text((total - s.step) / rate).c_str());
-      return true;
-    };
-    const GuardTrip trip = sim.run(total, progress, 500);
-    sim.finish_observers();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const auto& s = sim.state();
-    if (trip) {
-      file.log(s.time, s.step, "error", "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
-      file.close();
-      if (terminal) std::fprintf(stderr, "\n");
-      std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
-                << "\n  outputs in " << args.out_dir << " hold everything up to that step\n";
-      return 3;
-    }
-    if (g_signal) {
-      file.log(s.time, s.step, "end",
-               std::string("interrupted by ") + (g_signal == SIGINT ? "SIGINT" : "SIGTERM") +
-                   " after " + std::to_string(s.step) + " steps");
-      file.close();
-      if (terminal) std::fprintf(stderr, "\n");
-      std::cerr << "perigran: interrupted at step " << s.step << "; outputs in " << args.out_dir
-                << " hold everything up to it\n";
-      return 128 + static_cast<int>(g_signal);
-    }
-    file.log(s.time, s.step, "end",
-             "finished " + std::to_string(s.step) + " steps in " + std::to_string(elapsed) + " s");
-    file.close();
-    if (terminal) {
-      std::fprintf(stderr, "\r%100s\r", "");
-      std::cerr << "perigran: " << s.step << " steps in " << clock_text(elapsed) << " ("
-                << static_cast<long long>(s.step / std::max(elapsed, 1e-9)) << " steps/s); J/J~ = "
-                << flux(scene, s) / scene.derived.J_tilde << "\n"
-                << "  " << (fs::path(args.out_dir) / "run.h5").string() << "\n";
-      if (frames)
-        std::cerr << "  " << (fs::path(args.out_dir) / "particles.pvd").string()
-                  << (scene.output.wall_frames ? " and wall.pvd" : "") << " (open in ParaView)\n";
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::cerr << "perigran: " << e.what() << "\n";
-    return 1;
-  }
+  return execute(scene, args.out_dir, nullptr, args.halt_after);
 }
 
 } // namespace
@@ -166,10 +271,16 @@ int run(const RunArgs& args) {
 void add_run_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run one scene; write run.h5 and VTK frames into --out");
-  cmd->add_option("scene", args->scene_path, "Scene file (TOML)")->required();
-  cmd->add_option("--out", args->out_dir, "Output directory")->required();
+  cmd->add_option("scene", args->scene_path, "Scene file (TOML)");
+  cmd->add_option("--out", args->out_dir, "Output directory");
   cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value (repeatable)");
   cmd->add_flag("--force", args->force, "Overwrite the outputs of an earlier run in --out");
+  cmd->add_option("--resume", args->resume_dir,
+                  "Continue the run in this directory from its checkpoint.h5 (bit-identical)")
+      ->excludes("--out")
+      ->excludes("--force");
+  cmd->add_option("--halt-after", args->halt_after,
+                  "Stop as if interrupted after this many steps, writing a checkpoint (for tests)");
   cmd->callback([args, &exit_status] { exit_status = run(*args); });
 }
 

@@ -6,6 +6,7 @@ add_library(perigran_sim
   run/simulation.cpp
   io/run_file.cpp
   io/vtk_frames.cpp
+  io/checkpoint.cpp
 )
 target_include_directories(perigran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(perigran_sim

@@ -11,7 +11,9 @@
 #pragma once
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <unordered_map>
+#include <vector>
 
 #include "contact/spring_dashpot.h"
 
@@ -58,6 +60,19 @@ public:
   }
 
   std::size_t springs() const { return springs_.size(); }
+  // For checkpoints: the springs in key order, and their restoration.
+  std::vector<std::pair<std::int64_t, TangentialSpring>> export_springs() const {
+    std::vector<std::pair<std::int64_t, TangentialSpring>> out(springs_.begin(), springs_.end());
+    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    return out;
+  }
+  std::int64_t evaluation() const { return evaluation_; }
+  void import_springs(const std::vector<std::pair<std::int64_t, TangentialSpring>>& springs,
+                      std::int64_t evaluation) {
+    springs_.clear();
+    for (const auto& [key, spring] : springs) springs_[key] = spring;
+    evaluation_ = evaluation;
+  }
 
 private:
   double contact(std::int64_t i, std::int64_t j, std::int64_t key, const double dx[3], const double dv[3],

@@ -135,6 +135,16 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
   contacts_ = create_series(ts, "contacts", H5T_NATIVE_INT64);
   H5Gclose(ts);
 
+  make_types();
+
+  const hid_t events = checked(H5Gcreate2(file_, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/events");
+  crossings_ds_ = create_series(events, "crossings", crossing_type_, 1024);
+  log_ds_ = create_series(events, "log", log_type_, 64);
+  H5Gclose(events);
+  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);
+}
+
+void RunFile::make_types() {
   crossing_type_ = H5Tcreate(H5T_COMPOUND, sizeof(CrossingRecord));
   H5Tinsert(crossing_type_, "t", HOFFSET(CrossingRecord, t), H5T_NATIVE_DOUBLE);
   H5Tinsert(crossing_type_, "particle", HOFFSET(CrossingRecord, particle), H5T_NATIVE_INT64);
@@ -148,11 +158,39 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
   H5Tinsert(log_type_, "message", HOFFSET(LogRecord, message), message_type);
   H5Tclose(kind_type);
   H5Tclose(message_type);
+}
 
-  const hid_t events = checked(H5Gcreate2(file_, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/events");
-  crossings_ds_ = create_series(events, "crossings", crossing_type_, 1024);
-  log_ds_ = create_series(events, "log", log_type_, 64);
-  H5Gclose(events);
+RunFile::RunFile(const std::string& path, const Lengths& keep) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (file_ < 0) throw std::runtime_error(path + ": cannot open the run file to continue it");
+  auto open = [&](const char* name, std::int64_t length) {
+    const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
+    if (ds < 0) throw std::runtime_error(path + ": missing dataset " + name);
+    const hid_t space = H5Dget_space(ds);
+    hsize_t n = 0;
+    H5Sget_simple_extent_dims(space, &n, nullptr);
+    H5Sclose(space);
+    if (static_cast<std::int64_t>(n) < length)
+      throw std::runtime_error(path + ": " + name + " holds " + std::to_string(n) +
+                               " rows, fewer than the checkpoint's " + std::to_string(length));
+    const hsize_t cut[1] = {static_cast<hsize_t>(length)};
+    check(H5Dset_extent(ds, cut), std::string("cutting back ") + name);
+    return ds;
+  };
+  t_ = open("/timeseries/t", keep.rows);
+  step_ = open("/timeseries/step", keep.rows);
+  J_ = open("/timeseries/J", keep.rows);
+  Jn_ = open("/timeseries/J_over_Jtilde", keep.rows);
+  ke_ = open("/timeseries/kinetic_energy", keep.rows);
+  overlap_ = open("/timeseries/max_overlap", keep.rows);
+  contacts_ = open("/timeseries/contacts", keep.rows);
+  crossings_ds_ = open("/events/crossings", keep.crossings);
+  log_ds_ = open("/events/log", keep.logs);
+  rows_total_ = keep.rows;
+  crossings_total_ = keep.crossings;
+  logs_total_ = keep.logs;
+  make_types();
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);
 }
 

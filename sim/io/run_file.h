@@ -32,6 +32,12 @@ class RunFile {
 public:
   // Creates (truncates) path. Throws std::runtime_error naming the path on failure.
   RunFile(const std::string& path, const Scene& scene);
+  // Reopens an existing run file to continue it (--resume): every dataset is cut back to the
+  // lengths a checkpoint recorded, so the continued run rewrites exactly what followed.
+  struct Lengths {
+    std::int64_t rows = 0, crossings = 0, logs = 0;
+  };
+  RunFile(const std::string& path, const Lengths& keep);
   ~RunFile();
   RunFile(const RunFile&) = delete;
   RunFile& operator=(const RunFile&) = delete;
@@ -43,10 +49,12 @@ public:
   void flush();
   void close();
 
+  Lengths lengths() const { return {rows_total_, crossings_total_, logs_total_}; }
   std::int64_t rows_written() const { return rows_total_; }
   std::int64_t crossings_written() const { return crossings_total_; }
 
 private:
+  void make_types();
   hid_t file_ = -1;
   hid_t crossing_type_ = -1, log_type_ = -1;
   hid_t t_ = -1, step_ = -1, J_ = -1, Jn_ = -1, ke_ = -1, overlap_ = -1, contacts_ = -1;

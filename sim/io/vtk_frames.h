@@ -28,12 +28,15 @@ public:
              const Eigen::VectorXd* diameters = nullptr); // per-sphere sizes, if polydisperse
   void write_collection() const; // NAME.pvd
   std::size_t frames() const { return entries_.size(); }
+  using Entries = std::vector<std::pair<double, std::string>>; // time, relative file name
+  const Entries& entries() const { return entries_; }
+  void restore(Entries entries) { entries_ = std::move(entries); }
 
 private:
   struct Cache;
   std::string directory_, name_;
   std::unique_ptr<Cache> cache_;
-  std::vector<std::pair<double, std::string>> entries_; // time, relative file name
+  Entries entries_;
 };
 
 // Writes a particles frame (and a wall frame if the scene asks) each time it observes.
@@ -43,6 +46,8 @@ public:
   void observe(const Snapshot& snapshot) override;
   void flush() override;
   bool reads_wall() const override { return static_cast<bool>(wall_); }
+  FrameSeries& particles() { return particles_; }
+  FrameSeries* wall() { return wall_.get(); }
 
 private:
   FrameSeries particles_;

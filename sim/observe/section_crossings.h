@@ -58,6 +58,19 @@ public:
     previous_time_ = s.time;
   }
 
+  // What a checkpoint keeps so that a resumed run reports exactly the same crossings.
+  struct Memory {
+    std::vector<double> previous;
+    std::vector<std::int64_t> cell;
+    double previous_time = 0;
+  };
+  Memory memory() const { return {previous_, cell_, previous_time_}; }
+  void restore(Memory m) {
+    previous_ = std::move(m.previous);
+    cell_ = std::move(m.cell);
+    previous_time_ = m.previous_time;
+  }
+
 private:
   double unwrapped(const ParticleState& s, std::int64_t i) const {
     return s.position(2, i) + static_cast<double>(s.image[i]) * length_;

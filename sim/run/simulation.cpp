@@ -157,6 +157,14 @@ GuardTrip Simulation::check_guards(bool check_escape) const {
   return trip;
 }
 
+void Simulation::resume_from(const ParticleState& saved, const ContactStats& stats) {
+  state_.force = saved.force;
+  if (state_.rotates() && saved.rotates()) state_.torque = saved.torque;
+  stats_ = stats;
+  observed_initial_ = true;
+  wall_.update(state_.time);
+}
+
 void Simulation::wrap(ParticleState& s) const {
   const double L = scene_.tube.length;
   for (std::int64_t i = 0; i < s.size(); ++i) {

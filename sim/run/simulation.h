@@ -55,6 +55,10 @@ public:
   GuardTrip check_guards(bool check_escape) const;
   // The friction law's tangential springs, for checkpoints (null without friction).
   FrictionalSpringDashpot* friction_law() { return friction_.get(); }
+  const FrictionalSpringDashpot* friction_law() const { return friction_.get(); }
+  // Continues from a checkpoint: the state's force and torque are those of the interrupted run
+  // (velocity Verlet's force was evaluated at a predicted velocity), and step 0 is not observed again.
+  void resume_from(const ParticleState& saved, const ContactStats& stats);
 
 private:
   void prepare();

@@ -1,0 +1,199 @@
+// Hard cases stay numerically stable, or stop with a clear reason; interrupted runs continue
+// bit-identically.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+#include "io/checkpoint.h"
+#include "io/run_file.h"
+#include "observe/diagnostics.h"
+#include "run/simulation.h"
+#include "test_scenes.h"
+
+namespace fs = std::filesystem;
+using namespace perigran;
+using perigran::testing::paper_scene;
+
+namespace {
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("perigran-stability-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+int run_cli(const std::string& args, std::string* output = nullptr) {
+  const fs::path log = fs::temp_directory_path() / ("perigran-cli-" + std::to_string(::getpid()) + ".txt");
+  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  if (output) {
+    std::ifstream in(log);
+    output->assign(std::istreambuf_iterator<char>(in), {});
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string paper() { return perigran::testing::paper_scene_path(); }
+
+// No NaN, no sphere beyond the wall, energy bounded (below every sphere moving at 3c).
+void expect_stable(const Scene& scene, std::int64_t steps, const std::string& label) {
+  Simulation sim(scene);
+  const GuardTrip trip = sim.run(steps); // the guards check NaN, overlaps and escapes as it goes
+  EXPECT_FALSE(trip) << label << ": " << trip.what;
+  EXPECT_EQ(sim.state().step, steps) << label;
+  EXPECT_TRUE(sim.state().position.allFinite() && sim.state().velocity.allFinite()) << label;
+  EXPECT_FALSE(sim.check_guards(true)) << label;
+  const double bound = 0.5 * scene.derived.N * std::pow(3 * std::max(scene.derived.c, 1.0), 2);
+  EXPECT_LT(kinetic_energy(scene, sim.state()), bound) << label;
+}
+
+} // namespace
+
+TEST(HardCases, DensestSceneFor20000Steps) { expect_stable(paper_scene({"control.N=600"}), 20000, "N = 600"); }
+TEST(HardCases, NarrowBottleneck) { expect_stable(paper_scene({"control.w=1.2"}), 20000, "w = 1.2"); }
+TEST(HardCases, SlowWave) { expect_stable(paper_scene({"control.strain_rate=0.0456"}), 20000, "strain 0.0456"); }
+TEST(HardCases, FastWaveStartedWithTheWave) {
+  expect_stable(paper_scene({"control.strain_rate=0.365", "run.initial=comoving"}), 20000, "strain 0.365 comoving");
+}
+TEST(HardCases, PapersSceneFor200000Steps) { expect_stable(paper_scene(), 200000, "paper, 200000 steps"); }
+
+TEST(HardCases, HeavyOverlapsAtTheStart) {
+  // No relaxation at all: random insertion leaves overlaps up to most of a diameter.
+  const Scene scene = paper_scene({"setup.relax_iterations=0", "control.N=400"});
+  Simulation sim(scene);
+  ParticleState start = sim.state();
+  double worst = 0;
+  for (std::int64_t i = 0; i < start.size(); ++i)
+    for (std::int64_t j = i + 1; j < start.size(); ++j) {
+      Eigen::Vector3d d = start.position.col(i) - start.position.col(j);
+      d.z() = std::remainder(d.z(), 50.0);
+      worst = std::max(worst, 1.0 - d.norm());
+    }
+  EXPECT_GT(worst, 0.5); // the start really is heavily overlapped
+  expect_stable(scene, 20000, "heavy overlaps");
+}
+
+TEST(HardCases, FastWaveFromRestStopsWithTheSphereThatLeft) {
+  // At ε̇ = 0.365 the paper's l = 0.3 wall lets a sphere through (docs/paper-notes.md §8): the run
+  // must stop with the step, the sphere and what happened, keep its outputs and exit non-zero.
+  const fs::path dir = fresh_dir("escape");
+  std::string output;
+  EXPECT_EQ(run_cli("run " + paper() + " --out " + dir.string() + " --set control.strain_rate=0.365", &output), 3);
+  EXPECT_NE(output.find("left the tube"), std::string::npos) << output;
+  const RunFileContents c = read_run_file((dir / "run.h5").string());
+  ASSERT_FALSE(c.log.empty());
+  EXPECT_EQ(c.log.back().kind, "error");
+  EXPECT_NE(c.log.back().message.find("sphere"), std::string::npos);
+  EXPECT_GT(c.t.size(), 2u); // the time series up to the stop is kept
+  fs::remove_all(dir);
+}
+
+TEST(Guards, NonFiniteStateStopsAtOnce) {
+  Scene scene = perigran::testing::straight_tube(2);
+  ParticleState s(2);
+  s.position.col(0) << 0, 0, 10;
+  s.position.col(1) << 0, 0, 20;
+  s.velocity(2, 1) = std::nan("");
+  Simulation sim(scene, s);
+  const GuardTrip trip = sim.run(10);
+  ASSERT_TRUE(trip);
+  EXPECT_EQ(trip.step, 1);
+  EXPECT_EQ(trip.particle, 1);
+  EXPECT_NE(trip.what.find("non-finite"), std::string::npos);
+}
+
+TEST(Guards, OverlapBeyondTheLimitStops) {
+  Scene scene = perigran::testing::straight_tube(2, {"guards.max_overlap=0.3"});
+  ParticleState s(2);
+  s.position.col(0) << 0, 0, 10;
+  s.position.col(1) << 0, 0, 10.5; // ξ = 0.5
+  Simulation sim(scene, s);
+  const GuardTrip trip = sim.run(10);
+  ASSERT_TRUE(trip);
+  EXPECT_NE(trip.what.find("exceeds guards.max_overlap = 0.3"), std::string::npos) << trip.what;
+}
+
+TEST(Checkpoints, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
+  for (const std::string extra : {"", " --set run.integrator=velocity_verlet --set effects.friction=true"}) {
+    const fs::path a = fresh_dir("whole"), b = fresh_dir("parts");
+    const std::string common = " --set run.steps=3000 --set output.frame_every=500 --set output.checkpoint_every=1000" + extra;
+    ASSERT_EQ(run_cli("run " + paper() + " --out " + a.string() + common), 0);
+    ASSERT_EQ(run_cli("run " + paper() + " --out " + b.string() + common + " --halt-after 1500"), 0);
+    EXPECT_LT(read_run_file((b / "run.h5").string()).step.back(), 3000);
+    ASSERT_EQ(run_cli("run --resume " + b.string()), 0);
+    const RunFileContents x = read_run_file((a / "run.h5").string()), y = read_run_file((b / "run.h5").string());
+    EXPECT_EQ(x.t, y.t) << extra;
+    EXPECT_EQ(x.J, y.J) << extra; // bitwise: operator== on doubles
+    EXPECT_EQ(x.kinetic_energy, y.kinetic_energy) << extra;
+    EXPECT_EQ(x.max_overlap, y.max_overlap) << extra;
+    EXPECT_EQ(x.contacts, y.contacts) << extra;
+    ASSERT_EQ(x.crossings.size(), y.crossings.size());
+    for (std::size_t i = 0; i < x.crossings.size(); ++i) {
+      EXPECT_EQ(x.crossings[i].t, y.crossings[i].t);
+      EXPECT_EQ(x.crossings[i].particle, y.crossings[i].particle);
+    }
+    const Checkpoint cx = read_checkpoint((a / "checkpoint.h5").string());
+    const Checkpoint cy = read_checkpoint((b / "checkpoint.h5").string());
+    EXPECT_EQ(cx.state.step, 3000);
+    EXPECT_EQ(cx.state.position, cy.state.position);
+    EXPECT_EQ(cx.state.velocity, cy.state.velocity);
+    std::ifstream fa(a / "frames/particles_0000003000.vtp", std::ios::binary), fb(b / "frames/particles_0000003000.vtp", std::ios::binary);
+    const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}), bytes_b((std::istreambuf_iterator<char>(fb)), {});
+    EXPECT_FALSE(bytes_a.empty());
+    EXPECT_EQ(bytes_a, bytes_b);
+    fs::remove_all(a);
+    fs::remove_all(b);
+  }
+}
+
+TEST(Checkpoints, SigtermWritesACheckpointAndExitsCleanly) {
+  const fs::path dir = fresh_dir("sigterm");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string out = dir.string();
+    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", paper().c_str(), "--out", out.c_str(), "--set",
+          "run.steps=100000000", "--set", "output.frame_every=0", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 100 && !fs::exists(dir / "checkpoint.h5"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  kill(child, SIGTERM);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  const Checkpoint c = read_checkpoint((dir / "checkpoint.h5").string());
+  const RunFileContents r = read_run_file((dir / "run.h5").string());
+  EXPECT_GT(c.state.step, 0);
+  EXPECT_EQ(r.step.back() <= c.state.step, true);
+  EXPECT_NE(r.log.back().message.find("SIGTERM"), std::string::npos);
+  EXPECT_EQ(run_cli("run --resume " + dir.string() + " --halt-after 200"), 0); // and it continues
+  fs::remove_all(dir);
+}
+
+TEST(Checkpoints, DamagedCheckpointIsReportedAndNothingIsOverwritten) {
+  const fs::path dir = fresh_dir("damaged");
+  ASSERT_EQ(run_cli("run " + paper() + " --out " + dir.string() + " --set run.steps=600 --set output.checkpoint_every=300 --halt-after 300"), 0);
+  fs::resize_file(dir / "checkpoint.h5", fs::file_size(dir / "checkpoint.h5") / 3);
+  const auto run_bytes = fs::file_size(dir / "run.h5");
+  const auto run_time = fs::last_write_time(dir / "run.h5");
+  std::string output;
+  EXPECT_EQ(run_cli("run --resume " + dir.string(), &output), 2);
+  EXPECT_NE(output.find("checkpoint"), std::string::npos) << output;
+  EXPECT_EQ(fs::file_size(dir / "run.h5"), run_bytes);
+  EXPECT_EQ(fs::last_write_time(dir / "run.h5"), run_time);
+  // A fresh run into it is refused too, pointing at --resume.
+  EXPECT_EQ(run_cli("run " + paper() + " --out " + dir.string(), &output), 2);
+  EXPECT_NE(output.find("--resume"), std::string::npos) << output;
+  EXPECT_EQ(run_cli("run --resume " + dir.string() + " --set control.w=2.5", &output), 2);
+  fs::remove_all(dir);
+}
