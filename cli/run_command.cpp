@@ -13,6 +13,7 @@
 #include "io/vtk_frames.h"
 #include "observe/section_crossings.h"
 #include "observe/timeseries.h"
+#include "run/preflight.h"
 #include "run/simulation.h"
 #include "run_options.h"
 #include "sim/version.h"
@@ -118,12 +119,11 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, s
                            to_string(scene.run.integrator) + ")");
       sim_holder = std::make_unique<Simulation>(scene);
       for (const auto& note : sim_holder->setup_notes()) file_holder->log(0, 0, "setup", note);
-      if (scene.run.integrator == Integrator::ExplicitEuler)
-        file_holder->log(0, 0, "warning",
-                         "explicit Euler is super-elastic for this contact at this time step (restitution > 1)");
-      if (scene.run.dt > 0.5 * scene.derived.dt_stable)
-        file_holder->log(0, 0, "warning",
-                         "dt is more than half the stability bound " + std::to_string(scene.derived.dt_stable));
+      const Preflight checks = preflight(scene);
+      for (const auto& warning : checks.warnings) {
+        file_holder->log(0, 0, "warning", warning);
+        if (terminal) std::cerr << "perigran: warning: " << warning << "\n";
+      }
     }
     RunFile& file = *file_holder;
     Simulation& sim = *sim_holder;

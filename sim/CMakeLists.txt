@@ -4,6 +4,7 @@ add_library(perigran_sim
   neighbor/cell_list.cpp
   setup/placement.cpp
   run/simulation.cpp
+  run/preflight.cpp
   io/run_file.cpp
   io/vtk_frames.cpp
   io/checkpoint.cpp

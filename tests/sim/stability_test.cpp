@@ -14,6 +14,7 @@
 #include "io/checkpoint.h"
 #include "io/run_file.h"
 #include "observe/diagnostics.h"
+#include "run/preflight.h"
 #include "run/simulation.h"
 #include "test_scenes.h"
 
@@ -196,4 +197,18 @@ TEST(Checkpoints, DamagedCheckpointIsReportedAndNothingIsOverwritten) {
   EXPECT_NE(output.find("--resume"), std::string::npos) << output;
   EXPECT_EQ(run_cli("run --resume " + dir.string() + " --set control.w=2.5", &output), 2);
   fs::remove_all(dir);
+}
+
+TEST(Preflight, FlagsExplicitEulerAndAStepNearTheBound) {
+  const Preflight fine = preflight(paper_scene());
+  EXPECT_TRUE(fine.warnings.empty());
+  EXPECT_NEAR(fine.restitution, 0.9879, 1.1e-3);
+  const Preflight euler = preflight(paper_scene({"run.integrator=explicit_euler"}));
+  ASSERT_EQ(euler.warnings.size(), 1u);
+  EXPECT_GT(euler.restitution, 1.05);
+  EXPECT_NE(euler.warnings[0].find("super-elastic"), std::string::npos);
+  const Scene scene = paper_scene();
+  const Preflight near = preflight(paper_scene({"run.dt=" + std::to_string(0.8 * scene.derived.dt_stable)}));
+  ASSERT_FALSE(near.warnings.empty());
+  EXPECT_NE(near.warnings[0].find("stability bound"), std::string::npos);
 }
