@@ -193,7 +193,7 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, s
       return halted ? 0 : 128 + static_cast<int>(g_signal);
     }
     file.log(s.time, s.step, "end",
-             "finished " + std::to_string(s.step) + " steps in " + std::to_string(elapsed) + " s");
+             "finished " + std::to_string(s.step) + " steps"); // no wall-clock time: same run, same bytes
     file.close();
     if (terminal) {
       std::fprintf(stderr, "\r%100s\r", "");

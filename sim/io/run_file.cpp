@@ -32,6 +32,7 @@ hid_t create_series(hid_t group, const char* name, hid_t type, hsize_t chunk = k
   const hid_t space = H5Screate_simple(1, dims, max_dims);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 1, chunk_dims);
+  H5Pset_obj_track_times(dcpl, 0); // no creation times: same run, same bytes
   const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl);
   H5Sclose(space);
@@ -49,6 +50,15 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
   H5Sclose(mem_space);
   H5Sclose(file_space);
   check(status, "writing rows");
+}
+
+// Groups without time stamps, so that the same run writes the same bytes.
+hid_t create_group(hid_t parent, const char* name) {
+  const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
+  H5Pset_obj_track_times(gcpl, 0);
+  const hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
+  return checked(g, std::string("creating group ") + name);
 }
 
 hid_t fixed_string(std::size_t size) {
@@ -97,7 +107,7 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
 
-  const hid_t scene_group = checked(H5Gcreate2(file_, "scene", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/scene");
+  const hid_t scene_group = create_group(file_, "scene");
   for (const auto& [key, value] : scene.resolved()) write_attribute(scene_group, key, value);
   const auto& D = scene.derived;
   const std::pair<const char*, std::string> derived[] = {
@@ -125,7 +135,7 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
   for (const auto& [key, value] : derived) write_attribute(scene_group, key, value);
   H5Gclose(scene_group);
 
-  const hid_t ts = checked(H5Gcreate2(file_, "timeseries", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/timeseries");
+  const hid_t ts = create_group(file_, "timeseries");
   t_ = create_series(ts, "t", H5T_NATIVE_DOUBLE);
   step_ = create_series(ts, "step", H5T_NATIVE_INT64);
   J_ = create_series(ts, "J", H5T_NATIVE_DOUBLE);
@@ -137,8 +147,13 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
 
   make_types();
 
-  const hid_t events = checked(H5Gcreate2(file_, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "/events");
-  crossings_ds_ = create_series(events, "crossings", crossing_type_, 1024);
+  const hid_t events = create_group(file_, "events");
+  // On disk the compound is packed (17 bytes a row): the struct's padding never reaches the file,
+  // so the same run writes the same bytes.
+  const hid_t packed = H5Tcopy(crossing_type_);
+  H5Tpack(packed);
+  crossings_ds_ = create_series(events, "crossings", packed, 1024);
+  H5Tclose(packed);
   log_ds_ = create_series(events, "log", log_type_, 64);
   H5Gclose(events);
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);

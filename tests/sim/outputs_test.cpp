@@ -183,3 +183,21 @@ TEST(Outputs, RunKilledWithSigkillLeavesAReadableFile) {
   EXPECT_NE(c.log.back().kind, "end");
   fs::remove_all(dir);
 }
+
+TEST(Outputs, SameSeedSameSceneSameBytes) {
+  const fs::path a = fresh_dir("bytes-a"), b = fresh_dir("bytes-b");
+  const std::string common = " --set run.steps=400 --set output.frame_every=200 --set run.seed=5";
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + a.string() + common), 0);
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + b.string() + common), 0);
+  auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  for (const char* file : {"run.h5", "particles.pvd", "frames/particles_0000000400.vtp", "frames/wall_0000000400.vtp"}) {
+    const std::string x = bytes(a / file), y = bytes(b / file);
+    EXPECT_FALSE(x.empty()) << file;
+    EXPECT_TRUE(x == y) << file << " differs between two identical runs";
+  }
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
