@@ -72,6 +72,56 @@ private:
   std::string message_;
 };
 
+// VTK 9.1's XML reader is not safe on malformed headers: a <DataArray> whose type it does not
+// know makes vtkXMLReader::ReadXMLInformation dereference a null array (a crash, found by
+// tests/fuzz). So the start tags of the XML part (everything before <AppendedData>, whose raw
+// bytes may hold anything) are checked here first: every DataArray must have one of the numeric
+// types perigran writes or VTK reads safely, a known format, and sane counts.
+void check_data_array_tags(const fs::path& vtp) {
+  std::ifstream in(vtp, std::ios::binary);
+  if (!in) throw InputError("cannot open frame file " + vtp.string());
+  std::string xml;
+  std::string chunk(1 << 16, '\0');
+  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
+    xml.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    const std::size_t appended = xml.find("<AppendedData");
+    if (appended != std::string::npos) {
+      xml.resize(appended);
+      break;
+    }
+  }
+  static const char* const kTypes[] = {"Int8",   "UInt8",  "Int16", "UInt16",  "Int32",
+                                       "UInt32", "Int64",  "UInt64", "Float32", "Float64"};
+  static const char* const kFormats[] = {"ascii", "binary", "appended"};
+  auto count_ok = [](const std::optional<std::string>& value, long long lo, long long hi) {
+    if (!value) return true;
+    try {
+      std::size_t used = 0;
+      const long long v = std::stoll(*value, &used);
+      return used == value->size() && v >= lo && v <= hi;
+    } catch (const std::exception&) {
+      return false;
+    }
+  };
+  std::size_t pos = 0;
+  while ((pos = xml.find("<DataArray", pos)) != std::string::npos) {
+    const std::size_t end = xml.find('>', pos);
+    if (end == std::string::npos) throw InputError(vtp.string() + ": unterminated <DataArray> element");
+    const std::string tag = xml.substr(pos, end - pos);
+    const auto type = tag_attribute(tag, "type");
+    if (!type || std::find(std::begin(kTypes), std::end(kTypes), *type) == std::end(kTypes))
+      throw InputError(vtp.string() + ": <DataArray> of type \"" + type.value_or("") +
+                       "\" (expected a numeric type such as Float64 or Int64)");
+    const auto format = tag_attribute(tag, "format");
+    if (format && std::find(std::begin(kFormats), std::end(kFormats), *format) == std::end(kFormats))
+      throw InputError(vtp.string() + ": <DataArray> with format \"" + *format + "\"");
+    if (!count_ok(tag_attribute(tag, "NumberOfComponents"), 1, 64) ||
+        !count_ok(tag_attribute(tag, "NumberOfTuples"), 0, 1LL << 40))
+      throw InputError(vtp.string() + ": <DataArray> with an impossible NumberOfComponents or NumberOfTuples");
+    pos = end;
+  }
+}
+
 double field_scalar(vtkFieldData* fields, const char* name, bool* found = nullptr) {
   vtkDataArray* array = fields ? vtkDataArray::SafeDownCast(fields->GetAbstractArray(name)) : nullptr;
   if (found) *found = array && array->GetNumberOfTuples() > 0;
@@ -144,6 +194,7 @@ std::vector<FrameFiles> list_run_frames(const fs::path& run_dir) {
 
 SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out) {
   if (!fs::is_regular_file(vtp)) throw InputError("missing frame file " + vtp.string());
+  check_data_array_tags(vtp);
   vtkNew<vtkXMLPolyDataReader> reader;
   ErrorCollector errors(reader);
   reader->SetFileName(vtp.c_str());

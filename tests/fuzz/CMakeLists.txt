@@ -1,0 +1,21 @@
+# The committed corpus replayed through the ordinary build (no clang needed).
+add_executable(fuzz_corpus_tests corpus_test.cpp)
+target_link_libraries(fuzz_corpus_tests PRIVATE perigran_sim GTest::gtest_main)
+target_compile_definitions(fuzz_corpus_tests PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(PERIGRAN_RENDER)
+  target_link_libraries(fuzz_corpus_tests PRIVATE perigran_render)
+  target_compile_definitions(fuzz_corpus_tests PRIVATE PERIGRAN_HAVE_RENDER)
+endif()
+gtest_discover_tests(fuzz_corpus_tests DISCOVERY_TIMEOUT 60)
+
+# A short fuzz run of the scene parser and the frame reader in the test suite: the harnesses are
+# built with clang into <build>-fuzz (build/ -> build-fuzz/), then each runs for 25 s over the
+# committed corpus. Without clang the build test fails with a banner (run_fuzzers.sh).
+set(PERIGRAN_FUZZ_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzers.sh)
+set(PERIGRAN_FUZZ_BUILD ${CMAKE_BINARY_DIR}-fuzz)
+add_test(NAME fuzz.build COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --build-only)
+add_test(NAME fuzz.scene_parser COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only scene --seconds 25)
+add_test(NAME fuzz.frame_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only frame --seconds 25)
+set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP perigran_fuzzers TIMEOUT 900 LABELS fuzz)
+set_tests_properties(fuzz.scene_parser fuzz.frame_reader PROPERTIES
+  FIXTURES_REQUIRED perigran_fuzzers TIMEOUT 300 LABELS fuzz)
