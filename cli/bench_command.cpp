@@ -55,7 +55,7 @@ int bench(const BenchArgs& args) {
 
   // Outputs on, in three layers, so that the cost of each shows.
   const fs::path dir = fs::temp_directory_path() / ("perigran-bench-" + std::to_string(::getpid()));
-  auto measure = [&](bool particle_frames, bool wall_frames) {
+  auto measure = [&](bool particle_frames, bool wall_frames, bool thread) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     double rate = 0;
@@ -69,6 +69,7 @@ int bench(const BenchArgs& args) {
       if (particle_frames) {
         Scene with_frames = scene;
         with_frames.output.wall_frames = wall_frames;
+        with_frames.output.frame_thread = thread;
         sim.attach(std::make_shared<FrameWriter>(dir.string(), with_frames), {args.frame_every});
       }
       const auto t0 = std::chrono::steady_clock::now();
@@ -80,15 +81,18 @@ int bench(const BenchArgs& args) {
     std::uintmax_t bytes = 0;
     for (const auto& e : fs::recursive_directory_iterator(dir))
       if (e.is_regular_file()) bytes += e.file_size();
-    std::printf("%-44s %10.0f steps/s  %5.1f%% slower  %6.1f MB written\n",
-                particle_frames ? (wall_frames ? "+ particle and wall frames" : "+ particle frames")
-                                : "time series every step + crossings",
-                rate, 100.0 * (1 - rate / bare_rate), bytes / 1e6);
+    const std::string what = !particle_frames ? "time series every step + crossings"
+                             : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
+                                   (thread ? " (writer thread)" : " (in the step loop)");
+    std::printf("%-50s %10.0f steps/s  %5.1f%% slower  %6.1f MB written\n", what.c_str(), rate,
+                100.0 * (1 - rate / bare_rate), bytes / 1e6);
   };
   std::printf("outputs on (frames every %lld steps):\n", static_cast<long long>(args.frame_every));
-  measure(false, false);
-  measure(true, false);
-  measure(true, true);
+  measure(false, false, false);
+  measure(true, false, false);
+  measure(true, true, false);
+  measure(true, false, true);
+  measure(true, true, true);
   fs::remove_all(dir);
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);

@@ -169,25 +169,77 @@ void FrameSeries::write_collection() const {
 }
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
-    : particles_(directory, "particles") {
+    : radius_(0.5 * scene.particles.diameter), particles_(directory, "particles"), lattice_(scene),
+      threaded_(scene.output.frame_thread) {
   if (scene.output.wall_frames) wall_ = std::make_unique<FrameSeries>(directory, "wall");
+  if (threaded_) worker_ = std::thread([this] { work(); });
+}
+
+FrameWriter::~FrameWriter() {
+  if (!threaded_) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stopping_ = true;
+  }
+  changed_.notify_all();
+  worker_.join(); // writes what is still queued first
+}
+
+void FrameWriter::write(const Frame& f) {
+  particles_.write(f.step, f.time, f.J_over_Jtilde, f.position, f.velocity, radius_,
+                   f.diameter.size() ? &f.diameter : nullptr);
+  if (wall_) {
+    lattice_.update(f.time);
+    lattice_.fill(wall_position_, wall_velocity_);
+    wall_->write(f.step, f.time, f.J_over_Jtilde, wall_position_, wall_velocity_, radius_);
+  }
+}
+
+void FrameWriter::work() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    changed_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+    if (queue_.empty()) return; // stopping, nothing left
+    Frame frame = std::move(queue_.front());
+    queue_.pop_front();
+    busy_ = true;
+    lock.unlock();
+    try {
+      if (!failure_) write(frame);
+    } catch (...) {
+      failure_ = std::current_exception();
+    }
+    lock.lock();
+    busy_ = false;
+    changed_.notify_all();
+  }
+}
+
+void FrameWriter::drain() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return queue_.empty() && !busy_; });
+  if (failure_) std::rethrow_exception(failure_);
 }
 
 void FrameWriter::observe(const Snapshot& snap) {
   const double Jn = snap.scene.derived.J_tilde > 0
                         ? flux(snap.scene, snap.state) / snap.scene.derived.J_tilde
                         : 0.0;
-  const double radius = 0.5 * snap.scene.particles.diameter;
   const bool poly = snap.scene.particles.distribution == SizeDistribution::Uniform;
-  particles_.write(snap.state.step, snap.state.time, Jn, snap.state.position, snap.state.velocity,
-                   radius, poly ? &snap.state.diameter : nullptr);
-  if (wall_) {
-    snap.wall.fill(wall_position_, wall_velocity_);
-    wall_->write(snap.state.step, snap.state.time, Jn, wall_position_, wall_velocity_, radius);
-  }
+  Frame frame{snap.state.step, snap.state.time, Jn, snap.state.position, snap.state.velocity,
+              poly ? snap.state.diameter : Eigen::VectorXd()};
+  if (!threaded_) return write(frame);
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (failure_) std::rethrow_exception(failure_);
+  // At most 16 frames wait: memory stays bounded when the disk is slower than the run.
+  changed_.wait(lock, [this] { return queue_.size() < 16; });
+  queue_.push_back(std::move(frame));
+  lock.unlock();
+  changed_.notify_all();
 }
 
 void FrameWriter::flush() {
+  if (threaded_) drain();
   particles_.write_collection();
   if (wall_) wall_->write_collection();
 }

@@ -6,12 +6,18 @@
 // field data TIME, step, J_over_Jtilde. Mobile spheres are Float64; the wall is Float32.
 #pragma once
 #include <Eigen/Core>
+#include <condition_variable>
 #include <cstdint>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "run/observer.h"
+#include "wall/wall_lattice.h"
 
 namespace perigran {
 
@@ -39,20 +45,45 @@ private:
   Entries entries_;
 };
 
-// Writes a particles frame (and a wall frame if the scene asks) each time it observes.
+// Writes a particles frame (and a wall frame if the scene asks) each time it observes. With
+// output.frame_thread (the default) the VTK work runs on a writer thread: observe() copies the
+// spheres' columns (a few kB) into a bounded queue and returns, so a second core absorbs VTK's
+// per-file overhead; flush() waits until every queued frame is on disk, so checkpoints and the
+// .pvd collections only ever name complete files. Errors on the writer thread surface at the next
+// observe() or flush().
 class FrameWriter : public Observer {
 public:
   FrameWriter(const std::string& directory, const Scene& scene);
+  ~FrameWriter() override;
   void observe(const Snapshot& snapshot) override;
   void flush() override;
-  bool reads_wall() const override { return static_cast<bool>(wall_); }
+  bool reads_wall() const override { return false; } // the writer rebuilds the wall from t
   FrameSeries& particles() { return particles_; }
   FrameSeries* wall() { return wall_.get(); }
 
 private:
+  struct Frame {
+    std::int64_t step;
+    double time, J_over_Jtilde;
+    Eigen::Matrix3Xd position, velocity;
+    Eigen::VectorXd diameter; // empty for monodisperse spheres
+  };
+  void write(const Frame& frame);
+  void drain();
+  void work();
+
+  double radius_;
   FrameSeries particles_;
   std::unique_ptr<FrameSeries> wall_;
+  WallLattice lattice_; // the writer's own copy: the wall at any t follows from the scene
   Eigen::Matrix3Xf wall_position_, wall_velocity_;
+  bool threaded_;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<Frame> queue_;
+  bool busy_ = false, stopping_ = false;
+  std::exception_ptr failure_;
+  std::thread worker_;
 };
 
 } // namespace perigran

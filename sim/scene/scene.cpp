@@ -203,6 +203,11 @@ const std::vector<KeyBinding>& bindings() {
                    s.output.wall_frames = as_bool("output.wall_frames", n);
                  },
                  [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
+    b.push_back({"output.frame_thread",
+                 [](Scene& s, const toml::node& n) {
+                   s.output.frame_thread = as_bool("output.frame_thread", n);
+                 },
+                 [](const Scene& s) { return std::string(s.output.frame_thread ? "true" : "false"); }});
     b.push_back(
         real("output.flush_seconds", [](Scene& s) -> double& { return s.output.flush_seconds; }));
     b.push_back(integer("output.checkpoint_every",

@@ -94,6 +94,7 @@ struct OutputParams {
   std::int64_t timeseries_every = 10; // steps between time-series rows (0: none)
   std::int64_t frame_every = 0;       // steps between VTK frames (0: no frames)
   bool wall_frames = true;            // write wall.pvd beside particles.pvd
+  bool frame_thread = true;           // write VTK frames on a writer thread (off: in the step loop)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)
   double flush_seconds = 2.0;         // wall-clock interval between flushes of run.h5
   double section_z = 0.0;             // z' of the section whose crossings are logged
