@@ -121,7 +121,9 @@ void write_markdown(const std::filesystem::path& file, const StudyResult& study,
       << "- **pen.**: samples (every " << p.penetration_check_every
       << " steps) × spheres whose centre is beyond the wall spheres' centres (more than d/2 beyond the "
          "wall's inner surface); **esc.**: spheres a further diameter out.\n"
-      << "- **s/T**: wall-clock seconds of stepping per unit of simulated time (one core, no outputs).\n\n";
+      << "- **s/T**: wall-clock seconds of stepping per unit of simulated time (one core, no outputs); "
+         "load average " << number(study.load_at_start, 2) << " at the start, " << number(study.load_at_end, 2)
+      << " at the end, on " << study.cores << " cores.\n\n";
   out << "| integrator | wall | dt | e | Δe | \\|Δe\\|max | drift (1/time) | ΔE/E | collisions | J_st/J̃ | ΔJ_st | pen. | "
          "esc. | s/T |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -202,19 +204,24 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
     pllab("", panel.y_label, panel.title);
     plmtex("b", 3.2, 0.5, 0.5, "wall-clock ms per unit of simulated time");
     if (k == 2) {
-      // The statistical resolution of ΔJ_st: twice the median combined standard error. Below
-      // this line a deviation is noise of the chaotic flow, not an error of the integrator.
-      std::vector<double> errors;
-      for (const AccuracyRow& r : study.rows)
-        if (r.jst_deviation_error > 0 && std::isfinite(r.jst_deviation_error)) errors.push_back(r.jst_deviation_error);
-      if (!errors.empty()) {
+      // The statistical resolution of ΔJ_st, per wall model: twice the median combined standard
+      // error. Below its line a deviation is noise of the chaotic flow, not an integrator's error.
+      for (std::size_t w = 0; w < walls.size(); ++w) {
+        std::vector<double> errors;
+        for (const AccuracyRow& r : study.rows)
+          if (r.wall == walls[w] && r.jst_deviation_error > 0 && std::isfinite(r.jst_deviation_error))
+            errors.push_back(r.jst_deviation_error);
+        if (errors.empty()) continue;
         std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
         const double level = std::log10(2 * errors[errors.size() / 2]);
         const double xs[2] = {x_min - x_pad, x_max + x_pad}, ys[2] = {level, level};
         plcol0(5);
-        pllsty(3);
+        pllsty(w == 0 ? 1 : 2);
         plline(2, xs, ys);
-        plptex(x_min - 0.7 * x_pad, level + 0.04 * (y_max - y_min + 2 * y_pad), 0, 0, 0, "2σ statistical (not resolved below)");
+        const std::string label = "2σ noise, " + walls[w];
+        plschr(0, 0.6);
+        plptex(x_min - 0.9 * x_pad, level + 0.015 * (y_max - y_min + 2 * y_pad), 0, 0, 0.0, label.c_str());
+        plschr(0, 0.75);
         pllsty(1);
       }
     }

@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <thread>
 #include <map>
 #include <memory>
 #include <set>
@@ -130,7 +132,7 @@ StudyPlan StudyPlan::quick() {
   p.restitution_phases = 12;
   p.energy_time = 1000;
   p.flow_time = 1096; // 20000 steps at dt
-  p.flow_seeds = 3;
+  p.flow_seeds = 4;
   return p;
 }
 
@@ -375,6 +377,9 @@ StudyResult run_study(const BaseScene& base, const StudyPlan& plan,
   StudyResult study;
   study.plan = plan;
   const auto start_time = std::chrono::steady_clock::now();
+  double load = 0;
+  if (getloadavg(&load, 1) == 1) study.load_at_start = load;
+  study.cores = std::thread::hardware_concurrency();
   const double smallest = *std::min_element(plan.dt_factors.begin(), plan.dt_factors.end());
   for (const std::string& wall : plan.walls) {
     // A wall model the engine does not know is skipped with a note (the scene loader says why).
@@ -440,6 +445,7 @@ StudyResult run_study(const BaseScene& base, const StudyPlan& plan,
     }
   }
   study.total_seconds = seconds_since(start_time);
+  if (getloadavg(&load, 1) == 1) study.load_at_end = load;
   return study;
 }
 

@@ -138,6 +138,10 @@ struct StudyResult {
   std::vector<AccuracyRow> rows;
   std::vector<std::string> notes; // skipped wall models, stopped runs, the reference chosen
   double total_seconds = 0;
+  // 1-minute load averages at the start and the end: the costs are wall-clock times on a
+  // machine that may be shared, so the table says how busy it was.
+  double load_at_start = kNaN, load_at_end = kNaN;
+  unsigned cores = 0;
 };
 
 // Runs the whole plan. log(line) receives progress lines.
