@@ -88,7 +88,7 @@ void add_accuracy_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<AccuracyArgs>();
   auto* cmd = app.add_subcommand(
       "accuracy", "Measure what accuracy costs: errors and wall-clock cost per integrator, wall model and time step");
-  cmd->add_flag("--quick", args->quick, "dt/2, dt and 2dt with shorter runs (a few minutes)");
+  cmd->add_flag("--quick", args->quick, "dt/2, dt and 2dt with shorter runs (about a minute)");
   cmd->add_flag("--tiny", args->tiny, "Very short runs, for the test suite")->group("");
   cmd->add_option("--out", args->out, "Folder for accuracy.md, accuracy.csv and accuracy.png (default: .)");
   cmd->add_option("--scene", args->scene_path, "Scene file to start from (default: the paper's scene)");

@@ -155,8 +155,7 @@ Scene BaseScene::load(const std::vector<std::string>& extra) const {
 
 std::vector<std::string> case_overrides(Integrator integrator, double dt, const std::string& wall) {
   std::vector<std::string> o = {std::string("run.integrator=") + to_string(integrator), "run.dt=" + exact(dt),
-                                "output.timeseries_every=0", "output.frame_every=0"};
-  if (wall != "lattice") o.push_back("effects.wall=" + wall);
+                                "output.timeseries_every=0", "output.frame_every=0", "effects.wall=" + wall};
   return o;
 }
 

@@ -113,8 +113,8 @@ struct BaseScene {
   Scene load(const std::vector<std::string>& extra) const;
 };
 
-// Overrides that select an integrator, a time step and a wall model. The lattice is the
-// default wall, so "lattice" adds no key (and works with engines that lack effects.wall).
+// Overrides that select an integrator, a time step and a wall model (always set, so that a
+// --scene that chose the other wall model does not leak into the lattice rows).
 std::vector<std::string> case_overrides(Integrator integrator, double dt, const std::string& wall);
 
 RestitutionResult measure_restitution(const BaseScene& base, Integrator integrator, double dt,

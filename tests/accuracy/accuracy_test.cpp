@@ -99,6 +99,17 @@ TEST(AccuracyStudy, FlowOfThePapersSceneStartsFromRestAndStaysInTheTube) {
   EXPECT_GT(r.seconds_per_time_unit, 0);
 }
 
+TEST(AccuracyStudy, EachCaseSetsItsWallModelWhateverTheBaseSceneSays) {
+  BaseScene smooth_base;
+  smooth_base.toml = "[effects]\nwall = \"smooth\"\n";
+  EXPECT_EQ(smooth_base.load(case_overrides(Integrator::VelocityVerlet, kPaperDt, "lattice")).effects.wall,
+            WallModel::Lattice);
+  const Scene s = kPaper.load(case_overrides(Integrator::ExplicitEuler, 2 * kPaperDt, "smooth"));
+  EXPECT_EQ(s.effects.wall, WallModel::Smooth);
+  EXPECT_EQ(s.run.integrator, Integrator::ExplicitEuler);
+  EXPECT_EQ(s.run.dt, 2 * kPaperDt);
+}
+
 TEST(AccuracyStudy, UnknownWallModelIsSkippedWithANote) {
   StudyPlan plan = StudyPlan::tiny();
   plan.walls = {"no_such_wall"};
