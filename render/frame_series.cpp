@@ -18,7 +18,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <string>
@@ -77,19 +79,82 @@ private:
 // tests/fuzz). So the start tags of the XML part (everything before <AppendedData>, whose raw
 // bytes may hold anything) are checked here first: every DataArray must have one of the numeric
 // types perigran writes or VTK reads safely, a known format, and sane counts.
+// The block header of an appended array: its byte count (raw), or for compressed data the number
+// of blocks, the block size and the compressed sizes. VTK 9.1 allocates what a header claims before
+// it reads anything, so a corrupted header (2⁵¹ bytes, found by tests/fuzz) must be caught here.
+void check_appended_header(const fs::path& vtp, const std::string& file, std::size_t data_start,
+                           std::size_t offset, std::size_t header_size, bool compressed, bool base64) {
+  auto fail = [&](const std::string& what) {
+    throw InputError(vtp.string() + ": appended data at offset " + std::to_string(offset) + " " + what);
+  };
+  const std::size_t words = compressed ? 3 : 1;
+  std::string header;
+  const std::size_t at = data_start + offset;
+  if (base64) {
+    // Base64 of the header's first `words` integers (VTK encodes the header on its own).
+    const std::size_t chars = 4 * ((words * header_size + 2) / 3);
+    if (at > file.size() || file.size() - at < chars) fail("runs past the end of the file");
+    static const std::string alphabet =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    unsigned bits = 0;
+    int count = 0;
+    for (std::size_t i = 0; i < chars; ++i) {
+      const char c = file[at + i];
+      if (c == '=') break;
+      const auto v = alphabet.find(c);
+      if (v == std::string::npos) fail("is not base64");
+      bits = (bits << 6) | static_cast<unsigned>(v);
+      count += 6;
+      if (count >= 8) {
+        count -= 8;
+        header.push_back(static_cast<char>((bits >> count) & 0xff));
+      }
+    }
+  } else {
+    if (at > file.size() || file.size() - at < words * header_size) fail("runs past the end of the file");
+    header = file.substr(at, words * header_size);
+  }
+  if (header.size() < words * header_size) fail("has a short header");
+  auto word = [&](std::size_t k) {
+    std::uint64_t v = 0;
+    for (std::size_t b = 0; b < header_size; ++b)
+      v |= static_cast<std::uint64_t>(static_cast<unsigned char>(header[k * header_size + b])) << (8 * b);
+    return v;
+  };
+  const std::uint64_t limit = base64 || compressed ? (std::uint64_t{1} << 30) : file.size();
+  if (!compressed) {
+    if (word(0) > limit) fail("claims " + std::to_string(word(0)) + " bytes, more than the file holds");
+  } else {
+    const std::uint64_t blocks = word(0), block_size = word(1);
+    if (blocks > file.size() || (blocks > 0 && block_size > limit / blocks))
+      fail("claims " + std::to_string(blocks) + " blocks of " + std::to_string(block_size) + " bytes");
+  }
+}
+
 void check_data_array_tags(const fs::path& vtp) {
   std::ifstream in(vtp, std::ios::binary);
   if (!in) throw InputError("cannot open frame file " + vtp.string());
-  std::string xml;
-  std::string chunk(1 << 16, '\0');
-  while (in.read(chunk.data(), static_cast<std::streamsize>(chunk.size())) || in.gcount() > 0) {
-    xml.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-    const std::size_t appended = xml.find("<AppendedData");
-    if (appended != std::string::npos) {
-      xml.resize(appended);
-      break;
-    }
+  const std::string file((std::istreambuf_iterator<char>(in)), {});
+  std::string xml = file;
+  const std::size_t appended_tag = file.find("<AppendedData");
+  if (appended_tag != std::string::npos) xml.resize(appended_tag);
+  // Where the appended bytes begin (after the '_' that follows <AppendedData ...>), and how they are
+  // laid out, from the <VTKFile> and <AppendedData> tags.
+  std::size_t data_start = std::string::npos;
+  bool base64 = false;
+  if (appended_tag != std::string::npos) {
+    const std::size_t close = file.find('>', appended_tag);
+    const std::size_t underscore = close == std::string::npos ? close : file.find('_', close);
+    if (underscore == std::string::npos) throw InputError(vtp.string() + ": <AppendedData> without its '_' marker");
+    data_start = underscore + 1;
+    base64 = tag_attribute(file.substr(appended_tag, close - appended_tag), "encoding").value_or("base64") != "raw";
   }
+  const std::size_t root_end = xml.find('>', xml.find("<VTKFile"));
+  const std::string root = root_end == std::string::npos ? std::string() : xml.substr(0, root_end);
+  const std::size_t header_size = tag_attribute(root, "header_type").value_or("UInt32") == "UInt64" ? 8 : 4;
+  const bool compressed = tag_attribute(root, "compressor").has_value();
+  if (tag_attribute(root, "byte_order").value_or("LittleEndian") != "LittleEndian" && data_start != std::string::npos)
+    throw InputError(vtp.string() + ": big-endian appended data is not supported");
   static const char* const kTypes[] = {"Int8",   "UInt8",  "Int16", "UInt16",  "Int32",
                                        "UInt32", "Int64",  "UInt64", "Float32", "Float64"};
   static const char* const kFormats[] = {"ascii", "binary", "appended"};
@@ -118,6 +183,34 @@ void check_data_array_tags(const fs::path& vtp) {
     if (!count_ok(tag_attribute(tag, "NumberOfComponents"), 1, 64) ||
         !count_ok(tag_attribute(tag, "NumberOfTuples"), 0, 1LL << 40))
       throw InputError(vtp.string() + ": <DataArray> with an impossible NumberOfComponents or NumberOfTuples");
+    // Only the layout perigran run writes is read: appended raw binary, uncompressed. Other
+    // layouts would reach VTK code that trusts sizes and cell offsets read from the file.
+    if (!format || *format != "appended" || base64 || compressed)
+      throw InputError(vtp.string() + ": <DataArray> \"" + tag_attribute(tag, "Name").value_or("") +
+                       "\" is not appended raw binary without compression (the layout perigran run writes)");
+    const auto offset = tag_attribute(tag, "offset");
+    if (data_start == std::string::npos || !offset || !count_ok(offset, 0, static_cast<long long>(file.size())))
+      throw InputError(vtp.string() + ": appended <DataArray> without valid offset or <AppendedData>");
+    const auto at = static_cast<std::size_t>(std::stoll(*offset));
+    check_appended_header(vtp, file, data_start, at, header_size, compressed, base64);
+    // Cell offsets must be non-decreasing and within their connectivity: VTK 9.1 allocates what the
+    // last offset claims (2.6e14 entries in an input found by tests/fuzz).
+    const auto name = tag_attribute(tag, "Name");
+    if (name && *name == "offsets" && (*type == "Int64" || *type == "Int32")) {
+      const std::size_t width = *type == "Int64" ? 8 : 4;
+      std::uint64_t bytes = 0;
+      for (std::size_t b = 0; b < header_size; ++b)
+        bytes |= static_cast<std::uint64_t>(static_cast<unsigned char>(file[data_start + at + b])) << (8 * b);
+      std::int64_t previous = 0;
+      for (std::uint64_t k = 0; k < bytes / width; ++k) {
+        std::int64_t v = 0;
+        std::memcpy(&v, &file[data_start + at + header_size + k * width], width);
+        if (width == 4) v = static_cast<std::int32_t>(v);
+        if (v < previous || v > static_cast<std::int64_t>(file.size()))
+          throw InputError(vtp.string() + ": cell offsets are not non-decreasing within the file's size");
+        previous = v;
+      }
+    }
     pos = end;
   }
 }

@@ -247,6 +247,8 @@ void read_table(Scene& scene, const toml::table& root, const std::string& origin
   }
 }
 
+void reject_non_ascii_outside_strings(const std::string& text, const std::string& source);
+
 void apply_override(Scene& scene, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -259,6 +261,7 @@ void apply_override(Scene& scene, const std::string& assignment) {
   // The value is read as TOML so that numbers and booleans keep their type; a bare word is a
   // string (so --set run.initial=comoving works without quotes).
   toml::table parsed;
+  reject_non_ascii_outside_strings("v = " + value, "--set " + key);
   try {
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
@@ -283,8 +286,46 @@ void require(bool ok, const std::string& key, double value, const std::string& e
 
 } // namespace
 
+namespace {
+
+// TOML allows non-ASCII characters only inside strings and comments. Rejecting them elsewhere
+// before toml++ sees the text keeps Debian's toml++ 3.3.0 away from two upstream defects reachable
+// from such input (an assertion in parse_key, and __builtin_unreachable for some code points in
+// is_non_ascii_horizontal_whitespace; toml++ issues #190, #295), found by tests/fuzz.
+void reject_non_ascii_outside_strings(const std::string& text, const std::string& source) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = multi ? std::string(3, c) : std::string(1, c);
+      i += close.size();
+      for (; i < text.size(); ++i) {
+        if (text[i] == '\n') ++line;
+        if (c == '"' && text[i] == '\\') {
+          ++i; // an escaped character never closes the string
+          continue;
+        }
+        if (text.compare(i, close.size(), close) == 0) break;
+        if (!multi && text[i] == '\n') break; // unterminated: toml++ reports it
+      }
+      i += close.size() - 1;
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      throw SceneError(source + ":" + std::to_string(line) +
+                       ": not valid TOML: a non-ASCII character outside a string or comment");
+    }
+  }
+}
+
+} // namespace
+
 Scene load_scene_string(const std::string& text, const std::vector<std::string>& overrides,
                         const std::string& source_name) {
+  reject_non_ascii_outside_strings(text, source_name);
   toml::table root;
   try {
     root = toml::parse(text, source_name);

@@ -72,7 +72,9 @@ for target in "${targets[@]}"; do
   artifacts=$build_dir/artifacts-$target
   mkdir -p "$artifacts"
   log=$build_dir/fuzz_$target.log
-  options=(-max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048)
+  # A fixed seed: the CI run explores the same inputs in the same order every time (a time limit
+  # still bounds it); FUZZ_SEED=0 lets libFuzzer pick one for longer explorations.
+  options=(-seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048)
   env_options=()
   if [[ $target == frame ]]; then
     if [[ ${FUZZ_FRAME_LEAKS:-0} == 1 ]]; then

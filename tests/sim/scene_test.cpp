@@ -98,3 +98,14 @@ TEST(Scene, ResolvedListsEveryKeyInStableOrder) {
     if (k == "control.w") has_w = (v == "2");
   EXPECT_TRUE(has_w);
 }
+
+TEST(Scene, NonAsciiOnlyInsideStringsAndComments) {
+  // Allowed where TOML allows it...
+  EXPECT_NO_THROW(load_scene_string("# Ωmega comment\n[run]\ninitial = \"rest\" # é\n"));
+  // ...and a clear error elsewhere (never undefined behaviour inside the TOML library).
+  EXPECT_NE(error_of("[run]\nsteps\u00a0= 5\n").find("test.toml:2: not valid TOML: a non-ASCII character"),
+            std::string::npos)
+      << error_of("[run]\nsteps\u00a0= 5\n");
+  EXPECT_NE(error_of("[r\u0400un]\n").find("non-ASCII"), std::string::npos);
+  EXPECT_NE(error_of("[run]\ninitial = \"rest\\\" \u00e9\"\n").find("run.initial"), std::string::npos);
+}
