@@ -42,12 +42,20 @@ int bench(const BenchArgs& args) {
 
   // Both measurements start from the same placed state after a short warm-up into the flow.
   Simulation warm(scene);
-  warm.run(2000);
+  if (const GuardTrip trip = warm.run(2000)) {
+    std::fprintf(stderr, "perigran: bench: the warm-up run stopped at step %lld: %s\n",
+                 static_cast<long long>(trip.step), trip.what.c_str());
+    return 1;
+  }
   const ParticleState start = warm.state();
 
   Simulation bare(scene, start);
   auto t0 = std::chrono::steady_clock::now();
-  bare.run(args.steps);
+  if (const GuardTrip trip = bare.run(args.steps)) {
+    std::fprintf(stderr, "perigran: bench: the run stopped at step %lld: %s\n",
+                 static_cast<long long>(trip.step), trip.what.c_str());
+    return 1;
+  }
   const double bare_s = seconds_since(t0);
   const double bare_rate = args.steps / bare_s;
   std::printf("outputs off : %10.0f steps/s  %12.0f particle-steps/s\n", bare_rate,
@@ -73,7 +81,8 @@ int bench(const BenchArgs& args) {
         sim.attach(std::make_shared<FrameWriter>(dir.string(), with_frames), {args.frame_every});
       }
       const auto t0 = std::chrono::steady_clock::now();
-      sim.run(args.steps);
+      if (const GuardTrip trip = sim.run(args.steps))
+        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " + trip.what);
       sim.finish_observers();
       file.close();
       rate = args.steps / seconds_since(t0);
@@ -110,7 +119,14 @@ void add_bench_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--steps", args->steps, "Steps per measurement")->check(CLI::PositiveNumber);
   cmd->add_option("--frame-every", args->frame_every, "Steps between frames in the outputs-on run")
       ->check(CLI::PositiveNumber);
-  cmd->callback([args, &exit_status] { exit_status = bench(*args); });
+  cmd->callback([args, &exit_status] {
+    try {
+      exit_status = bench(*args);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "perigran: bench: %s\n", e.what());
+      exit_status = 1;
+    }
+  });
 }
 
 } // namespace perigran::cli

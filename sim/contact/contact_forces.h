@@ -61,7 +61,8 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
   for (std::int64_t i = 0; i < n; ++i) {
     const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
     double fx = 0, fy = 0, fz = 0;
-    wall.for_each_contact(x, y, z, approximate_atan2(y, x), sizes.of(i),
+    const double theta = Wall::kNeedsAzimuth ? approximate_atan2(y, x) : 0.0;
+    wall.for_each_contact(x, y, z, theta, sizes.of(i),
                           [&](std::int64_t key, const double dx[3], double r2, double sigma,
                               const double v_wall[3]) {
                             double f[3];

@@ -11,7 +11,9 @@
 // overlap ξ = d_i/2 − δ. The surface point moves radially with Ṡ (θ and z of the wall's material
 // never change).
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "scene/scene.h"
 
@@ -21,28 +23,71 @@ class SmoothWall {
 public:
   explicit SmoothWall(const Scene& scene)
       : a_(scene.tube.a), b_(scene.derived.b), c_(scene.derived.c), lambda_(scene.tube.wavelength),
-        k_(2 * M_PI / scene.tube.wavelength) {}
+        k_(2 * M_PI / scene.tube.wavelength), spacing_(scene.tube.length / kTable),
+        base_sin_(kTable + 1), base_cos_(kTable + 1), sin_(kTable + 1), cos_(kTable + 1) {
+    for (int j = 0; j <= kTable; ++j) {
+      base_sin_[j] = std::sin(k_ * j * spacing_);
+      base_cos_[j] = std::cos(k_ * j * spacing_);
+    }
+    update(0.0);
+  }
 
+  // sin and cos of phase + k z on a grid along the tube, by angle addition: no trigonometry per
+  // sphere (it rotates the nearest grid value by the small remaining angle, see rotate()).
   void update(double t) {
     time_ = t;
     phase_ = k_ * std::fmod(c_ * t, lambda_);
+    const double sp = std::sin(phase_), cp = std::cos(phase_);
+    for (int j = 0; j <= kTable; ++j) {
+      sin_[j] = sp * base_cos_[j] + cp * base_sin_[j];
+      cos_[j] = cp * base_cos_[j] - sp * base_sin_[j];
+    }
   }
   double time() const { return time_; }
   double surface(double z) const { return a_ + b_ * std::sin(phase_ + k_ * z); }
   double mean_radius() const { return a_; }
   double amplitude() const { return b_; }
 
-  // The nearest surface point's height z* for a centre at (r, z).
-  double nearest_height(double r, double z) const {
-    double zp = z;
-    for (int iteration = 0; iteration < 4; ++iteration) {
-      const double s = std::sin(phase_ + k_ * zp), c = std::cos(phase_ + k_ * zp);
+  // The wall search needs no azimuth (the contact lies in the centre's meridian plane).
+  static constexpr bool kNeedsAzimuth = false;
+
+  // (sin, cos) of angle + x for small x (|x| < 0.5: Taylor series, error below 1e-12).
+  static void rotate(double& s, double& c, double x) {
+    const double x2 = x * x;
+    const double sx = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72))));
+    const double cx = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90))));
+    const double s0 = s;
+    s = s0 * cx + c * sx;
+    c = c * cx - s0 * sx;
+  }
+  // sin and cos of phase + k z for z in [0, L] from the grid.
+  void phase_at(double z, double& s, double& c) const {
+    const int j = std::clamp(static_cast<int>(z / spacing_), 0, kTable);
+    s = sin_[j];
+    c = cos_[j];
+    rotate(s, c, k_ * (z - j * spacing_));
+  }
+
+  // The nearest surface point's height z* = z + δ for a centre at (r, z). One sincos per sphere:
+  // the iterations rotate (sin, cos) of A = phase + k z by the small angle kδ (|kδ| ≤ 2π σ/λ),
+  // whose sine and cosine come from short Taylor series (error below 1e-12 for |kδ| < 0.5).
+  struct Nearest {
+    double z, s, c; // z*, sin and cos of phase + k z*
+  };
+  Nearest nearest(double r, double z, double sA, double cA) const {
+    double delta = 0, s = sA, c = cA;
+    for (int iteration = 0; iteration < 3; ++iteration) {
       const double S = a_ + b_ * s, dS = b_ * k_ * c, d2S = -b_ * k_ * k_ * s;
-      const double g = -(r - S) * dS - (z - zp);
+      const double g = -(r - S) * dS + delta;       // −(r − S)S' − (z − z'), z' = z + δ
       const double dg = 1 + dS * dS - (r - S) * d2S;
-      zp -= g / dg;
+      delta -= g / dg;
+      s = sA, c = cA;
+      rotate(s, c, k_ * delta);
     }
-    return zp;
+    return {z + delta, s, c};
+  }
+  double nearest_height(double r, double z) const {
+    return nearest(r, z, std::sin(phase_ + k_ * z), std::cos(phase_ + k_ * z)).z;
   }
 
   // Calls visit(0, dx, r2, sigma, v_wall) if the sphere touches the surface; dx = δ n has the
@@ -53,24 +98,29 @@ public:
     const double sigma = 0.5 * d_i;
     const double r = std::sqrt(x * x + y * y);
     if (r + sigma <= a_ - std::fabs(b_)) return; // cannot reach the narrowest point
-    const double zp = nearest_height(r, z);
-    const double s = std::sin(phase_ + k_ * zp), c = std::cos(phase_ + k_ * zp);
-    const double S = a_ + b_ * s, dS = b_ * k_ * c;
+    double sA, cA;
+    phase_at(z, sA, cA);
+    // Within σ of z the surface is no lower than S(z) − σ |b| k: far from it, no contact.
+    if (a_ + b_ * sA - sigma * std::fabs(b_) * k_ - r >= sigma) return;
+    const Nearest p = nearest(r, z, sA, cA);
+    const double S = a_ + b_ * p.s, dS = b_ * k_ * p.c;
     const double cos_t = r > 1e-12 ? x / r : 1.0, sin_t = r > 1e-12 ? y / r : 0.0;
     const double norm = 1.0 / std::sqrt(1 + dS * dS);
     const double n[3] = {-cos_t * norm, -sin_t * norm, dS * norm};
-    const double delta = ((r - S) * -1.0) * norm + (z - zp) * dS * norm; // (centre − P)·n
+    const double delta = (-(r - S) + (z - p.z) * dS) * norm; // (centre − P)·n
     if (delta >= sigma) return;
     const double length = std::max(delta, 1e-9);
     const double dx[3] = {length * n[0], length * n[1], length * n[2]};
-    const double S_dot = b_ * k_ * c_ * c; // ∂S/∂t at the contact point
+    const double S_dot = b_ * k_ * c_ * p.c; // ∂S/∂t at the contact point
     const double v_wall[3] = {S_dot * cos_t, S_dot * sin_t, 0.0};
     visit(std::int64_t{0}, dx, length * length, sigma, v_wall);
   }
 
 private:
-  double a_, b_, c_, lambda_, k_;
+  static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
+  double a_, b_, c_, lambda_, k_, spacing_;
   double time_ = 0, phase_ = 0;
+  std::vector<double> base_sin_, base_cos_, sin_, cos_;
 };
 
 } // namespace perigran

@@ -52,6 +52,7 @@ public:
   // a window bounded by Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2 (no asin per layer).
   template <class Visit>
   void for_each_contact(double x, double y, double z, double theta, double d_i, Visit&& visit) const;
+  static constexpr bool kNeedsAzimuth = true; // the caller passes θ of the centre
 
   // All positions / velocities at the current time, as 3 × N_w columns (for frames).
   void fill_positions(Eigen::Matrix3Xd& out) const;
