@@ -50,8 +50,6 @@ public:
   void close();
 
   Lengths lengths() const { return {rows_total_, crossings_total_, logs_total_}; }
-  std::int64_t rows_written() const { return rows_total_; }
-  std::int64_t crossings_written() const { return crossings_total_; }
 
 private:
   void make_types();

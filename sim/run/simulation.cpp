@@ -37,7 +37,7 @@ void Simulation::bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall*
   const double dt = scene_.run.dt, L = scene_.tube.length;
   const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1], scene_.effects.gravity[2]);
   auto evaluate = [this, law, sizes, wall, L, g](ParticleState& s) {
-    wrap(s);
+    wrap_periodic(s, L);
     wall->update(s.time);
     compute_contact_forces(s, *wall, cells_, *law, sizes, L, stats_);
     if constexpr (kMasses) s.force.array().rowwise() /= s.mass.transpose().array();
@@ -52,7 +52,7 @@ void Simulation::bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall*
         state_.angular_velocity.col(i) +=
             dt * state_.torque.col(i) / (0.1 * state_.mass[i] * state_.diameter[i] * state_.diameter[i]);
     }
-    wrap(state_);
+    wrap_periodic(state_, scene_.tube.length);
   };
   evaluate(state_); // forces of the initial state (Verlet needs F(x0); observers see step 0)
 }
@@ -163,15 +163,6 @@ void Simulation::resume_from(const ParticleState& saved, const ContactStats& sta
   stats_ = stats;
   observed_initial_ = true;
   wall_.update(state_.time);
-}
-
-void Simulation::wrap(ParticleState& s) const {
-  const double L = scene_.tube.length;
-  for (std::int64_t i = 0; i < s.size(); ++i) {
-    double& z = s.position(2, i);
-    if (z >= L) z -= L, ++s.image[i];
-    else if (z < 0) z += L, --s.image[i];
-  }
 }
 
 void Simulation::attach(std::shared_ptr<Observer> observer, Schedule schedule) {

@@ -64,7 +64,6 @@ private:
   void prepare();
   template <class Integrator, class Law, class Sizes, class Wall, bool kGravity, bool kMasses>
   void bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall* wall);
-  void wrap(ParticleState& s) const;
   void notify(bool initial);
 
   Scene scene_;

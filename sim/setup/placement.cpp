@@ -11,18 +11,6 @@
 
 namespace perigran {
 
-namespace {
-
-void wrap_z(ParticleState& s, double L) {
-  for (std::int64_t i = 0; i < s.size(); ++i) {
-    double& z = s.position(2, i);
-    while (z >= L) z -= L, ++s.image[i];
-    while (z < 0) z += L, --s.image[i];
-  }
-}
-
-} // namespace
-
 void reset_velocities(const Scene& scene, ParticleState& state) {
   state.velocity.setZero();
   if (state.rotates()) state.angular_velocity.setZero();
@@ -55,7 +43,7 @@ void relax(const Scene& scene, const Wall& wall, Sizes sizes, Placement& out) {
       if (len > max_move) move *= max_move / len;
       s.position.col(i) += move;
     }
-    wrap_z(s, L);
+    wrap_periodic(s, L);
   }
   out.iterations = it;
   out.max_overlap = stats.max_overlap;

@@ -31,6 +31,16 @@ struct ParticleState {
   bool rotates() const { return angular_velocity.cols() == position.cols() && size() > 0; }
 };
 
+// Wraps every z into [0, L), counting the periodic images crossed in `image`. One image per call
+// is enough: between calls a sphere moves far less than L (a step, or one relaxation move).
+inline void wrap_periodic(ParticleState& s, double length) {
+  for (std::int64_t i = 0; i < s.size(); ++i) {
+    double& z = s.position(2, i);
+    if (z >= length) z -= length, ++s.image[i];
+    else if (z < 0) z += length, --s.image[i];
+  }
+}
+
 // What the last force evaluation saw, for the diagnostics.
 struct ContactStats {
   std::int64_t contacts = 0;     // overlapping pairs, mobile–mobile and mobile–wall

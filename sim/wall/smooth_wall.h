@@ -86,9 +86,6 @@ public:
     }
     return {z + delta, s, c};
   }
-  double nearest_height(double r, double z) const {
-    return nearest(r, z, std::sin(phase_ + k_ * z), std::cos(phase_ + k_ * z)).z;
-  }
 
   // Calls visit(0, dx, r2, sigma, v_wall) if the sphere touches the surface; dx = δ n has the
   // length of the signed distance (clamped at 1e-9 for a centre beyond the surface, which the

@@ -60,16 +60,6 @@ Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
   return {radial_velocity_[k] * cos_[k & 1][j], radial_velocity_[k] * sin_[k & 1][j], 0.0};
 }
 
-void WallLattice::fill_positions(Eigen::Matrix3Xd& out) const {
-  out.resize(3, size());
-  for (std::int64_t i = 0; i < size(); ++i) out.col(i) = position(i);
-}
-
-void WallLattice::fill_velocities(Eigen::Matrix3Xd& out) const {
-  out.resize(3, size());
-  for (std::int64_t i = 0; i < size(); ++i) out.col(i) = velocity(i);
-}
-
 void WallLattice::fill(Eigen::Matrix3Xf& position, Eigen::Matrix3Xf& velocity) const {
   position.resize(3, size());
   velocity.resize(3, size());

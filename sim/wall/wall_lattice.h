@@ -55,8 +55,6 @@ public:
   static constexpr bool kNeedsAzimuth = true; // the caller passes θ of the centre
 
   // All positions / velocities at the current time, as 3 × N_w columns (for frames).
-  void fill_positions(Eigen::Matrix3Xd& out) const;
-  void fill_velocities(Eigen::Matrix3Xd& out) const;
   // Both at once in single precision (wall frames), layer by layer.
   void fill(Eigen::Matrix3Xf& position, Eigen::Matrix3Xf& velocity) const;
 

@@ -81,11 +81,7 @@ TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
     s.position += dt * s.velocity;
     s.time += dt;
     ++s.step;
-    for (std::int64_t i = 0; i < n; ++i) {
-      double& z = s.position(2, i);
-      if (z >= 50.0) z -= 50.0, ++s.image[i];
-      else if (z < 0) z += 50.0, --s.image[i];
-    }
+    wrap_periodic(s, 50.0);
     crossings.observe({scene, s, wall, stats});
   }
   int net = 0;
