@@ -23,7 +23,9 @@ bool differs_between_members(const std::string& key) {
   return key == "run.seed" || key == "seed" || key == "source" || key == "output.flush_seconds";
 }
 
-std::vector<double> line_row(const Line& l) { return {l.slope, l.intercept, l.t_begin, l.t_end}; }
+std::vector<double> line_row(const Line& l) {
+  return {l.slope, l.intercept, l.t_begin, l.t_end};
+}
 Line line_from(const std::vector<double>& row) {
   Line l;
   l.slope = row.at(0), l.intercept = row.at(1), l.t_begin = row.at(2), l.t_end = row.at(3);
@@ -56,8 +58,9 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
         if (differs_between_members(key)) continue;
         const std::string other = run.attribute(key);
         if (other != value)
-          throw std::runtime_error(file + ": scene parameter " + key + " = " + other + ", but " + run_files[0] +
-                                   " has " + value + " (an ensemble's runs differ only in the seed)");
+          throw std::runtime_error(file + ": scene parameter " + key + " = " + other + ", but " +
+                                   run_files[0] + " has " + value +
+                                   " (an ensemble's runs differ only in the seed)");
       }
     }
     RunSummary r;
@@ -69,13 +72,14 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   // The common grid is the shortest run's (a run stopped early shortens it); on it, every run's
   // sample i must be at t_i (same dt and time-series interval).
   std::size_t length = times[0].size();
-  for (const auto& t : times) length = std::min(length, t.size());
+  for (const auto& t : times)
+    length = std::min(length, t.size());
   s.t.assign(times[0].begin(), times[0].begin() + static_cast<std::ptrdiff_t>(length));
   for (std::size_t k = 0; k < times.size(); ++k) {
     for (std::size_t i = 0; i < length; ++i)
       if (std::abs(times[k][i] - s.t[i]) > 1e-9 * std::max(1.0, std::abs(s.t[i])))
-        throw std::runtime_error(run_files[k] + ": time grid differs from " + run_files[0] + " at row " +
-                                 std::to_string(i));
+        throw std::runtime_error(run_files[k] + ": time grid differs from " + run_files[0] +
+                                 " at row " + std::to_string(i));
     s.J_runs[k].resize(length);
   }
 
@@ -93,7 +97,8 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   const double M = static_cast<double>(s.runs.size());
   s.J_st_mean = sum / M;
   double ss = 0;
-  for (const auto& r : s.runs) ss += (r.J_st - s.J_st_mean) * (r.J_st - s.J_st_mean);
+  for (const auto& r : s.runs)
+    ss += (r.J_st - s.J_st_mean) * (r.J_st - s.J_st_mean);
   // Standard error of the mean over runs: sqrt(Σ(J_st,k − mean)² / (M (M − 1))).
   s.J_st_sem = s.runs.size() > 1 ? std::sqrt(ss / (M * (M - 1))) : kNaN;
   s.tau = tau_statistics(taus);
@@ -111,13 +116,19 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::write(group, "J_mean", s.J_mean);
   h5::write(group, "chi_J", s.chi_J);
   h5::write(group, "J_runs", s.J_runs);
-  std::vector<std::int64_t> seeds, transition;
-  std::vector<double> tau, J_st;
+  std::vector<std::int64_t> seeds, transition, status;
+  std::vector<double> tau, J_st, tau_bound, startup_end, plateau_end, reach, plateau;
   std::vector<std::vector<double>> gentle, steep;
   for (const auto& r : s.runs) {
     seeds.push_back(r.seed);
     transition.push_back(r.transition.found ? 1 : 0);
     tau.push_back(r.transition.found ? r.transition.tau : kNaN);
+    status.push_back(static_cast<std::int64_t>(r.transition.status));
+    tau_bound.push_back(r.transition.tau_bound);
+    startup_end.push_back(r.transition.t_startup_end);
+    plateau_end.push_back(r.transition.t_plateau_end);
+    reach.push_back(r.transition.t_reach);
+    plateau.push_back(r.transition.y_before);
     J_st.push_back(r.J_st);
     gentle.push_back(line_row(r.transition.gentle));
     steep.push_back(line_row(r.transition.steep));
@@ -125,6 +136,14 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::write(group, "seed", seeds);
   h5::write(group, "tau", tau);
   h5::write(group, "transition", transition);
+  h5::write(group, "status", status);
+  h5::write(group, "tau_bound", tau_bound);
+  h5::write(group, "t_startup_end", startup_end);
+  h5::write(group, "t_plateau_end", plateau_end);
+  h5::write(group, "t_reach", reach);
+  h5::write(group, "J_plateau", plateau);
+  h5::set_attribute(group, "status_names",
+                    std::string("0 none, 1 found, 2 startup, 3 unsettled, 4 no_crossing"));
   h5::write(group, "J_st", J_st);
   h5::write(group, "fit_gentle", gentle);
   h5::write(group, "fit_steep", steep);
@@ -157,6 +176,12 @@ EnsembleSummary read_ensemble(hid_t group) {
   const auto transition = h5::read_int64s(group, "transition");
   const auto tau = h5::read_doubles(group, "tau");
   const auto J_st = h5::read_doubles(group, "J_st");
+  const auto status = h5::read_int64s(group, "status");
+  const auto tau_bound = h5::read_doubles(group, "tau_bound");
+  const auto startup_end = h5::read_doubles(group, "t_startup_end");
+  const auto plateau_end = h5::read_doubles(group, "t_plateau_end");
+  const auto reach = h5::read_doubles(group, "t_reach");
+  const auto plateau = h5::read_doubles(group, "J_plateau");
   const auto gentle = h5::read_matrix(group, "fit_gentle");
   const auto steep = h5::read_matrix(group, "fit_steep");
   for (std::size_t k = 0; k < seeds.size(); ++k) {
@@ -164,6 +189,12 @@ EnsembleSummary read_ensemble(hid_t group) {
     r.seed = seeds[k];
     r.transition.found = transition.at(k) != 0;
     r.transition.tau = tau.at(k);
+    r.transition.status = static_cast<TransitionStatus>(status.at(k));
+    r.transition.tau_bound = tau_bound.at(k);
+    r.transition.t_startup_end = startup_end.at(k);
+    r.transition.t_plateau_end = plateau_end.at(k);
+    r.transition.t_reach = reach.at(k);
+    r.transition.y_before = plateau.at(k);
     r.transition.gentle = line_from(gentle.at(k));
     r.transition.steep = line_from(steep.at(k));
     r.J_st = J_st.at(k);

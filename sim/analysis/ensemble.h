@@ -1,7 +1,10 @@
 // An ensemble: M runs of one scene differing only in the seed, summarized on their common time
 // grid. Layout of the summary (ensemble.h5, and each point group of sweep.h5):
 //   datasets   t, J_mean (⟨J⟩/J̃), chi_J ((⟨J²⟩ − ⟨J⟩²)/J̃²), J_runs (M × len(t), J/J̃ of each run)
-//              per run: seed, tau (NaN where no transition), transition (0/1), J_st (J_st/J̃),
+//              per run: seed, tau (NaN where no transition), transition (0/1), status
+//              (TransitionStatus: 0 none, 1 found, 2 startup, 3 unsettled, 4 no_crossing),
+//              tau_bound (startup: τ < tau_bound), t_startup_end, t_plateau_end, t_reach (t80),
+//              J_plateau (the plateau level), J_st (J_st/J̃),
 //              fit_gentle / fit_steep (M × 4: slope, intercept, t_begin, t_end of the τ lines)
 //   attributes chi_J_max, t_chi_J_max, tau_mean, chi_tau, transitions, runs, J_st_mean,
 //              J_st_sem (standard error over runs), and the point's parameters w, strain_rate,

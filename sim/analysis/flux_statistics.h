@@ -19,36 +19,67 @@ struct Line {
   std::size_t samples = 0;
   double at(double t) const { return slope * t + intercept; }
 };
-Line fit_line(const std::vector<double>& t, const std::vector<double>& y, double t_begin, double t_end);
+Line fit_line(const std::vector<double>& t, const std::vector<double>& y, double t_begin,
+              double t_end);
 
 struct TransitionOptions {
-  double period = 0;               // wave period T = λ/c: smoothing width and start-up to skip
+  double period = 0;                 // wave period T = λ/c: the smoothing width
   double stationary_fraction = 0.25; // the last quarter of the run is its stationary window
-  double min_jump = 0.4;           // |y_after − y_before| needed to call it a transition
-  double lower_fraction = 0.2;     // the steep fit covers the rise from 20 % …
-  double upper_fraction = 0.8;     // … to 80 % of the jump
+  double min_jump = 0.4;             // |y_after − y_plateau| needed to call it a transition
+  double jammed_level = 0.8; // J/J̃ at or above it is jammed flow (the scene's run.jammed_level)
+  double plateau_band = 0.1; // the plateau is where ŷ is within 10 % of the jump of its level
+  double min_plateau_periods = 2; // a plateau shorter than this (in T) is no plateau: start-up jam
+  double lower_fraction = 0.2;    // the steep fit covers the rise from 20 % …
+  double upper_fraction = 0.8;    // … to 80 % of the jump
 };
 
-// τ from the paper's definition (Sec. "Transition between jammed and unjammed flow"): a line
-// fitted to J(t) before the transition (the gentle line) and one fitted to the transition itself
-// (the steep line); τ is where they cross. How the windows are chosen:
-//   ŷ = y smoothed over one wave period T (moving average);
-//   y_before = mean of y over [T, 3T] (after the start-up from the initial condition),
-//   y_after  = mean of y over the stationary window (last quarter of the run), Δ = y_after − y_before;
-//   no transition if |Δ| < min_jump (0.4 J̃: a slow creep of the unjammed flux is not one), or if
-//   ŷ first reaches 80 % of the jump only inside
-//   the stationary window (the run ended before the flow settled);
-//   steep window  = [t20, t80]: t80 the first time ŷ has covered 80 % of Δ, t20 the last time
-//                   before it that ŷ had covered at most 20 %;
-//   gentle window = [T, t20 − T/2] (the smoothed curve starts moving half a window before the
-//                   raw one); if it is shorter than T, the gentle line is the level y_before.
+// What the two-line analysis made of one run.
+enum class TransitionStatus : int {
+  none = 0,      // no jump between the plateau and the stationary level (|Δ| < min_jump)
+  found = 1,     // τ is where the gentle and steep lines cross
+  startup = 2,   // jammed during the start-up: no plateau of min_plateau_periods before the rise.
+                 // τ is NaN; tau_bound = t80 (an upper bound), never averaged into ⟨τ⟩
+  unsettled = 3, // the rise was not complete before the stationary window, or the run is too short
+  no_crossing =
+      4 // the fitted lines cross outside [start-up end, t80] (should not happen; reported)
+};
+const char* to_string(TransitionStatus status);
+
+// τ by the paper's definition (its Fig. 2 (c, d), Sec. "Transition between jammed and unjammed
+// flow"): a line fitted to J(t) on the unjammed plateau before the transition (the gentle line)
+// and one fitted to the rise itself (the steep line); τ is the time where they cross, counted from
+// t = 0 ("the relaxation time from the start of the unjammed flow").
+//
+// A run started from rest first spins up (J/J̃ needs ~20 periods to reach its unjammed plateau);
+// neither line may be fitted to that start-up. How the windows are found, with ŷ = y smoothed over
+// one period T (centred moving average) and y_after = mean of y over the stationary window:
+//   the plateau level y_p is the median of y over the plateau window, found by iteration from the
+//     median of ŷ over [T, the first time ŷ is within 25 % of its way to y_after];
+//   Δ = y_after − y_p; progress p(t) = (ŷ(t) − y_p)/Δ runs from 0 on the plateau to 1 jammed;
+//   t80 = first time p ≥ 0.8; t50 = first time p ≥ 0.5;
+//   the start-up ends at t_s = the first time ≥ T at which ŷ has come 90 % of its way from the
+//     initial flux y(0) to y_p (none, t_s = T, when y(0) is already within 10 % of Δ of y_p);
+//   the plateau ends at t_leave = one period (the smoothing width) before the last time ahead of
+//     t50 at which p ≤ plateau_band, so that no sample of the rise enters the gentle fit;
+//   plateau window = [t_s, t_leave]; y_p is re-taken over it until it moves by < 0.1 % of Δ;
+//   gentle line: least squares on y over [t_s, t_leave];
+//   steep line:  least squares on y over [t20, t80], t20 = the last time before t80 with p ≤ 0.2.
+// Outcomes: see TransitionStatus. A run that ends on the other side of jammed_level from where it
+// started, with no jump of min_jump from a plateau, or with no time on the way to form one, jammed
+// during its start-up (status startup); one that does not cross it and does not jump has none.
+// A plateau shorter than min_plateau_periods·T, or one along which
+// the gentle line climbs at half the steep line's slope or more, is not a plateau: the run jammed
+// during its start-up (status startup, τ NaN, tau_bound = t80).
 // Works for rises (rest start, unjammed → jammed) and drops (comoving start, jammed → unjammed).
 struct Transition {
   bool found = false;
-  double tau = 0;          // NaN-free only when found
+  TransitionStatus status = TransitionStatus::none;
+  double tau = 0;       // NaN unless found
+  double tau_bound = 0; // status startup: τ < tau_bound (= t80); NaN otherwise
   Line gentle, steep;
-  double y_before = 0, y_after = 0;
-  std::string reason;      // why not found (empty when found)
+  double y_before = 0, y_after = 0;                         // y_before: the plateau level y_p
+  double t_startup_end = 0, t_plateau_end = 0, t_reach = 0; // t_s, t_leave, t80 (NaN if unknown)
+  std::string reason;                                       // why not found (empty when found)
 };
 Transition find_transition(const std::vector<double>& t, const std::vector<double>& y,
                            const TransitionOptions& options);
@@ -67,7 +98,8 @@ struct EnsembleMoments {
   std::vector<double> J_mean, chi_J;
   double chi_J_max = 0, t_chi_J_max = 0;
 };
-EnsembleMoments ensemble_moments(const std::vector<double>& t, const std::vector<std::vector<double>>& runs,
+EnsembleMoments ensemble_moments(const std::vector<double>& t,
+                                 const std::vector<std::vector<double>>& runs,
                                  std::size_t peak_window);
 
 // Mean and fluctuation over the runs that had a transition: ⟨τ⟩ and χ_τ = ⟨τ²⟩ − ⟨τ⟩² (1/M').

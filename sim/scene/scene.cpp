@@ -1,5 +1,6 @@
 #include "scene/scene.h"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -12,9 +13,12 @@ namespace perigran {
 
 const char* to_string(Integrator i) {
   switch (i) {
-  case Integrator::ExplicitEuler: return "explicit_euler";
-  case Integrator::SemiImplicitEuler: return "semi_implicit_euler";
-  case Integrator::VelocityVerlet: return "velocity_verlet";
+  case Integrator::ExplicitEuler:
+    return "explicit_euler";
+  case Integrator::SemiImplicitEuler:
+    return "semi_implicit_euler";
+  case Integrator::VelocityVerlet:
+    return "velocity_verlet";
   }
   return "?";
 }
@@ -23,7 +27,9 @@ const char* to_string(InitialCondition c) {
   return c == InitialCondition::Rest ? "rest" : "comoving";
 }
 
-const char* to_string(WallModel w) { return w == WallModel::Lattice ? "lattice" : "smooth"; }
+const char* to_string(WallModel w) {
+  return w == WallModel::Lattice ? "lattice" : "smooth";
+}
 
 const char* to_string(SizeDistribution d) {
   return d == SizeDistribution::Monodisperse ? "monodisperse" : "uniform";
@@ -33,14 +39,19 @@ namespace {
 
 std::string describe(const toml::node& node) {
   std::ostringstream out;
-  if (auto s = node.as_string()) out << '"' << s->get() << '"';
-  else if (node.as_table()) out << "a table";
-  else if (node.as_array()) out << "an array";
-  else node.visit([&](auto&& v) { out << v; });
+  if (auto s = node.as_string())
+    out << '"' << s->get() << '"';
+  else if (node.as_table())
+    out << "a table";
+  else if (node.as_array())
+    out << "an array";
+  else
+    node.visit([&](auto&& v) { out << v; });
   return out.str();
 }
 
-[[noreturn]] void fail(const std::string& key, const toml::node& node, const std::string& expected) {
+[[noreturn]] void fail(const std::string& key, const toml::node& node,
+                       const std::string& expected) {
   throw SceneError(key + " = " + describe(node) + ": expected " + expected);
 }
 
@@ -76,11 +87,17 @@ struct KeyBinding {
   std::function<std::string(const Scene&)> print;
 };
 
+// A TOML float that reads back to the same double: the shortest round-trip digits (to_chars),
+// always with a '.' or an exponent so that TOML does not read an integer (−0.0 stays "-0.0",
+// which would otherwise print as "-0" and load as the integer 0).
 std::string fmt(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buffer[64];
+  const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+  std::string text(buffer, end);
+  if (text.find_first_of(".e") == std::string::npos) text += ".0";
+  return text;
 }
 
 template <class Get> KeyBinding real(const std::string& key, Get get) {
@@ -111,13 +128,18 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back({"particles.distribution",
                  [](Scene& s, const toml::node& n) {
                    const auto v = as_string("particles.distribution", n);
-                   if (v == "monodisperse") s.particles.distribution = SizeDistribution::Monodisperse;
-                   else if (v == "uniform") s.particles.distribution = SizeDistribution::Uniform;
-                   else fail("particles.distribution", n, "\"monodisperse\" or \"uniform\"");
+                   if (v == "monodisperse")
+                     s.particles.distribution = SizeDistribution::Monodisperse;
+                   else if (v == "uniform")
+                     s.particles.distribution = SizeDistribution::Uniform;
+                   else
+                     fail("particles.distribution", n, "\"monodisperse\" or \"uniform\"");
                  },
                  [](const Scene& s) { return std::string(to_string(s.particles.distribution)); }});
-    b.push_back(real("particles.diameter_min", [](Scene& s) -> double& { return s.particles.diameter_min; }));
-    b.push_back(real("particles.diameter_max", [](Scene& s) -> double& { return s.particles.diameter_max; }));
+    b.push_back(real("particles.diameter_min",
+                     [](Scene& s) -> double& { return s.particles.diameter_min; }));
+    b.push_back(real("particles.diameter_max",
+                     [](Scene& s) -> double& { return s.particles.diameter_max; }));
     b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
     b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
     b.push_back(real("contact.mu", [](Scene& s) -> double& { return s.contact.mu; }));
@@ -126,34 +148,43 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back({"effects.wall",
                  [](Scene& s, const toml::node& n) {
                    const auto v = as_string("effects.wall", n);
-                   if (v == "lattice") s.effects.wall = WallModel::Lattice;
-                   else if (v == "smooth") s.effects.wall = WallModel::Smooth;
-                   else fail("effects.wall", n, "\"lattice\" (the paper's wall of spheres) or \"smooth\"");
+                   if (v == "lattice")
+                     s.effects.wall = WallModel::Lattice;
+                   else if (v == "smooth")
+                     s.effects.wall = WallModel::Smooth;
+                   else
+                     fail("effects.wall", n,
+                          "\"lattice\" (the paper's wall of spheres) or \"smooth\"");
                  },
                  [](const Scene& s) { return std::string(to_string(s.effects.wall)); }});
     b.push_back({"effects.gravity",
                  [](Scene& s, const toml::node& n) {
                    const auto* a = n.as_array();
-                   if (!a || a->size() != 3) fail("effects.gravity", n, "an array of 3 numbers [gx, gy, gz]");
+                   if (!a || a->size() != 3)
+                     fail("effects.gravity", n, "an array of 3 numbers [gx, gy, gz]");
                    for (std::size_t k = 0; k < 3; ++k) {
                      const auto v = (*a)[k].value<double>();
-                     if (!v || !std::isfinite(*v)) fail("effects.gravity", n, "an array of 3 finite numbers");
+                     if (!v || !std::isfinite(*v))
+                       fail("effects.gravity", n, "an array of 3 finite numbers");
                      s.effects.gravity[k] = *v;
                    }
                  },
                  [](const Scene& s) {
-                   return "[" + fmt(s.effects.gravity[0]) + ", " + fmt(s.effects.gravity[1]) + ", " +
-                          fmt(s.effects.gravity[2]) + "]";
+                   return "[" + fmt(s.effects.gravity[0]) + ", " + fmt(s.effects.gravity[1]) +
+                          ", " + fmt(s.effects.gravity[2]) + "]";
                  }});
-    b.push_back({"effects.friction",
-                 [](Scene& s, const toml::node& n) { s.effects.friction = as_bool("effects.friction", n); },
-                 [](const Scene& s) { return std::string(s.effects.friction ? "true" : "false"); }});
-    b.push_back(real("guards.max_overlap", [](Scene& s) -> double& { return s.guards.max_overlap; }));
-    b.push_back({"guards.stop_on_escape",
-                 [](Scene& s, const toml::node& n) {
-                   s.guards.stop_on_escape = as_bool("guards.stop_on_escape", n);
-                 },
-                 [](const Scene& s) { return std::string(s.guards.stop_on_escape ? "true" : "false"); }});
+    b.push_back(
+        {"effects.friction",
+         [](Scene& s, const toml::node& n) { s.effects.friction = as_bool("effects.friction", n); },
+         [](const Scene& s) { return std::string(s.effects.friction ? "true" : "false"); }});
+    b.push_back(
+        real("guards.max_overlap", [](Scene& s) -> double& { return s.guards.max_overlap; }));
+    b.push_back(
+        {"guards.stop_on_escape",
+         [](Scene& s, const toml::node& n) {
+           s.guards.stop_on_escape = as_bool("guards.stop_on_escape", n);
+         },
+         [](const Scene& s) { return std::string(s.guards.stop_on_escape ? "true" : "false"); }});
     b.push_back(integer("guards.escape_check_every",
                         [](Scene& s) -> std::int64_t& { return s.guards.escape_check_every; }));
     b.push_back(real("control.w", [](Scene& s) -> double& { return s.control.w; }));
@@ -173,18 +204,23 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back({"run.initial",
                  [](Scene& s, const toml::node& n) {
                    const auto v = as_string("run.initial", n);
-                   if (v == "rest") s.run.initial = InitialCondition::Rest;
-                   else if (v == "comoving") s.run.initial = InitialCondition::Comoving;
-                   else fail("run.initial", n, "\"rest\" or \"comoving\"");
+                   if (v == "rest")
+                     s.run.initial = InitialCondition::Rest;
+                   else if (v == "comoving")
+                     s.run.initial = InitialCondition::Comoving;
+                   else
+                     fail("run.initial", n, "\"rest\" or \"comoving\"");
                  },
                  [](const Scene& s) { return std::string(to_string(s.run.initial)); }});
     b.push_back({"run.integrator",
                  [](Scene& s, const toml::node& n) {
                    const auto v = as_string("run.integrator", n);
-                   if (v == "explicit_euler") s.run.integrator = Integrator::ExplicitEuler;
+                   if (v == "explicit_euler")
+                     s.run.integrator = Integrator::ExplicitEuler;
                    else if (v == "semi_implicit_euler")
                      s.run.integrator = Integrator::SemiImplicitEuler;
-                   else if (v == "velocity_verlet") s.run.integrator = Integrator::VelocityVerlet;
+                   else if (v == "velocity_verlet")
+                     s.run.integrator = Integrator::VelocityVerlet;
                    else
                      fail("run.integrator", n,
                           "\"semi_implicit_euler\", \"velocity_verlet\" or \"explicit_euler\"");
@@ -198,16 +234,18 @@ const std::vector<KeyBinding>& bindings() {
                         [](Scene& s) -> std::int64_t& { return s.output.timeseries_every; }));
     b.push_back(integer("output.frame_every",
                         [](Scene& s) -> std::int64_t& { return s.output.frame_every; }));
-    b.push_back({"output.wall_frames",
-                 [](Scene& s, const toml::node& n) {
-                   s.output.wall_frames = as_bool("output.wall_frames", n);
-                 },
-                 [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
-    b.push_back({"output.frame_thread",
-                 [](Scene& s, const toml::node& n) {
-                   s.output.frame_thread = as_bool("output.frame_thread", n);
-                 },
-                 [](const Scene& s) { return std::string(s.output.frame_thread ? "true" : "false"); }});
+    b.push_back(
+        {"output.wall_frames",
+         [](Scene& s, const toml::node& n) {
+           s.output.wall_frames = as_bool("output.wall_frames", n);
+         },
+         [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
+    b.push_back(
+        {"output.frame_thread",
+         [](Scene& s, const toml::node& n) {
+           s.output.frame_thread = as_bool("output.frame_thread", n);
+         },
+         [](const Scene& s) { return std::string(s.output.frame_thread ? "true" : "false"); }});
     b.push_back(
         real("output.flush_seconds", [](Scene& s) -> double& { return s.output.flush_seconds; }));
     b.push_back(integer("output.checkpoint_every",
@@ -275,7 +313,8 @@ Scene load(const toml::table& root, const std::vector<std::string>& overrides,
   Scene scene;
   scene.source = source;
   read_table(scene, root, source);
-  for (const auto& o : overrides) apply_override(scene, o);
+  for (const auto& o : overrides)
+    apply_override(scene, o);
   validate_and_derive(scene);
   return scene;
 }
@@ -299,7 +338,8 @@ void reject_non_ascii_outside_strings(const std::string& text, const std::string
     if (c == '\n') {
       ++line;
     } else if (c == '#') {
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+      while (i + 1 < text.size() && text[i + 1] != '\n')
+        ++i;
     } else if (c == '"' || c == '\'') {
       const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
       const std::string close = multi ? std::string(3, c) : std::string(1, c);
@@ -371,13 +411,15 @@ void validate_and_derive(Scene& s) {
           "contact.eta_t", s.contact.eta_t, "0 <= eta_t < 2");
   if (s.particles.distribution == SizeDistribution::Uniform) {
     require(std::isfinite(s.particles.diameter_min) && s.particles.diameter_min >= 0.2,
-            "particles.diameter_min", s.particles.diameter_min, ">= 0.2 (smaller spheres would pass through the wall)");
-    require(std::isfinite(s.particles.diameter_max) && s.particles.diameter_max >= s.particles.diameter_min &&
-                s.particles.diameter_max <= 2,
-            "particles.diameter_max", s.particles.diameter_max,
-            "diameter_min <= diameter_max <= 2");
+            "particles.diameter_min", s.particles.diameter_min,
+            ">= 0.2 (smaller spheres would pass through the wall)");
+    require(
+        std::isfinite(s.particles.diameter_max) &&
+            s.particles.diameter_max >= s.particles.diameter_min && s.particles.diameter_max <= 2,
+        "particles.diameter_max", s.particles.diameter_max, "diameter_min <= diameter_max <= 2");
   }
-  require(std::isfinite(s.guards.max_overlap) && s.guards.max_overlap > 0 && s.guards.max_overlap <= 1,
+  require(std::isfinite(s.guards.max_overlap) && s.guards.max_overlap > 0 &&
+              s.guards.max_overlap <= 1,
           "guards.max_overlap", s.guards.max_overlap, "0 < share <= 1 of d");
   require(s.guards.escape_check_every >= 1, "guards.escape_check_every",
           static_cast<double>(s.guards.escape_check_every), ">= 1 step");
@@ -410,7 +452,8 @@ void validate_and_derive(Scene& s) {
     D.N = std::llround(tube_volume_unit * s.control.density);
   } else {
     require(false, "control.N", static_cast<double>(s.control.N),
-            "an integer 1 <= N <= " + std::to_string(N_max) + " (or leave it out and give density)");
+            "an integer 1 <= N <= " + std::to_string(N_max) +
+                " (or leave it out and give density)");
   }
   require(D.N >= 1 && D.N <= N_max, "control.N", static_cast<double>(D.N),
           "1 <= N <= " + std::to_string(N_max) + " (density <= 1)");
@@ -430,8 +473,10 @@ void validate_and_derive(Scene& s) {
   D.period = D.c > 0 ? s.tube.wavelength / D.c : inf;
 
   // Appendix, Eqs. (nw), (nl): N'_w = floor(2π R_lat / l), N_l = 2 floor(L / (√3 l)).
-  D.per_layer = static_cast<int>(std::floor(2 * M_PI * s.tube.lattice_radius / s.tube.lattice_constant));
-  D.layers = 2 * static_cast<int>(std::floor(s.tube.length / (std::sqrt(3.0) * s.tube.lattice_constant)));
+  D.per_layer =
+      static_cast<int>(std::floor(2 * M_PI * s.tube.lattice_radius / s.tube.lattice_constant));
+  D.layers =
+      2 * static_cast<int>(std::floor(s.tube.length / (std::sqrt(3.0) * s.tube.lattice_constant)));
   require(D.per_layer >= 6, "tube.lattice_radius", s.tube.lattice_radius,
           "a circumference holding at least 6 wall spheres");
   D.N_wall = static_cast<std::int64_t>(D.per_layer) * D.layers;
@@ -448,10 +493,12 @@ void validate_and_derive(Scene& s) {
   const double layer_spacing = s.tube.length / D.layers;
   const double arc_spacing = 2 * M_PI * (a + d / 2) / D.per_layer;
   const double depth = 0.2;
-  const double k_wall = s.contact.k * M_PI * (2 * depth - depth * depth) / (arc_spacing * layer_spacing);
+  const double k_wall =
+      s.contact.k * M_PI * (2 * depth - depth * depth) / (arc_spacing * layer_spacing);
   const double k_stiffest = k_wall + 6 * 2 * s.contact.k;
   // Tangential springs stiffen every contact by k_t/k; the lightest sphere sets ω.
-  const double stiffness = k_stiffest * (s.effects.friction ? 1 + s.contact.k_t / s.contact.k : 1.0);
+  const double stiffness =
+      k_stiffest * (s.effects.friction ? 1 + s.contact.k_t / s.contact.k : 1.0);
   const double lightest = s.particles.distribution == SizeDistribution::Uniform
                               ? s.particles.mass * std::pow(s.particles.diameter_min, 3)
                               : s.particles.mass;
@@ -468,12 +515,11 @@ void validate_and_derive(Scene& s) {
           "setup.relax_tolerance", s.setup.relax_tolerance, "a number > 0");
   require(s.output.timeseries_every >= 0, "output.timeseries_every",
           static_cast<double>(s.output.timeseries_every), ">= 0 (0: no time series)");
-  require(s.output.frame_every >= 0, "output.frame_every", static_cast<double>(s.output.frame_every),
-          ">= 0 (0: no frames)");
+  require(s.output.frame_every >= 0, "output.frame_every",
+          static_cast<double>(s.output.frame_every), ">= 0 (0: no frames)");
   require(std::isfinite(s.output.flush_seconds) && s.output.flush_seconds >= 0,
           "output.flush_seconds", s.output.flush_seconds, ">= 0 seconds");
-  require(std::isfinite(s.output.section_z), "output.section_z", s.output.section_z,
-          "a finite z");
+  require(std::isfinite(s.output.section_z), "output.section_z", s.output.section_z, "a finite z");
   require(s.output.checkpoint_every >= 0, "output.checkpoint_every",
           static_cast<double>(s.output.checkpoint_every), ">= 0 (0: only on SIGINT/SIGTERM)");
 }
@@ -502,7 +548,8 @@ std::string Scene::to_toml() const {
 
 std::vector<std::pair<std::string, std::string>> Scene::resolved() const {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& b : bindings()) out.emplace_back(b.key, b.print(*this));
+  for (const auto& b : bindings())
+    out.emplace_back(b.key, b.print(*this));
   return out;
 }
 

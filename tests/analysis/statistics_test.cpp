@@ -12,22 +12,26 @@ using namespace perigran::analysis;
 namespace {
 constexpr double kPeriod = 10.0 / 1.83; // T = λ/c of the paper's scene at ε̇ = 0.183
 
-// J/J̃ = 0.1 + 0.0005 t before t_kink, then rising at `slope` up to `top`, then flat; sampled at dt.
+// A run started from rest: J/J̃ spins up as (1 − e^(−t/t_spin)) toward the unjammed plateau
+// 0.1 + 0.0005 t (a real run needs ~20 periods for this), rises from t_kink at `slope` up to
+// `top`, then stays flat; sampled at dt. The gentle and steep lines cross exactly at the kink.
 struct PiecewiseFlux {
-  double t_kink, slope, top = 1.0;
+  double t_kink, slope, top = 1.0, t_spin = 8.0;
   double operator()(double t) const {
-    const double before = 0.1 + 0.0005 * t;
+    const double spin = 1.0 - std::exp(-t / t_spin);
+    const double before = (0.1 + 0.0005 * t) * spin;
     if (t < t_kink) return before;
     const double at_kink = 0.1 + 0.0005 * t_kink;
     return std::min(top, at_kink + slope * (t - t_kink));
   }
 };
 
-void sample(const std::function<double(double)>& f, double dt, double t_end, double noise, unsigned seed,
-            std::vector<double>& t, std::vector<double>& y) {
+void sample(const std::function<double(double)>& f, double dt, double t_end, double noise,
+            unsigned seed, std::vector<double>& t, std::vector<double>& y) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, noise);
-  for (double s = 0; s <= t_end; s += dt) t.push_back(s), y.push_back(f(s) + gauss(rng));
+  for (double s = 0; s <= t_end; s += dt)
+    t.push_back(s), y.push_back(f(s) + gauss(rng));
 }
 } // namespace
 
@@ -47,6 +51,40 @@ TEST(TransitionTime, RecoversTheKinkOfANoisyPiecewiseLinearRise) {
   }
 }
 
+TEST(TransitionTime, TheStartUpFromRestIsNeitherLine) {
+  // A slow spin-up (t_spin = 25, so the start-up lasts ~75) ahead of a kink at 250: the old
+  // choice of "the level over [T, 3T]" put the gentle line on the ramp and τ far too early.
+  std::vector<double> t, y;
+  PiecewiseFlux f{250.0, 0.9 / 60};
+  f.t_spin = 25.0;
+  sample(f, 0.548, 800.0, 0.03, 13, t, y);
+  TransitionOptions o;
+  o.period = kPeriod;
+  const Transition tr = find_transition(t, y, o);
+  ASSERT_TRUE(tr.found) << tr.reason;
+  EXPECT_NEAR(tr.tau, 250.0, 4.0);
+  EXPECT_GT(tr.t_startup_end, 40.0); // the ramp is still 20 % below its plateau at t = 40
+  EXPECT_GE(tr.gentle.t_begin, tr.t_startup_end);
+  EXPECT_NEAR(tr.gentle.slope, 0.0005, 0.0004);
+  EXPECT_NEAR(tr.y_before, 0.1 + 0.0005 * 0.5 * (tr.t_startup_end + tr.t_plateau_end), 0.03);
+}
+
+TEST(TransitionTime, AJamDuringTheStartUpIsFlaggedNotTimed) {
+  // The flux runs straight from rest into the jammed level: no plateau, so no τ, but a bound.
+  auto f = [](double s) { return std::min(1.0, 0.009 * s); };
+  std::vector<double> t, y;
+  sample(f, 0.548, 500.0, 0.03, 17, t, y);
+  TransitionOptions o;
+  o.period = kPeriod;
+  const Transition tr = find_transition(t, y, o);
+  EXPECT_FALSE(tr.found);
+  EXPECT_EQ(tr.status, TransitionStatus::startup) << tr.reason;
+  EXPECT_TRUE(std::isnan(tr.tau));
+  EXPECT_GT(tr.tau_bound, 0.5 / 0.009); // t80, measured from the ramp's own median level:
+  EXPECT_LT(tr.tau_bound, 1.0 / 0.009); // on the way to the jammed level, before it is reached
+  EXPECT_NE(tr.reason.find("start-up"), std::string::npos) << tr.reason;
+}
+
 TEST(TransitionTime, NoJumpMeansNoTransitionAndNaN) {
   std::vector<double> t, y;
   sample([](double s) { return 0.12 + 0.0002 * s; }, 0.548, 400.0, 0.03, 3, t, y);
@@ -55,6 +93,7 @@ TEST(TransitionTime, NoJumpMeansNoTransitionAndNaN) {
   const Transition tr = find_transition(t, y, o);
   EXPECT_FALSE(tr.found);
   EXPECT_TRUE(std::isnan(tr.tau));
+  EXPECT_EQ(tr.status, TransitionStatus::none);
   EXPECT_NE(tr.reason.find("no jump"), std::string::npos) << tr.reason;
 }
 
@@ -70,7 +109,9 @@ TEST(TransitionTime, ARiseThatEndsInTheLastQuarterIsNotCounted) {
 
 TEST(TransitionTime, FindsTheDropOfAComovingStart) {
   // Jammed start J/J̃ = 1 decaying slowly, then dropping to 0.15 from t = 120 at −0.85/30.
-  auto f = [](double s) { return s < 120 ? 1.0 - 0.0004 * s : std::max(0.15, 1.0 - 0.0004 * 120 - 0.85 / 30 * (s - 120)); };
+  auto f = [](double s) {
+    return s < 120 ? 1.0 - 0.0004 * s : std::max(0.15, 1.0 - 0.0004 * 120 - 0.85 / 30 * (s - 120));
+  };
   std::vector<double> t, y;
   sample(f, 0.548, 500.0, 0.03, 11, t, y);
   TransitionOptions o;
@@ -82,7 +123,8 @@ TEST(TransitionTime, FindsTheDropOfAComovingStart) {
 
 TEST(StationaryFlux, IsTheMeanOverTheLastQuarter) {
   std::vector<double> t, y;
-  for (int i = 0; i <= 400; ++i) t.push_back(i), y.push_back(i < 300 ? 0.0 : 2.0);
+  for (int i = 0; i <= 400; ++i)
+    t.push_back(i), y.push_back(i < 300 ? 0.0 : 2.0);
   EXPECT_DOUBLE_EQ(stationary_mean(t, y), 2.0);
 }
 
@@ -101,13 +143,15 @@ TEST(SecondMoment, MatchesTheKnownVarianceOfASyntheticEnsemble) {
   // (relative standard error sqrt(2/M)); σ(t) peaks at t = 80 with σ² = 0.04.
   const int M = 2000;
   std::vector<double> t;
-  for (int i = 0; i <= 200; ++i) t.push_back(i);
+  for (int i = 0; i <= 200; ++i)
+    t.push_back(i);
   auto sigma = [](double s) { return 0.2 * std::exp(-0.5 * std::pow((s - 80) / 15, 2)) + 0.01; };
   std::mt19937_64 rng(42);
   std::normal_distribution<double> gauss;
   std::vector<std::vector<double>> runs(M, std::vector<double>(t.size()));
   for (auto& run : runs)
-    for (std::size_t i = 0; i < t.size(); ++i) run[i] = 0.5 + 0.002 * t[i] + sigma(t[i]) * gauss(rng);
+    for (std::size_t i = 0; i < t.size(); ++i)
+      run[i] = 0.5 + 0.002 * t[i] + sigma(t[i]) * gauss(rng);
   const EnsembleMoments m = ensemble_moments(t, runs, 5);
   for (std::size_t i = 0; i < t.size(); i += 10) {
     const double expected = sigma(t[i]) * sigma(t[i]);
@@ -152,7 +196,8 @@ TEST(CriticalWidth, PowerLawFitRecoversAlphaAndWc) {
   EXPECT_GT(fit.alpha_error, 0.0);
   EXPECT_LT(fit.alpha_error, 0.3);
   EXPECT_FALSE(fit.w_c_at_bound);
-  EXPECT_FALSE(fit_tau_power_law({2.0, 2.1, 2.2}, {10, 20, 50}, {1, 2, 5}).ok); // three widths: too few
+  EXPECT_FALSE(
+      fit_tau_power_law({2.0, 2.1, 2.2}, {10, 20, 50}, {1, 2, 5}).ok); // three widths: too few
 }
 
 TEST(StokesFlow, ThreePhiOverTwoPlusPhiSquared) {

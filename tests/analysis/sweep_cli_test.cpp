@@ -27,7 +27,8 @@ const std::string kExe = PERIGRAN_EXECUTABLE;
 const std::string kScene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
 const std::string kFast = "--set tube.length=20 --set control.N=80 ";
 
-const fs::path kScratchRoot = fs::temp_directory_path() / ("perigran-analysis-test-" + std::to_string(getpid()));
+const fs::path kScratchRoot =
+    fs::temp_directory_path() / ("perigran-analysis-test-" + std::to_string(getpid()));
 struct RemoveScratchAtExit {
   ~RemoveScratchAtExit() {
     std::error_code ec;
@@ -44,7 +45,8 @@ fs::path scratch(const std::string& name) {
 
 // Runs a shell command; returns its exit status and its stderr+stdout in `output`.
 int shell(const std::string& command, std::string* output = nullptr) {
-  const std::string log = (fs::temp_directory_path() / ("perigran-analysis-cmd-" + std::to_string(getpid()))).string();
+  const std::string log =
+      (fs::temp_directory_path() / ("perigran-analysis-cmd-" + std::to_string(getpid()))).string();
   const int raw = std::system((command + " >" + log + " 2>&1").c_str());
   if (output) {
     std::ifstream in(log);
@@ -60,7 +62,8 @@ std::string write_sweep(const fs::path& dir, int runs, int steps) {
   fs::create_directories(dir);
   const fs::path path = dir / "sweep.toml";
   std::ofstream(path) << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.0, 2.8]\n"
-                      << "[ensemble]\nruns = " << runs << "\n[set]\n\"tube.length\" = 20.0\n\"control.N\" = 80\n"
+                      << "[ensemble]\nruns = " << runs
+                      << "\n[set]\n\"tube.length\" = 20.0\n\"control.N\" = 80\n"
                       << "\"run.steps\" = " << steps << "\n";
   return path.string();
 }
@@ -87,7 +90,8 @@ void expect_same_results(const std::string& a_path, const std::string& b_path) {
   }
   // No timestamps in the file: the bytes agree too.
   std::ifstream fa(a_path, std::ios::binary), fb(b_path, std::ios::binary);
-  const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}), bytes_b((std::istreambuf_iterator<char>(fb)), {});
+  const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}),
+      bytes_b((std::istreambuf_iterator<char>(fb)), {});
   EXPECT_TRUE(bytes_a == bytes_b) << a_path << " and " << b_path << " differ in their bytes";
 }
 
@@ -106,22 +110,28 @@ const fs::path& whole_sweep() {
 
 TEST(Ensemble, SmallRealEnsembleJamsAtSmallWidthAndNotAtLargeWidth) {
   const fs::path narrow = scratch("ensemble-narrow"), wide = scratch("ensemble-wide");
-  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --jobs 2 --out " + narrow.string() + " " + kFast +
-                  "--set run.steps=3000 --set control.w=2.0"),
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --jobs 2 --out " + narrow.string() +
+                  " " + kFast + "--set run.steps=3000 --set control.w=2.0"),
             0);
-  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --jobs 2 --out " + wide.string() + " " + kFast +
-                  "--set run.steps=3000 --set control.w=2.8"),
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --jobs 2 --out " + wide.string() + " " +
+                  kFast + "--set run.steps=3000 --set control.w=2.8"),
             0);
   const EnsembleSummary n = read_ensemble_file((narrow / "ensemble.h5").string());
   const EnsembleSummary w = read_ensemble_file((wide / "ensemble.h5").string());
   ASSERT_EQ(n.runs.size(), 2u);
   EXPECT_EQ(n.runs[0].seed, 1);
   EXPECT_EQ(n.runs[1].seed, 2);
-  EXPECT_EQ(n.tau.transitions, 2);
-  EXPECT_GT(n.tau.tau_mean, 0.0);
-  EXPECT_LT(n.tau.tau_mean, 120.0);
+  // w = 2.0 jams during the start-up from rest: flagged with a bound, never a silent τ.
+  EXPECT_EQ(n.tau.transitions, 0);
+  for (const auto& r : n.runs) {
+    EXPECT_EQ(r.transition.status, TransitionStatus::startup) << r.transition.reason;
+    EXPECT_TRUE(std::isnan(r.transition.tau));
+    EXPECT_GT(r.transition.tau_bound, 0.0);
+    EXPECT_LT(r.transition.tau_bound, 120.0);
+  }
   EXPECT_GT(n.J_st_mean, 0.9); // jammed flow moves with the wave
   EXPECT_EQ(w.tau.transitions, 0);
+  EXPECT_EQ(w.runs[0].transition.status, TransitionStatus::none) << w.runs[0].transition.reason;
   EXPECT_TRUE(std::isnan(w.runs[0].transition.tau));
   EXPECT_TRUE(std::isnan(w.tau.tau_mean));
   EXPECT_LT(w.J_st_mean, 0.3);
@@ -135,9 +145,13 @@ TEST(Ensemble, SmallRealEnsembleJamsAtSmallWidthAndNotAtLargeWidth) {
 
 TEST(Ensemble, BadInputExitsWithTwoAndNamesIt) {
   std::string out;
-  EXPECT_EQ(shell(kExe + " ensemble " + kScene + " --runs 0 --out " + scratch("bad").string(), &out), 2);
+  EXPECT_EQ(
+      shell(kExe + " ensemble " + kScene + " --runs 0 --out " + scratch("bad").string(), &out), 2);
   EXPECT_NE(out.find("--runs 0"), std::string::npos) << out;
-  EXPECT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --out " + scratch("bad2").string() + " --set control.w=3.5", &out), 2);
+  EXPECT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2 --out " + scratch("bad2").string() +
+                      " --set control.w=3.5",
+                  &out),
+            2);
   EXPECT_NE(out.find("control.w = 3.5"), std::string::npos) << out;
 }
 
@@ -179,14 +193,16 @@ TEST(Sweep, ResumeAfterAnInterruptionFinishesWithIdenticalResults) {
   std::string out;
   ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + dir.string(), &out), 0) << out;
   EXPECT_NE(out.find("already finished"), std::string::npos) << out;
-  EXPECT_EQ(fs::last_write_time(first_run / "run.h5"), first_time) << "a finished run was run again";
+  EXPECT_EQ(fs::last_write_time(first_run / "run.h5"), first_time)
+      << "a finished run was run again";
   expect_same_results((whole_sweep() / "sweep.h5").string(), (dir / "sweep.h5").string());
 }
 
 TEST(Sweep, CollectRejectsShardsOfAnotherSweepAndMissingShards) {
   const fs::path dir = scratch("mismatch"), other = scratch("mismatch-other");
   const std::string sweep = write_sweep(dir.parent_path() / "defs-a", 2, 3000);
-  const std::string different = write_sweep(dir.parent_path() / "defs-b", 2, 2000); // other run.steps
+  const std::string different =
+      write_sweep(dir.parent_path() / "defs-b", 2, 2000); // other run.steps
   ASSERT_EQ(shell(kExe + " sweep " + sweep + " --out " + dir.string() + " --shard 0/2"), 0);
   std::string out;
   EXPECT_EQ(shell(kExe + " collect " + dir.string(), &out), 2);
@@ -214,13 +230,21 @@ TEST(Sweep, BadSweepFilesExitWithTwo) {
   const fs::path dir = scratch("badsweep");
   fs::create_directories(dir);
   std::string out;
-  std::ofstream(dir / "a.toml") << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.0, 9.0]\n";
-  EXPECT_EQ(shell(kExe + " sweep " + (dir / "a.toml").string() + " --out " + (dir / "o").string(), &out), 2);
+  std::ofstream(dir / "a.toml") << "scene = \"" << kScene
+                                << "\"\n[grid]\n\"control.w\" = [2.0, 9.0]\n";
+  EXPECT_EQ(
+      shell(kExe + " sweep " + (dir / "a.toml").string() + " --out " + (dir / "o").string(), &out),
+      2);
   EXPECT_NE(out.find("control.w = 9"), std::string::npos) << out;
   std::ofstream(dir / "b.toml") << "scene = \"missing.toml\"\n";
-  EXPECT_EQ(shell(kExe + " sweep " + (dir / "b.toml").string() + " --out " + (dir / "o").string(), &out), 2);
+  EXPECT_EQ(
+      shell(kExe + " sweep " + (dir / "b.toml").string() + " --out " + (dir / "o").string(), &out),
+      2);
   EXPECT_NE(out.find("no such file"), std::string::npos) << out;
-  EXPECT_EQ(shell(kExe + " sweep " + (dir / "b.toml").string() + " --out " + (dir / "o").string() + " --shard 2/2", &out), 2);
+  EXPECT_EQ(shell(kExe + " sweep " + (dir / "b.toml").string() + " --out " + (dir / "o").string() +
+                      " --shard 2/2",
+                  &out),
+            2);
   EXPECT_NE(out.find("--shard 2/2"), std::string::npos) << out;
 }
 
@@ -230,8 +254,9 @@ TEST(Sweep, MpiSweepGivesTheSameResults) {
   const std::string sweep = write_sweep(dir.parent_path() / "defs", 2, 3000);
   std::string out;
   // Root in containers and CI: OpenMPI refuses root unless told.
-  ASSERT_EQ(shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + std::string(PERIGRAN_MPIRUN) +
-                      " --oversubscribe -np 2 " + kExe + " sweep " + sweep + " --out " + dir.string(),
+  ASSERT_EQ(shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                      std::string(PERIGRAN_MPIRUN) + " --oversubscribe -np 2 " + kExe + " sweep " +
+                      sweep + " --out " + dir.string(),
                   &out),
             0)
       << out;
@@ -248,7 +273,8 @@ TEST(Analyze, WritesTheReportWithWcAndThePlots) {
   report << in.rdbuf();
   // Widths 2.0 (jammed) and 2.8 (not): w_c is bracketed by them.
   EXPECT_NE(report.str().find("w_c = 2.40 ± 0.40"), std::string::npos) << report.str();
-  for (const char* plot : {"flux_vs_time.png", "J_st_vs_w.png", "tau_vs_distance.png", "chi_J_vs_time.png", "hysteresis.png"}) {
+  for (const char* plot : {"flux_vs_time.png", "J_st_vs_w.png", "tau_vs_distance.png",
+                           "chi_J_vs_time.png", "hysteresis.png"}) {
     const fs::path p = whole_sweep() / "plots" / plot;
     ASSERT_TRUE(fs::exists(p)) << p;
     std::ifstream png(p, std::ios::binary);

@@ -4,7 +4,11 @@
 # exception other than the input-error type, or broken invariant fails the run, and the input
 # that caused it is kept under BUILD/artifacts-NAME/.
 #
-#   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N] [--only scene|frame] [--build-only]
+#   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N | --runs N] [--only scene|frame] [--build-only]
+#
+# --runs N bounds each fuzzer by a number of inputs from a fixed seed: the same commit explores the
+# same inputs on any machine under any load, so ctest uses it. --seconds N (default 25) bounds it
+# by time instead, for explorations someone runs on purpose; how far it gets depends on the machine.
 #
 # Without clang++ or libFuzzer (Debian: clang, libclang-rt-14-dev; scripts/install-deps installs
 # them) it fails with a banner saying so: a fuzz step that cannot run must not look like a pass.
@@ -15,12 +19,14 @@ here=$(cd "$(dirname "$0")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
 build_dir=$source_dir/build-fuzz
 seconds=25
+runs_limit=""
 targets=(scene frame)
 build_only=0
 while (($#)); do
   case $1 in
     --build) build_dir=$2; shift 2 ;;
     --seconds) seconds=$2; shift 2 ;;
+    --runs) runs_limit=$2; shift 2 ;;
     --only) targets=("$2"); shift 2 ;;
     --build-only) build_only=1; shift ;;
     *) echo "run_fuzzers.sh: unknown argument $1" >&2; exit 2 ;;
@@ -72,9 +78,11 @@ for target in "${targets[@]}"; do
   artifacts=$build_dir/artifacts-$target
   mkdir -p "$artifacts"
   log=$build_dir/fuzz_$target.log
-  # A fixed seed: the CI run explores the same inputs in the same order every time (a time limit
-  # still bounds it); FUZZ_SEED=0 lets libFuzzer pick one for longer explorations.
-  options=(-seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048)
+  # A fixed seed: with --runs the CI run explores the same inputs in the same order every time;
+  # FUZZ_SEED=0 lets libFuzzer pick one for longer explorations.
+  if [[ -n $runs_limit ]]; then bound=(-runs="$runs_limit"); bound_text="$runs_limit runs"
+  else bound=(-max_total_time="$seconds"); bound_text="${seconds} s"; fi
+  options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048)
   env_options=()
   if [[ $target == frame ]]; then
     if [[ ${FUZZ_FRAME_LEAKS:-0} == 1 ]]; then
@@ -89,7 +97,7 @@ for target in "${targets[@]}"; do
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   coverage=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
   if ((status == 0)); then
-    echo "fuzz_$target: passed, ${runs:-?} inputs in ${seconds} s, $coverage (log: $log)"
+    echo "fuzz_$target: passed, ${runs:-?} inputs (bound: $bound_text), $coverage (log: $log)"
     passed=$((passed + 1))
   else
     grep -E 'ERROR|SUMMARY|invariant|Assertion|terminate|runtime error' "$log" | head -20 >&2 || true

@@ -1,0 +1,169 @@
+// τ on real runs of the paper's scene, not on made-up curves: a run from rest spins up for about
+// 100 time units before its unjammed plateau, and that start-up fooled the earlier τ fit (it
+// reported τ ≈ 60–90 at w = 2.5, where the runs leave their plateau at t ≈ 250–400).
+//   - a small real ensemble at w = 2.5 (4 runs, 16,000 steps, a few seconds): each run's τ lies
+//     between an independent marker of when its smoothed J/J̃ leaves the plateau and the time it
+//     reaches the jammed level;
+//   - a real sweep over w = 2.4, 2.45, 2.5 (4 runs each): ⟨τ⟩ rises with w toward w_c.
+// The markers are computed here, with code of their own, from the runs' J/J̃ in ensemble.h5.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "analysis/ensemble.h"
+#include "analysis/sweep_store.h"
+
+namespace fs = std::filesystem;
+using namespace perigran::analysis;
+
+namespace {
+
+const std::string kExe = PERIGRAN_EXECUTABLE;
+const std::string kScene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+
+const fs::path kScratchRoot =
+    fs::temp_directory_path() / ("perigran-transition-test-" + std::to_string(getpid()));
+struct RemoveScratchAtExit {
+  ~RemoveScratchAtExit() {
+    std::error_code ec;
+    fs::remove_all(kScratchRoot, ec);
+  }
+} remove_scratch_at_exit;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = kScratchRoot / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+int shell(const std::string& command, std::string* output = nullptr) {
+  const std::string log =
+      (fs::temp_directory_path() / ("perigran-transition-cmd-" + std::to_string(getpid())))
+          .string();
+  const int raw = std::system((command + " >" + log + " 2>&1").c_str());
+  if (output) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *output = s.str();
+  }
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
+}
+
+// J/J̃ averaged over the samples within ±T/2 of each sample (written out, not the library's).
+std::vector<double> period_average(const std::vector<double>& t, const std::vector<double>& y,
+                                   double T) {
+  std::vector<double> out(y.size());
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    double sum = 0;
+    int n = 0;
+    for (std::size_t j = 0; j < y.size(); ++j)
+      if (std::abs(t[j] - t[i]) <= T / 2) sum += y[j], ++n;
+    out[i] = sum / n;
+  }
+  return out;
+}
+
+struct Markers {
+  double level = 0, jammed = 0;
+  double t_leave = NAN, t_jammed = NAN;
+};
+
+// The run's level at t_plateau (well after the start-up, before any rise), its jammed level (mean
+// over the last quarter), the last time before the half-way point at which the smoothed flux was
+// within 0.1 of the plateau level, and the first time it came within 0.1 of the jammed level.
+Markers markers(const std::vector<double>& t, const std::vector<double>& y, double T,
+                double t_plateau) {
+  const std::vector<double> s = period_average(t, y, T);
+  Markers m;
+  std::size_t i_p = 0;
+  while (t[i_p] < t_plateau)
+    ++i_p;
+  m.level = s[i_p];
+  double sum = 0;
+  int n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= 0.75 * t.back()) sum += y[i], ++n;
+  m.jammed = sum / n;
+  const double half = 0.5 * (m.level + m.jammed);
+  std::size_t i_half = i_p;
+  while (i_half < t.size() && s[i_half] < half)
+    ++i_half;
+  for (std::size_t i = i_p; i < i_half; ++i)
+    if (s[i] <= m.level + 0.1) m.t_leave = t[i];
+  for (std::size_t i = i_p; i < t.size(); ++i)
+    if (s[i] >= m.jammed - 0.1) {
+      m.t_jammed = t[i];
+      break;
+    }
+  return m;
+}
+
+} // namespace
+
+TEST(TransitionOnRealRuns, TauLiesBetweenLeavingThePlateauAndReachingTheJammedLevel) {
+  const fs::path dir = scratch("w2.5");
+  std::string out;
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 4 --jobs 2 --out " + dir.string() +
+                      " --set control.w=2.5 --set run.steps=16000 --set output.frame_every=0",
+                  &out),
+            0)
+      << out;
+  const EnsembleSummary e = read_ensemble_file((dir / "ensemble.h5").string());
+  ASSERT_EQ(e.runs.size(), 4u);
+  const double T = e.parameters.period;
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    const Transition& tr = e.runs[k].transition;
+    // J/J̃ spins up from rest in ~100 time units at ε̇ = 0.183; t = 150 is on the plateau of
+    // every run of this ensemble (their rises start after t = 250).
+    const Markers m = markers(e.t, e.J_runs[k], T, 150.0);
+    ASSERT_EQ(tr.status, TransitionStatus::found) << "run " << k << ": " << tr.reason;
+    ASSERT_TRUE(std::isfinite(m.t_leave) && std::isfinite(m.t_jammed)) << "run " << k;
+    EXPECT_GT(m.jammed - m.level, 0.4)
+        << "run " << k << " jumps from " << m.level << " to " << m.jammed;
+    EXPECT_GE(tr.tau, m.t_leave) << "run " << k << " leaves its plateau (J/J~ = " << m.level
+                                 << ") at t = " << m.t_leave;
+    EXPECT_LE(tr.tau, m.t_jammed) << "run " << k
+                                  << " reaches its jammed level at t = " << m.t_jammed;
+    // Neither line is fitted to the start-up: the gentle line begins once J/J̃ is within 10 % of
+    // its plateau, and it is the gentler of the two.
+    EXPECT_GE(tr.gentle.t_begin, 100.0) << "run " << k;
+    EXPECT_LT(tr.gentle.slope, 0.5 * tr.steep.slope) << "run " << k;
+    EXPECT_GT(tr.steep.slope, 0.0) << "run " << k;
+  }
+  EXPECT_EQ(e.tau.transitions, 4);
+}
+
+TEST(TransitionOnRealRuns, MeanTauRisesWithTheWidthTowardWc) {
+  const fs::path dir = scratch("sweep");
+  fs::create_directories(dir.parent_path() / "defs");
+  const fs::path sweep = dir.parent_path() / "defs" / "sweep.toml";
+  std::ofstream(sweep)
+      << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.4, 2.45, 2.5]\n"
+      << "[ensemble]\nruns = 4\n[set]\n\"run.steps\" = 16000\n\"output.frame_every\" = 0\n";
+  std::string out;
+  ASSERT_EQ(shell(kExe + " sweep " + sweep.string() + " --out " + dir.string() + " --jobs 2", &out),
+            0)
+      << out;
+  const SweepResults r = read_sweep_file((dir / "sweep.h5").string());
+  ASSERT_EQ(r.points.size(), 3u);
+  std::vector<std::pair<double, double>> tau_by_w;
+  for (const auto& p : r.points) {
+    ASSERT_GE(p.tau.transitions, 3) << "w = " << p.parameters.w;
+    tau_by_w.emplace_back(p.parameters.w, p.tau.tau_mean);
+  }
+  std::sort(tau_by_w.begin(), tau_by_w.end());
+  for (std::size_t i = 0; i + 1 < tau_by_w.size(); ++i)
+    EXPECT_LT(tau_by_w[i].second, tau_by_w[i + 1].second)
+        << "<tau>(w = " << tau_by_w[i].first << ") = " << tau_by_w[i].second
+        << ", <tau>(w = " << tau_by_w[i + 1].first << ") = " << tau_by_w[i + 1].second;
+  // Far from the old, start-up-fooled values (≈ 60–90 at w = 2.5).
+  EXPECT_GT(tau_by_w.back().second, 250.0);
+}
