@@ -58,23 +58,32 @@ int run_ensemble(const EnsembleArgs& args) {
   }
   try {
     int done = 0;
-    for (const auto& j : jobs) done += run_finished(j.directory);
-    if (done) std::cerr << "perigran: " << done << " of " << plan.runs << " runs already finished in " << args.out_dir << "\n";
-    const int failures = run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
-      std::cerr << "perigran: run " << index + 1 << "/" << plan.runs << " (seed " << plan.base_seed + index << ") "
-                << (status == 0 ? "finished" : "failed with status " + std::to_string(status) + ", see " +
-                                                   jobs[index].directory + "/run.log")
-                << "\n";
-    });
+    for (const auto& j : jobs)
+      done += run_finished(j.directory);
+    if (done)
+      std::cerr << "perigran: " << done << " of " << plan.runs << " runs already finished in "
+                << args.out_dir << "\n";
+    const int failures =
+        run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
+          std::cerr << "perigran: run " << index + 1 << "/" << plan.runs << " (seed "
+                    << plan.base_seed + index << ") "
+                    << (status == 0 ? "finished"
+                                    : "failed with status " + std::to_string(status) + ", see " +
+                                          jobs[index].directory + "/run.log")
+                    << "\n";
+        });
     if (interrupted()) {
       std::cerr << "perigran: interrupted; run the same command again to finish the ensemble\n";
       return 130;
     }
     if (failures) {
-      std::cerr << "perigran: " << failures << " of " << plan.runs << " runs failed; ensemble.h5 not written\n";
+      std::cerr << "perigran: " << failures << " of " << plan.runs
+                << " runs failed; ensemble.h5 not written\n";
       return 1;
     }
     const EnsembleSummary s = summarize_runs(files);
+    for (const auto& note : s.notes)
+      std::cerr << "perigran: note: " << note << "\n";
     const std::string path = (fs::path(args.out_dir) / "ensemble.h5").string();
     write_ensemble_file(path, s);
     std::fprintf(stderr,
@@ -82,8 +91,9 @@ int run_ensemble(const EnsembleArgs& args) {
                  "  transitions %d/%zu, <tau> = %.4g, chi_tau = %.4g, J_st/J~ = %.4f +- %.4f, "
                  "chi_J max = %.4g at t = %.4g\n",
                  path.c_str(), s.parameters.w, s.parameters.strain_rate, s.parameters.density,
-                 s.parameters.initial.c_str(), s.tau.transitions, s.runs.size(), s.tau.tau_mean, s.tau.chi_tau,
-                 s.J_st_mean, std::isfinite(s.J_st_sem) ? s.J_st_sem : 0.0, s.chi_J_max, s.t_chi_J_max);
+                 s.parameters.initial.c_str(), s.tau.transitions, s.runs.size(), s.tau.tau_mean,
+                 s.tau.chi_tau, s.J_st_mean, std::isfinite(s.J_st_sem) ? s.J_st_sem : 0.0,
+                 s.chi_J_max, s.t_chi_J_max);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
@@ -95,9 +105,11 @@ int run_ensemble(const EnsembleArgs& args) {
 
 void add_ensemble_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<EnsembleArgs>();
-  auto* cmd = app.add_subcommand("ensemble", "Run M seeds of one scene; write their runs and ensemble.h5 into --out");
+  auto* cmd = app.add_subcommand(
+      "ensemble", "Run M seeds of one scene; write their runs and ensemble.h5 into --out");
   cmd->add_option("scene", args->scene_path, "Scene file (TOML)")->required();
-  cmd->add_option("--runs", args->runs, "Number of runs (seeds run.seed, run.seed + 1, ...)")->required();
+  cmd->add_option("--runs", args->runs, "Number of runs (seeds run.seed, run.seed + 1, ...)")
+      ->required();
   cmd->add_option("--jobs", args->jobs, "Runs at a time (default 1)");
   cmd->add_option("--out", args->out_dir, "Output directory")->required();
   cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value (repeatable)");

@@ -11,6 +11,7 @@
 #include "io/checkpoint.h"
 #include "io/run_file.h"
 #include "io/vtk_frames.h"
+#include "observe/jam_watch.h"
 #include "observe/section_crossings.h"
 #include "observe/timeseries.h"
 #include "run/preflight.h"
@@ -36,7 +37,9 @@ bool load_scene_or_report(const std::string& path, const std::vector<std::string
 namespace {
 
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void on_signal(int sig) { g_signal = sig; }
+extern "C" void on_signal(int sig) {
+  g_signal = sig;
+}
 
 std::string clock_text(double seconds) {
   if (!(seconds >= 0) || seconds > 1e7) return "--:--";
@@ -58,6 +61,7 @@ struct RunOutputs {
   RunFile& file;
   std::shared_ptr<SectionCrossings> crossings;
   std::shared_ptr<FrameWriter> frames;
+  std::shared_ptr<JamWatch> jam_watch; // only with run.stop_when = "jammed"
 };
 
 Checkpoint make_checkpoint(const Simulation& sim, RunOutputs& out) {
@@ -73,6 +77,7 @@ Checkpoint make_checkpoint(const Simulation& sim, RunOutputs& out) {
   }
   c.crossings = out.crossings->memory();
   c.run_file = out.file.lengths();
+  if (out.jam_watch) c.jam_watch = out.jam_watch->memory();
   if (out.frames) {
     c.particle_frames = out.frames->particles().entries();
     if (out.frames->wall()) c.wall_frames = out.frames->wall()->entries();
@@ -98,7 +103,8 @@ private:
   std::int64_t last_ = -1;
 };
 
-int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, std::int64_t halt_after) {
+int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
+            std::int64_t halt_after) {
   const bool terminal = isatty(STDERR_FILENO);
   try {
     std::unique_ptr<RunFile> file_holder;
@@ -108,17 +114,19 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, s
       file_holder->log(resume->state.time, resume->state.step, "resume",
                        "resumed from checkpoint.h5 at step " + std::to_string(resume->state.step));
       sim_holder = std::make_unique<Simulation>(scene, resume->state);
-      if (auto* law = sim_holder->friction_law()) law->import_springs(resume->springs, resume->friction_evaluation);
+      if (auto* law = sim_holder->friction_law())
+        law->import_springs(resume->springs, resume->friction_evaluation);
       sim_holder->resume_from(resume->state, resume->stats);
     } else {
       file_holder = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
       file_holder->log(0, 0, "start",
-                       "perigran " + std::string(kVersion) + " run of " + scene.source + " (N = " +
-                           std::to_string(scene.derived.N) + ", N_wall = " +
-                           std::to_string(scene.derived.N_wall) + ", " +
+                       "perigran " + std::string(kVersion) + " run of " + scene.source +
+                           " (N = " + std::to_string(scene.derived.N) +
+                           ", N_wall = " + std::to_string(scene.derived.N_wall) + ", " +
                            to_string(scene.run.integrator) + ")");
       sim_holder = std::make_unique<Simulation>(scene);
-      for (const auto& note : sim_holder->setup_notes()) file_holder->log(0, 0, "setup", note);
+      for (const auto& note : sim_holder->setup_notes())
+        file_holder->log(0, 0, "setup", note);
       const Preflight checks = preflight(scene);
       for (const auto& warning : checks.warnings) {
         file_holder->log(0, 0, "warning", warning);
@@ -128,10 +136,16 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, s
     RunFile& file = *file_holder;
     Simulation& sim = *sim_holder;
 
-    RunOutputs out{file, nullptr, nullptr};
+    RunOutputs out{file, nullptr, nullptr, nullptr};
+    if (scene.run.stop_when == StopWhen::Jammed) {
+      out.jam_watch = std::make_shared<JamWatch>(scene);
+      if (resume && !resume->jam_watch.window.empty()) out.jam_watch->restore(resume->jam_watch);
+      sim.attach(out.jam_watch, {JamWatch::stride(scene)});
+    }
     sim.attach(std::make_shared<TimeseriesRecorder>(file), {scene.output.timeseries_every});
-    out.crossings = std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
-                                                       [&file](const CrossingEvent& e) { file.append(e); });
+    out.crossings =
+        std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
+                                           [&file](const CrossingEvent& e) { file.append(e); });
     if (resume) out.crossings->restore(resume->crossings);
     sim.attach(out.crossings, {1});
     if (scene.output.frame_every > 0) {
@@ -164,42 +178,59 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume, s
       const double rate = (s.step - first) / std::max(elapsed, 1e-9);
       std::fprintf(stderr, "\r  step %lld/%lld  %8.0f steps/s  t = %-9.1f  J/J~ = %+.3f  ETA %s ",
                    static_cast<long long>(s.step), static_cast<long long>(total), rate, s.time,
-                   flux(scene, s) / scene.derived.J_tilde, clock_text((total - s.step) / rate).c_str());
+                   flux(scene, s) / scene.derived.J_tilde,
+                   clock_text((total - s.step) / rate).c_str());
       return true;
     };
     const std::int64_t every = halt_after > 0 ? std::min<std::int64_t>(500, halt_after) : 500;
     const GuardTrip trip = sim.run(std::max<std::int64_t>(0, total - first), progress, every);
     sim.finish_observers();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const auto& s = sim.state();
     if (trip) {
-      file.log(s.time, s.step, "error", "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
+      file.log(s.time, s.step, "error",
+               "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
       file.close();
       if (terminal) std::fprintf(stderr, "\n");
-      std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
-                << "\n  outputs in " << dir.string() << " hold everything up to that step\n";
+      std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time
+                << "): " << trip.what << "\n  outputs in " << dir.string()
+                << " hold everything up to that step\n";
       return 3;
     }
     if (g_signal || halted) {
-      const std::string why = halted ? std::string("--halt-after")
-                                     : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
-      file.log(s.time, s.step, "end", "interrupted by " + why + " at step " + std::to_string(s.step) +
-                                          "; checkpoint written, continue with --resume");
+      const std::string why =
+          halted ? std::string("--halt-after") : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+      file.log(s.time, s.step, "end",
+               "interrupted by " + why + " at step " + std::to_string(s.step) +
+                   "; checkpoint written, continue with --resume");
       write_checkpoint(checkpoint_path.string(), make_checkpoint(sim, out));
       file.close();
       if (terminal) std::fprintf(stderr, "\n");
-      std::cerr << "perigran: interrupted at step " << s.step << "; checkpoint written. Continue with: "
+      std::cerr << "perigran: interrupted at step " << s.step
+                << "; checkpoint written. Continue with: "
                 << "perigran run --resume " << dir.string() << "\n";
       return halted ? 0 : 128 + static_cast<int>(g_signal);
     }
+    if (!sim.stop_reason().empty()) {
+      // The run's question is answered: recorded for the analysis, which treats the rest of the
+      // planned run as jammed.
+      file.log(s.time, s.step, "stop",
+               "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " +
+                   sim.stop_reason());
+      if (terminal) std::fprintf(stderr, "\r%100s\r", "");
+      std::cerr << "perigran: stopped at step " << s.step << " (t = " << s.time << ") of " << total
+                << ": " << sim.stop_reason() << "\n";
+    }
     file.log(s.time, s.step, "end",
-             "finished " + std::to_string(s.step) + " steps"); // no wall-clock time: same run, same bytes
+             "finished " + std::to_string(s.step) +
+                 " steps"); // no wall-clock time: same run, same bytes
     file.close();
     if (terminal) {
       std::fprintf(stderr, "\r%100s\r", "");
       std::cerr << "perigran: " << s.step << " steps in " << clock_text(elapsed) << " ("
-                << static_cast<long long>((s.step - first) / std::max(elapsed, 1e-9)) << " steps/s); J/J~ = "
-                << flux(scene, s) / scene.derived.J_tilde << "\n"
+                << static_cast<long long>((s.step - first) / std::max(elapsed, 1e-9))
+                << " steps/s); J/J~ = " << flux(scene, s) / scene.derived.J_tilde << "\n"
                 << "  " << (dir / "run.h5").string() << "\n";
       if (out.frames)
         std::cerr << "  " << (dir / "particles.pvd").string()
@@ -223,7 +254,8 @@ int run(const RunArgs& args) {
       for (const auto& o : args.overrides)
         if (o.rfind("run.steps=", 0) != 0)
           throw SceneError("--set " + o + ": only run.steps may be changed with --resume");
-      scene = load_scene_string(checkpoint.scene_toml, args.overrides, (dir / "checkpoint.h5").string());
+      scene = load_scene_string(checkpoint.scene_toml, args.overrides,
+                                (dir / "checkpoint.h5").string());
       read_run_file((dir / "run.h5").string()); // fails clearly if run.h5 is damaged
     } catch (const std::exception& e) {
       std::cerr << "perigran: --resume " << dir.string() << ": " << e.what()
@@ -248,7 +280,9 @@ int run(const RunArgs& args) {
     if (!fs::is_empty(args.out_dir, ec) && !args.force) {
       std::cerr << "perigran: --out " << args.out_dir
                 << ": directory exists and is not empty; pass --force to overwrite it"
-                << (fs::exists(fs::path(args.out_dir) / "checkpoint.h5") ? " or --resume to continue it" : "")
+                << (fs::exists(fs::path(args.out_dir) / "checkpoint.h5")
+                        ? " or --resume to continue it"
+                        : "")
                 << "\n";
       return 2;
     }

@@ -1,8 +1,13 @@
 #include "analysis/critical_width.h"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <random>
+#include <set>
 
 namespace perigran::analysis {
 
@@ -11,7 +16,8 @@ double stokes_flux(double w, double a) {
   return 3.0 * phi / (2.0 + phi * phi);
 }
 
-JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st, double min_jump) {
+JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st,
+                                 double min_jump) {
   JumpEstimate e;
   std::vector<std::size_t> order(w.size());
   std::iota(order.begin(), order.end(), 0);
@@ -29,7 +35,8 @@ JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector
   return e;
 }
 
-LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma) {
+LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>& sigma) {
   LinearFit f;
   f.points = static_cast<int>(x.size());
   if (x.size() < 2) return f;
@@ -53,8 +60,10 @@ LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y,
     f.chi2 += weight[i] * r * r;
   }
   double scale = 1.0;
-  if (x.size() > 2) scale = std::max(1.0, f.chi2 / static_cast<double>(x.size() - 2));
-  else if (sigma.empty()) scale = 0.0; // two points, no error bars: no error estimate
+  if (x.size() > 2)
+    scale = std::max(1.0, f.chi2 / static_cast<double>(x.size() - 2));
+  else if (sigma.empty())
+    scale = 0.0; // two points, no error bars: no error estimate
   f.slope_error = std::sqrt(scale / Stt);
   f.intercept_error = std::sqrt(scale * (1.0 / S + xm * xm / Stt));
   f.ok = true;
@@ -66,7 +75,8 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
   PowerLawFit fit;
   fit.points = static_cast<int>(w.size());
   if (w.size() < 4) {
-    fit.note = "needs ⟨τ⟩ at >= 4 widths where every run had a transition; the sweep has " + std::to_string(w.size());
+    fit.note = "needs ⟨τ⟩ at >= 4 widths where every run had a transition; the sweep has " +
+               std::to_string(w.size());
     return fit;
   }
   const double w_max = *std::max_element(w.begin(), w.end());
@@ -84,14 +94,17 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
   for (int k = 1; k <= trials; ++k) {
     const double wc = w_max + reach * k / trials;
     std::vector<double> log_distance;
-    for (double wi : w) log_distance.push_back(std::log(wc - wi));
+    for (double wi : w)
+      log_distance.push_back(std::log(wc - wi));
     const LinearFit line = fit_linear(log_distance, log_tau, sigma);
     trial_w.push_back(wc), trial_chi2.push_back(line.chi2), trial_alpha.push_back(-line.slope);
   }
-  const std::size_t best = std::min_element(trial_chi2.begin(), trial_chi2.end()) - trial_chi2.begin();
+  const std::size_t best =
+      std::min_element(trial_chi2.begin(), trial_chi2.end()) - trial_chi2.begin();
   const double chi2_min = trial_chi2[best];
   const double threshold = chi2_min + std::max(1.0, chi2_min / static_cast<double>(w.size() - 3));
-  double lo = trial_w[best], hi = trial_w[best], alpha_lo = trial_alpha[best], alpha_hi = trial_alpha[best];
+  double lo = trial_w[best], hi = trial_w[best], alpha_lo = trial_alpha[best],
+         alpha_hi = trial_alpha[best];
   for (std::size_t k = 0; k < trial_w.size(); ++k)
     if (trial_chi2[k] <= threshold) {
       lo = std::min(lo, trial_w[k]), hi = std::max(hi, trial_w[k]);
@@ -101,7 +114,8 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
   fit.w_c_error = 0.5 * (hi - lo);
   fit.w_c_at_bound = best == 0 || best + 1 == trial_w.size();
   std::vector<double> log_distance;
-  for (double wi : w) log_distance.push_back(std::log(fit.w_c - wi));
+  for (double wi : w)
+    log_distance.push_back(std::log(fit.w_c - wi));
   const LinearFit line = fit_linear(log_distance, log_tau, sigma);
   fit.alpha = -line.slope;
   fit.amplitude = std::exp(line.intercept);
@@ -109,8 +123,151 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
   fit.alpha_error = std::sqrt(line.slope_error * line.slope_error + spread * spread);
   fit.ok = true;
   if (fit.w_c_at_bound)
-    fit.note = "the best w_c lies at the end of the trial range (" + std::to_string(trial_w.front()) + " to " +
-               std::to_string(trial_w.back()) + "): the ⟨τ⟩ data do not fix w_c";
+    fit.note = "the best w_c lies at the end of the trial range (" +
+               std::to_string(trial_w.front()) + " to " + std::to_string(trial_w.back()) +
+               "): the ⟨τ⟩ data do not fix w_c";
+  return fit;
+}
+
+namespace {
+
+struct MeanAndError {
+  double mean = 0, error = 0;
+};
+MeanAndError mean_and_error(const std::vector<double>& v) {
+  MeanAndError m;
+  for (double x : v)
+    m.mean += x;
+  m.mean /= static_cast<double>(v.size());
+  double ss = 0;
+  for (double x : v)
+    ss += (x - m.mean) * (x - m.mean);
+  // Standard error of the mean; a single run gets a nominal 10 %.
+  m.error = v.size() > 1 ? std::sqrt(ss / (static_cast<double>(v.size()) * (v.size() - 1)))
+                         : 0.1 * m.mean;
+  if (!(m.error > 0))
+    m.error = 0.01 * std::abs(m.mean); // identical τ: a 1 % floor keeps the weights finite
+  return m;
+}
+
+// α = 1: 1/⟨τ⟩ = (w_c − w)/A, weighted by σ(1/τ) = σ_τ/τ².
+bool fit_inverse_tau(const std::vector<double>& w, const std::vector<MeanAndError>& tau,
+                     double& w_c, double& amplitude) {
+  std::vector<double> inverse, sigma;
+  for (const auto& t : tau)
+    inverse.push_back(1.0 / t.mean), sigma.push_back(t.error / (t.mean * t.mean));
+  const LinearFit line = fit_linear(w, inverse, sigma);
+  if (!line.ok || !(line.slope < 0)) return false;
+  w_c = -line.intercept / line.slope;
+  amplitude = -1.0 / line.slope;
+  return std::isfinite(w_c);
+}
+
+double standard_deviation(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  double m = 0, ss = 0;
+  for (double x : v)
+    m += x;
+  m /= static_cast<double>(v.size());
+  for (double x : v)
+    ss += (x - m) * (x - m);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
+} // namespace
+
+DivergenceFit fit_tau_divergence(const std::vector<double>& w,
+                                 const std::vector<std::vector<double>>& taus, int bootstrap,
+                                 unsigned long long seed) {
+  DivergenceFit fit;
+  fit.points = static_cast<int>(w.size());
+  std::vector<MeanAndError> tau;
+  for (const auto& runs : taus) {
+    if (runs.empty()) {
+      fit.note = "a width without runs";
+      return fit;
+    }
+    tau.push_back(mean_and_error(runs));
+  }
+  std::vector<double> means, errors;
+  for (const auto& t : tau)
+    means.push_back(t.mean), errors.push_back(t.error);
+  const PowerLawFit free = fit_tau_power_law(w, means, errors);
+  fit.ok = free.ok;
+  fit.note = free.note;
+  fit.w_c = free.w_c, fit.alpha = free.alpha, fit.amplitude = free.amplitude,
+  fit.w_c_at_bound = free.w_c_at_bound;
+  if (w.size() >= 3) fit.ok_alpha1 = fit_inverse_tau(w, tau, fit.w_c_alpha1, fit.amplitude_alpha1);
+  if (!fit.ok && !fit.ok_alpha1) return fit;
+  // Bootstrap over runs.
+  std::mt19937_64 rng(seed);
+  std::vector<double> wc_free, alpha_free, wc_one;
+  for (int b = 0; b < bootstrap; ++b) {
+    std::vector<MeanAndError> resampled;
+    for (const auto& runs : taus) {
+      std::uniform_int_distribution<std::size_t> pick(0, runs.size() - 1);
+      std::vector<double> sample;
+      for (std::size_t k = 0; k < runs.size(); ++k)
+        sample.push_back(runs[pick(rng)]);
+      resampled.push_back(mean_and_error(sample));
+    }
+    std::vector<double> m, e;
+    for (const auto& t : resampled)
+      m.push_back(t.mean), e.push_back(t.error);
+    if (fit.ok) {
+      const PowerLawFit f = fit_tau_power_law(w, m, e);
+      if (f.ok && !f.w_c_at_bound)
+        wc_free.push_back(f.w_c), alpha_free.push_back(f.alpha);
+      else
+        ++fit.bootstrap_at_bound;
+    }
+    double wc = 0, amplitude = 0;
+    if (fit.ok_alpha1 && fit_inverse_tau(w, resampled, wc, amplitude)) wc_one.push_back(wc);
+  }
+  fit.bootstrap = bootstrap;
+  fit.w_c_error = standard_deviation(wc_free);
+  fit.alpha_error = standard_deviation(alpha_free);
+  fit.w_c_alpha1_error = standard_deviation(wc_one);
+  return fit;
+}
+
+CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_nu) {
+  CollapseFit fit;
+  std::set<long long> rates;
+  for (const auto& p : points) {
+    if (!(p.distance > 0) || !(p.value > 0) || !(p.strain_rate > 0)) {
+      fit.note = "a point with w >= w_c or a non-positive value";
+      return fit;
+    }
+    rates.insert(std::llround(p.strain_rate * 1e9));
+  }
+  if (rates.size() < 2 || points.size() < 5) {
+    fit.note = "needs points from at least two strain rates (has " + std::to_string(rates.size()) +
+               ") and five in all";
+    return fit;
+  }
+  // rms of log10(Q ε̇^κ) about the least-squares quadratic in u = log10(d/ε̇^ν).
+  auto scatter = [&](double nu, double kappa) {
+    const std::size_t n = points.size();
+    Eigen::MatrixXd A(n, 3);
+    Eigen::VectorXd y(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double u = std::log10(points[i].distance) - nu * std::log10(points[i].strain_rate);
+      A(i, 0) = 1, A(i, 1) = u, A(i, 2) = u * u;
+      y(i) = std::log10(points[i].value) + kappa * std::log10(points[i].strain_rate);
+    }
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
+    return std::sqrt((A * c - y).squaredNorm() / static_cast<double>(n));
+  };
+  double best = std::numeric_limits<double>::infinity();
+  const double nu_lo = fixed_nu > 0 ? fixed_nu : 0.25, nu_hi = fixed_nu > 0 ? fixed_nu : 4.0;
+  for (double nu = nu_lo; nu <= nu_hi + 1e-12; nu += 0.05)
+    for (double kappa = -8.0; kappa <= 8.0 + 1e-12; kappa += 0.05) {
+      const double r = scatter(nu, kappa);
+      if (r < best) best = r, fit.nu = nu, fit.kappa = kappa;
+    }
+  fit.residual = best;
+  fit.ok = std::isfinite(best);
   return fit;
 }
 

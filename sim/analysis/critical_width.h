@@ -19,7 +19,8 @@ struct JumpEstimate {
   double w_c() const { return 0.5 * (w_below + w_above); }
   double uncertainty() const { return 0.5 * (w_above - w_below); }
 };
-JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st, double min_jump = 0.25);
+JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st,
+                                 double min_jump = 0.25);
 
 // Weighted straight line y = slope x + intercept (weights 1/σ²; σ = 1 for all if sigma is empty).
 // Errors are the standard ones, scaled by sqrt(χ²/(n − 2)) when that exceeds 1 (scatter larger
@@ -29,7 +30,8 @@ struct LinearFit {
   double slope = 0, intercept = 0, slope_error = 0, intercept_error = 0, chi2 = 0;
   int points = 0;
 };
-LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& sigma = {});
+LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y,
+                     const std::vector<double>& sigma = {});
 
 // ⟨τ⟩ ≈ A (w_c − w)^(−α), fitted to the widths where every run had a transition: for each trial
 // w_c on a fine grid above the largest such width, log⟨τ⟩ against log(w_c − w) is a weighted
@@ -45,5 +47,43 @@ struct PowerLawFit {
 };
 PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<double>& tau_mean,
                               const std::vector<double>& tau_error);
+
+// w_c the paper's way: from the divergence of the transition time, ⟨τ⟩ ≈ A (w_c − w)^(−α)
+// (its Eq. "t scaling" at one strain rate), because the jump of J_st moves with the length of the
+// runs. taus[i] holds the τ of every run at width w[i]; only widths where every run had a
+// transition belong here (a run without one has τ beyond the run, which would bias ⟨τ⟩ low).
+//   free α:  fit_tau_power_law on ⟨τ⟩(w) with its standard errors;
+//   α = 1:   the paper's α, for which 1/⟨τ⟩ = (w_c − w)/A is a straight line in w (weighted
+//            least squares; w_c = −intercept/slope, where 1/⟨τ⟩ reaches 0);
+//   errors:  a bootstrap over runs: `bootstrap` times, every width's runs are resampled with
+//            replacement and both fits repeated; the errors are the standard deviations of the
+//            resampled w_c and α (seeded: the same data give the same errors).
+struct DivergenceFit {
+  bool ok = false;
+  double w_c = 0, w_c_error = 0, alpha = 0, alpha_error = 0, amplitude = 0; // free α
+  bool ok_alpha1 = false;
+  double w_c_alpha1 = 0, w_c_alpha1_error = 0, amplitude_alpha1 = 0; // α = 1
+  bool w_c_at_bound = false;
+  int points = 0, bootstrap = 0, bootstrap_at_bound = 0;
+  std::string note;
+};
+DivergenceFit fit_tau_divergence(const std::vector<double>& w,
+                                 const std::vector<std::vector<double>>& taus, int bootstrap = 200,
+                                 unsigned long long seed = 1);
+
+// Exponents of a data collapse Q ε̇^κ = F((w_c − w)/ε̇^ν) over several strain rates (the paper's
+// Eqs. "t scaling", "chi_t scaling", "chi^max scaling"): with w_c per strain rate given, (ν, κ)
+// on a grid minimise the scatter of log(Q ε̇^κ) about one quadratic in log((w_c − w)/ε̇^ν) (a
+// curve that can bend from the power law into the paper's decay at large x). With fixed_nu > 0
+// only κ is fitted. Needs points from >= 2 strain rates, and d = w_c − w > 0.
+struct CollapsePoint {
+  double strain_rate = 0, distance = 0, value = 0; // ε̇, w_c − w, Q
+};
+struct CollapseFit {
+  bool ok = false;
+  double nu = 0, kappa = 0, residual = 0; // rms of log10 about the curve
+  std::string note;
+};
+CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_nu = 0);
 
 } // namespace perigran::analysis

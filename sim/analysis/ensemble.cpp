@@ -38,6 +38,8 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   EnsembleSummary s;
   std::vector<std::pair<std::string, std::string>> first_scene;
   std::vector<std::vector<double>> times;
+  double hold_periods = 20, jammed_level = 0.8;
+  std::int64_t planned_rows = 0; // rows of a run that goes to its last step
   for (std::size_t k = 0; k < run_files.size(); ++k) {
     const std::string& file = run_files[k];
     const RunFileContents run = read_run_file(file);
@@ -53,6 +55,14 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
       p.period = number(run, file, "period");
       p.a = number(run, file, "tube.a");
       p.initial = run.attribute("initial");
+      // Keys that run files from before run.stop_when lack take their defaults.
+      if (const std::string v = run.attribute("run.stop_hold_periods"); !v.empty())
+        hold_periods = std::stod(v);
+      if (const std::string v = run.attribute("run.jammed_level"); !v.empty())
+        jammed_level = std::stod(v);
+      const auto every = static_cast<std::int64_t>(number(run, file, "output.timeseries_every"));
+      if (every > 0)
+        planned_rows = static_cast<std::int64_t>(number(run, file, "run.steps")) / every + 1;
     } else {
       for (const auto& [key, value] : first_scene) {
         if (differs_between_members(key)) continue;
@@ -65,26 +75,66 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
     }
     RunSummary r;
     r.seed = static_cast<std::int64_t>(number(run, file, "seed"));
+    for (const auto& entry : run.log)
+      if (entry.kind == "stop") r.t_stop = entry.t;
     s.runs.push_back(r);
     s.J_runs.push_back(run.J_over_Jtilde);
     times.push_back(run.t);
   }
-  // The common grid is the shortest run's (a run stopped early shortens it); on it, every run's
-  // sample i must be at t_i (same dt and time-series interval).
-  std::size_t length = times[0].size();
-  for (const auto& t : times)
-    length = std::min(length, t.size());
-  s.t.assign(times[0].begin(), times[0].begin() + static_cast<std::ptrdiff_t>(length));
+  // The common grid: the longest run's. Runs that stopped jammed are extended with their hold
+  // level; a run cut short for any other reason cuts every run to its length (with a note).
+  std::size_t longest = 0, shortest_unstopped = std::numeric_limits<std::size_t>::max();
   for (std::size_t k = 0; k < times.size(); ++k) {
-    for (std::size_t i = 0; i < length; ++i)
-      if (std::abs(times[k][i] - s.t[i]) > 1e-9 * std::max(1.0, std::abs(s.t[i])))
-        throw std::runtime_error(run_files[k] + ": time grid differs from " + run_files[0] +
-                                 " at row " + std::to_string(i));
-    s.J_runs[k].resize(length);
+    if (times[k].size() > times[longest].size()) longest = k;
+    if (!std::isfinite(s.runs[k].t_stop))
+      shortest_unstopped = std::min(shortest_unstopped, times[k].size());
   }
+  std::size_t length = std::min(times[longest].size(), shortest_unstopped);
+  if (length < times[longest].size())
+    s.notes.push_back(
+        "a run ended early without a jammed stop (a guard or an interruption): every run is cut to "
+        "t = " +
+        std::to_string(times[longest][length - 1]) + ", where the shortest such run ends");
+  s.t.assign(times[longest].begin(), times[longest].begin() + static_cast<std::ptrdiff_t>(length));
+  if (length == times[longest].size() && planned_rows > static_cast<std::int64_t>(length) &&
+      length >= 2) {
+    // Every run stopped jammed before its last step: the grid goes on to the planned end.
+    const double spacing = s.t[1] - s.t[0];
+    const double t_last = s.t.back();
+    for (std::int64_t k = 1; static_cast<std::int64_t>(s.t.size()) < planned_rows; ++k)
+      s.t.push_back(t_last + spacing * static_cast<double>(k));
+    length = s.t.size();
+  }
+  const double hold = hold_periods * s.parameters.period;
+  int extended = 0;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const std::size_t own = std::min(length, times[k].size());
+    for (std::size_t i = 0; i < own; ++i)
+      if (std::abs(times[k][i] - s.t[i]) > 1e-9 * std::max(1.0, std::abs(s.t[i])))
+        throw std::runtime_error(run_files[k] + ": time grid differs from " + run_files[longest] +
+                                 " at row " + std::to_string(i));
+    auto& y = s.J_runs[k];
+    if (own < length) { // stopped jammed: the rest of the planned run is its hold level
+      double sum = 0;
+      int n = 0;
+      for (std::size_t i = 0; i < own; ++i)
+        if (times[k][i] >= times[k][own - 1] - hold) sum += y[i], ++n;
+      y.resize(own);
+      y.resize(length, n ? sum / n : y.back());
+      ++extended;
+    } else {
+      y.resize(length);
+    }
+  }
+  if (extended)
+    s.notes.push_back(std::to_string(extended) + " of " + std::to_string(times.size()) +
+                      " runs stopped jammed (run.stop_when); their J/J~ after the stop is their "
+                      "mean over the hold "
+                      "window");
 
   TransitionOptions options;
   options.period = s.parameters.period;
+  options.jammed_level = jammed_level;
   std::vector<double> taus;
   double sum = 0;
   for (std::size_t k = 0; k < s.runs.size(); ++k) {
@@ -117,7 +167,7 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::write(group, "chi_J", s.chi_J);
   h5::write(group, "J_runs", s.J_runs);
   std::vector<std::int64_t> seeds, transition, status;
-  std::vector<double> tau, J_st, tau_bound, startup_end, plateau_end, reach, plateau;
+  std::vector<double> tau, J_st, t_stop, tau_bound, startup_end, plateau_end, reach, plateau;
   std::vector<std::vector<double>> gentle, steep;
   for (const auto& r : s.runs) {
     seeds.push_back(r.seed);
@@ -130,6 +180,7 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
     reach.push_back(r.transition.t_reach);
     plateau.push_back(r.transition.y_before);
     J_st.push_back(r.J_st);
+    t_stop.push_back(r.t_stop);
     gentle.push_back(line_row(r.transition.gentle));
     steep.push_back(line_row(r.transition.steep));
   }
@@ -145,6 +196,7 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::set_attribute(group, "status_names",
                     std::string("0 none, 1 found, 2 startup, 3 unsettled, 4 no_crossing"));
   h5::write(group, "J_st", J_st);
+  h5::write(group, "t_stop", t_stop);
   h5::write(group, "fit_gentle", gentle);
   h5::write(group, "fit_steep", steep);
   h5::set_attribute(group, "chi_J_max", s.chi_J_max);
@@ -176,6 +228,7 @@ EnsembleSummary read_ensemble(hid_t group) {
   const auto transition = h5::read_int64s(group, "transition");
   const auto tau = h5::read_doubles(group, "tau");
   const auto J_st = h5::read_doubles(group, "J_st");
+  const auto t_stop = h5::read_doubles(group, "t_stop");
   const auto status = h5::read_int64s(group, "status");
   const auto tau_bound = h5::read_doubles(group, "tau_bound");
   const auto startup_end = h5::read_doubles(group, "t_startup_end");
@@ -198,6 +251,7 @@ EnsembleSummary read_ensemble(hid_t group) {
     r.transition.gentle = line_from(gentle.at(k));
     r.transition.steep = line_from(steep.at(k));
     r.J_st = J_st.at(k);
+    r.t_stop = t_stop.at(k);
     s.runs.push_back(r);
   }
   s.chi_J_max = h5::double_attribute(group, "chi_J_max");

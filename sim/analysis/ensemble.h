@@ -4,7 +4,7 @@
 //              per run: seed, tau (NaN where no transition), transition (0/1), status
 //              (TransitionStatus: 0 none, 1 found, 2 startup, 3 unsettled, 4 no_crossing),
 //              tau_bound (startup: τ < tau_bound), t_startup_end, t_plateau_end, t_reach (t80),
-//              J_plateau (the plateau level), J_st (J_st/J̃),
+//              J_plateau (the plateau level), J_st (J_st/J̃), t_stop (NaN: ran to the end),
 //              fit_gentle / fit_steep (M × 4: slope, intercept, t_begin, t_end of the τ lines)
 //   attributes chi_J_max, t_chi_J_max, tau_mean, chi_tau, transitions, runs, J_st_mean,
 //              J_st_sem (standard error over runs), and the point's parameters w, strain_rate,
@@ -13,6 +13,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@ struct RunSummary {
   std::int64_t seed = 0;
   Transition transition; // tau is NaN when !transition.found
   double J_st = 0;       // J_st/J̃, stationary mean (last quarter of the run)
+  // run.stop_when = "jammed": the time the run stopped (NaN: it ran to the end). From there to the
+  // end of the common grid its J/J̃ is taken as its mean over the hold window (it was jammed).
+  double t_stop = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct EnsembleParameters {
@@ -40,9 +44,14 @@ struct EnsembleSummary {
   double chi_J_max = 0, t_chi_J_max = 0;
   TauStatistics tau;
   double J_st_mean = 0, J_st_sem = 0;
+  std::vector<std::string> notes; // what a user should know (printed by the commands on stderr)
 };
 
-// Reads the run.h5 files (in this order) and summarizes them. Throws std::runtime_error naming
+// Reads the run.h5 files (in this order) and summarizes them. The common time grid is the longest
+// run's: a run that stopped because it was jammed (run.stop_when, its "stop" event in /events/log)
+// is extended with its mean J/J̃ over its last run.stop_hold_periods periods. If a run is shorter
+// for another reason (a guard, an interruption), every run is cut to the shortest such run, and
+// `notes` says so. Throws std::runtime_error naming
 // the file when a run's scene differs from the first's in anything but the seed, or its time
 // grid does.
 EnsembleSummary summarize_runs(const std::vector<std::string>& run_files);

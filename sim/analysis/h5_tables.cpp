@@ -5,7 +5,9 @@
 namespace perigran::analysis::h5 {
 
 namespace {
-std::runtime_error failure(const std::string& what) { return std::runtime_error("HDF5: " + what); }
+std::runtime_error failure(const std::string& what) {
+  return std::runtime_error("HDF5: " + what);
+}
 
 Handle no_times_dataset_properties() {
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
@@ -13,12 +15,14 @@ Handle no_times_dataset_properties() {
   return dcpl;
 }
 
-void write_raw(hid_t parent, const std::string& name, hid_t type, int rank, const hsize_t* dims, const void* data) {
+void write_raw(hid_t parent, const std::string& name, hid_t type, int rank, const hsize_t* dims,
+               const void* data) {
   Handle space(H5Screate_simple(rank, dims, nullptr));
   Handle dcpl = no_times_dataset_properties();
   Handle ds(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT));
   if (ds < 0) throw failure("cannot create dataset " + name);
-  if (dims[0] > 0 && (rank == 1 || dims[1] > 0) && H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+  if (dims[0] > 0 && (rank == 1 || dims[1] > 0) &&
+      H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
     throw failure("cannot write dataset " + name);
 }
 
@@ -49,14 +53,29 @@ Handle open_attribute(hid_t object, const std::string& name) {
 void Handle::reset() {
   if (id_ < 0) return;
   switch (H5Iget_type(id_)) {
-  case H5I_FILE: H5Fclose(id_); break;
-  case H5I_GROUP: H5Gclose(id_); break;
-  case H5I_DATASET: H5Dclose(id_); break;
-  case H5I_DATASPACE: H5Sclose(id_); break;
-  case H5I_DATATYPE: H5Tclose(id_); break;
-  case H5I_ATTR: H5Aclose(id_); break;
-  case H5I_GENPROP_LST: H5Pclose(id_); break;
-  default: break;
+  case H5I_FILE:
+    H5Fclose(id_);
+    break;
+  case H5I_GROUP:
+    H5Gclose(id_);
+    break;
+  case H5I_DATASET:
+    H5Dclose(id_);
+    break;
+  case H5I_DATASPACE:
+    H5Sclose(id_);
+    break;
+  case H5I_DATATYPE:
+    H5Tclose(id_);
+    break;
+  case H5I_ATTR:
+    H5Aclose(id_);
+    break;
+  case H5I_GENPROP_LST:
+    H5Pclose(id_);
+    break;
+  default:
+    break;
   }
   id_ = -1;
 }
@@ -90,7 +109,9 @@ Handle open_group(hid_t parent, const std::string& name) {
   return g;
 }
 
-bool exists(hid_t parent, const std::string& name) { return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0; }
+bool exists(hid_t parent, const std::string& name) {
+  return H5Lexists(parent, name.c_str(), H5P_DEFAULT) > 0;
+}
 
 void write(hid_t parent, const std::string& name, const std::vector<double>& values) {
   const hsize_t dims[1] = {values.size()};
@@ -104,9 +125,11 @@ void write(hid_t parent, const std::string& name, const std::vector<std::int64_t
 
 void write(hid_t parent, const std::string& name, const std::vector<std::string>& values) {
   std::size_t width = 1;
-  for (const auto& v : values) width = std::max(width, v.size() + 1);
+  for (const auto& v : values)
+    width = std::max(width, v.size() + 1);
   std::vector<char> buffer(values.size() * width, '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) values[i].copy(buffer.data() + i * width, values[i].size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    values[i].copy(buffer.data() + i * width, values[i].size());
   Handle type = string_type(width);
   const hsize_t dims[1] = {values.size()};
   write_raw(parent, name, type, 1, dims, buffer.data());
@@ -150,9 +173,11 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
   const std::size_t n = dims.empty() ? 0 : dims[0];
   std::vector<char> buffer(n * width + 1, '\0');
   Handle type = string_type(width);
-  if (n && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0) throw failure("cannot read " + name);
+  if (n && H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buffer.data()) < 0)
+    throw failure("cannot read " + name);
   std::vector<std::string> out;
-  for (std::size_t i = 0; i < n; ++i) out.emplace_back(std::string(buffer.data() + i * width, width).c_str());
+  for (std::size_t i = 0; i < n; ++i)
+    out.emplace_back(std::string(buffer.data() + i * width, width).c_str());
   return out;
 }
 
@@ -161,30 +186,35 @@ std::vector<std::vector<double>> read_matrix(hid_t parent, const std::string& na
   Handle ds = open_dataset(parent, name, dims);
   if (dims.size() != 2) throw failure(name + ": expected a 2-D dataset");
   std::vector<double> flat(dims[0] * dims[1]);
-  if (!flat.empty() && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()) < 0)
+  if (!flat.empty() &&
+      H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()) < 0)
     throw failure("cannot read " + name);
   std::vector<std::vector<double>> rows(dims[0]);
-  for (hsize_t r = 0; r < dims[0]; ++r) rows[r].assign(flat.begin() + r * dims[1], flat.begin() + (r + 1) * dims[1]);
+  for (hsize_t r = 0; r < dims[0]; ++r)
+    rows[r].assign(flat.begin() + r * dims[1], flat.begin() + (r + 1) * dims[1]);
   return rows;
 }
 
 void set_attribute(hid_t object, const std::string& name, double value) {
   Handle space(H5Screate(H5S_SCALAR));
   Handle a(H5Acreate2(object, name.c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, H5P_DEFAULT));
-  if (a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &value) < 0) throw failure("cannot write attribute " + name);
+  if (a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &value) < 0)
+    throw failure("cannot write attribute " + name);
 }
 
 void set_attribute(hid_t object, const std::string& name, std::int64_t value) {
   Handle space(H5Screate(H5S_SCALAR));
   Handle a(H5Acreate2(object, name.c_str(), H5T_NATIVE_INT64, space, H5P_DEFAULT, H5P_DEFAULT));
-  if (a < 0 || H5Awrite(a, H5T_NATIVE_INT64, &value) < 0) throw failure("cannot write attribute " + name);
+  if (a < 0 || H5Awrite(a, H5T_NATIVE_INT64, &value) < 0)
+    throw failure("cannot write attribute " + name);
 }
 
 void set_attribute(hid_t object, const std::string& name, const std::string& value) {
   Handle space(H5Screate(H5S_SCALAR));
   Handle type = string_type(value.size() + 1);
   Handle a(H5Acreate2(object, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT));
-  if (a < 0 || H5Awrite(a, type, value.c_str()) < 0) throw failure("cannot write attribute " + name);
+  if (a < 0 || H5Awrite(a, type, value.c_str()) < 0)
+    throw failure("cannot write attribute " + name);
 }
 
 double double_attribute(hid_t object, const std::string& name) {
@@ -204,7 +234,8 @@ std::int64_t int_attribute(hid_t object, const std::string& name) {
 std::string string_attribute(hid_t object, const std::string& name) {
   Handle a = open_attribute(object, name);
   Handle file_type(H5Aget_type(a));
-  if (H5Tget_class(file_type) != H5T_STRING) throw failure("attribute " + name + " is not a string");
+  if (H5Tget_class(file_type) != H5T_STRING)
+    throw failure("attribute " + name + " is not a string");
   const std::size_t width = H5Tget_size(file_type);
   std::string buffer(width + 1, '\0');
   Handle type = string_type(width);
@@ -212,6 +243,8 @@ std::string string_attribute(hid_t object, const std::string& name) {
   return buffer.c_str();
 }
 
-bool has_attribute(hid_t object, const std::string& name) { return H5Aexists(object, name.c_str()) > 0; }
+bool has_attribute(hid_t object, const std::string& name) {
+  return H5Aexists(object, name.c_str()) > 0;
+}
 
 } // namespace perigran::analysis::h5

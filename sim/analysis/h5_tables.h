@@ -31,8 +31,8 @@ private:
   hid_t id_ = -1;
 };
 
-Handle create_file(const std::string& path);     // truncates; throws naming the path
-Handle open_file_read(const std::string& path);  // throws naming the path
+Handle create_file(const std::string& path);    // truncates; throws naming the path
+Handle open_file_read(const std::string& path); // throws naming the path
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name); // throws if absent
 bool exists(hid_t parent, const std::string& name);

@@ -10,11 +10,12 @@ struct Curve {
   std::vector<double> x, y;
   std::vector<double> y_error; // optional vertical error bars (same length as y)
   std::string label;           // legend text; empty: not in the legend
-  int color = 1;               // index into the palette below (1 black, 2 red, 3 blue, 4 green, 5 orange, 6 purple, 7 cyan, 8 grey)
+  int color = 1; // index into the palette below (1 black, 2 red, 3 blue, 4 green, 5 orange, 6
+                 // purple, 7 cyan, 8 grey)
   bool line = true;
-  int line_style = 1;          // PLplot styles: 1 solid, 2 dashed, 3 long dashed, ...
+  int line_style = 1; // PLplot styles: 1 solid, 2 dashed, 3 long dashed, ...
   bool points = false;
-  int symbol = 1;              // 1 circle, 2 square, 3 triangle, 4 diamond
+  int symbol = 1; // 1 circle, 2 square, 3 triangle, 4 diamond
 };
 
 struct Figure {

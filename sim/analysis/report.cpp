@@ -25,30 +25,28 @@ std::string format(const char* pattern, double v) {
 // "2.25 ± 0.05": the value to the uncertainty's second decimal at least.
 std::string with_error(double value, double error) {
   int decimals = 2;
-  if (error > 0 && std::isfinite(error)) decimals = std::clamp(static_cast<int>(std::ceil(-std::log10(error))) + 1, 2, 5);
+  if (error > 0 && std::isfinite(error))
+    decimals = std::clamp(static_cast<int>(std::ceil(-std::log10(error))) + 1, 2, 5);
   char buffer[96];
   std::snprintf(buffer, sizeof buffer, "%.*f ± %.*f", decimals, value, decimals, error);
   return buffer;
 }
 
-double tau_standard_error(const EnsembleSummary& s) {
-  // χ_τ is the variance over the M' runs (1/M'); the standard error of ⟨τ⟩ is sqrt(χ_τ/(M' − 1)).
-  if (s.tau.transitions > 1) return std::sqrt(s.tau.chi_tau / (s.tau.transitions - 1));
-  return 0.1 * s.tau.tau_mean; // one run: a nominal 10 %
-}
-
 std::string series_name(const Series& s) {
-  return "ε̇ = " + format("%g", s.strain_rate) + ", ρ̄ = " + format("%.3g", s.density) + ", " + s.initial;
+  return "ε̇ = " + format("%g", s.strain_rate) + ", ρ̄ = " + format("%.3g", s.density) + ", " +
+         s.initial;
 }
 std::string series_plot_name(const Series& s) {
-  return "strain rate " + format("%g", s.strain_rate) + ", density " + format("%.3g", s.density) + ", " + s.initial;
+  return "strain rate " + format("%g", s.strain_rate) + ", density " + format("%.3g", s.density) +
+         ", " + s.initial;
 }
 
 // Up to `count` indices spread evenly over a series' points.
 std::vector<std::size_t> spread(const std::vector<std::size_t>& points, std::size_t count) {
   if (points.size() <= count) return points;
   std::vector<std::size_t> out;
-  for (std::size_t k = 0; k < count; ++k) out.push_back(points[k * (points.size() - 1) / (count - 1)]);
+  for (std::size_t k = 0; k < count; ++k)
+    out.push_back(points[k * (points.size() - 1) / (count - 1)]);
   return out;
 }
 
@@ -59,7 +57,8 @@ Analysis analyze_results(const SweepResults& results) {
   std::map<std::tuple<long long, long long, std::string>, std::size_t> index;
   for (std::size_t p = 0; p < results.points.size(); ++p) {
     const auto& par = results.points[p].parameters;
-    const auto key = std::make_tuple(std::llround(par.strain_rate * 1e9), std::llround(par.density * 1e9), par.initial);
+    const auto key = std::make_tuple(std::llround(par.strain_rate * 1e9),
+                                     std::llround(par.density * 1e9), par.initial);
     auto it = index.find(key);
     if (it == index.end()) {
       it = index.emplace(key, a.series.size()).first;
@@ -74,8 +73,39 @@ Analysis analyze_results(const SweepResults& results) {
       return results.points[x].parameters.w < results.points[y].parameters.w;
     });
     std::vector<double> w, J;
-    for (std::size_t p : s.points) w.push_back(results.points[p].parameters.w), J.push_back(results.points[p].J_st_mean);
+    for (std::size_t p : s.points)
+      w.push_back(results.points[p].parameters.w), J.push_back(results.points[p].J_st_mean);
     s.jump = jump_critical_width(w, J);
+    for (std::size_t p : s.points)
+      if (!results.points[p].t.empty()) s.t_max = std::max(s.t_max, results.points[p].t.back());
+    if (s.initial != "rest") continue;
+    // τ divergence: every run of a width must have had its transition.
+    std::vector<double> dw;
+    std::vector<std::vector<double>> taus;
+    for (std::size_t p : s.points) {
+      const auto& e = results.points[p];
+      int counts[5] = {0, 0, 0, 0, 0};
+      std::vector<double> found;
+      for (const auto& r : e.runs) {
+        ++counts[std::clamp(static_cast<int>(r.transition.status), 0, 4)];
+        if (r.transition.found) found.push_back(r.transition.tau);
+      }
+      const int M = static_cast<int>(e.runs.size());
+      const std::string at = "w = " + format("%g", e.parameters.w) + ": ";
+      if (M == 0) continue;
+      if (counts[static_cast<int>(TransitionStatus::found)] == M) {
+        s.divergence_points.push_back(p);
+        dw.push_back(e.parameters.w), taus.push_back(found);
+      } else if (counts[static_cast<int>(TransitionStatus::startup)] > 0) {
+        s.excluded.push_back(at + std::to_string(counts[2]) + " of " + std::to_string(M) +
+                             " runs jammed during the start-up (no plateau to time τ from)");
+      } else if (counts[static_cast<int>(TransitionStatus::found)] > 0) {
+        s.excluded.push_back(at + std::to_string(M - counts[1]) + " of " + std::to_string(M) +
+                             " runs had no transition by t = " + format("%g", s.t_max) +
+                             " (their τ lies beyond the run; ⟨τ⟩ would be biased low)");
+      }
+    }
+    s.divergence = fit_tau_divergence(dw, taus);
   }
   // Primary: rest start, most widths, then nearest ε̇ = 0.183 and ρ̄ = 0.296 (the paper's).
   for (std::size_t k = 0; k < a.series.size(); ++k) {
@@ -86,8 +116,11 @@ Analysis analyze_results(const SweepResults& results) {
       continue;
     }
     const Series& best = a.series[a.primary];
-    auto distance = [](const Series& x) { return std::abs(x.strain_rate - 0.183) + std::abs(x.density - 0.296); };
-    if (s.points.size() > best.points.size() || (s.points.size() == best.points.size() && distance(s) < distance(best)))
+    auto distance = [](const Series& x) {
+      return std::abs(x.strain_rate - 0.183) + std::abs(x.density - 0.296);
+    };
+    if (s.points.size() > best.points.size() ||
+        (s.points.size() == best.points.size() && distance(s) < distance(best)))
       a.primary = static_cast<int>(k);
   }
   if (a.primary >= 0) {
@@ -98,16 +131,6 @@ Analysis analyze_results(const SweepResults& results) {
           std::abs(s.density - primary.density) < 1e-9)
         a.primary_comoving = static_cast<int>(k);
     }
-    // ⟨τ⟩ fit: widths on the jammed side where every run had a transition.
-    std::vector<double> w, tau, error;
-    for (std::size_t p : primary.points) {
-      const auto& e = results.points[p];
-      if (e.tau.transitions != static_cast<int>(e.runs.size()) || e.runs.empty()) continue;
-      if (primary.jump.found && e.parameters.w > primary.jump.w_below) continue;
-      a.tau_fit_points.push_back(p);
-      w.push_back(e.parameters.w), tau.push_back(e.tau.tau_mean), error.push_back(tau_standard_error(e));
-    }
-    a.tau_fit = fit_tau_power_law(w, tau, error);
   }
   // w_c against ε̇ (rest starts at the primary's density) and against ρ̄ (at the primary's ε̇).
   if (a.primary >= 0) {
@@ -119,11 +142,52 @@ Analysis analyze_results(const SweepResults& results) {
         a.w_c_by_strain_rate.emplace_back(s.strain_rate, s.jump.w_c());
         x.push_back(s.strain_rate), y.push_back(s.jump.w_c());
       }
-      if (std::abs(s.strain_rate - primary.strain_rate) < 1e-9) a.w_c_by_density.emplace_back(s.density, s.jump.w_c());
+      if (std::abs(s.strain_rate - primary.strain_rate) < 1e-9)
+        a.w_c_by_density.emplace_back(s.density, s.jump.w_c());
     }
     std::sort(a.w_c_by_strain_rate.begin(), a.w_c_by_strain_rate.end());
     std::sort(a.w_c_by_density.begin(), a.w_c_by_density.end());
     if (x.size() >= 2) a.w_c_vs_strain_rate = fit_linear(x, y);
+  }
+
+  // w_c(ε̇) from the τ divergence, and the data collapses, at the primary's density.
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    std::vector<double> x, y, sigma;
+    std::vector<CollapsePoint> tau_points, chi_tau_points, chi_J_points;
+    for (const auto& s : a.series) {
+      if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 || !s.divergence.ok)
+        continue;
+      const double wc = s.divergence.w_c;
+      const double err = s.divergence.w_c_error > 0 ? s.divergence.w_c_error : 0.01;
+      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.divergence.w_c_error});
+      x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
+      for (std::size_t p : s.divergence_points) {
+        const auto& e = results.points[p];
+        if (!(wc > e.parameters.w)) continue;
+        tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.tau_mean});
+        if (e.tau.chi_tau > 0)
+          chi_tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.chi_tau});
+      }
+      for (std::size_t p : s.points) { // χ_J^max is defined at every width below w_c
+        const auto& e = results.points[p];
+        if (wc > e.parameters.w && e.chi_J_max > 0)
+          chi_J_points.push_back({s.strain_rate, wc - e.parameters.w, e.chi_J_max});
+      }
+    }
+    std::sort(a.w_c_divergence_by_strain_rate.begin(), a.w_c_divergence_by_strain_rate.end());
+    if (x.size() >= 2) {
+      a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
+      // The paper's slope, −3.75: w_max is the weighted mean of w_c + 3.75 ε̇.
+      double S = 0, Sy = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        S += 1 / (sigma[i] * sigma[i]), Sy += (y[i] + 3.75 * x[i]) / (sigma[i] * sigma[i]);
+      a.w_max_paper_slope = Sy / S, a.w_max_paper_slope_error = std::sqrt(1 / S);
+    }
+    a.tau_collapse = fit_collapse(tau_points);
+    const double nu = a.tau_collapse.ok ? a.tau_collapse.nu : PaperExponents::nu;
+    a.chi_tau_collapse = fit_collapse(chi_tau_points, nu);
+    a.chi_J_collapse = fit_collapse(chi_J_points, nu);
   }
 
   // Summary lines.
@@ -131,50 +195,93 @@ Analysis analyze_results(const SweepResults& results) {
     a.summary_lines.push_back("w_c: not estimated (the sweep has no series started from rest)");
   } else {
     const Series& s = a.series[a.primary];
-    if (s.jump.found)
-      a.summary_lines.push_back("w_c = " + with_error(s.jump.w_c(), s.jump.uncertainty()) + "  (jump of J_st/J̃ between w = " +
-                                format("%g", s.jump.w_below) + " and " + format("%g", s.jump.w_above) + ", " +
-                                series_name(s) + ")");
+    const DivergenceFit& d = s.divergence;
+    if (d.ok)
+      a.summary_lines.push_back(
+          "w_c (tau divergence) = " + with_error(d.w_c, d.w_c_error) +
+          "  (⟨τ⟩ ≈ A (w_c − w)^−α, α = " + with_error(d.alpha, d.alpha_error) + ", over " +
+          std::to_string(d.points) + " widths; errors: bootstrap over runs, " +
+          std::to_string(d.bootstrap) + " resamples; " + series_name(s) + ")" +
+          (d.w_c_at_bound ? "; " + d.note : ""));
     else
-      a.summary_lines.push_back("w_c: no jump of J_st/J̃ >= 0.25 between neighbouring widths of " + series_name(s));
+      a.summary_lines.push_back(
+          "w_c (tau divergence): not fitted (" +
+          (d.note.empty() ? std::string("no width where every run had a transition") : d.note) +
+          ")");
+    if (d.ok_alpha1)
+      a.summary_lines.push_back(
+          "w_c (tau divergence, alpha = 1) = " + with_error(d.w_c_alpha1, d.w_c_alpha1_error) +
+          "  (1/⟨τ⟩ linear in w, the paper's α)");
+    if (s.jump.found)
+      a.summary_lines.push_back(
+          "w_c (J_st jump) = " + with_error(s.jump.w_c(), s.jump.uncertainty()) +
+          "  (jump of J_st/J̃ between w = " + format("%g", s.jump.w_below) + " and " +
+          format("%g", s.jump.w_above) + " in runs to t = " + format("%g", s.t_max) +
+          "; it moves with the run length, " + series_name(s) + ")");
+    else
+      a.summary_lines.push_back(
+          "w_c (J_st jump): no jump of J_st/J̃ >= 0.25 between neighbouring widths of " +
+          series_name(s) + " in runs to t = " + format("%g", s.t_max));
     if (a.primary_comoving >= 0) {
       const Series& c = a.series[a.primary_comoving];
       if (c.jump.found) {
         a.summary_lines.push_back("w_c' = " + with_error(c.jump.w_c(), c.jump.uncertainty()) +
-                                  "  (jump of J_st/J̃ between w = " + format("%g", c.jump.w_below) + " and " +
-                                  format("%g", c.jump.w_above) + ", " + series_name(c) + ")");
+                                  "  (jump of J_st/J̃ between w = " + format("%g", c.jump.w_below) +
+                                  " and " + format("%g", c.jump.w_above) + ", " + series_name(c) +
+                                  ")");
         if (s.jump.found) {
-          const double difference = c.jump.w_c() - s.jump.w_c();
+          const double difference =
+              c.jump.w_c() - s.jump.w_c(); // both from jumps, at the same run length
           const double error = std::hypot(c.jump.uncertainty(), s.jump.uncertainty());
           a.summary_lines.push_back("w_c' − w_c = " + with_error(difference, error) +
-                                    (difference > error ? "  (hysteresis: w_c' > w_c)"
-                                                        : "  (no hysteresis resolved at this spacing of w)"));
+                                    (difference > error
+                                         ? "  (hysteresis: w_c' > w_c)"
+                                         : "  (no hysteresis resolved at this spacing of w)"));
         }
       } else {
-        a.summary_lines.push_back("w_c': no jump of J_st/J̃ >= 0.25 between neighbouring widths of " + series_name(c));
+        a.summary_lines.push_back(
+            "w_c': no jump of J_st/J̃ >= 0.25 between neighbouring widths of " + series_name(c));
       }
     }
-    if (a.tau_fit.ok) {
-      a.summary_lines.push_back("alpha = " + with_error(a.tau_fit.alpha, a.tau_fit.alpha_error) +
-                                "  (⟨τ⟩ ≈ A (w_c − w)^−α over " + std::to_string(a.tau_fit.points) +
-                                " widths, fitted w_c = " + with_error(a.tau_fit.w_c, a.tau_fit.w_c_error) + ")" +
-                                (a.tau_fit.w_c_at_bound ? "; " + a.tau_fit.note : ""));
-    } else {
-      a.summary_lines.push_back("alpha: not fitted (" + a.tau_fit.note + ")");
-    }
-    if (a.w_c_vs_strain_rate.ok)
-      a.summary_lines.push_back("w_c(ε̇) = (" + with_error(a.w_c_vs_strain_rate.slope, a.w_c_vs_strain_rate.slope_error) +
+    if (d.ok)
+      a.summary_lines.push_back("alpha = " + with_error(d.alpha, d.alpha_error) + "  (paper: 1)");
+    if (a.w_c_divergence_vs_strain_rate.ok)
+      a.summary_lines.push_back("w_c(ε̇) (tau divergence) = (" +
+                                with_error(a.w_c_divergence_vs_strain_rate.slope,
+                                           a.w_c_divergence_vs_strain_rate.slope_error) +
                                 ") ε̇ + (" +
-                                with_error(a.w_c_vs_strain_rate.intercept, a.w_c_vs_strain_rate.intercept_error) +
-                                ")  over " + std::to_string(a.w_c_vs_strain_rate.points) + " strain rates");
+                                with_error(a.w_c_divergence_vs_strain_rate.intercept,
+                                           a.w_c_divergence_vs_strain_rate.intercept_error) +
+                                ") over " + std::to_string(a.w_c_divergence_vs_strain_rate.points) +
+                                " strain rates; with the paper's slope −3.75: w_max = " +
+                                with_error(a.w_max_paper_slope, a.w_max_paper_slope_error));
+    auto collapse_line = [&](const char* what, const CollapseFit& c, const char* exponent,
+                             double paper) {
+      if (c.ok)
+        a.summary_lines.push_back(std::string(what) + ": " + exponent + " = " +
+                                  format("%.2f", c.kappa) + " (paper " + format("%g", paper) +
+                                  "), ν = " + format("%.2f", c.nu) + " (paper 1.5), rms " +
+                                  format("%.3f", c.residual) + " decades");
+      else
+        a.summary_lines.push_back(std::string(what) + ": not fitted (" + c.note + ")");
+    };
+    collapse_line("collapse of τ ε̇^ζ", a.tau_collapse, "ζ", PaperExponents::zeta);
+    collapse_line("collapse of χ_τ ε̇^2ζ", a.chi_tau_collapse, "2ζ", 2 * PaperExponents::zeta);
+    collapse_line("collapse of χ_J^max ε̇^−ξ", a.chi_J_collapse, "−ξ", -PaperExponents::xi);
+    if (a.w_c_vs_strain_rate.ok)
+      a.summary_lines.push_back(
+          "w_c(ε̇) = (" + with_error(a.w_c_vs_strain_rate.slope, a.w_c_vs_strain_rate.slope_error) +
+          ") ε̇ + (" +
+          with_error(a.w_c_vs_strain_rate.intercept, a.w_c_vs_strain_rate.intercept_error) +
+          ")  over " + std::to_string(a.w_c_vs_strain_rate.points) + " strain rates");
   }
   return a;
 }
 
 namespace {
 
-void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots, std::vector<std::string>& written,
-              std::vector<std::string>& notes) {
+void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
+              std::vector<std::string>& written, std::vector<std::string>& notes) {
   fs::create_directories(plots);
   auto save = [&](const Figure& f, const std::string& name) {
     try {
@@ -184,7 +291,8 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots, s
       notes.push_back(std::string(e.what()));
     }
   };
-  const Series* primary = a.primary >= 0 ? &a.series[a.primary] : (a.series.empty() ? nullptr : &a.series[0]);
+  const Series* primary =
+      a.primary >= 0 ? &a.series[a.primary] : (a.series.empty() ? nullptr : &a.series[0]);
   if (!primary) return;
   const auto shown = spread(primary->points, 6);
 
@@ -246,36 +354,146 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots, s
     f.y_min = -0.1, f.y_max = 1.35;
     save(f, "J_st_vs_w.png");
   }
-  { // Fig. 4a: ⟨τ⟩ against w_c − w, log–log
-    Figure f;
-    f.log_x = f.log_y = true;
-    f.x_label = "w#dc#u − w";
-    f.y_label = "⟨τ⟩";
-    double wc = 0;
-    std::string source;
-    if (a.tau_fit.ok) wc = a.tau_fit.w_c, source = "fitted w_c = " + format("%.3f", wc);
-    else if (primary->jump.found) wc = primary->jump.w_c(), source = "w_c from the jump = " + format("%.3f", wc);
-    f.title = "Transition time (" + series_plot_name(*primary) + (source.empty() ? "" : "; " + source) + ")";
-    Curve c;
-    for (std::size_t p : primary->points) {
-      const auto& e = r.points[p];
-      if (e.tau.transitions == 0 || !(wc > e.parameters.w)) continue;
-      c.x.push_back(wc - e.parameters.w), c.y.push_back(e.tau.tau_mean);
+  // Figs. 3 (a)–(d) and 7 (b): τ, χ_τ and χ_J^max against w_c − w per strain rate, and their
+  // collapses against x = (w_c − w)/ε̇^ν with the exponents fitted and at the paper's values.
+  struct Quantity {
+    const char* file;
+    const char* label;  // axis label of Q
+    const char* scaled; // axis label of Q ε̇^κ
+    double paper_kappa; // ζ, 2ζ, −ξ
+    double paper_slope; // the paper's power law of the scaling function: −α, −β, −γ
+    const CollapseFit* fitted;
+  };
+  const Quantity quantities[] = {
+      {"tau", "⟨τ⟩", "⟨τ⟩ ε̇#uζ#d", PaperExponents::zeta, -PaperExponents::alpha, &a.tau_collapse},
+      {"chi_tau", "χ#dτ#u", "χ#dτ#u ε̇#u2ζ#d", 2 * PaperExponents::zeta, -PaperExponents::beta,
+       &a.chi_tau_collapse},
+      {"chi_J_max", "χ#dJ#u#umax#d", "χ#dJ#u#umax#d ε̇#u−ξ#d", -PaperExponents::xi,
+       -PaperExponents::gamma, &a.chi_J_collapse},
+  };
+  auto value_of = [&](const EnsembleSummary& e, int q) {
+    return q == 0 ? e.tau.tau_mean : q == 1 ? e.tau.chi_tau : e.chi_J_max;
+  };
+  for (int q = 0; q < 3; ++q) {
+    const Quantity& Q = quantities[q];
+    Figure raw;
+    raw.log_x = raw.log_y = true;
+    raw.x_label = "w#dc#u − w  (w#dc#u from the τ divergence of each strain rate)";
+    raw.y_label = Q.label;
+    raw.title = std::string(Q.label) + " against the distance from w#dc#u";
+    Figure collapse[2];
+    for (int variant = 0; variant < 2; ++variant) {
+      const bool paper = variant == 0;
+      const double nu = paper ? PaperExponents::nu : Q.fitted->nu;
+      const double kappa = paper ? Q.paper_kappa : Q.fitted->kappa;
+      Figure& f = collapse[variant];
+      f.log_x = f.log_y = true;
+      f.x_label = "x = (w#dc#u − w) / ε̇#uν#d";
+      f.y_label = Q.scaled;
+      f.title = std::string(paper ? "Paper's exponents: " : "Fitted exponents: ") +
+                "ν = " + format("%.2f", nu) + ", κ = " + format("%.2f", kappa);
     }
-    c.points = true, c.line = false, c.color = 2, c.label = "⟨τ⟩ (runs with a transition)";
-    if (!c.x.empty()) f.curves.push_back(c);
-    if (a.tau_fit.ok && !c.x.empty()) {
-      Curve fit;
-      const double lo = *std::min_element(c.x.begin(), c.x.end()), hi = *std::max_element(c.x.begin(), c.x.end());
-      for (int i = 0; i <= 20; ++i) {
-        const double d = lo * std::pow(hi / lo, i / 20.0);
-        fit.x.push_back(d), fit.y.push_back(a.tau_fit.amplitude * std::pow(d, -a.tau_fit.alpha));
+    int k = 0;
+    double x_lo = 1e300, x_hi = 0, y_at_lo = 0;
+    for (const auto& s : a.series) {
+      if (s.initial != "rest" || !s.divergence.ok) continue;
+      const double wc = s.divergence.w_c;
+      Curve c, scaled[2];
+      const auto& members = q == 2 ? s.points : s.divergence_points;
+      for (std::size_t p : members) {
+        const auto& e = r.points[p];
+        const double value = value_of(e, q);
+        if (!(wc > e.parameters.w) || !(value > 0)) continue;
+        c.x.push_back(wc - e.parameters.w), c.y.push_back(value);
+        for (int variant = 0; variant < 2; ++variant) {
+          const double nu = variant == 0 ? PaperExponents::nu : quantities[q].fitted->nu;
+          const double kappa = variant == 0 ? Q.paper_kappa : quantities[q].fitted->kappa;
+          const double x = (wc - e.parameters.w) / std::pow(s.strain_rate, nu);
+          scaled[variant].x.push_back(x),
+              scaled[variant].y.push_back(value * std::pow(s.strain_rate, kappa));
+          if (variant == 0 && x < x_lo) x_lo = x, y_at_lo = scaled[0].y.back();
+          if (variant == 0) x_hi = std::max(x_hi, x);
+        }
       }
-      fit.color = 1, fit.line_style = 2, fit.label = "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", a.tau_fit.alpha);
-      f.curves.push_back(fit);
+      if (c.x.empty()) continue;
+      c.points = true, c.line = false, c.color = palette_color(k), c.symbol = 1 + k % 4;
+      c.label = "ε̇ = " + format("%g", s.strain_rate) + ", ρ̄ = " + format("%.3g", s.density);
+      raw.curves.push_back(c);
+      for (int variant = 0; variant < 2; ++variant) {
+        scaled[variant].points = true, scaled[variant].line = false;
+        scaled[variant].color = c.color, scaled[variant].symbol = c.symbol,
+        scaled[variant].label = c.label;
+        if (variant == 1 && !Q.fitted->ok) continue;
+        collapse[variant].curves.push_back(scaled[variant]);
+      }
+      if (q == 0) { // the fitted power law of each strain rate
+        Curve fit;
+        const double lo = *std::min_element(c.x.begin(), c.x.end()),
+                     hi = *std::max_element(c.x.begin(), c.x.end());
+        for (int i = 0; i <= 20; ++i) {
+          const double d = lo * std::pow(hi / lo, i / 20.0);
+          fit.x.push_back(d),
+              fit.y.push_back(s.divergence.amplitude * std::pow(d, -s.divergence.alpha));
+        }
+        fit.color = c.color, fit.line_style = 2;
+        fit.label = "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha);
+        raw.curves.push_back(fit);
+      }
+      ++k;
     }
-    if (f.curves.empty()) notes.push_back("tau_vs_distance.png: no width below w_c with a transition");
-    else save(f, "tau_vs_distance.png");
+    if (raw.curves.empty()) {
+      notes.push_back(
+          std::string(Q.file) +
+          "_vs_distance.png and the scaling plots: no rest series with a τ-divergence fit");
+      continue;
+    }
+    save(raw, std::string(Q.file) + "_vs_distance.png");
+    // A guide with the paper's power law of the scaling function, through the leftmost point.
+    if (x_hi > x_lo && x_lo > 0) {
+      Curve guide;
+      for (int i = 0; i <= 10; ++i) {
+        const double x = x_lo * std::pow(x_hi / x_lo, i / 10.0);
+        guide.x.push_back(x), guide.y.push_back(y_at_lo * std::pow(x / x_lo, Q.paper_slope));
+      }
+      guide.color = 1, guide.line_style = 2,
+      guide.label = "x#u" + format("%g", Q.paper_slope) + "#d (paper)";
+      collapse[0].curves.push_back(guide);
+    }
+    save(collapse[0], std::string(Q.file) + "_scaling_paper.png");
+    if (Q.fitted->ok && !collapse[1].curves.empty())
+      save(collapse[1], std::string(Q.file) + "_scaling_fitted.png");
+    else
+      notes.push_back(std::string(Q.file) + "_scaling_fitted.png: " + Q.fitted->note);
+  }
+  { // Fig. 4 (b): w_c against ε̇ from the τ divergence, a fitted line and the paper's line
+    Figure f;
+    f.title = "Critical width against the strain rate (τ divergence)";
+    f.x_label = "ε̇";
+    f.y_label = "w#dc#u";
+    Curve c;
+    for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate)
+      c.x.push_back(x), c.y.push_back(y), c.y_error.push_back(e);
+    c.points = true, c.line = false, c.color = 2, c.label = "perigran, τ divergence";
+    if (!c.x.empty()) {
+      f.curves.push_back(c);
+      const double lo = 0, hi = std::max(0.4, *std::max_element(c.x.begin(), c.x.end()) * 1.1);
+      if (a.w_c_divergence_vs_strain_rate.ok) {
+        const auto& line = a.w_c_divergence_vs_strain_rate;
+        Curve l;
+        l.x = {lo, hi}, l.y = {line.intercept + line.slope * lo, line.intercept + line.slope * hi};
+        l.color = 2, l.line_style = 2,
+        l.label = "fit: " + format("%.2f", line.slope) + " ε̇ + " + format("%.3f", line.intercept);
+        f.curves.push_back(l);
+        Curve p;
+        p.x = {lo, hi}, p.y = {a.w_max_paper_slope - 3.75 * lo, a.w_max_paper_slope - 3.75 * hi};
+        p.color = 1, p.line_style = 3,
+        p.label = "paper's slope: −3.75 ε̇ + " + format("%.3f", a.w_max_paper_slope);
+        f.curves.push_back(p);
+      }
+      save(f, "w_c_vs_strain_rate.png");
+    } else {
+      notes.push_back("w_c_vs_strain_rate.png: no rest series with a τ-divergence fit");
+    }
   }
   { // Fig. 8a: χ_J(t) for several w
     Figure f;
@@ -286,14 +504,16 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots, s
       const auto& e = r.points[shown[k]];
       Curve c;
       c.x = e.t, c.y = e.chi_J, c.color = palette_color(k);
-      c.label = "w = " + format("%g", e.parameters.w) + " (" + std::to_string(e.runs.size()) + " runs)";
+      c.label =
+          "w = " + format("%g", e.parameters.w) + " (" + std::to_string(e.runs.size()) + " runs)";
       f.curves.push_back(c);
     }
     save(f, "chi_J_vs_time.png");
   }
   { // Fig. 5c: hysteresis loop
     Figure f;
-    f.title = "Hysteresis (" + format("strain rate %g", primary->strain_rate) + format(", density %.3g)", primary->density);
+    f.title = "Hysteresis (" + format("strain rate %g", primary->strain_rate) +
+              format(", density %.3g)", primary->density);
     f.x_label = "w";
     f.y_label = "J#dst#u / J̃";
     for (int k : {a.primary, a.primary_comoving}) {
@@ -310,7 +530,9 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots, s
       c.label = s.initial == "rest" ? "from rest, J(0) = 0" : "comoving, J(0) = J̃";
       f.curves.push_back(c);
     }
-    if (a.primary_comoving < 0) notes.push_back("hysteresis.png: the sweep has no comoving series, so it shows the rest start only");
+    if (a.primary_comoving < 0)
+      notes.push_back(
+          "hysteresis.png: the sweep has no comoving series, so it shows the rest start only");
     f.y_min = -0.1, f.y_max = 1.3;
     if (!f.curves.empty()) save(f, "hysteresis.png");
   }
@@ -330,53 +552,115 @@ std::string write_report(const std::string& dir) {
     r.values.push_back({});
     source = ensemble.string();
   } else {
-    throw SweepError(dir + ": holds neither sweep.h5 nor ensemble.h5 (run perigran sweep, collect or ensemble first)");
+    throw SweepError(
+        dir +
+        ": holds neither sweep.h5 nor ensemble.h5 (run perigran sweep, collect or ensemble first)");
   }
   const Analysis a = analyze_results(r);
   std::vector<std::string> plots, notes;
   plot_all(r, a, fs::path(dir) / "plots", plots, notes);
 
   std::ostringstream md;
-  md << "# perigran analysis\n\nSource: `" << source << "` (" << r.points.size() << " points).\n\n## Summary\n\n";
-  for (const auto& line : a.summary_lines) md << "    " << line << "\n";
+  md << "# perigran analysis\n\nSource: `" << source << "` (" << r.points.size()
+     << " points).\n\n## Summary\n\n";
+  for (const auto& line : a.summary_lines)
+    md << "    " << line << "\n";
+  md << "\n## w_c per series (rest starts)\n\n"
+     << "| series | w_c (τ divergence) | α | w_c (α = 1) | widths in the fit | w_c (J_st jump) | "
+        "run length |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& s : a.series) {
+    if (s.initial != "rest") continue;
+    const DivergenceFit& d = s.divergence;
+    md << "| " << series_name(s) << " | " << (d.ok ? with_error(d.w_c, d.w_c_error) : "—") << " | "
+       << (d.ok ? with_error(d.alpha, d.alpha_error) : "—") << " | "
+       << (d.ok_alpha1 ? with_error(d.w_c_alpha1, d.w_c_alpha1_error) : "—") << " | " << d.points
+       << " | " << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—") << " | "
+       << format("%g", s.t_max) << " |\n";
+  }
+  for (const auto& s : a.series)
+    for (const auto& why : s.excluded)
+      md << "\n- left out of the τ fit of " << series_name(s) << ": " << why;
+  md << "\n";
+  if (!a.w_c_divergence_by_strain_rate.empty()) {
+    md << "\nw_c against the strain rate (rest start, τ divergence), beside the paper's w_c ≃ "
+          "−3.75 ε̇ + w_max "
+          "(w_max fitted with that slope):\n\n| ε̇ | w_c | paper's line |\n|---|---|---|\n";
+    for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate)
+      md << "| " << format("%g", x) << " | " << with_error(y, e) << " | "
+         << format("%.3f", a.w_max_paper_slope - 3.75 * x) << " |\n";
+  }
   if (!a.w_c_by_strain_rate.empty()) {
     md << "\nw_c against the strain rate (rest start, jump of J_st/J̃):\n\n| ε̇ | w_c |\n|---|---|\n";
-    for (const auto& [x, y] : a.w_c_by_strain_rate) md << "| " << format("%g", x) << " | " << format("%.3f", y) << " |\n";
+    for (const auto& [x, y] : a.w_c_by_strain_rate)
+      md << "| " << format("%g", x) << " | " << format("%.3f", y) << " |\n";
   }
   if (a.w_c_by_density.size() > 1) {
     md << "\nw_c against the density (rest start, jump of J_st/J̃):\n\n| ρ̄ | w_c |\n|---|---|\n";
-    for (const auto& [x, y] : a.w_c_by_density) md << "| " << format("%.3g", x) << " | " << format("%.3f", y) << " |\n";
+    for (const auto& [x, y] : a.w_c_by_density)
+      md << "| " << format("%.3g", x) << " | " << format("%.3f", y) << " |\n";
   }
   md << "\n## Points\n\n"
-     << "| series | w | runs | transitions | ⟨τ⟩ | χ_τ | J_st/J̃ | ± (s.e.) | Stokes 3φ/(2+φ²) | χ_J^max | t at χ_J^max |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "| series | w | runs | transitions | start-up jams | stopped jammed | ⟨τ⟩ | χ_τ | J_st/J̃ | "
+        "± (s.e.) | Stokes 3φ/(2+φ²) | χ_J^max | t at χ_J^max |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : a.series)
     for (std::size_t p : s.points) {
       const auto& e = r.points[p];
-      md << "| " << series_name(s) << " | " << format("%g", e.parameters.w) << " | " << e.runs.size() << " | "
-         << e.tau.transitions << " | " << format("%.4g", e.tau.tau_mean) << " | " << format("%.4g", e.tau.chi_tau)
+      int startup = 0, stopped = 0;
+      for (const auto& run : e.runs) {
+        startup += run.transition.status == TransitionStatus::startup;
+        stopped += std::isfinite(run.t_stop);
+      }
+      md << "| " << series_name(s) << " | " << format("%g", e.parameters.w) << " | "
+         << e.runs.size() << " | " << e.tau.transitions << " | " << startup << " | " << stopped
+         << " | " << format("%.4g", e.tau.tau_mean) << " | " << format("%.4g", e.tau.chi_tau)
          << " | " << format("%.4f", e.J_st_mean) << " | " << format("%.4f", e.J_st_sem) << " | "
-         << format("%.4f", stokes_flux(e.parameters.w, e.parameters.a)) << " | " << format("%.4g", e.chi_J_max)
-         << " | " << format("%.4g", e.t_chi_J_max) << " |\n";
+         << format("%.4f", stokes_flux(e.parameters.w, e.parameters.a)) << " | "
+         << format("%.4g", e.chi_J_max) << " | " << format("%.4g", e.t_chi_J_max) << " |\n";
     }
   md << "\n## Plots\n\n";
-  for (const auto& p : plots) md << "- [plots/" << p << "](plots/" << p << ")\n";
-  for (const auto& n : notes) md << "- " << n << "\n";
+  for (const auto& p : plots)
+    md << "- [plots/" << p << "](plots/" << p << ")\n";
+  for (const auto& n : notes)
+    md << "- " << n << "\n";
   md << "\n## How these numbers are made\n\n"
      << "- J/J̃ is the flux along the wave direction over J̃ = N c / L (docs/paper-notes.md).\n"
-     << "- J_st/J̃ of a run: mean of J/J̃ over the last quarter of the run; the table gives the mean over runs "
+     << "- J_st/J̃ of a run: mean of J/J̃ over the last quarter of the run; the table gives the mean "
+        "over runs "
         "and its standard error.\n"
-     << "- τ of a run: the crossing of a line fitted to J/J̃ over [T, t20 − T/2] (before the transition) and one "
-        "fitted over [t20, t80] (the transition), where t20, t80 are when J/J̃ smoothed over one wave period T "
-        "has covered 20 % and 80 % of the jump from its level over [T, 3T] to its stationary level; no "
-        "transition when the jump is below 0.4 or the flow settles only in the last quarter. ⟨τ⟩ and "
-        "χ_τ = ⟨τ²⟩ − ⟨τ⟩² are over the runs with a transition.\n"
-     << "- χ_J(t) = (⟨J²⟩ − ⟨J⟩²)/J̃² over the runs (1/M); χ_J^max is the peak after a moving average over one "
-        "wave period.\n"
-     << "- w_c: bracketed by the neighbouring widths with the largest change of J_st/J̃ (at least 0.25), "
-        "reported as midpoint ± half the spacing. w_c' the same for comoving starts.\n"
-     << "- α: least-squares fit of log⟨τ⟩ = log A − α log(w_c − w) with w_c free (scanned), over the widths below "
-        "the jump where every run had a transition.\n";
+     << "- τ of a run (flux_statistics.h): J/J̃ smoothed over one wave period T; the plateau level "
+        "is the median of "
+        "J/J̃ between the end of the start-up (J/J̃ within 10 % of its way from J(0) to the plateau) "
+        "and the plateau's "
+        "end (one period before J/J̃ last leaves the band plateau ± 10 % of the jump ahead of the "
+        "half-way point), "
+        "found by iteration; the gentle line is fitted there, the steep line over the rise from 20 "
+        "% to 80 % of the "
+        "jump to the stationary level; τ is where they cross. A run that jams with a plateau "
+        "shorter than 2T, or "
+        "one along which J/J̃ climbs at half the steep rate or more, jammed during the start-up: it "
+        "is counted as a "
+        "start-up jam, its τ is only bounded (τ < t80), and it is never averaged. ⟨τ⟩ and χ_τ = "
+        "⟨τ²⟩ − ⟨τ⟩² are over "
+        "the runs with a transition.\n"
+     << "- χ_J(t) = (⟨J²⟩ − ⟨J⟩²)/J̃² over the runs (1/M); χ_J^max is the peak after a moving "
+        "average over one "
+        "wave period. A run stopped jammed (run.stop_when) counts after its stop with its mean J/J̃ "
+        "over the hold.\n"
+     << "- w_c (tau divergence): ⟨τ⟩ ≈ A (w_c − w)^−α fitted over the widths where every run had a "
+        "transition "
+        "(w_c scanned, α and A by weighted least squares in log–log); with α = 1, 1/⟨τ⟩ is a "
+        "straight line in w "
+        "that reaches 0 at w_c. Errors: standard deviations over a bootstrap of the runs at every "
+        "width (200 "
+        "resamples, fixed seed).\n"
+     << "- w_c (J_st jump): bracketed by the neighbouring widths with the largest change of J_st/J̃ "
+        "(at least 0.25), "
+        "reported as midpoint ± half the spacing; it depends on the run length. w_c' the same for "
+        "comoving starts.\n"
+     << "- Collapses: (ν, κ) on a grid minimise the rms of log10(Q ε̇^κ) about one quadratic in "
+        "log10((w_c − w)/ε̇^ν) over all strain rates; ν from τ, then κ alone for χ_τ and χ_J^max.\n";
   const std::string path = (fs::path(dir) / "report.md").string();
   std::ofstream(path) << md.str();
   return path;

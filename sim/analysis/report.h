@@ -8,6 +8,7 @@
 // A series is the set of points sharing ε̇, ρ̄ and the initial condition; the primary series (whose
 // w_c is the summary's) is the rest-start series with the most widths, nearest ε̇ = 0.183.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -21,15 +22,33 @@ struct Series {
   std::string initial;
   std::vector<std::size_t> points; // indices into SweepResults::points, by increasing w
   JumpEstimate jump;
+  double t_max = 0; // the length of its runs: the J_st jump depends on it
+  // w_c from the divergence of ⟨τ⟩ (rest starts), over the widths where every run had a
+  // transition; `excluded` says which widths were left out and why.
+  DivergenceFit divergence;
+  std::vector<std::size_t> divergence_points;
+  std::vector<std::string> excluded;
+};
+
+// The paper's exponents (its Figs. 3 and 7): ν, ζ, α, β, ξ, γ.
+struct PaperExponents {
+  static constexpr double nu = 1.5, zeta = 3.5, alpha = 1.0, beta = 3.0, xi = 1.0, gamma = 1.5;
 };
 
 struct Analysis {
   std::vector<Series> series;
-  int primary = -1;          // index into series, or −1 (no rest-start series)
-  int primary_comoving = -1; // the comoving series with the primary's ε̇ and ρ̄, or −1
-  PowerLawFit tau_fit;       // of the primary series
-  std::vector<std::size_t> tau_fit_points;
+  int primary = -1;             // index into series, or −1 (no rest-start series)
+  int primary_comoving = -1;    // the comoving series with the primary's ε̇ and ρ̄, or −1
   LinearFit w_c_vs_strain_rate; // over rest series with a jump, one per ε̇ (at the primary's ρ̄)
+  // w_c(ε̇) from the τ divergence (rest series at the primary's ρ̄): a free line, and the paper's
+  // slope −3.75 with w_max fitted; (ε̇, w_c, error) per series.
+  std::vector<std::array<double, 3>> w_c_divergence_by_strain_rate;
+  LinearFit w_c_divergence_vs_strain_rate;
+  double w_max_paper_slope = 0, w_max_paper_slope_error = 0;
+  // Data collapses over the strain rates (rest series at the primary's ρ̄, w_c from the τ fits):
+  // τ ε̇^ζ, χ_τ ε̇^2ζ, χ_J^max ε̇^−ξ against (w_c − w)/ε̇^ν; ν, ζ fitted on τ, the others' κ with that
+  // ν.
+  CollapseFit tau_collapse, chi_tau_collapse, chi_J_collapse;
   std::vector<std::pair<double, double>> w_c_by_strain_rate, w_c_by_density; // (ε̇ or ρ̄, w_c)
   std::vector<std::string> summary_lines; // "w_c = 2.25 ± 0.05 …", "w_c' = …", "alpha = …"
 };

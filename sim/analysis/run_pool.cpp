@@ -21,10 +21,13 @@ namespace fs = std::filesystem;
 
 namespace {
 volatile std::sig_atomic_t g_signal = 0;
-extern "C" void remember_signal(int sig) { g_signal = sig; }
+extern "C" void remember_signal(int sig) {
+  g_signal = sig;
+}
 
 struct SignalGuard { // installs remember_signal for SIGINT/SIGTERM, restores the old handlers
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   SignalGuard() {
     struct sigaction sa {};
     sa.sa_handler = remember_signal;
@@ -42,22 +45,28 @@ pid_t spawn(const std::string& executable, const RunJob& job) {
   std::error_code ec;
   fs::remove(fs::path(job.directory) / "done", ec);
   fs::create_directories(job.directory, ec);
-  if (ec) throw std::runtime_error(job.directory + ": cannot create the run directory: " + ec.message());
-  std::vector<std::string> args = {executable, "run", job.scene_path, "--out", job.directory, "--force"};
-  for (const auto& o : job.overrides) args.push_back("--set"), args.push_back(o);
+  if (ec)
+    throw std::runtime_error(job.directory + ": cannot create the run directory: " + ec.message());
+  std::vector<std::string> args = {executable, "run",         job.scene_path,
+                                   "--out",    job.directory, "--force"};
+  for (const auto& o : job.overrides)
+    args.push_back("--set"), args.push_back(o);
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (auto& a : args)
+    argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string log = (fs::path(job.directory) / "run.log").string();
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, executable.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error(executable + ": cannot start: " + std::string(strerror(rc)));
+  if (rc != 0)
+    throw std::runtime_error(executable + ": cannot start: " + std::string(strerror(rc)));
   return pid;
 }
 
@@ -75,17 +84,22 @@ void mark_finished(const RunJob& job) {
 
 bool run_finished(const std::string& directory) {
   std::error_code ec;
-  return fs::exists(fs::path(directory) / "done", ec) && fs::exists(fs::path(directory) / "run.h5", ec);
+  return fs::exists(fs::path(directory) / "done", ec) &&
+         fs::exists(fs::path(directory) / "run.h5", ec);
 }
 
 std::string own_executable() {
   std::error_code ec;
   const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw std::runtime_error("cannot find the perigran executable (/proc/self/exe): " + ec.message());
+  if (ec)
+    throw std::runtime_error("cannot find the perigran executable (/proc/self/exe): " +
+                             ec.message());
   return p.string();
 }
 
-bool interrupted() { return g_signal != 0; }
+bool interrupted() {
+  return g_signal != 0;
+}
 
 int run_job(const std::string& executable, const RunJob& job) {
   SignalGuard guard;
@@ -120,7 +134,8 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     if (pid < 0) {
       if (errno == EINTR) {
         if (g_signal && !forwarded) {
-          for (const auto& [child, index] : running) kill(child, g_signal);
+          for (const auto& [child, index] : running)
+            kill(child, g_signal);
           forwarded = true;
         }
         continue;
@@ -132,8 +147,10 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     const std::size_t index = it->second;
     running.erase(it);
     const int status = status_of(wait_status);
-    if (status == 0) mark_finished(jobs[index]);
-    else ++failures;
+    if (status == 0)
+      mark_finished(jobs[index]);
+    else
+      ++failures;
     if (on_exit) on_exit(index, status);
   }
   for (std::size_t i = next; i < jobs.size(); ++i)

@@ -43,11 +43,14 @@ std::string scalar_text(const toml::node& node, const std::string& where) {
 void fill_fingerprint(SweepPlan& plan) {
   std::ostringstream text;
   text << read_text(plan.scene_path, "scene file") << "\n--\n";
-  for (const auto& o : plan.fixed) text << "set " << o << "\n";
-  for (const auto& k : plan.grid_keys) text << "key " << k << "\n";
+  for (const auto& o : plan.fixed)
+    text << "set " << o << "\n";
+  for (const auto& k : plan.grid_keys)
+    text << "key " << k << "\n";
   for (const auto& p : plan.points) {
     text << "point";
-    for (const auto& v : p) text << " " << v;
+    for (const auto& v : p)
+      text << " " << v;
     text << "\n";
   }
   text << "runs " << plan.runs << "\nseed " << plan.base_seed << "\n";
@@ -81,13 +84,15 @@ std::vector<std::string> SweepPlan::overrides(std::size_t point, int run) const 
   // Frames are off unless the sweep asks for them: a sweep's runs are for statistics.
   std::vector<std::string> o = {"output.frame_every=0"};
   o.insert(o.end(), fixed.begin(), fixed.end());
-  for (std::size_t j = 0; j < grid_keys.size(); ++j) o.push_back(grid_keys[j] + "=" + points.at(point)[j]);
+  for (std::size_t j = 0; j < grid_keys.size(); ++j)
+    o.push_back(grid_keys[j] + "=" + points.at(point)[j]);
   o.push_back("run.seed=" + std::to_string(base_seed + static_cast<std::uint64_t>(run)));
   return o;
 }
 
 RunJob SweepPlan::job(const std::string& out_dir, std::size_t unit) const {
-  return {scene_path, overrides(point_of(unit), run_of(unit)), run_directory(out_dir, point_of(unit), run_of(unit))};
+  return {scene_path, overrides(point_of(unit), run_of(unit)),
+          run_directory(out_dir, point_of(unit), run_of(unit))};
 }
 
 std::string SweepPlan::point_directory(const std::string& out_dir, std::size_t point) {
@@ -115,29 +120,36 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
   for (const auto& [key, node] : root) {
     const std::string k(key.str());
     if (k != "scene" && k != "grid" && k != "ensemble" && k != "set")
-      throw SweepError(path + ": unknown key " + k + " (expected scene, [grid], [ensemble], [set])");
+      throw SweepError(path + ": unknown key " + k +
+                       " (expected scene, [grid], [ensemble], [set])");
   }
   SweepPlan plan;
   const auto scene = root["scene"].value<std::string>();
-  if (!scene) throw SweepError(path + ": scene: expected the path of the base scene file, as a string");
+  if (!scene)
+    throw SweepError(path + ": scene: expected the path of the base scene file, as a string");
   fs::path scene_path = *scene;
-  if (scene_path.is_relative()) scene_path = fs::absolute(fs::path(path)).parent_path() / scene_path;
+  if (scene_path.is_relative())
+    scene_path = fs::absolute(fs::path(path)).parent_path() / scene_path;
   plan.scene_path = scene_path.lexically_normal().string();
   if (!fs::exists(plan.scene_path))
     throw SweepError(path + ": scene = \"" + *scene + "\": no such file (" + plan.scene_path + ")");
 
   if (const auto* set = root["set"].as_table())
     for (const auto& [key, node] : *set)
-      plan.fixed.push_back(std::string(key.str()) + "=" + scalar_text(node, path + ": [set] " + std::string(key.str())));
+      plan.fixed.push_back(std::string(key.str()) + "=" +
+                           scalar_text(node, path + ": [set] " + std::string(key.str())));
   plan.fixed.insert(plan.fixed.end(), extra.begin(), extra.end());
 
   if (const auto* ensemble = root["ensemble"].as_table()) {
     for (const auto& [key, node] : *ensemble)
-      if (key.str() != "runs") throw SweepError(path + ": [ensemble] " + std::string(key.str()) + ": unknown key (expected runs)");
+      if (key.str() != "runs")
+        throw SweepError(path + ": [ensemble] " + std::string(key.str()) +
+                         ": unknown key (expected runs)");
     const auto runs = (*ensemble)["runs"].value<std::int64_t>();
     if (!runs || *runs < 1 || *runs > 100000)
       throw SweepError(path + ": [ensemble] runs = " +
-                       ((*ensemble)["runs"] ? scalar_text(*(*ensemble)["runs"].node(), path) : std::string("(missing)")) +
+                       ((*ensemble)["runs"] ? scalar_text(*(*ensemble)["runs"].node(), path)
+                                            : std::string("(missing)")) +
                        ": expected an integer from 1 to 100000");
     plan.runs = static_cast<int>(*runs);
   }
@@ -147,16 +159,19 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
   std::vector<std::pair<std::string, std::vector<std::string>>> axes;
   if (const auto* grid = root["grid"].as_table()) {
     std::vector<std::pair<toml::source_position, std::string>> order;
-    for (const auto& [key, node] : *grid) order.emplace_back(key.source().begin, std::string(key.str()));
+    for (const auto& [key, node] : *grid)
+      order.emplace_back(key.source().begin, std::string(key.str()));
     std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
-      return a.first.line != b.first.line ? a.first.line < b.first.line : a.first.column < b.first.column;
+      return a.first.line != b.first.line ? a.first.line < b.first.line
+                                          : a.first.column < b.first.column;
     });
     for (const auto& [position, key] : order) {
       const toml::node& node = *(*grid)[key].node();
       std::vector<std::string> values;
       const std::string where = path + ": [grid] \"" + key + "\"";
       if (const auto* list = node.as_array()) {
-        for (const auto& v : *list) values.push_back(scalar_text(v, where));
+        for (const auto& v : *list)
+          values.push_back(scalar_text(v, where));
         if (values.empty()) throw SweepError(where + " = []: expected at least one value");
       } else {
         values.push_back(scalar_text(node, where));
@@ -164,7 +179,8 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
       axes.emplace_back(key, values);
     }
   }
-  for (const auto& [key, values] : axes) plan.grid_keys.push_back(key);
+  for (const auto& [key, values] : axes)
+    plan.grid_keys.push_back(key);
   // Cartesian product, the last key varying fastest.
   plan.points = {{}};
   for (const auto& [key, values] : axes) {
@@ -181,7 +197,8 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
   return plan;
 }
 
-SweepPlan ensemble_plan(const std::string& scene_path, int runs, const std::vector<std::string>& extra) {
+SweepPlan ensemble_plan(const std::string& scene_path, int runs,
+                        const std::vector<std::string>& extra) {
   if (runs < 1) throw SweepError("--runs " + std::to_string(runs) + ": expected an integer >= 1");
   SweepPlan plan;
   plan.scene_path = fs::absolute(scene_path).lexically_normal().string();
@@ -201,11 +218,14 @@ void write_plan_file(const std::string& path, const SweepPlan& plan) {
       << "scene " << plan.scene_path << "\n"
       << "runs " << plan.runs << "\n"
       << "base_seed " << plan.base_seed << "\n";
-  for (const auto& o : plan.fixed) out << "set " << o << "\n";
-  for (const auto& k : plan.grid_keys) out << "key " << k << "\n";
+  for (const auto& o : plan.fixed)
+    out << "set " << o << "\n";
+  for (const auto& k : plan.grid_keys)
+    out << "key " << k << "\n";
   for (const auto& p : plan.points) {
     out << "point " << p.size() << "\n";
-    for (const auto& v : p) out << "value " << v << "\n";
+    for (const auto& v : p)
+      out << "value " << v << "\n";
   }
   out.close();
   fs::rename(path + ".tmp", path);
@@ -218,19 +238,30 @@ SweepPlan read_plan_file(const std::string& path) {
   plan.points.clear();
   std::string line;
   std::getline(in, line);
-  if (line != "perigran-sweep-plan 1") throw SweepError(path + ": not a perigran sweep plan (first line \"" + line + "\")");
+  if (line != "perigran-sweep-plan 1")
+    throw SweepError(path + ": not a perigran sweep plan (first line \"" + line + "\")");
   while (std::getline(in, line)) {
     const auto space = line.find(' ');
-    const std::string tag = line.substr(0, space), value = space == std::string::npos ? "" : line.substr(space + 1);
-    if (tag == "fingerprint") plan.fingerprint = value;
-    else if (tag == "scene") plan.scene_path = value;
-    else if (tag == "runs") plan.runs = std::stoi(value);
-    else if (tag == "base_seed") plan.base_seed = std::stoull(value);
-    else if (tag == "set") plan.fixed.push_back(value);
-    else if (tag == "key") plan.grid_keys.push_back(value);
-    else if (tag == "point") plan.points.emplace_back();
-    else if (tag == "value" && !plan.points.empty()) plan.points.back().push_back(value);
-    else throw SweepError(path + ": unexpected line \"" + line + "\"");
+    const std::string tag = line.substr(0, space),
+                      value = space == std::string::npos ? "" : line.substr(space + 1);
+    if (tag == "fingerprint")
+      plan.fingerprint = value;
+    else if (tag == "scene")
+      plan.scene_path = value;
+    else if (tag == "runs")
+      plan.runs = std::stoi(value);
+    else if (tag == "base_seed")
+      plan.base_seed = std::stoull(value);
+    else if (tag == "set")
+      plan.fixed.push_back(value);
+    else if (tag == "key")
+      plan.grid_keys.push_back(value);
+    else if (tag == "point")
+      plan.points.emplace_back();
+    else if (tag == "value" && !plan.points.empty())
+      plan.points.back().push_back(value);
+    else
+      throw SweepError(path + ": unexpected line \"" + line + "\"");
   }
   return plan;
 }
@@ -245,7 +276,8 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  for (unsigned char c : text)
+    h = (h ^ c) * 1099511628211ull;
   char buffer[17];
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
   return buffer;

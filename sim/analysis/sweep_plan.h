@@ -28,13 +28,13 @@ struct SweepError : std::runtime_error {
 };
 
 struct SweepPlan {
-  std::string scene_path;                // absolute
-  std::vector<std::string> fixed;        // overrides for every run: [set], then --set
+  std::string scene_path;         // absolute
+  std::vector<std::string> fixed; // overrides for every run: [set], then --set
   std::vector<std::string> grid_keys;
   std::vector<std::vector<std::string>> points; // points[p][j]: value of grid_keys[j] (TOML text)
   int runs = 1;
   std::uint64_t base_seed = 1;
-  std::string fingerprint;               // hex; identifies the scene text and everything above
+  std::string fingerprint; // hex; identifies the scene text and everything above
 
   std::size_t units() const { return points.size() * static_cast<std::size_t>(runs); }
   std::size_t point_of(std::size_t unit) const { return unit / runs; }
@@ -52,7 +52,8 @@ struct SweepPlan {
 SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string>& extra = {});
 
 // An ensemble is a sweep of one point without grid keys.
-SweepPlan ensemble_plan(const std::string& scene_path, int runs, const std::vector<std::string>& extra);
+SweepPlan ensemble_plan(const std::string& scene_path, int runs,
+                        const std::vector<std::string>& extra);
 
 // plan.txt in a sweep directory: what `collect` needs to know without the sweep file.
 void write_plan_file(const std::string& path, const SweepPlan& plan);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 
@@ -23,30 +24,39 @@ Manifest read_manifest(const fs::path& path) {
   std::ifstream in(path);
   std::string line;
   std::getline(in, line);
-  if (line != "perigran-sweep-shard 1") throw SweepError(m.path + ": not a perigran shard manifest");
+  if (line != "perigran-sweep-shard 1")
+    throw SweepError(m.path + ": not a perigran shard manifest");
   while (std::getline(in, line)) {
     const auto space = line.find(' ');
-    const std::string tag = line.substr(0, space), value = space == std::string::npos ? "" : line.substr(space + 1);
-    if (tag == "fingerprint") m.fingerprint = value;
-    else if (tag == "shard") m.shard = std::stoi(value);
-    else if (tag == "shards") m.shards = std::stoi(value);
+    const std::string tag = line.substr(0, space),
+                      value = space == std::string::npos ? "" : line.substr(space + 1);
+    if (tag == "fingerprint")
+      m.fingerprint = value;
+    else if (tag == "shard")
+      m.shard = std::stoi(value);
+    else if (tag == "shards")
+      m.shards = std::stoi(value);
   }
   return m;
 }
 
-std::string point_name(std::size_t p) { return fs::path(SweepPlan::point_directory("", p)).filename().string(); }
+std::string point_name(std::size_t p) {
+  return fs::path(SweepPlan::point_directory("", p)).filename().string();
+}
 } // namespace
 
 std::string shard_manifest_path(const std::string& out_dir, int shard, int shards) {
-  return (fs::path(out_dir) / "shards" / ("shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".txt"))
+  return (fs::path(out_dir) / "shards" /
+          ("shard-" + std::to_string(shard) + "-of-" + std::to_string(shards) + ".txt"))
       .string();
 }
 
-void write_shard_manifest(const std::string& out_dir, const SweepPlan& plan, int shard, int shards) {
+void write_shard_manifest(const std::string& out_dir, const SweepPlan& plan, int shard,
+                          int shards) {
   fs::create_directories(fs::path(out_dir) / "shards");
   const std::string path = shard_manifest_path(out_dir, shard, shards);
-  std::ofstream(path + ".tmp") << "perigran-sweep-shard 1\nfingerprint " << plan.fingerprint << "\nshard " << shard
-                               << "\nshards " << shards << "\n";
+  std::ofstream(path + ".tmp") << "perigran-sweep-shard 1\nfingerprint " << plan.fingerprint
+                               << "\nshard " << shard << "\nshards " << shards << "\n";
   fs::rename(path + ".tmp", path);
 }
 
@@ -56,8 +66,8 @@ void adopt_plan(const std::string& out_dir, const SweepPlan& plan) {
   if (fs::exists(path)) {
     const SweepPlan existing = read_plan_file(path);
     if (existing.fingerprint != plan.fingerprint)
-      throw SweepError("--out " + out_dir + ": holds a different sweep (plan.txt fingerprint " + existing.fingerprint +
-                       ", this sweep " + plan.fingerprint +
+      throw SweepError("--out " + out_dir + ": holds a different sweep (plan.txt fingerprint " +
+                       existing.fingerprint + ", this sweep " + plan.fingerprint +
                        "; the scene file, the grid, runs or --set differ): use another --out");
     return;
   }
@@ -74,26 +84,32 @@ std::string collect_sweep(const std::string& out_dir) {
   if (fs::is_directory(shard_dir))
     for (const auto& entry : fs::directory_iterator(shard_dir))
       if (entry.path().extension() == ".txt") manifests.push_back(read_manifest(entry.path()));
-  std::sort(manifests.begin(), manifests.end(), [](const Manifest& a, const Manifest& b) { return a.path < b.path; });
+  std::sort(manifests.begin(), manifests.end(),
+            [](const Manifest& a, const Manifest& b) { return a.path < b.path; });
   if (manifests.empty())
-    throw SweepError(out_dir + ": no finished shard (shards/ holds no shard-I-of-N.txt; run `perigran sweep` first)");
+    throw SweepError(
+        out_dir +
+        ": no finished shard (shards/ holds no shard-I-of-N.txt; run `perigran sweep` first)");
   for (const auto& m : manifests)
     if (m.fingerprint != plan.fingerprint)
-      throw SweepError(m.path + ": fingerprint " + m.fingerprint + ", but plan.txt has " + plan.fingerprint +
+      throw SweepError(m.path + ": fingerprint " + m.fingerprint + ", but plan.txt has " +
+                       plan.fingerprint +
                        ": this shard ran a different sweep (scene, grid, runs or --set differ)");
   // The largest consistent set: every manifest must agree on n.
   for (const auto& m : manifests)
     if (m.shards != manifests.front().shards)
-      throw SweepError(m.path + ": shard " + std::to_string(m.shard) + " of " + std::to_string(m.shards) + ", but " +
-                       manifests.front().path + " is one of " + std::to_string(manifests.front().shards) +
+      throw SweepError(m.path + ": shard " + std::to_string(m.shard) + " of " +
+                       std::to_string(m.shards) + ", but " + manifests.front().path +
+                       " is one of " + std::to_string(manifests.front().shards) +
                        " shards: the shards must split the sweep the same way");
   const int n = manifests.front().shards;
   std::set<int> present;
-  for (const auto& m : manifests) present.insert(m.shard);
+  for (const auto& m : manifests)
+    present.insert(m.shard);
   for (int i = 0; i < n; ++i)
     if (!present.count(i))
-      throw SweepError(out_dir + ": shard " + std::to_string(i) + "/" + std::to_string(n) + " has not finished (no " +
-                       shard_manifest_path(out_dir, i, n) + ")");
+      throw SweepError(out_dir + ": shard " + std::to_string(i) + "/" + std::to_string(n) +
+                       " has not finished (no " + shard_manifest_path(out_dir, i, n) + ")");
 
   std::vector<EnsembleSummary> points;
   for (std::size_t p = 0; p < plan.points.size(); ++p) {
@@ -101,12 +117,15 @@ std::string collect_sweep(const std::string& out_dir) {
     for (int k = 0; k < plan.runs; ++k) {
       const std::string dir = SweepPlan::run_directory(out_dir, p, k);
       if (!run_finished(dir))
-        throw SweepError(dir + ": run " + std::to_string(k) + " of point " + std::to_string(p) +
-                         " has not finished, though its shard says so (was it removed or not copied?)");
+        throw SweepError(
+            dir + ": run " + std::to_string(k) + " of point " + std::to_string(p) +
+            " has not finished, though its shard says so (was it removed or not copied?)");
       files.push_back((fs::path(dir) / "run.h5").string());
     }
     try {
       points.push_back(summarize_runs(files));
+      for (const auto& note : points.back().notes)
+        std::cerr << "perigran: note: point " << p << ": " << note << "\n";
     } catch (const std::runtime_error& e) {
       throw SweepError(std::string(e.what()));
     }
@@ -117,31 +136,37 @@ std::string collect_sweep(const std::string& out_dir) {
   return path;
 }
 
-void write_sweep_file(const std::string& path, const SweepPlan& plan, const std::vector<EnsembleSummary>& points) {
+void write_sweep_file(const std::string& path, const SweepPlan& plan,
+                      const std::vector<EnsembleSummary>& points) {
   h5::Handle file = h5::create_file(path);
   h5::set_attribute(file, "format", std::string("perigran-sweep 1"));
   h5::set_attribute(file, "fingerprint", plan.fingerprint);
   h5::set_attribute(file, "points", static_cast<std::int64_t>(points.size()));
   h5::set_attribute(file, "runs_per_point", static_cast<std::int64_t>(plan.runs));
   std::string keys;
-  for (const auto& k : plan.grid_keys) keys += (keys.empty() ? "" : ",") + k;
+  for (const auto& k : plan.grid_keys)
+    keys += (keys.empty() ? "" : ",") + k;
   h5::set_attribute(file, "grid_keys", keys);
   {
     h5::Handle parameters = h5::create_group(file, "parameters");
     for (std::size_t j = 0; j < plan.grid_keys.size(); ++j) {
       std::vector<std::string> column;
-      for (const auto& p : plan.points) column.push_back(p.at(j));
+      for (const auto& p : plan.points)
+        column.push_back(p.at(j));
       h5::write(parameters, plan.grid_keys[j], column);
     }
   }
-  std::vector<double> w, strain_rate, density, J_st_mean, J_st_sem, tau_mean, chi_tau, chi_J_max, t_chi_J_max;
+  std::vector<double> w, strain_rate, density, J_st_mean, J_st_sem, tau_mean, chi_tau, chi_J_max,
+      t_chi_J_max;
   std::vector<std::int64_t> N, transitions, runs;
   std::vector<std::string> initial;
   for (const auto& s : points) {
     w.push_back(s.parameters.w), strain_rate.push_back(s.parameters.strain_rate);
-    density.push_back(s.parameters.density), N.push_back(s.parameters.N), initial.push_back(s.parameters.initial);
+    density.push_back(s.parameters.density), N.push_back(s.parameters.N),
+        initial.push_back(s.parameters.initial);
     J_st_mean.push_back(s.J_st_mean), J_st_sem.push_back(s.J_st_sem);
-    tau_mean.push_back(s.tau.tau_mean), chi_tau.push_back(s.tau.chi_tau), transitions.push_back(s.tau.transitions);
+    tau_mean.push_back(s.tau.tau_mean), chi_tau.push_back(s.tau.chi_tau),
+        transitions.push_back(s.tau.transitions);
     runs.push_back(static_cast<std::int64_t>(s.runs.size()));
     chi_J_max.push_back(s.chi_J_max), t_chi_J_max.push_back(s.t_chi_J_max);
   }
@@ -167,24 +192,29 @@ void write_sweep_file(const std::string& path, const SweepPlan& plan, const std:
 
 SweepResults read_sweep_file(const std::string& path) {
   h5::Handle file = h5::open_file_read(path);
-  if (!h5::has_attribute(file, "format") || h5::string_attribute(file, "format") != "perigran-sweep 1")
-    throw SweepError(path + ": not a perigran sweep.h5 (attribute format is not \"perigran-sweep 1\")");
+  if (!h5::has_attribute(file, "format") ||
+      h5::string_attribute(file, "format") != "perigran-sweep 1")
+    throw SweepError(path +
+                     ": not a perigran sweep.h5 (attribute format is not \"perigran-sweep 1\")");
   SweepResults r;
   r.fingerprint = h5::string_attribute(file, "fingerprint");
   const std::string keys = h5::string_attribute(file, "grid_keys");
   for (std::size_t start = 0; start < keys.size();) {
     const auto comma = keys.find(',', start);
-    r.grid_keys.push_back(keys.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    r.grid_keys.push_back(
+        keys.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     start = comma == std::string::npos ? keys.size() : comma + 1;
   }
   const auto count = static_cast<std::size_t>(h5::int_attribute(file, "points"));
   h5::Handle parameters = h5::open_group(file, "parameters");
   std::vector<std::vector<std::string>> columns;
-  for (const auto& k : r.grid_keys) columns.push_back(h5::read_strings(parameters, k));
+  for (const auto& k : r.grid_keys)
+    columns.push_back(h5::read_strings(parameters, k));
   h5::Handle group = h5::open_group(file, "points");
   for (std::size_t p = 0; p < count; ++p) {
     std::vector<std::string> values;
-    for (const auto& c : columns) values.push_back(c.at(p));
+    for (const auto& c : columns)
+      values.push_back(c.at(p));
     r.values.push_back(values);
     h5::Handle g = h5::open_group(group, point_name(p));
     r.points.push_back(read_ensemble(g));

@@ -38,7 +38,8 @@ struct SweepResults {
   std::vector<std::vector<std::string>> values; // [point][key]
   std::vector<EnsembleSummary> points;
 };
-void write_sweep_file(const std::string& path, const SweepPlan& plan, const std::vector<EnsembleSummary>& points);
+void write_sweep_file(const std::string& path, const SweepPlan& plan,
+                      const std::vector<EnsembleSummary>& points);
 SweepResults read_sweep_file(const std::string& path);
 
 } // namespace perigran::analysis

@@ -23,7 +23,8 @@ struct File {
   }
 };
 
-void write_array(hid_t file, const char* name, hid_t type, const void* data, hsize_t rows, hsize_t cols) {
+void write_array(hid_t file, const char* name, hid_t type, const void* data, hsize_t rows,
+                 hsize_t cols) {
   const hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr);
   const hid_t ds = H5Dcreate2(file, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -41,8 +42,10 @@ void read_array(hid_t file, const char* name, hid_t type, void* data, hsize_t co
   const hssize_t n = H5Sget_simple_extent_npoints(space);
   H5Sclose(space);
   herr_t status = 0;
-  if (n != static_cast<hssize_t>(count)) status = -1;
-  else if (count > 0) status = H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  if (n != static_cast<hssize_t>(count))
+    status = -1;
+  else if (count > 0)
+    status = H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
   H5Dclose(ds);
   if (status < 0)
     throw std::runtime_error(std::string(name) + ": expected " + std::to_string(count) + " values");
@@ -82,7 +85,8 @@ hid_t string_type(std::size_t size) {
   return t;
 }
 
-void write_entries(hid_t file, const char* times, const char* names, const FrameSeries::Entries& e) {
+void write_entries(hid_t file, const char* times, const char* names,
+                   const FrameSeries::Entries& e) {
   std::vector<double> t;
   std::vector<char> n(e.size() * kNameLength, '\0');
   for (std::size_t i = 0; i < e.size(); ++i) {
@@ -105,7 +109,8 @@ FrameSeries::Entries read_entries(hid_t file, const char* times, const char* nam
   H5Tclose(type);
   FrameSeries::Entries out;
   for (hsize_t i = 0; i < count; ++i)
-    out.emplace_back(t[i], std::string(&n[i * kNameLength], strnlen(&n[i * kNameLength], kNameLength)));
+    out.emplace_back(t[i],
+                     std::string(&n[i * kNameLength], strnlen(&n[i * kNameLength], kNameLength)));
   return out;
 }
 
@@ -162,10 +167,17 @@ void write_checkpoint(const std::string& path, const Checkpoint& c) {
     write_array(f.id, "spring_zeta", H5T_NATIVE_DOUBLE, zeta.data(), keys.size(), 3);
     write_array(f.id, "crossings_previous", H5T_NATIVE_DOUBLE, c.crossings.previous.data(),
                 c.crossings.previous.size(), 0);
-    write_array(f.id, "crossings_cell", H5T_NATIVE_INT64, c.crossings.cell.data(), c.crossings.cell.size(), 0);
+    write_array(f.id, "crossings_cell", H5T_NATIVE_INT64, c.crossings.cell.data(),
+                c.crossings.cell.size(), 0);
+    write_array(f.id, "jam_window", H5T_NATIVE_DOUBLE, c.jam_watch.window.data(),
+                c.jam_watch.window.size(), 0);
+    write_scalar(f.id, "jam_seen", H5T_NATIVE_INT64, &c.jam_watch.seen);
+    write_scalar(f.id, "jam_held", H5T_NATIVE_INT64, &c.jam_watch.held);
+    write_scalar(f.id, "jam_stopped_time", H5T_NATIVE_DOUBLE, &c.jam_watch.stopped_time);
     write_entries(f.id, "particle_frame_times", "particle_frame_files", c.particle_frames);
     write_entries(f.id, "wall_frame_times", "wall_frame_files", c.wall_frames);
-    if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error(temporary + ": flush failed");
+    if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0)
+      throw std::runtime_error(temporary + ": flush failed");
   }
   fs::rename(temporary, path);
 }
@@ -234,8 +246,21 @@ Checkpoint read_checkpoint(const std::string& path) {
     const hsize_t remembered = extent(f.id, "crossings_previous");
     c.crossings.previous.resize(remembered);
     c.crossings.cell.resize(remembered);
-    read_array(f.id, "crossings_previous", H5T_NATIVE_DOUBLE, c.crossings.previous.data(), remembered);
+    read_array(f.id, "crossings_previous", H5T_NATIVE_DOUBLE, c.crossings.previous.data(),
+               remembered);
     read_array(f.id, "crossings_cell", H5T_NATIVE_INT64, c.crossings.cell.data(), remembered);
+    if (H5Lexists(f.id, "jam_window", H5P_DEFAULT) > 0) { // absent in checkpoints before stop_when
+      const hsize_t samples = extent(f.id, "jam_window");
+      if (samples != 0 && samples != static_cast<hsize_t>(JamWatch::kSamplesPerPeriod))
+        throw std::runtime_error("jam_window has " + std::to_string(samples) +
+                                 " samples, expected 0 or " +
+                                 std::to_string(JamWatch::kSamplesPerPeriod));
+      c.jam_watch.window.resize(samples);
+      read_array(f.id, "jam_window", H5T_NATIVE_DOUBLE, c.jam_watch.window.data(), samples);
+      read_scalar(f.id, "jam_seen", H5T_NATIVE_INT64, &c.jam_watch.seen);
+      read_scalar(f.id, "jam_held", H5T_NATIVE_INT64, &c.jam_watch.held);
+      read_scalar(f.id, "jam_stopped_time", H5T_NATIVE_DOUBLE, &c.jam_watch.stopped_time);
+    }
     c.particle_frames = read_entries(f.id, "particle_frame_times", "particle_frame_files");
     c.wall_frames = read_entries(f.id, "wall_frame_times", "wall_frame_files");
     if (!s.position.allFinite() || !s.velocity.allFinite())

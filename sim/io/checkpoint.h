@@ -1,6 +1,6 @@
 // Checkpoints: DIR/checkpoint.h5, everything a run needs to continue bit-identically: the resolved
 // scene (as TOML), the state arrays (positions, velocities, force, periodic images, sizes, masses,
-// rotation), the friction springs, the crossing observer's memory, the lengths of run.h5's datasets
+// rotation), the friction springs, the crossing observer's memory, the jam watch's memory, the lengths of run.h5's datasets
 // and the frame series written so far. Written to checkpoint.h5.tmp and renamed, so a crash while
 // writing leaves the previous checkpoint intact.
 #pragma once
@@ -10,6 +10,7 @@
 #include "contact/frictional_contact.h"
 #include "io/run_file.h"
 #include "io/vtk_frames.h"
+#include "observe/jam_watch.h"
 #include "observe/section_crossings.h"
 #include "state/particle_state.h"
 
@@ -24,6 +25,7 @@ struct Checkpoint {
   SectionCrossings::Memory crossings;
   RunFile::Lengths run_file;
   FrameSeries::Entries particle_frames, wall_frames;
+  JamWatch::Memory jam_watch; // empty window: the run has no jam watch (run.stop_when = "never")
 };
 
 void write_checkpoint(const std::string& path, const Checkpoint& checkpoint);

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "scene/scene.h"
 #include "state/particle_state.h"
@@ -13,7 +14,7 @@ namespace perigran {
 struct Snapshot {
   const Scene& scene;
   const ParticleState& state;
-  const WallLattice& wall; // at state.time
+  const WallLattice& wall;      // at state.time
   const ContactStats& contacts; // of the force evaluation at state.time
 };
 
@@ -22,12 +23,19 @@ public:
   virtual ~Observer() = default;
   // Called at step 0 (after setup) and after every step whose index is a multiple of the period.
   virtual void observe(const Snapshot& snapshot) = 0;
-  // Make everything observed so far durable (called on the wall-clock flush interval and at the end).
+  // Make everything observed so far durable (called on the wall-clock flush interval and at the
+  // end).
   virtual void flush() {}
   // Observers that look at snap.wall say so; the wall is brought to the state's time only for them.
   virtual bool reads_wall() const { return false; }
+  // Non-empty: the run's question is answered (e.g. run.stop_when = "jammed"); the step loop ends
+  // after the current step, and the run says why.
+  virtual std::string stop_reason() const { return {}; }
   // Called once after the last step.
-  virtual void finish(const Snapshot& snapshot) { (void)snapshot; flush(); }
+  virtual void finish(const Snapshot& snapshot) {
+    (void)snapshot;
+    flush();
+  }
 };
 
 // Every `period` steps (period 0: never).

@@ -21,8 +21,9 @@ Simulation::Simulation(const Scene& scene)
                            std::to_string(placement.max_overlap) + " d (tolerance " +
                            std::to_string(scene_.setup.relax_tolerance) + ")");
   else
-    setup_notes_.push_back("placed " + std::to_string(state_.size()) + " spheres; relaxation took " +
-                           std::to_string(placement.iterations) + " iterations");
+    setup_notes_.push_back("placed " + std::to_string(state_.size()) +
+                           " spheres; relaxation took " + std::to_string(placement.iterations) +
+                           " iterations");
   prepare();
 }
 
@@ -35,7 +36,8 @@ Simulation::Simulation(const Scene& scene, ParticleState initial)
 template <class Integrator, class Law, class Sizes, class Wall, bool kGravity, bool kMasses>
 void Simulation::bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall* wall) {
   const double dt = scene_.run.dt, L = scene_.tube.length;
-  const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1], scene_.effects.gravity[2]);
+  const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1],
+                          scene_.effects.gravity[2]);
   auto evaluate = [this, law, sizes, wall, L, g](ParticleState& s) {
     wrap_periodic(s, L);
     wall->update(s.time);
@@ -50,7 +52,8 @@ void Simulation::bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall*
       // ω' = ω + dt τ / I, I = m d²/10 for a solid sphere (only with friction).
       for (std::int64_t i = 0; i < state_.size(); ++i)
         state_.angular_velocity.col(i) +=
-            dt * state_.torque.col(i) / (0.1 * state_.mass[i] * state_.diameter[i] * state_.diameter[i]);
+            dt * state_.torque.col(i) /
+            (0.1 * state_.mass[i] * state_.diameter[i] * state_.diameter[i]);
     }
     wrap_periodic(state_, scene_.tube.length);
   };
@@ -77,20 +80,30 @@ void Simulation::prepare() {
   // One instantiation of the loop per combination of the declared effects, chosen here once.
   auto with_integrator = [&](auto next) {
     switch (sc.run.integrator) {
-    case Integrator::ExplicitEuler: next(ExplicitEulerStep{}); break;
-    case Integrator::SemiImplicitEuler: next(SemiImplicitEulerStep{}); break;
-    case Integrator::VelocityVerlet: next(VelocityVerletStep{}); break;
+    case Integrator::ExplicitEuler:
+      next(ExplicitEulerStep{});
+      break;
+    case Integrator::SemiImplicitEuler:
+      next(SemiImplicitEulerStep{});
+      break;
+    case Integrator::VelocityVerlet:
+      next(VelocityVerletStep{});
+      break;
     }
   };
   with_integrator([&](auto integrator) {
     auto with_law = [&](auto next) {
-      if (friction_) next(friction_.get());
-      else next(normal_.get());
+      if (friction_)
+        next(friction_.get());
+      else
+        next(normal_.get());
     };
     with_law([&](auto* law) {
       auto with_wall = [&](auto next) {
-        if (smooth_wall_) next(smooth_wall_.get());
-        else next(&wall_);
+        if (smooth_wall_)
+          next(smooth_wall_.get());
+        else
+          next(&wall_);
       };
       with_wall([&](auto* wall) {
         const bool gravity = sc.effects.has_gravity();
@@ -98,12 +111,16 @@ void Simulation::prepare() {
         using Law = std::remove_pointer_t<decltype(law)>;
         using Wall = std::remove_pointer_t<decltype(wall)>;
         if (poly) {
-          if (gravity) bind_kernel<I, Law, PerSphereSizes, Wall, true, true>(integrator, law, {}, wall);
-          else bind_kernel<I, Law, PerSphereSizes, Wall, false, true>(integrator, law, {}, wall);
+          if (gravity)
+            bind_kernel<I, Law, PerSphereSizes, Wall, true, true>(integrator, law, {}, wall);
+          else
+            bind_kernel<I, Law, PerSphereSizes, Wall, false, true>(integrator, law, {}, wall);
         } else {
           const UniformSizes sizes{sc.particles.diameter};
-          if (gravity) bind_kernel<I, Law, UniformSizes, Wall, true, false>(integrator, law, sizes, wall);
-          else bind_kernel<I, Law, UniformSizes, Wall, false, false>(integrator, law, sizes, wall);
+          if (gravity)
+            bind_kernel<I, Law, UniformSizes, Wall, true, false>(integrator, law, sizes, wall);
+          else
+            bind_kernel<I, Law, UniformSizes, Wall, false, false>(integrator, law, sizes, wall);
         }
       });
     });
@@ -118,7 +135,8 @@ GuardTrip Simulation::check_guards(bool check_escape) const {
   if (!std::isfinite(s.position.sum() + s.velocity.sum())) {
     for (std::int64_t i = 0; i < s.size(); ++i)
       if (!s.position.col(i).allFinite() || !s.velocity.col(i).allFinite())
-        return {s.step, i, "sphere " + std::to_string(i) + " has a non-finite position or velocity"};
+        return {s.step, i,
+                "sphere " + std::to_string(i) + " has a non-finite position or velocity"};
   }
   if (stats_.max_overlap_share > scene_.guards.max_overlap) {
     char buffer[160];
@@ -177,6 +195,7 @@ void Simulation::notify(bool initial) {
     // Euler schemes); observers see it at the state's time. Done only when someone looks.
     if (!wall_current && observer->reads_wall()) wall_.update(state_.time), wall_current = true;
     observer->observe(snapshot());
+    if (stop_reason_.empty()) stop_reason_ = observer->stop_reason();
   }
 }
 
@@ -189,7 +208,8 @@ void Simulation::step() {
   notify(false);
 }
 
-GuardTrip Simulation::run(std::int64_t steps, const std::function<bool(const ParticleState&)>& progress,
+GuardTrip Simulation::run(std::int64_t steps,
+                          const std::function<bool(const ParticleState&)>& progress,
                           std::int64_t progress_every) {
   if (!observed_initial_) {
     observed_initial_ = true;
@@ -213,19 +233,22 @@ GuardTrip Simulation::run(std::int64_t steps, const std::function<bool(const Par
         last_flush_ = now;
       }
     }
+    if (!stop_reason_.empty()) break; // an observer's question is answered
     if (progress && (n + 1) % progress_every == 0 && !progress(state_)) break;
   }
   return {};
 }
 
 void Simulation::flush_observers() {
-  for (auto& entry : observers_) entry.first->flush();
+  for (auto& entry : observers_)
+    entry.first->flush();
 }
 
 void Simulation::finish_observers() {
   wall_.update(state_.time);
   const Snapshot snap = snapshot();
-  for (auto& entry : observers_) entry.first->finish(snap);
+  for (auto& entry : observers_)
+    entry.first->finish(snap);
 }
 
 } // namespace perigran

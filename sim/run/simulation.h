@@ -44,6 +44,8 @@ public:
   void flush_observers();
   void finish_observers();
 
+  // Why an observer ended the run before its last step (empty: it did not).
+  const std::string& stop_reason() const { return stop_reason_; }
   const Scene& scene() const { return scene_; }
   const ParticleState& state() const { return state_; }
   const WallLattice& wall() const { return wall_; }
@@ -78,6 +80,7 @@ private:
   std::vector<std::pair<std::shared_ptr<Observer>, Schedule>> observers_;
   std::vector<std::string> setup_notes_;
   bool observed_initial_ = false;
+  std::string stop_reason_;
   std::chrono::steady_clock::time_point last_flush_;
 };
 

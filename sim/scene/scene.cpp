@@ -27,6 +27,10 @@ const char* to_string(InitialCondition c) {
   return c == InitialCondition::Rest ? "rest" : "comoving";
 }
 
+const char* to_string(StopWhen w) {
+  return w == StopWhen::Never ? "never" : "jammed";
+}
+
 const char* to_string(WallModel w) {
   return w == WallModel::Lattice ? "lattice" : "smooth";
 }
@@ -98,6 +102,18 @@ std::string fmt(double v) {
   std::string text(buffer, end);
   if (text.find_first_of(".e") == std::string::npos) text += ".0";
   return text;
+}
+
+// A number in a message: whole values as integers ("N = 100000", "2a = 3"), others in their
+// shortest round-trip form ("dt = 0.0548", not 0.054800000000000001).
+std::string show(double v) {
+  if (std::isfinite(v) && v == std::floor(v) && std::abs(v) < 1e15 &&
+      !(v == 0 && std::signbit(v))) {
+    char buffer[64];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::fixed).ptr;
+    return std::string(buffer, end);
+  }
+  return fmt(v);
 }
 
 template <class Get> KeyBinding real(const std::string& key, Get get) {
@@ -226,6 +242,20 @@ const std::vector<KeyBinding>& bindings() {
                           "\"semi_implicit_euler\", \"velocity_verlet\" or \"explicit_euler\"");
                  },
                  [](const Scene& s) { return std::string(to_string(s.run.integrator)); }});
+    b.push_back({"run.stop_when",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_string("run.stop_when", n);
+                   if (v == "never")
+                     s.run.stop_when = StopWhen::Never;
+                   else if (v == "jammed")
+                     s.run.stop_when = StopWhen::Jammed;
+                   else
+                     fail("run.stop_when", n, "\"never\" or \"jammed\"");
+                 },
+                 [](const Scene& s) { return std::string(to_string(s.run.stop_when)); }});
+    b.push_back(
+        real("run.stop_hold_periods", [](Scene& s) -> double& { return s.run.stop_hold_periods; }));
+    b.push_back(real("run.jammed_level", [](Scene& s) -> double& { return s.run.jammed_level; }));
     b.push_back(integer("setup.relax_iterations",
                         [](Scene& s) -> int& { return s.setup.relax_iterations; }));
     b.push_back(
@@ -320,7 +350,7 @@ Scene load(const toml::table& root, const std::vector<std::string>& overrides,
 }
 
 void require(bool ok, const std::string& key, double value, const std::string& expected) {
-  if (!ok) throw SceneError(key + " = " + fmt(value) + ": expected " + expected);
+  if (!ok) throw SceneError(key + " = " + show(value) + ": expected " + expected);
 }
 
 } // namespace
@@ -433,7 +463,7 @@ void validate_and_derive(Scene& s) {
   require(s.tube.lattice_radius <= 100 * a, "tube.lattice_radius", s.tube.lattice_radius,
           "<= 100 a");
   require(std::isfinite(s.control.w) && s.control.w > 0 && s.control.w < 2 * a, "control.w",
-          s.control.w, "0 < w < 2a = " + fmt(2 * a));
+          s.control.w, "0 < w < 2a = " + show(2 * a));
   require(std::isfinite(s.control.strain_rate) && s.control.strain_rate >= 0 &&
               s.control.strain_rate <= 10,
           "control.strain_rate", s.control.strain_rate, "0 <= strain_rate <= 10");
@@ -504,10 +534,19 @@ void validate_and_derive(Scene& s) {
                               : s.particles.mass;
   D.dt_stable = 2.0 / std::sqrt(stiffness / lightest);
 
+  require(std::isfinite(s.run.stop_hold_periods) && s.run.stop_hold_periods > 0 &&
+              s.run.stop_hold_periods <= 1e6,
+          "run.stop_hold_periods", s.run.stop_hold_periods, "0 < periods <= 1e6");
+  require(std::isfinite(s.run.jammed_level) && s.run.jammed_level > 0 && s.run.jammed_level <= 2,
+          "run.jammed_level", s.run.jammed_level, "0 < J/J~ <= 2");
+  if (s.run.stop_when == StopWhen::Jammed && s.run.initial == InitialCondition::Comoving)
+    throw SceneError(
+        "run.stop_when = \"jammed\" with run.initial = \"comoving\": a comoving start begins "
+        "jammed and would stop at once; use stop_when = \"never\" for comoving starts");
   require(s.run.steps >= 0 && s.run.steps <= 1000000000000LL, "run.steps",
           static_cast<double>(s.run.steps), "0 <= steps <= 1e12");
   require(std::isfinite(s.run.dt) && s.run.dt > 0 && s.run.dt < D.dt_stable, "run.dt", s.run.dt,
-          "0 < dt < " + fmt(D.dt_stable) +
+          "0 < dt < " + show(D.dt_stable) +
               " (2/omega of the stiffest contact: a sphere pressed 0.2 d into the wall)");
   require(s.setup.relax_iterations >= 0 && s.setup.relax_iterations <= 10000000,
           "setup.relax_iterations", s.setup.relax_iterations, "0 ... 1e7");

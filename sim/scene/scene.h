@@ -49,14 +49,15 @@ struct ParticleParams {
 struct EffectsParams {
   WallModel wall = WallModel::Lattice; // the paper's sphere lattice, or a smooth sinusoid
   double gravity[3] = {0, 0, 0};       // body acceleration (units d / (m/k)); zero: off
-  bool friction = false;               // tangential Cundall–Strack spring + Coulomb limit, rotation
+  bool friction = false; // tangential Cundall–Strack spring + Coulomb limit, rotation
   bool has_gravity() const { return gravity[0] != 0 || gravity[1] != 0 || gravity[2] != 0; }
 };
 
 // Guards that stop a run with a reason instead of producing garbage.
 struct GuardParams {
-  double max_overlap = 0.999;  // stop when an overlap ξ exceeds this share of σ_ij (centres nearly coincide)
-  bool stop_on_escape = true;  // stop when a sphere's centre is beyond the wall
+  double max_overlap =
+      0.999; // stop when an overlap ξ exceeds this share of σ_ij (centres nearly coincide)
+  bool stop_on_escape = true;           // stop when a sphere's centre is beyond the wall
   std::int64_t escape_check_every = 10; // steps between escape checks (NaN/overlap: every step)
 };
 
@@ -77,12 +78,20 @@ struct ControlParams {
   std::int64_t N = -1;        // > 0 when given directly
 };
 
+// When a run may end before run.steps: "never", or "jammed" once J/J̃, smoothed over one wave
+// period, has stayed at or above run.jammed_level for run.stop_hold_periods periods.
+enum class StopWhen { Never, Jammed };
+const char* to_string(StopWhen);
+
 struct RunParams {
   std::int64_t steps = 20000;
   double dt = 5.48e-2;
   std::uint64_t seed = 1;
   InitialCondition initial = InitialCondition::Rest;
   Integrator integrator = Integrator::SemiImplicitEuler;
+  StopWhen stop_when = StopWhen::Never;
+  double stop_hold_periods = 20; // periods at the jammed level before a "jammed" stop
+  double jammed_level = 0.8;     // J/J̃ at or above it is jammed flow (stop and analysis)
 };
 
 struct SetupParams {
@@ -96,25 +105,25 @@ struct OutputParams {
   bool wall_frames = true;            // write wall.pvd beside particles.pvd
   bool frame_thread = true;           // write VTK frames on a writer thread (off: in the step loop)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)
-  double flush_seconds = 2.0;         // wall-clock interval between flushes of run.h5
-  double section_z = 0.0;             // z' of the section whose crossings are logged
+  double flush_seconds = 2.0;            // wall-clock interval between flushes of run.h5
+  double section_z = 0.0;                // z' of the section whose crossings are logged
 };
 
 // Quantities that follow from the parameters; computed once in derive().
 struct Derived {
-  double b = 0;          // wall amplitude
-  double c = 0;          // wave speed
-  std::int64_t N = 0;    // mobile spheres
-  double J_tilde = 0;    // N c / L, flux of a plug moving with the wall
-  double rho_bar = 0;    // N / (6 a² L)
-  double phi = 0;        // b / a
-  int per_layer = 0;     // N'_w
-  int layers = 0;        // N_l
+  double b = 0;       // wall amplitude
+  double c = 0;       // wave speed
+  std::int64_t N = 0; // mobile spheres
+  double J_tilde = 0; // N c / L, flux of a plug moving with the wall
+  double rho_bar = 0; // N / (6 a² L)
+  double phi = 0;     // b / a
+  int per_layer = 0;  // N'_w
+  int layers = 0;     // N_l
   std::int64_t N_wall = 0;
-  double restitution = 0; // e = exp(−πη/√(2 − η²)) of a mobile pair
-  double dt_stable = 0;   // stability bound of the stiffest contact (see derive())
-  double period = 0;      // T = λ / c
-  double mean_mass = 1;   // ⟨m⟩ of the size distribution (1 for monodisperse)
+  double restitution = 0;  // e = exp(−πη/√(2 − η²)) of a mobile pair
+  double dt_stable = 0;    // stability bound of the stiffest contact (see derive())
+  double period = 0;       // T = λ / c
+  double mean_mass = 1;    // ⟨m⟩ of the size distribution (1 for monodisperse)
   double max_diameter = 1; // largest sphere diameter (the cell size)
 };
 
@@ -139,7 +148,8 @@ struct Scene {
 
 // Loads a TOML scene, applies "section.key=value" overrides, validates and derives.
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
-Scene load_scene_string(const std::string& toml_text, const std::vector<std::string>& overrides = {},
+Scene load_scene_string(const std::string& toml_text,
+                        const std::vector<std::string>& overrides = {},
                         const std::string& source_name = "<string>");
 // Validates the parameters and fills scene.derived; throws SceneError.
 void validate_and_derive(Scene& scene);

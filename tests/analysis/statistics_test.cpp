@@ -204,3 +204,49 @@ TEST(StokesFlow, ThreePhiOverTwoPlusPhiSquared) {
   EXPECT_NEAR(stokes_flux(2.0, 1.5), 3 * (1.0 / 3) / (2 + 1.0 / 9), 1e-12); // φ = 1 − 2/3
   EXPECT_NEAR(stokes_flux(3.0, 1.5), 0.0, 1e-12);
 }
+
+TEST(CriticalWidth, TauDivergenceRecoversWcWithBootstrapErrorsThatCoverIt) {
+  // 16 runs per width, τ exponentially distributed about 40/(2.6 − w) (α = 1): the free fit and
+  // the α = 1 fit both find w_c = 2.6 within their bootstrap errors, which are neither 0 nor huge.
+  std::mt19937_64 rng(21);
+  std::vector<double> w;
+  std::vector<std::vector<double>> taus;
+  for (double wi : {2.3, 2.35, 2.4, 2.45, 2.5, 2.55}) {
+    const double mean = 40.0 / (2.6 - wi);
+    std::gamma_distribution<double> spread(16.0, mean / 16.0); // 25 % scatter per run
+    std::vector<double> runs;
+    for (int k = 0; k < 16; ++k)
+      runs.push_back(spread(rng));
+    w.push_back(wi), taus.push_back(runs);
+  }
+  const DivergenceFit fit = fit_tau_divergence(w, taus);
+  ASSERT_TRUE(fit.ok) << fit.note;
+  ASSERT_TRUE(fit.ok_alpha1);
+  EXPECT_GT(fit.w_c_error, 0.002);
+  EXPECT_LT(fit.w_c_error, 0.1);
+  EXPECT_NEAR(fit.w_c, 2.6, 3 * fit.w_c_error + 0.01);
+  EXPECT_NEAR(fit.alpha, 1.0, 3 * fit.alpha_error + 0.05);
+  EXPECT_GT(fit.w_c_alpha1_error, 0.0);
+  EXPECT_NEAR(fit.w_c_alpha1, 2.6, 3 * fit.w_c_alpha1_error + 0.005);
+  EXPECT_EQ(fit.bootstrap, 200);
+  // Seeded: the same data give the same errors.
+  EXPECT_EQ(fit_tau_divergence(w, taus).w_c_error, fit.w_c_error);
+}
+
+TEST(CriticalWidth, CollapseFindsTheExponentsOfASyntheticScalingForm) {
+  // τ = ε̇^−ζ f((w_c − w)/ε̇^ν) with f(x) = x^−1 e^(−x/3), ζ = 3.5, ν = 1.5, at three strain rates.
+  std::vector<CollapsePoint> points;
+  for (double rate : {0.0456, 0.0913, 0.183}) {
+    const double scale = std::pow(rate, 1.5);
+    for (double x : {0.3, 0.6, 1.0, 1.6, 2.5, 4.0})
+      points.push_back({rate, x * scale, std::pow(rate, -3.5) * std::exp(-x / 3) / x});
+  }
+  const CollapseFit fit = fit_collapse(points);
+  ASSERT_TRUE(fit.ok) << fit.note;
+  EXPECT_NEAR(fit.nu, 1.5, 0.11);
+  EXPECT_NEAR(fit.kappa, 3.5, 0.11);
+  EXPECT_LT(fit.residual, 0.02);
+  const CollapseFit one_rate = fit_collapse(
+      {{0.183, 0.1, 5}, {0.183, 0.2, 3}, {0.183, 0.3, 2}, {0.183, 0.4, 1.5}, {0.183, 0.5, 1}});
+  EXPECT_FALSE(one_rate.ok);
+}

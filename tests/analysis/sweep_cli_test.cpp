@@ -271,10 +271,16 @@ TEST(Analyze, WritesTheReportWithWcAndThePlots) {
   std::ifstream in(whole_sweep() / "report.md");
   std::stringstream report;
   report << in.rdbuf();
-  // Widths 2.0 (jammed) and 2.8 (not): w_c is bracketed by them.
-  EXPECT_NE(report.str().find("w_c = 2.40 ± 0.40"), std::string::npos) << report.str();
-  for (const char* plot : {"flux_vs_time.png", "J_st_vs_w.png", "tau_vs_distance.png",
-                           "chi_J_vs_time.png", "hysteresis.png"}) {
+  // Widths 2.0 (jammed) and 2.8 (not): the J_st jump is bracketed by them; w = 2.0 jams during the
+  // start-up, so there is no τ to fit a divergence to, and the report says so.
+  EXPECT_NE(report.str().find("w_c (J_st jump) = 2.40 ± 0.40"), std::string::npos) << report.str();
+  EXPECT_NE(report.str().find("w_c (tau divergence): not fitted"), std::string::npos)
+      << report.str();
+  EXPECT_NE(report.str().find("w = 2: 2 of 2 runs jammed during the start-up"), std::string::npos)
+      << report.str();
+  EXPECT_FALSE(fs::exists(whole_sweep() / "plots" / "tau_vs_distance.png"));
+  for (const char* plot :
+       {"flux_vs_time.png", "J_st_vs_w.png", "chi_J_vs_time.png", "hysteresis.png"}) {
     const fs::path p = whole_sweep() / "plots" / plot;
     ASSERT_TRUE(fs::exists(p)) << p;
     std::ifstream png(p, std::ios::binary);

@@ -95,7 +95,7 @@ TEST(Scene, ResolvedListsEveryKeyInStableOrder) {
   EXPECT_EQ(r.front().first, "tube.a");
   bool has_w = false;
   for (const auto& [k, v] : r)
-    if (k == "control.w") has_w = (v == "2");
+    if (k == "control.w") has_w = (v == "2.0"); // a TOML float, written as one
   EXPECT_TRUE(has_w);
 }
 
