@@ -3,6 +3,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 add_library(perigran_analysis
   flux_statistics.cpp
+  segmented_fit.cpp
   h5_tables.cpp
   ensemble.cpp
   run_pool.cpp

@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "analysis/segmented_fit.h"
+
 namespace perigran::analysis {
 
 namespace {
@@ -85,22 +87,6 @@ const char* to_string(TransitionStatus status) {
   return "?";
 }
 
-namespace {
-double median_between(const std::vector<double>& t, const std::vector<double>& y, double t0,
-                      double t1) {
-  std::vector<double> v;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= t0 && t[i] <= t1) v.push_back(y[i]);
-  if (v.empty()) return kNaN;
-  const std::size_t mid = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid), v.end());
-  double m = v[mid];
-  if (v.size() % 2 == 0)
-    m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(mid)));
-  return m;
-}
-} // namespace
-
 Transition find_transition(const std::vector<double>& t, const std::vector<double>& y,
                            const TransitionOptions& o) {
   Transition result;
@@ -121,136 +107,113 @@ Transition find_transition(const std::vector<double>& t, const std::vector<doubl
   if (t_stationary < t0 + 4 * T)
     return fail(TransitionStatus::unsettled,
                 "run shorter than the start-up plus a stationary window (need > 4T + a quarter)");
-  const double dt = (t_end - t0) / static_cast<double>(t.size() - 1);
-  const std::vector<double> smooth = moving_average(y, period_window(T, dt));
   const std::size_t n = t.size();
-  std::size_t i_T = 0; // first sample at or after t0 + T: the smoothing window is full from there
-  while (i_T < n && t[i_T] < t0 + T)
-    ++i_T;
-
-  result.y_after = mean_between(t, y, t_stationary, t_end);
-  // First guess of the plateau: the median of ŷ from T until ŷ has come 75 % of its way to y_after.
-  // The start-up passes through its levels quickly and the rise leaves them; the plateau lingers.
+  const double dt = (t_end - t0) / static_cast<double>(n - 1);
+  const std::vector<double> smooth = moving_average(y, period_window(T, dt));
   const double y0 = y.front(); // the flux the run starts from (0 from rest, ~1 comoving)
-  double y_p = 0;
+  result.y_after = mean_between(t, y, t_stationary, t_end);
+  const double change = result.y_after - y0;
+  { // The stationary window must be stationary: a run that ends mid-rise has no level after.
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t i = 0; i < n; ++i)
+      if (t[i] >= t_stationary + T / 2 && t[i] <= t_end - T / 2)
+        lo = std::min(lo, smooth[i]), hi = std::max(hi, smooth[i]);
+    if (hi - lo > 0.5 * o.min_jump)
+      return fail(TransitionStatus::unsettled,
+                  "the flow had not settled: J/J~ still moved by " + std::to_string(hi - lo) +
+                      " within the stationary window (last quarter of the run)");
+  }
+  if (!(std::abs(change) >= o.min_jump))
+    return fail(TransitionStatus::none, "no jump: J/J~ went from " + std::to_string(y0) + " to " +
+                                            std::to_string(result.y_after) + " (less than " +
+                                            std::to_string(o.min_jump) + ")");
+  if ((y0 < o.jammed_level) == (result.y_after < o.jammed_level))
+    return fail(TransitionStatus::none, "no transition: J/J~ ended at " +
+                                            std::to_string(result.y_after) +
+                                            ", on the same side of the jammed level " +
+                                            std::to_string(o.jammed_level) + " as it started");
+  const double direction = change > 0 ? 1.0 : -1.0;
+  // Progress from y(0) to y_after, after the first period (the smoothing window is full there).
+  auto first_reaching = [&](double fraction) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (t[i] >= t0 + T / 2 && (smooth[i] - y0) / change >= fraction) return i;
+    return n;
+  };
+  const std::size_t i80 = first_reaching(o.upper_fraction), i90 = first_reaching(0.9);
+  if (i90 == n || t[i90] >= t_stationary)
+    return fail(TransitionStatus::unsettled,
+                "the flow had not settled before the stationary window (last quarter of the run)");
+  result.t_reach = t[i80];
+  // Bins of T/4 from t0 to a little past t90.
+  const double t_cut = std::min(t_stationary, t[i90] + std::max(5 * T, 0.25 * (t[i90] - t0)));
+  const double width = T / 4;
+  std::vector<double> tb, yb;
   {
-    const double start = smooth[i_T];
-    std::size_t i_near = i_T;
-    while (i_near + 1 < n &&
-           std::abs(smooth[i_near] - result.y_after) > 0.25 * std::abs(result.y_after - start))
-      ++i_near;
-    // Straight from the initial flux to the final level, with no time to linger on the way: the
-    // run jammed (or unjammed) during its start-up. τ < the time it came 80 % of that way.
-    if (std::abs(result.y_after - y0) >= o.min_jump &&
-        t[i_near] - t[i_T] < o.min_plateau_periods * T) {
-      std::size_t i80 = 0;
-      while (i80 + 1 < n && (smooth[i80] - y0) / (result.y_after - y0) < o.upper_fraction)
-        ++i80;
-      result.tau_bound = t[i80];
-      result.t_reach = t[i80];
-      return fail(TransitionStatus::startup,
-                  "jammed during the start-up: J/J~ went from " + std::to_string(y0) + " to " +
-                      std::to_string(result.y_after) + " with no plateau; tau < " +
-                      std::to_string(t[i80]));
-    }
-    y_p = median_between(t, smooth, t[i_T], t[std::max(i_near, i_T + 1)]);
-  }
-  std::size_t i_s = i_T, i_leave = i_T, i20 = i_T, i80 = n;
-  double jump = 0;
-  for (int iteration = 0; iteration < 20; ++iteration) {
-    jump = result.y_after - y_p;
-    result.y_before = y_p;
-    if (!(std::abs(jump) >= o.min_jump)) {
-      // No jump from the plateau; but if the run still ended on the other side of the jammed level
-      // from where it started, its "plateau" was the start-up itself.
-      if ((y0 < o.jammed_level) != (result.y_after < o.jammed_level)) {
-        std::size_t i80 = 0;
-        while (i80 + 1 < n && (smooth[i80] - y0) / (result.y_after - y0) < o.upper_fraction)
-          ++i80;
-        result.tau_bound = result.t_reach = t[i80];
-        return fail(TransitionStatus::startup,
-                    "jammed during the start-up: J/J~ went from " + std::to_string(y0) + " to " +
-                        std::to_string(result.y_after) + " with no plateau of its own; tau < " +
-                        std::to_string(t[i80]));
+    double sum_t = 0, sum_y = 0;
+    int count = 0;
+    double bin_end = t0 + width;
+    for (std::size_t i = 0; i < n && t[i] <= t_cut; ++i) {
+      if (t[i] >= bin_end && count) {
+        tb.push_back(sum_t / count), yb.push_back(sum_y / count);
+        sum_t = sum_y = 0, count = 0;
+        while (t[i] >= bin_end)
+          bin_end += width;
       }
-      return fail(TransitionStatus::none,
-                  "no jump: |J_after − J_plateau|/J~ = " + std::to_string(std::abs(jump)) + " < " +
-                      std::to_string(o.min_jump));
+      sum_t += t[i], sum_y += y[i], ++count;
     }
-    // progress(i) runs from 0 (plateau) to 1 (level after), for rises and drops alike.
-    auto progress = [&](std::size_t i) { return (smooth[i] - y_p) / jump; };
-    i80 = n;
-    std::size_t i50 = n;
-    for (std::size_t i = i_T; i < n; ++i) {
-      if (i50 == n && progress(i) >= 0.5) i50 = i;
-      if (progress(i) >= o.upper_fraction) {
-        i80 = i;
-        break;
-      }
-    }
-    if (i80 == n || t[i80] >= t_stationary)
-      return fail(
-          TransitionStatus::unsettled,
-          "the flow had not settled before the stationary window (last quarter of the run)");
-    result.t_reach = t[i80];
-    // The start-up from the initial flux y(0) ends when ŷ has come 90 % of its way to the plateau
-    // (from rest: J/J̃ from 0 to 0.9 y_p); a start already at the plateau level has none.
-    i_s = i_T;
-    if (std::abs(y_p - y0) >= o.plateau_band * std::abs(jump))
-      while (i_s < i50 && (smooth[i_s] - y0) / (y_p - y0) < 1.0 - o.plateau_band)
-        ++i_s;
-    // The plateau ends where ŷ last left the band y_p ± plateau_band·Δ before the half-way point;
-    // ŷ starts rising up to T/2 ahead of the raw curve, so the window ends one period earlier.
-    i_leave = i50;
-    while (i_leave > i_s && progress(i_leave) > o.plateau_band)
-      --i_leave;
-    const double t_band_exit = t[i_leave];
-    while (i_leave > i_s && t[i_leave] > t_band_exit - T)
-      --i_leave;
-    i20 = i80;
-    while (i20 > i_T && progress(i20) > o.lower_fraction)
-      --i20;
-    if (t[i_leave] - t[i_s] < o.min_plateau_periods * T) break; // no plateau; decided below
-    const double next = median_between(t, y, t[i_s], t[i_leave]);
-    const bool settled = std::abs(next - y_p) < 1e-3 * std::abs(jump);
-    y_p = next;
-    if (settled) break;
+    if (count) tb.push_back(sum_t / count), yb.push_back(sum_y / count);
   }
-  result.t_startup_end = t[i_s];
-  result.t_plateau_end = t[i_leave];
-  result.steep = fit_line(t, y, t[i20], t[i80]);
-  if (result.steep.samples < 3) { // a jump within a few samples: widen to three
-    const std::size_t lo = i20 > 0 ? i20 - 1 : 0, hi = std::min(n - 1, i80 + 1);
-    result.steep = fit_line(t, y, t[lo], t[hi]);
-  }
-  const double plateau_length = t[i_leave] - t[i_s];
-  if (plateau_length < o.min_plateau_periods * T) {
-    result.tau_bound = t[i80];
-    return fail(TransitionStatus::startup, "jammed during the start-up: the plateau lasts " +
-                                               std::to_string(plateau_length / T) + " periods (< " +
-                                               std::to_string(o.min_plateau_periods) + "); tau < " +
-                                               std::to_string(t[i80]));
-  }
-  result.gentle = fit_line(t, y, t[i_s], t[i_leave]);
-  // Along a plateau the flux creeps; if it climbs toward the jammed level at half the rise's rate
-  // or more, the "plateau" is the tail of the start-up running into the rise.
-  const double direction = jump > 0 ? 1.0 : -1.0;
-  if (direction * result.gentle.slope >= 0.5 * direction * result.steep.slope) {
+  // With a start-up segment: slopes (start-up, gentle, steep, after); without: (gentle, steep,
+  // after).
+  auto shape_ok = [direction](const SegmentedFit& f, std::size_t gentle) {
+    const double g = direction * f.slopes[gentle], st = direction * f.slopes[gentle + 1],
+                 after = direction * f.slopes[gentle + 2];
+    return st > 0 && st > g && st > after;
+  };
+  const SegmentedFit with_startup =
+      fit_segments(tb, yb, 3, T / 2, [&](const SegmentedFit& f) { return shape_ok(f, 1); });
+  const SegmentedFit without_startup =
+      fit_segments(tb, yb, 2, T / 2, [&](const SegmentedFit& f) { return shape_ok(f, 0); });
+  const double nb = static_cast<double>(tb.size());
+  auto bic = [nb](const SegmentedFit& f, int parameters) {
+    return f.ok ? nb * std::log(std::max(f.sse, 1e-300) / nb) + parameters * std::log(nb)
+                : std::numeric_limits<double>::infinity();
+  };
+  const bool use_startup = bic(with_startup, 8) < bic(without_startup, 6);
+  SegmentedFit fit = use_startup ? with_startup : without_startup;
+  if (!fit.ok)
+    return fail(TransitionStatus::no_crossing,
+                "no segmented fit with a steep rise between two gentler parts");
+  std::size_t g = use_startup ? 1 : 0; // index of the gentle segment
+  double t_s = t0;
+  // The start-up ends at the first breakpoint, where the spin-up's slope gives way to the gentle
+  // one.
+  if (use_startup) t_s = fit.knots[0];
+  const double tau = fit.knots[g], t_rise_end = fit.knots[g + 1];
+  result.t_startup_end = t_s;
+  result.t_plateau_end = tau;
+  auto line_of = [&](std::size_t segment, double from, double to) {
+    Line l;
+    l.slope = fit.slopes[segment];
+    l.intercept = fit.at(from) - l.slope * from;
+    l.t_begin = from, l.t_end = to;
+    for (double tt : tb)
+      l.samples += tt >= from && tt <= to;
+    return l;
+  };
+  result.gentle = line_of(g, t_s, tau);
+  result.steep = line_of(g + 1, tau, t_rise_end);
+  result.y_before = mean_between(t, y, t_s, tau);
+  if (tau - t_s < o.min_plateau_periods * T ||
+      direction * result.gentle.slope >= 0.5 * direction * result.steep.slope) {
     result.tau_bound = t[i80];
     return fail(TransitionStatus::startup,
-                "jammed during the start-up: no flat plateau before the rise (gentle "
-                "slope " +
-                    std::to_string(result.gentle.slope) + " vs steep " +
-                    std::to_string(result.steep.slope) + ")");
+                "jammed during the start-up: the gentle stretch before the rise lasts " +
+                    std::to_string((tau - t_s) / T) + " periods (needs " +
+                    std::to_string(o.min_plateau_periods) + ") at slope " +
+                    std::to_string(result.gentle.slope) + " against the rise's " +
+                    std::to_string(result.steep.slope) + "; tau < " + std::to_string(t[i80]));
   }
-  const double slope_difference = result.steep.slope - result.gentle.slope;
-  if (slope_difference == 0)
-    return fail(TransitionStatus::no_crossing, "the two fitted lines are parallel");
-  const double tau = (result.gentle.intercept - result.steep.intercept) / slope_difference;
-  if (!(tau >= t[i_s] && tau <= t[i80]))
-    return fail(TransitionStatus::no_crossing,
-                "the fitted lines cross outside [start-up end, t80] (t = " + std::to_string(tau) +
-                    ")");
   result.tau = tau;
   result.found = true;
   result.status = TransitionStatus::found;

@@ -23,53 +23,49 @@ Line fit_line(const std::vector<double>& t, const std::vector<double>& y, double
               double t_end);
 
 struct TransitionOptions {
-  double period = 0;                 // wave period T = λ/c: the smoothing width
+  double period = 0;                 // wave period T = λ/c: smoothing width and time resolution
   double stationary_fraction = 0.25; // the last quarter of the run is its stationary window
-  double min_jump = 0.4;             // |y_after − y_plateau| needed to call it a transition
+  double min_jump = 0.4;             // |y_after − y(0)| needed for a transition
   double jammed_level = 0.8; // J/J̃ at or above it is jammed flow (the scene's run.jammed_level)
-  double plateau_band = 0.1; // the plateau is where ŷ is within 10 % of the jump of its level
-  double min_plateau_periods = 2; // a plateau shorter than this (in T) is no plateau: start-up jam
-  double lower_fraction = 0.2;    // the steep fit covers the rise from 20 % …
-  double upper_fraction = 0.8;    // … to 80 % of the jump
+  double min_plateau_periods = 2; // a gentle segment shorter than this (in T): start-up jam
+  double upper_fraction = 0.8; // tau_bound of a start-up jam: when ŷ has covered 80 % of its way
 };
 
 // What the two-line analysis made of one run.
 enum class TransitionStatus : int {
-  none = 0,      // no jump between the plateau and the stationary level (|Δ| < min_jump)
-  found = 1,     // τ is where the gentle and steep lines cross
-  startup = 2,   // jammed during the start-up: no plateau of min_plateau_periods before the rise.
-                 // τ is NaN; tau_bound = t80 (an upper bound), never averaged into ⟨τ⟩
-  unsettled = 3, // the rise was not complete before the stationary window, or the run is too short
-  no_crossing =
-      4 // the fitted lines cross outside [start-up end, t80] (should not happen; reported)
+  none =
+      0, // no transition: J/J̃ ended on the side of jammed_level it started on, or moved < min_jump
+  found = 1,      // τ is where the gentle and steep lines cross
+  startup = 2,    // jammed during the start-up: no gentle stretch before the rise. τ is NaN;
+                  // tau_bound (an upper bound) is given instead, never averaged into ⟨τ⟩
+  unsettled = 3,  // the rise was not complete before the stationary window, or the run is too short
+  no_crossing = 4 // no segmented fit satisfied the constraints (reported, should not happen)
 };
 const char* to_string(TransitionStatus status);
 
 // τ by the paper's definition (its Fig. 2 (c, d), Sec. "Transition between jammed and unjammed
-// flow"): a line fitted to J(t) on the unjammed plateau before the transition (the gentle line)
-// and one fitted to the rise itself (the steep line); τ is the time where they cross, counted from
-// t = 0 ("the relaxation time from the start of the unjammed flow").
+// flow"): a line fitted to J(t) before the transition (the gentle line) and one fitted to the rise
+// (the steep line); τ is where they cross, counted from t = 0 ("the relaxation time from the start
+// of the unjammed flow").
 //
-// A run started from rest first spins up (J/J̃ needs ~20 periods to reach its unjammed plateau);
-// neither line may be fitted to that start-up. How the windows are found, with ŷ = y smoothed over
-// one period T (centred moving average) and y_after = mean of y over the stationary window:
-//   the plateau level y_p is the median of y over the plateau window, found by iteration from the
-//     median of ŷ over [T, the first time ŷ is within 25 % of its way to y_after];
-//   Δ = y_after − y_p; progress p(t) = (ŷ(t) − y_p)/Δ runs from 0 on the plateau to 1 jammed;
-//   t80 = first time p ≥ 0.8; t50 = first time p ≥ 0.5;
-//   the start-up ends at t_s = the first time ≥ T at which ŷ has come 90 % of its way from the
-//     initial flux y(0) to y_p (none, t_s = T, when y(0) is already within 10 % of Δ of y_p);
-//   the plateau ends at t_leave = one period (the smoothing width) before the last time ahead of
-//     t50 at which p ≤ plateau_band, so that no sample of the rise enters the gentle fit;
-//   plateau window = [t_s, t_leave]; y_p is re-taken over it until it moves by < 0.1 % of Δ;
-//   gentle line: least squares on y over [t_s, t_leave];
-//   steep line:  least squares on y over [t20, t80], t20 = the last time before t80 with p ≤ 0.2.
-// Outcomes: see TransitionStatus. A run that ends on the other side of jammed_level from where it
-// started, with no jump of min_jump from a plateau, or with no time on the way to form one, jammed
-// during its start-up (status startup); one that does not cross it and does not jump has none.
-// A plateau shorter than min_plateau_periods·T, or one along which
-// the gentle line climbs at half the steep line's slope or more, is not a plateau: the run jammed
-// during its start-up (status startup, τ NaN, tau_bound = t80).
+// A run from rest first spins up (at ε̇ = 0.183 J/J̃ needs ~100 time units, ~20 periods, to reach
+// its slowly creeping unjammed level); at ε̇ = 0.0456 the spin-up runs straight into the creep.
+// Neither line may be fitted to the spin-up. So the lines are fitted jointly, as one continuous
+// piecewise-linear curve whose breakpoints are free (segmented_fit.h):
+//     start-up | gentle | steep | after,  breakpoints t_s < τ < t_r,
+// to J/J̃ averaged in bins of T/4 from t = 0 to a little past the time ŷ (J/J̃ smoothed over T)
+// has come 90 % of its way from y(0) to y_after (the stationary level): to t90 + max(5T, t90/4).
+// The gentle and steep lines are the middle segments; by continuity they cross at τ. Constraints:
+// the steep segment rises (falls, for a drop) faster than the gentle one and than the one after;
+// knots are at least T/2 apart. A version without a start-up segment (comoving starts, or a
+// spin-up that is already the gentle line) competes, and the one with the lower BIC
+// (n ln(SSE/n) + p ln n; p = 8 or 6) wins: a start-up segment must earn its two parameters.
+// Outcomes (TransitionStatus):
+//   none:      |y_after − y(0)| < min_jump, or y_after on the side of jammed_level that y(0) is on;
+//   unsettled: ŷ reaches 90 % of its way only in the stationary window (the run ended too soon);
+//   startup:   the gentle segment is shorter than min_plateau_periods·T, or climbs at half the
+//              steep rate or more: there was no gentle stretch before the rise; tau_bound = t80;
+//   found:     otherwise.
 // Works for rises (rest start, unjammed → jammed) and drops (comoving start, jammed → unjammed).
 struct Transition {
   bool found = false;
@@ -77,9 +73,10 @@ struct Transition {
   double tau = 0;       // NaN unless found
   double tau_bound = 0; // status startup: τ < tau_bound (= t80); NaN otherwise
   Line gentle, steep;
-  double y_before = 0, y_after = 0;                         // y_before: the plateau level y_p
-  double t_startup_end = 0, t_plateau_end = 0, t_reach = 0; // t_s, t_leave, t80 (NaN if unknown)
-  std::string reason;                                       // why not found (empty when found)
+  double y_before = 0, y_after = 0; // y_before: mean J/J̃ over the gentle segment [t_s, τ]
+  // t_s (end of the start-up), end of the gentle segment (= τ when found), t80 (NaN if unknown)
+  double t_startup_end = 0, t_plateau_end = 0, t_reach = 0;
+  std::string reason; // why not found (empty when found)
 };
 Transition find_transition(const std::vector<double>& t, const std::vector<double>& y,
                            const TransitionOptions& options);

@@ -39,7 +39,9 @@ TEST(TransitionTime, RecoversTheKinkOfANoisyPiecewiseLinearRise) {
   // The gentle and steep lines of this curve cross exactly at the kink.
   for (const double kink : {60.0, 150.0, 300.0}) {
     std::vector<double> t, y;
-    sample(PiecewiseFlux{kink, 0.9 / 40}, 0.548, 600.0, 0.03, 7, t, y);
+    PiecewiseFlux f{kink, 0.9 / 40};
+    f.t_spin = 4.0; // a spin-up of ~12, well ahead of every kink (real runs: ~100 before τ ≳ 300)
+    sample(f, 0.548, 600.0, 0.03, 7, t, y);
     TransitionOptions o;
     o.period = kPeriod;
     const Transition tr = find_transition(t, y, o);
@@ -47,7 +49,8 @@ TEST(TransitionTime, RecoversTheKinkOfANoisyPiecewiseLinearRise) {
     EXPECT_NEAR(tr.tau, kink, 2.0) << "kink at " << kink;
     EXPECT_NEAR(tr.steep.slope, 0.9 / 40, 0.002);
     EXPECT_NEAR(tr.gentle.slope, 0.0005, 0.0004);
-    EXPECT_LT(tr.gentle.t_end, tr.steep.t_begin);
+    EXPECT_LE(tr.gentle.t_end,
+              tr.steep.t_begin); // fitted jointly: they meet at τ, and do not overlap
   }
 }
 
@@ -63,9 +66,10 @@ TEST(TransitionTime, TheStartUpFromRestIsNeitherLine) {
   const Transition tr = find_transition(t, y, o);
   ASSERT_TRUE(tr.found) << tr.reason;
   EXPECT_NEAR(tr.tau, 250.0, 4.0);
-  EXPECT_GT(tr.t_startup_end, 40.0); // the ramp is still 20 % below its plateau at t = 40
+  EXPECT_GT(tr.t_startup_end, 25.0); // past the steep part of the spin-up (63 % at t = t_spin)
   EXPECT_GE(tr.gentle.t_begin, tr.t_startup_end);
   EXPECT_NEAR(tr.gentle.slope, 0.0005, 0.0004);
+  EXPECT_NEAR(tr.steep.slope, 0.9 / 60, 0.002);
   EXPECT_NEAR(tr.y_before, 0.1 + 0.0005 * 0.5 * (tr.t_startup_end + tr.t_plateau_end), 0.03);
 }
 

@@ -4,7 +4,8 @@
 //   - a small real ensemble at w = 2.5 (4 runs, 16,000 steps, a few seconds): each run's τ lies
 //     between an independent marker of when its smoothed J/J̃ leaves the plateau and the time it
 //     reaches the jammed level;
-//   - a real sweep over w = 2.4, 2.45, 2.5 (4 runs each): ⟨τ⟩ rises with w toward w_c.
+//   - a real sweep over w = 2.45, 2.5, 2.55 (4 runs each, stopped once jammed): ⟨τ⟩ rises with w
+//     toward w_c.
 // The markers are computed here, with code of their own, from the runs' J/J̃ in ensemble.h5.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -132,9 +133,9 @@ TEST(TransitionOnRealRuns, TauLiesBetweenLeavingThePlateauAndReachingTheJammedLe
                                  << ") at t = " << m.t_leave;
     EXPECT_LE(tr.tau, m.t_jammed) << "run " << k
                                   << " reaches its jammed level at t = " << m.t_jammed;
-    // Neither line is fitted to the start-up: the gentle line begins once J/J̃ is within 10 % of
-    // its plateau, and it is the gentler of the two.
-    EXPECT_GE(tr.gentle.t_begin, 100.0) << "run " << k;
+    // Neither line is fitted to the steep part of the spin-up (J/J̃ from 0 to ~0.2 in the first
+    // ~80 time units), and the gentle line is the gentler of the two.
+    EXPECT_GE(tr.gentle.t_begin, 80.0) << "run " << k;
     EXPECT_LT(tr.gentle.slope, 0.5 * tr.steep.slope) << "run " << k;
     EXPECT_GT(tr.steep.slope, 0.0) << "run " << k;
   }
@@ -146,8 +147,11 @@ TEST(TransitionOnRealRuns, MeanTauRisesWithTheWidthTowardWc) {
   fs::create_directories(dir.parent_path() / "defs");
   const fs::path sweep = dir.parent_path() / "defs" / "sweep.toml";
   std::ofstream(sweep)
-      << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.4, 2.45, 2.5]\n"
-      << "[ensemble]\nruns = 4\n[set]\n\"run.steps\" = 16000\n\"output.frame_every\" = 0\n";
+      // Runs stop once jammed (run.stop_when): at w = 2.55 τ is ~1200, so they are planned to t =
+      // 2740.
+      << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.45, 2.5, 2.55]\n"
+      << "[ensemble]\nruns = 4\n[set]\n\"run.steps\" = 50000\n\"output.frame_every\" = 0\n"
+      << "\"run.stop_when\" = \"jammed\"\n";
   std::string out;
   ASSERT_EQ(shell(kExe + " sweep " + sweep.string() + " --out " + dir.string() + " --jobs 2", &out),
             0)
