@@ -17,5 +17,6 @@ void add_analyze_command(CLI::App& app, int& exit_status);
 #ifdef PERIGRAN_HAVE_RENDER
 void add_render_command(CLI::App& app, int& exit_status);
 void add_compare_command(CLI::App& app, int& exit_status);
+void add_export_lammps_command(CLI::App& app, int& exit_status);
 #endif
 } // namespace perigran::cli

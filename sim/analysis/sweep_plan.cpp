@@ -121,7 +121,7 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
     const std::string k(key.str());
     if (k != "scene" && k != "grid" && k != "ensemble" && k != "set")
       throw SweepError(path + ": unknown key " + k +
-                       " (expected scene, [grid], [ensemble], [set])");
+                       " (expected scene, [grid] or [[grid]], [ensemble], [set])");
   }
   SweepPlan plan;
   const auto scene = root["scene"].value<std::string>();
@@ -154,21 +154,22 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
     plan.runs = static_cast<int>(*runs);
   }
 
-  // Values per key in the order written (toml++ keeps insertion order in its source regions, so
-  // sort the keys by where they appear in the file).
-  std::vector<std::pair<std::string, std::vector<std::string>>> axes;
-  if (const auto* grid = root["grid"].as_table()) {
+  // One block of the grid: the Cartesian product of its keys' values, the last key varying
+  // fastest, keys in the order written (toml++ keeps no order, so they are sorted by position).
+  auto expand = [&](const toml::table& grid, const std::string& where_block,
+                    std::vector<std::string>& keys) {
     std::vector<std::pair<toml::source_position, std::string>> order;
-    for (const auto& [key, node] : *grid)
+    for (const auto& [key, node] : grid)
       order.emplace_back(key.source().begin, std::string(key.str()));
     std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
       return a.first.line != b.first.line ? a.first.line < b.first.line
                                           : a.first.column < b.first.column;
     });
+    std::vector<std::vector<std::string>> points = {{}};
     for (const auto& [position, key] : order) {
-      const toml::node& node = *(*grid)[key].node();
+      const toml::node& node = *grid[key].node();
       std::vector<std::string> values;
-      const std::string where = path + ": [grid] \"" + key + "\"";
+      const std::string where = path + ": " + where_block + " \"" + key + "\"";
       if (const auto* list = node.as_array()) {
         for (const auto& v : *list)
           values.push_back(scalar_text(v, where));
@@ -176,22 +177,48 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
       } else {
         values.push_back(scalar_text(node, where));
       }
-      axes.emplace_back(key, values);
+      keys.push_back(key);
+      std::vector<std::vector<std::string>> next;
+      for (const auto& p : points)
+        for (const auto& v : values) {
+          auto q = p;
+          q.push_back(v);
+          next.push_back(q);
+        }
+      points = std::move(next);
     }
-  }
-  for (const auto& [key, values] : axes)
-    plan.grid_keys.push_back(key);
-  // Cartesian product, the last key varying fastest.
-  plan.points = {{}};
-  for (const auto& [key, values] : axes) {
-    std::vector<std::vector<std::string>> next;
-    for (const auto& p : plan.points)
-      for (const auto& v : values) {
-        auto q = p;
-        q.push_back(v);
-        next.push_back(q);
+    return points;
+  };
+  if (const auto* grid = root["grid"].as_table()) {
+    plan.points = expand(*grid, "[grid]", plan.grid_keys);
+  } else if (const auto* blocks = root["grid"].as_array()) {
+    // [[grid]] blocks: the sweep is the union of their products (e.g. other widths and run
+    // lengths per strain rate); every block names the same keys in the same order.
+    plan.points.clear();
+    for (std::size_t b = 0; b < blocks->size(); ++b) {
+      const auto* block = (*blocks)[b].as_table();
+      const std::string where = "[[grid]] block " + std::to_string(b + 1);
+      if (!block) throw SweepError(path + ": " + where + ": expected a table");
+      std::vector<std::string> keys;
+      const auto points = expand(*block, where, keys);
+      if (b == 0)
+        plan.grid_keys = keys;
+      else if (keys != plan.grid_keys) {
+        std::string expected, got;
+        for (const auto& k : plan.grid_keys)
+          expected += (expected.empty() ? "" : ", ") + k;
+        for (const auto& k : keys)
+          got += (got.empty() ? "" : ", ") + k;
+        throw SweepError(path + ": " + where + " has the keys " + got + ", but block 1 has " +
+                         expected +
+                         " (every [[grid]] block names the same keys in the same order)");
       }
-    plan.points = std::move(next);
+      plan.points.insert(plan.points.end(), points.begin(), points.end());
+    }
+    if (plan.points.empty())
+      throw SweepError(path + ": grid = []: expected at least one [[grid]] block");
+  } else {
+    plan.points = {{}};
   }
   check_and_seed(plan, path);
   return plan;

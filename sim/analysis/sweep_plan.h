@@ -8,6 +8,8 @@
 //   [grid]                       every combination is one point, in the order the keys are written
 //   "control.w" = [2.0, 2.1]     a list, or a single value
 //   "run.initial" = ["rest", "comoving"]
+//   [[grid]] instead of [grid]:  several blocks, each a product of its own values; the sweep is
+//                                their union (every block names the same keys in the same order)
 //   [ensemble]
 //   runs = 4                     seeds per point: run k has run.seed = (the scene's seed) + k
 //   [set]                        fixed overrides for every run

@@ -246,6 +246,43 @@ TEST(Sweep, BadSweepFilesExitWithTwo) {
                   &out),
             2);
   EXPECT_NE(out.find("--shard 2/2"), std::string::npos) << out;
+  std::ofstream(dir / "c.toml")
+      << "scene = \"" << kScene << "\"\n[[grid]]\n\"control.w\" = [2.0]\n"
+      << "\"run.steps\" = 100\n[[grid]]\n\"run.steps\" = 200\n\"control.w\" = 2.5\n";
+  EXPECT_EQ(
+      shell(kExe + " sweep " + (dir / "c.toml").string() + " --out " + (dir / "o").string(), &out),
+      2);
+  EXPECT_NE(out.find("[[grid]] block 2 has the keys run.steps, control.w, but block 1 has "
+                     "control.w, run.steps"),
+            std::string::npos)
+      << out;
+}
+
+TEST(Sweep, GridBlocksAreTheUnionOfTheirProducts) {
+  // Other widths and another run length per strain rate, in one sweep.
+  const fs::path dir = scratch("blocks");
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.toml")
+      << "scene = \"" << kScene << "\"\n"
+      << "[[grid]]\n\"control.strain_rate\" = 0.183\n\"control.w\" = [2.0, 2.8]\n"
+      << "\"run.steps\" = 300\n"
+      << "[[grid]]\n\"control.strain_rate\" = 0.0913\n\"control.w\" = [2.9]\n"
+      << "\"run.steps\" = 600\n"
+      << "[ensemble]\nruns = 1\n[set]\n\"tube.length\" = 20.0\n\"control.N\" = 80\n";
+  std::string out;
+  ASSERT_EQ(shell(kExe + " sweep " + (dir / "s.toml").string() + " --out " + (dir / "o").string() +
+                      " --jobs 2",
+                  &out),
+            0)
+      << out;
+  const SweepResults r = read_sweep_file((dir / "o" / "sweep.h5").string());
+  ASSERT_EQ(r.points.size(), 3u);
+  EXPECT_DOUBLE_EQ(r.points[0].parameters.w, 2.0);
+  EXPECT_DOUBLE_EQ(r.points[1].parameters.w, 2.8);
+  EXPECT_DOUBLE_EQ(r.points[2].parameters.w, 2.9);
+  EXPECT_DOUBLE_EQ(r.points[2].parameters.strain_rate, 0.0913);
+  EXPECT_NEAR(r.points[0].t.back(), 300 * 5.48e-2, 1e-9);
+  EXPECT_NEAR(r.points[2].t.back(), 600 * 5.48e-2, 1e-9);
 }
 
 #ifdef PERIGRAN_MPIRUN
