@@ -71,7 +71,7 @@ LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y,
 }
 
 PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<double>& tau_mean,
-                              const std::vector<double>& tau_error) {
+                              const std::vector<double>& tau_error, double w_c_limit) {
   PowerLawFit fit;
   fit.points = static_cast<int>(w.size());
   if (w.size() < 4) {
@@ -88,7 +88,8 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
     sigma.push_back(std::max(0.02, tau_error[i] / tau_mean[i]));
   }
   // Trial w_c from just above the largest width to one span of the data (at least 0.5) beyond.
-  const double reach = std::max(0.5, w_max - w_min);
+  double reach = std::max(0.5, w_max - w_min);
+  if (w_c_limit > w_max) reach = std::min(reach, w_c_limit - w_max);
   const int trials = 4000;
   std::vector<double> trial_w, trial_chi2, trial_alpha;
   for (int k = 1; k <= trials; ++k) {
@@ -178,7 +179,7 @@ double standard_deviation(const std::vector<double>& v) {
 
 DivergenceFit fit_tau_divergence(const std::vector<double>& w,
                                  const std::vector<std::vector<double>>& taus, int bootstrap,
-                                 unsigned long long seed) {
+                                 unsigned long long seed, double w_c_limit) {
   DivergenceFit fit;
   fit.points = static_cast<int>(w.size());
   std::vector<MeanAndError> tau;
@@ -192,7 +193,7 @@ DivergenceFit fit_tau_divergence(const std::vector<double>& w,
   std::vector<double> means, errors;
   for (const auto& t : tau)
     means.push_back(t.mean), errors.push_back(t.error);
-  const PowerLawFit free = fit_tau_power_law(w, means, errors);
+  const PowerLawFit free = fit_tau_power_law(w, means, errors, w_c_limit);
   fit.ok = free.ok;
   fit.note = free.note;
   fit.w_c = free.w_c, fit.alpha = free.alpha, fit.amplitude = free.amplitude,
@@ -215,7 +216,7 @@ DivergenceFit fit_tau_divergence(const std::vector<double>& w,
     for (const auto& t : resampled)
       m.push_back(t.mean), e.push_back(t.error);
     if (fit.ok) {
-      const PowerLawFit f = fit_tau_power_law(w, m, e);
+      const PowerLawFit f = fit_tau_power_law(w, m, e, w_c_limit);
       if (f.ok && !f.w_c_at_bound)
         wc_free.push_back(f.w_c), alpha_free.push_back(f.alpha);
       else

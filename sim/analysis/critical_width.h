@@ -45,8 +45,9 @@ struct PowerLawFit {
   int points = 0;
   std::string note;
 };
+// w_c_limit > 0 caps the trial range (w = 2a, a straight tube, is the largest width there is).
 PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<double>& tau_mean,
-                              const std::vector<double>& tau_error);
+                              const std::vector<double>& tau_error, double w_c_limit = 0);
 
 // w_c the paper's way: from the divergence of the transition time, ⟨τ⟩ ≈ A (w_c − w)^(−α)
 // (its Eq. "t scaling" at one strain rate), because the jump of J_st moves with the length of the
@@ -69,7 +70,7 @@ struct DivergenceFit {
 };
 DivergenceFit fit_tau_divergence(const std::vector<double>& w,
                                  const std::vector<std::vector<double>>& taus, int bootstrap = 200,
-                                 unsigned long long seed = 1);
+                                 unsigned long long seed = 1, double w_c_limit = 0);
 
 // Exponents of a data collapse Q ε̇^κ = F((w_c − w)/ε̇^ν) over several strain rates (the paper's
 // Eqs. "t scaling", "chi_t scaling", "chi^max scaling"): with w_c per strain rate given, (ν, κ)

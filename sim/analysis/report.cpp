@@ -93,19 +93,38 @@ Analysis analyze_results(const SweepResults& results) {
       const int M = static_cast<int>(e.runs.size());
       const std::string at = "w = " + format("%g", e.parameters.w) + ": ";
       if (M == 0) continue;
-      if (counts[static_cast<int>(TransitionStatus::found)] == M) {
+      const int found_runs = counts[static_cast<int>(TransitionStatus::found)];
+      const int startup_runs = counts[static_cast<int>(TransitionStatus::startup)];
+      // A width enters the fit when every run had its transition, or when at least 3/4 did and
+      // the others jammed during the start-up (their τ is below a bound and left out: ⟨τ⟩ is then
+      // a slight overestimate, said in the report). A run with no transition within the run has
+      // τ beyond it, which no mean can hold.
+      if (found_runs == M || (4 * found_runs >= 3 * M && found_runs + startup_runs == M)) {
         s.divergence_points.push_back(p);
         dw.push_back(e.parameters.w), taus.push_back(found);
-      } else if (counts[static_cast<int>(TransitionStatus::startup)] > 0) {
-        s.excluded.push_back(at + std::to_string(counts[2]) + " of " + std::to_string(M) +
-                             " runs jammed during the start-up (no plateau to time τ from)");
-      } else if (counts[static_cast<int>(TransitionStatus::found)] > 0) {
-        s.excluded.push_back(at + std::to_string(M - counts[1]) + " of " + std::to_string(M) +
+        s.largest_tau = std::max(s.largest_tau, e.tau.tau_mean);
+        if (startup_runs)
+          s.included_with_startup.push_back(
+              at + std::to_string(startup_runs) + " of " + std::to_string(M) +
+              " runs jammed during the start-up; ⟨τ⟩ is over the other " +
+              std::to_string(found_runs));
+      } else if (startup_runs > 0 && found_runs + startup_runs == M) {
+        s.excluded.push_back(at + std::to_string(startup_runs) + " of " + std::to_string(M) +
+                             " runs jammed during the start-up (no gentle stretch to time τ from)");
+      } else if (found_runs > 0) {
+        s.excluded.push_back(at + std::to_string(M - found_runs - startup_runs) + " of " +
+                             std::to_string(M) +
                              " runs had no transition by t = " + format("%g", s.t_max) +
                              " (their τ lies beyond the run; ⟨τ⟩ would be biased low)");
       }
     }
-    s.divergence = fit_tau_divergence(dw, taus);
+    const double two_a = s.points.empty() ? 0 : 2 * results.points[s.points.front()].parameters.a;
+    s.divergence = fit_tau_divergence(dw, taus, 200, 1, two_a);
+    if (s.divergence.ok && !s.divergence.w_c_at_bound)
+      s.w_c = s.divergence.w_c, s.w_c_error = s.divergence.w_c_error, s.w_c_source = "free α";
+    else if (s.divergence.ok_alpha1)
+      s.w_c = s.divergence.w_c_alpha1, s.w_c_error = s.divergence.w_c_alpha1_error,
+      s.w_c_source = "α = 1";
   }
   // Primary: rest start, most widths, then nearest ε̇ = 0.183 and ρ̄ = 0.296 (the paper's).
   for (std::size_t k = 0; k < a.series.size(); ++k) {
@@ -156,11 +175,12 @@ Analysis analyze_results(const SweepResults& results) {
     std::vector<double> x, y, sigma;
     std::vector<CollapsePoint> tau_points, chi_tau_points, chi_J_points;
     for (const auto& s : a.series) {
-      if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 || !s.divergence.ok)
+      if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 ||
+          s.w_c_source.empty())
         continue;
-      const double wc = s.divergence.w_c;
-      const double err = s.divergence.w_c_error > 0 ? s.divergence.w_c_error : 0.01;
-      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.divergence.w_c_error});
+      const double wc = s.w_c;
+      const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
+      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error});
       x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
       for (std::size_t p : s.divergence_points) {
         const auto& e = results.points[p];
@@ -196,22 +216,42 @@ Analysis analyze_results(const SweepResults& results) {
   } else {
     const Series& s = a.series[a.primary];
     const DivergenceFit& d = s.divergence;
-    if (d.ok)
-      a.summary_lines.push_back(
-          "w_c (tau divergence) = " + with_error(d.w_c, d.w_c_error) +
-          "  (⟨τ⟩ ≈ A (w_c − w)^−α, α = " + with_error(d.alpha, d.alpha_error) + ", over " +
-          std::to_string(d.points) + " widths; errors: bootstrap over runs, " +
-          std::to_string(d.bootstrap) + " resamples; " + series_name(s) + ")" +
-          (d.w_c_at_bound ? "; " + d.note : ""));
+    // The line a user quotes: the w_c this report stands by (the free-α fit's, or the α = 1 fit's
+    // when the data do not fix the free one), then each fit on a line of its own.
+    if (!s.w_c_source.empty())
+      a.summary_lines.push_back("w_c (tau divergence) = " + with_error(s.w_c, s.w_c_error) + "  (" +
+                                s.w_c_source + " fit of ⟨τ⟩ ≈ A (w_c − w)^−α over " +
+                                std::to_string(d.points) + " widths; error: bootstrap over runs, " +
+                                std::to_string(d.bootstrap) + " resamples; " + series_name(s) +
+                                ")");
     else
       a.summary_lines.push_back(
           "w_c (tau divergence): not fitted (" +
           (d.note.empty() ? std::string("no width where every run had a transition") : d.note) +
           ")");
+    if (d.ok && !d.w_c_at_bound)
+      a.summary_lines.push_back("free α: w_c = " + with_error(d.w_c, d.w_c_error) + ", alpha = " +
+                                with_error(d.alpha, d.alpha_error) + "  (paper: α = 1)");
+    else if (d.ok)
+      a.summary_lines.push_back(
+          "free α: not determined: the best w_c lies at the end of its range (" +
+          format("%.3f", d.w_c) + ", α → " + format("%.2f", d.alpha) +
+          "): ⟨τ⟩ grows faster than a power law with a nearby w_c");
     if (d.ok_alpha1)
       a.summary_lines.push_back(
           "w_c (tau divergence, alpha = 1) = " + with_error(d.w_c_alpha1, d.w_c_alpha1_error) +
           "  (1/⟨τ⟩ linear in w, the paper's α)");
+    if (!s.w_c_source.empty())
+      a.summary_lines.push_back(
+          "w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source + " fit's, per strain rate" +
+          (s.w_c_source == "α = 1" ? " (the free fit's w_c is at the end of its range)" : ""));
+    for (const auto& series : a.series)
+      if (series.largest_tau > 0 && 3 * series.largest_tau > series.t_max)
+        a.summary_lines.push_back("warning: " + series_name(series) +
+                                  ": runs to t = " + format("%g", series.t_max) +
+                                  " are shorter than 3 × the largest ⟨τ⟩ in its fit (" +
+                                  format("%.4g", series.largest_tau) +
+                                  "); lengthen them (run.steps) so that no τ is cut off");
     if (s.jump.found)
       a.summary_lines.push_back(
           "w_c (J_st jump) = " + with_error(s.jump.w_c(), s.jump.uncertainty()) +
@@ -243,8 +283,6 @@ Analysis analyze_results(const SweepResults& results) {
             "w_c': no jump of J_st/J̃ >= 0.25 between neighbouring widths of " + series_name(c));
       }
     }
-    if (d.ok)
-      a.summary_lines.push_back("alpha = " + with_error(d.alpha, d.alpha_error) + "  (paper: 1)");
     if (a.w_c_divergence_vs_strain_rate.ok)
       a.summary_lines.push_back("w_c(ε̇) (tau divergence) = (" +
                                 with_error(a.w_c_divergence_vs_strain_rate.slope,
@@ -270,8 +308,8 @@ Analysis analyze_results(const SweepResults& results) {
     collapse_line("collapse of χ_J^max ε̇^−ξ", a.chi_J_collapse, "−ξ", -PaperExponents::xi);
     if (a.w_c_vs_strain_rate.ok)
       a.summary_lines.push_back(
-          "w_c(ε̇) = (" + with_error(a.w_c_vs_strain_rate.slope, a.w_c_vs_strain_rate.slope_error) +
-          ") ε̇ + (" +
+          "w_c(ε̇) (J_st jump) = (" +
+          with_error(a.w_c_vs_strain_rate.slope, a.w_c_vs_strain_rate.slope_error) + ") ε̇ + (" +
           with_error(a.w_c_vs_strain_rate.intercept, a.w_c_vs_strain_rate.intercept_error) +
           ")  over " + std::to_string(a.w_c_vs_strain_rate.points) + " strain rates");
   }
@@ -396,8 +434,8 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
     int k = 0;
     double x_lo = 1e300, x_hi = 0, y_at_lo = 0;
     for (const auto& s : a.series) {
-      if (s.initial != "rest" || !s.divergence.ok) continue;
-      const double wc = s.divergence.w_c;
+      if (s.initial != "rest" || s.w_c_source.empty()) continue;
+      const double wc = s.w_c;
       Curve c, scaled[2];
       const auto& members = q == 2 ? s.points : s.divergence_points;
       for (std::size_t p : members) {
@@ -432,11 +470,15 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
                      hi = *std::max_element(c.x.begin(), c.x.end());
         for (int i = 0; i <= 20; ++i) {
           const double d = lo * std::pow(hi / lo, i / 20.0);
-          fit.x.push_back(d),
-              fit.y.push_back(s.divergence.amplitude * std::pow(d, -s.divergence.alpha));
+          const bool free = s.w_c_source == "free α";
+          fit.x.push_back(d);
+          fit.y.push_back(free ? s.divergence.amplitude * std::pow(d, -s.divergence.alpha)
+                               : s.divergence.amplitude_alpha1 / d);
         }
         fit.color = c.color, fit.line_style = 2;
-        fit.label = "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha);
+        fit.label = s.w_c_source == "free α"
+                        ? "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha)
+                        : std::string("A / (w#dc#u − w)  (α = 1)");
         raw.curves.push_back(fit);
       }
       ++k;
@@ -578,9 +620,12 @@ std::string write_report(const std::string& dir) {
        << " | " << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—") << " | "
        << format("%g", s.t_max) << " |\n";
   }
-  for (const auto& s : a.series)
+  for (const auto& s : a.series) {
     for (const auto& why : s.excluded)
       md << "\n- left out of the τ fit of " << series_name(s) << ": " << why;
+    for (const auto& why : s.included_with_startup)
+      md << "\n- in the τ fit of " << series_name(s) << ": " << why;
+  }
   md << "\n";
   if (!a.w_c_divergence_by_strain_rate.empty()) {
     md << "\nw_c against the strain rate (rest start, τ divergence), beside the paper's w_c ≃ "

@@ -27,7 +27,12 @@ struct Series {
   // transition; `excluded` says which widths were left out and why.
   DivergenceFit divergence;
   std::vector<std::size_t> divergence_points;
-  std::vector<std::string> excluded;
+  std::vector<std::string> excluded, included_with_startup;
+  double largest_tau = 0; // the largest ⟨τ⟩ in the fit: runs should be >= 3 times longer
+  // The w_c used for w_c(ε̇) and the collapses: the free-α fit's unless its w_c sits at the end of
+  // the trial range (the data do not fix it), then the α = 1 fit's; w_c_source says which.
+  double w_c = 0, w_c_error = 0;
+  std::string w_c_source; // empty: no τ-divergence w_c
 };
 
 // The paper's exponents (its Figs. 3 and 7): ν, ζ, α, β, ξ, γ.
