@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 
 #include "analysis/h5_tables.h"
@@ -39,6 +40,7 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   std::vector<std::pair<std::string, std::string>> first_scene;
   std::vector<std::vector<double>> times;
   double hold_periods = 20, jammed_level = 0.8;
+  std::set<std::string> missing_keys; // noted once each
   std::int64_t planned_rows = 0; // rows of a run that goes to its last step
   for (std::size_t k = 0; k < run_files.size(); ++k) {
     const std::string& file = run_files[k];
@@ -67,6 +69,12 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
       for (const auto& [key, value] : first_scene) {
         if (differs_between_members(key)) continue;
         const std::string other = run.attribute(key);
+        if (other.empty() != value.empty()) { // a key newer than one of the two files
+          if (missing_keys.insert(key).second)
+            s.notes.push_back((other.empty() ? file : run_files[0]) + " (and maybe others) has no scene key " + key +
+                              " (written by a perigran before the key existed; its default applied)");
+          continue;
+        }
         if (other != value)
           throw std::runtime_error(file + ": scene parameter " + key + " = " + other + ", but " +
                                    run_files[0] + " has " + value +

@@ -28,6 +28,10 @@ inline double normal_force(double k, double eta, const double dx[3], double inv_
 struct SpringDashpot {
   double k = 1.0;
   double eta = 5.48e-3;
+  // contact.wall_damping: 1 ("relative", the paper's v_ij) damps the velocity relative to the
+  // moving wall sphere; 0 ("sphere") damps the sphere's own velocity, as a code that forgot the
+  // wall's motion would (a sensitivity study, docs/sensitivity.md).
+  double wall_velocity_share = 1.0;
   const double* velocity = nullptr; // bound to the state before each evaluation
 
   void bind(ParticleState& s) { velocity = s.velocity.data(); }
@@ -45,7 +49,8 @@ struct SpringDashpot {
   double wall(std::int64_t i, std::int64_t /*wall_key*/, const double dx[3], double r2, double sigma,
               const double v_wall[3], double f[3]) const {
     const double* vi = velocity + 3 * i;
-    const double dv[3] = {vi[0] - v_wall[0], vi[1] - v_wall[1], vi[2] - v_wall[2]};
+    const double u = wall_velocity_share;
+    const double dv[3] = {vi[0] - u * v_wall[0], vi[1] - u * v_wall[1], vi[2] - u * v_wall[2]};
     return evaluate(dx, dv, r2, sigma, f);
   }
   // The formula itself, for a given relative velocity.

@@ -75,7 +75,8 @@ void Simulation::prepare() {
         sc.contact.k, sc.contact.eta, sc.contact.k_t, sc.contact.eta_t, sc.contact.mu, sc.run.dt,
         state_.size() + wall_.size() + 1);
   else
-    normal_ = std::make_unique<SpringDashpot>(SpringDashpot{sc.contact.k, sc.contact.eta});
+    normal_ = std::make_unique<SpringDashpot>(
+        SpringDashpot{sc.contact.k, sc.contact.eta, sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0});
 
   // One instantiation of the loop per combination of the declared effects, chosen here once.
   auto with_integrator = [&](auto next) {

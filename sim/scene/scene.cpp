@@ -27,6 +27,10 @@ const char* to_string(InitialCondition c) {
   return c == InitialCondition::Rest ? "rest" : "comoving";
 }
 
+const char* to_string(WallDamping w) {
+  return w == WallDamping::Relative ? "relative" : "sphere";
+}
+
 const char* to_string(StopWhen w) {
   return w == StopWhen::Never ? "never" : "jammed";
 }
@@ -158,6 +162,17 @@ const std::vector<KeyBinding>& bindings() {
                      [](Scene& s) -> double& { return s.particles.diameter_max; }));
     b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
     b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
+    b.push_back({"contact.wall_damping",
+                 [](Scene& s, const toml::node& n) {
+                   const auto v = as_string("contact.wall_damping", n);
+                   if (v == "relative")
+                     s.contact.wall_damping = WallDamping::Relative;
+                   else if (v == "sphere")
+                     s.contact.wall_damping = WallDamping::Sphere;
+                   else
+                     fail("contact.wall_damping", n, "\"relative\" or \"sphere\"");
+                 },
+                 [](const Scene& s) { return std::string(to_string(s.contact.wall_damping)); }});
     b.push_back(real("contact.mu", [](Scene& s) -> double& { return s.contact.mu; }));
     b.push_back(real("contact.k_t", [](Scene& s) -> double& { return s.contact.k_t; }));
     b.push_back(real("contact.eta_t", [](Scene& s) -> double& { return s.contact.eta_t; }));
@@ -539,6 +554,9 @@ void validate_and_derive(Scene& s) {
           "run.stop_hold_periods", s.run.stop_hold_periods, "0 < periods <= 1e6");
   require(std::isfinite(s.run.jammed_level) && s.run.jammed_level > 0 && s.run.jammed_level <= 2,
           "run.jammed_level", s.run.jammed_level, "0 < J/J~ <= 2");
+  if (s.contact.wall_damping != WallDamping::Relative && (s.effects.friction || s.effects.wall != WallModel::Lattice))
+    throw SceneError("contact.wall_damping = \"sphere\" is a variant of the paper's frictionless lattice wall only; "
+                     "it cannot be combined with effects.friction or effects.wall = \"smooth\"");
   if (s.run.stop_when == StopWhen::Jammed && s.run.initial == InitialCondition::Comoving)
     throw SceneError(
         "run.stop_when = \"jammed\" with run.initial = \"comoving\": a comoving start begins "

@@ -61,9 +61,15 @@ struct GuardParams {
   std::int64_t escape_check_every = 10; // steps between escape checks (NaN/overlap: every step)
 };
 
+// What the wall–sphere dashpot damps: the velocity relative to the moving wall sphere (the
+// paper's v_ij), or the sphere's own velocity (a variant for the sensitivity study).
+enum class WallDamping { Relative, Sphere };
+const char* to_string(WallDamping);
+
 struct ContactParams {
   double k = 1.0;       // spring constant
   double eta = 5.48e-3; // viscosity η of the normal dashpot
+  WallDamping wall_damping = WallDamping::Relative;
   // Tangential friction (only with effects.friction): Cundall–Strack spring k_t, dashpot eta_t,
   // Coulomb limit |F_t| ≤ mu |F_n|.
   double mu = 0.5;

@@ -9,13 +9,16 @@ endif()
 gtest_discover_tests(fuzz_corpus_tests DISCOVERY_TIMEOUT 60)
 
 # A short fuzz run of the scene parser and the frame reader in the test suite: the harnesses are
-# built with clang into <build>-fuzz (build/ -> build-fuzz/), then each runs for 25 s over the
-# committed corpus. Without clang the build test fails with a banner (run_fuzzers.sh).
+# built with clang into <build>-fuzz (build/ -> build-fuzz/), then each runs a fixed number of
+# inputs from a fixed seed over the committed corpus, so that the same commit gets the same verdict
+# on any machine under any load (about 10 s each here). Longer, time-bounded explorations are for
+# someone to run on purpose: tests/fuzz/run_fuzzers.sh --seconds N. Without clang the build test
+# fails with a banner (run_fuzzers.sh).
 set(PERIGRAN_FUZZ_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzers.sh)
 set(PERIGRAN_FUZZ_BUILD ${CMAKE_BINARY_DIR}-fuzz)
 add_test(NAME fuzz.build COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --build-only)
-add_test(NAME fuzz.scene_parser COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only scene --seconds 25)
-add_test(NAME fuzz.frame_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only frame --seconds 25)
+add_test(NAME fuzz.scene_parser COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only scene --runs 40000)
+add_test(NAME fuzz.frame_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only frame --runs 4000)
 set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP perigran_fuzzers TIMEOUT 900 LABELS fuzz)
 set_tests_properties(fuzz.scene_parser fuzz.frame_reader PROPERTIES
   FIXTURES_REQUIRED perigran_fuzzers TIMEOUT 300 LABELS fuzz)
