@@ -130,7 +130,8 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
       const Preflight checks = preflight(scene);
       for (const auto& warning : checks.warnings) {
         file_holder->log(0, 0, "warning", warning);
-        if (terminal) std::cerr << "perigran: warning: " << warning << "\n";
+        std::cerr << "perigran: warning: " << warning
+                  << "\n"; // batch logs too, not only a terminal
       }
     }
     RunFile& file = *file_holder;

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -424,6 +425,18 @@ Scene load_scene_string(const std::string& text, const std::vector<std::string>&
 }
 
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+  // A scene is a readable, non-empty regular file: a directory, /dev/null or an empty file would
+  // otherwise read as "" and run the built-in defaults without a word.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw SceneError(path + ": no such scene file");
+  if (std::filesystem::is_directory(status))
+    throw SceneError(path + ": is a directory, not a scene file");
+  if (!std::filesystem::is_regular_file(status))
+    throw SceneError(path + ": not a regular file (a scene is a TOML file)");
+  if (std::filesystem::file_size(path, ec) == 0 && !ec)
+    throw SceneError(
+        path + ": the scene file is empty (write the keys to change, e.g. [control] w = 2.0)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw SceneError(path + ": cannot open the scene file");
   std::stringstream buffer;
@@ -439,6 +452,15 @@ void validate_and_derive(Scene& s) {
   finite_positive("tube.a", s.tube.a);
   finite_positive("tube.length", s.tube.length);
   finite_positive("tube.wavelength", s.tube.wavelength);
+  { // The wave r(t; z) must be periodic over the tube, or it jumps at the periodic seam z = 0 = L.
+    const double waves = s.tube.length / s.tube.wavelength;
+    if (std::isfinite(waves) &&
+        (waves < 1 - 1e-9 || std::abs(waves - std::round(waves)) > 1e-9 * std::max(1.0, waves)))
+      throw SceneError(
+          "tube.length = " + show(s.tube.length) +
+          " and tube.wavelength = " + show(s.tube.wavelength) + ": L/λ = " + show(waves) +
+          ", expected a positive whole number (the wave must be periodic over the tube)");
+  }
   finite_positive("tube.lattice_constant", s.tube.lattice_constant);
   finite_positive("tube.lattice_radius", s.tube.lattice_radius);
   require(s.particles.diameter == 1.0, "particles.diameter", s.particles.diameter,
@@ -554,8 +576,10 @@ void validate_and_derive(Scene& s) {
           "run.stop_hold_periods", s.run.stop_hold_periods, "0 < periods <= 1e6");
   require(std::isfinite(s.run.jammed_level) && s.run.jammed_level > 0 && s.run.jammed_level <= 2,
           "run.jammed_level", s.run.jammed_level, "0 < J/J~ <= 2");
-  if (s.contact.wall_damping != WallDamping::Relative && (s.effects.friction || s.effects.wall != WallModel::Lattice))
-    throw SceneError("contact.wall_damping = \"sphere\" is a variant of the paper's frictionless lattice wall only; "
+  if (s.contact.wall_damping != WallDamping::Relative &&
+      (s.effects.friction || s.effects.wall != WallModel::Lattice))
+    throw SceneError("contact.wall_damping = \"sphere\" is a variant of the paper's frictionless "
+                     "lattice wall only; "
                      "it cannot be combined with effects.friction or effects.wall = \"smooth\"");
   if (s.run.stop_when == StopWhen::Jammed && s.run.initial == InitialCondition::Comoving)
     throw SceneError(

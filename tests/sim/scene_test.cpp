@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "scene/scene.h"
 #include "test_scenes.h"
@@ -23,11 +24,11 @@ std::string error_of(const std::string& toml, const std::vector<std::string>& ov
 
 TEST(Scene, PaperSceneDerivesThePapersNumbers) {
   const Scene s = paper_scene();
-  EXPECT_EQ(s.derived.N, 200);        // round(6 · 1.5² · 50 · 0.296) = round(199.8)
-  EXPECT_EQ(s.derived.N_wall, 9984);  // the paper's N_w
+  EXPECT_EQ(s.derived.N, 200);       // round(6 · 1.5² · 50 · 0.296) = round(199.8)
+  EXPECT_EQ(s.derived.N_wall, 9984); // the paper's N_w
   EXPECT_EQ(s.derived.per_layer, 52);
   EXPECT_EQ(s.derived.layers, 192);
-  EXPECT_DOUBLE_EQ(s.derived.b, 0.5); // b = a − w/2
+  EXPECT_DOUBLE_EQ(s.derived.b, 0.5);  // b = a − w/2
   EXPECT_DOUBLE_EQ(s.derived.c, 1.83); // c = ε̇ λ
   EXPECT_DOUBLE_EQ(s.derived.J_tilde, 200 * 1.83 / 50);
   EXPECT_DOUBLE_EQ(s.derived.phi, 0.5 / 1.5);
@@ -61,16 +62,19 @@ TEST(Scene, OverridesKeepTheirTypes) {
 }
 
 TEST(Scene, BadInputNamesKeyValueAndRange) {
-  EXPECT_NE(error_of("[control]\nw = 0.0\n").find("control.w = 0: expected 0 < w < 2a = 3"), std::string::npos)
+  EXPECT_NE(error_of("[control]\nw = 0.0\n").find("control.w = 0: expected 0 < w < 2a = 3"),
+            std::string::npos)
       << error_of("[control]\nw = 0.0\n");
   EXPECT_NE(error_of("[control]\nw = 3.0\n").find("control.w = 3"), std::string::npos);
   EXPECT_NE(error_of("[control]\nN = -5\n").find("control.N = -5"), std::string::npos);
   EXPECT_NE(error_of("[control]\nN = 100000\n").find("control.N = 100000: expected 1 <= N <= 675"),
             std::string::npos)
       << error_of("[control]\nN = 100000\n");
-  EXPECT_NE(error_of("[control]\nwidth = 2.0\n").find("unknown key 'control.width'"), std::string::npos);
+  EXPECT_NE(error_of("[control]\nwidth = 2.0\n").find("unknown key 'control.width'"),
+            std::string::npos);
   EXPECT_NE(error_of("[camera]\nx = 1\n").find("unknown key 'camera.x'"), std::string::npos);
-  EXPECT_NE(error_of("[run]\ninitial = \"moving\"\n").find("run.initial = \"moving\": expected \"rest\" or \"comoving\""),
+  EXPECT_NE(error_of("[run]\ninitial = \"moving\"\n")
+                .find("run.initial = \"moving\": expected \"rest\" or \"comoving\""),
             std::string::npos);
   EXPECT_NE(error_of("[run]\nsteps = \"many\"\n").find("run.steps = \"many\": expected an integer"),
             std::string::npos);
@@ -103,9 +107,41 @@ TEST(Scene, NonAsciiOnlyInsideStringsAndComments) {
   // Allowed where TOML allows it...
   EXPECT_NO_THROW(load_scene_string("# Ωmega comment\n[run]\ninitial = \"rest\" # é\n"));
   // ...and a clear error elsewhere (never undefined behaviour inside the TOML library).
-  EXPECT_NE(error_of("[run]\nsteps\u00a0= 5\n").find("test.toml:2: not valid TOML: a non-ASCII character"),
+  EXPECT_NE(error_of("[run]\nsteps\u00a0= 5\n")
+                .find("test.toml:2: not valid TOML: a non-ASCII character"),
             std::string::npos)
       << error_of("[run]\nsteps\u00a0= 5\n");
   EXPECT_NE(error_of("[r\u0400un]\n").find("non-ASCII"), std::string::npos);
-  EXPECT_NE(error_of("[run]\ninitial = \"rest\\\" \u00e9\"\n").find("run.initial"), std::string::npos);
+  EXPECT_NE(error_of("[run]\ninitial = \"rest\\\" \u00e9\"\n").find("run.initial"),
+            std::string::npos);
+}
+
+TEST(Scene, ASceneMustBeANonEmptyRegularFile) {
+  // A directory, /dev/null or an empty file read as "" and ran the built-in defaults.
+  const std::string empty = ::testing::TempDir() + "perigran-empty-scene.toml";
+  { std::ofstream(empty).flush(); }
+  for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
+           {::testing::TempDir(), "is a directory"},
+           {"/dev/null", "not a regular file"},
+           {empty, "is empty"},
+           {"/nonexistent/scene.toml", "no such scene file"}}) {
+    try {
+      load_scene_file(path);
+      ADD_FAILURE() << path << " loaded";
+    } catch (const SceneError& e) {
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Scene, TheTubeHoldsAWholeNumberOfWavelengths) {
+  // With L/λ not an integer the wave r(t; z) jumps at the periodic seam.
+  const std::string message = error_of("", {"tube.length=7"});
+  EXPECT_NE(message.find("tube.length = 7"), std::string::npos) << message;
+  EXPECT_NE(message.find("tube.wavelength = 10"), std::string::npos) << message;
+  EXPECT_NE(error_of("", {"tube.length=55", "tube.wavelength=10"}).find("L/λ = 5.5"),
+            std::string::npos);
+  EXPECT_NO_THROW(
+      load_scene_string("", {"tube.length=30", "tube.wavelength=7.5"}, "ok")); // 4 waves
 }

@@ -25,14 +25,17 @@ using perigran::testing::paper_scene;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("perigran-stability-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("perigran-stability-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
 
 int run_cli(const std::string& args, std::string* output = nullptr) {
-  const fs::path log = fs::temp_directory_path() / ("perigran-cli-" + std::to_string(::getpid()) + ".txt");
-  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1";
+  const fs::path log =
+      fs::temp_directory_path() / ("perigran-cli-" + std::to_string(::getpid()) + ".txt");
+  const std::string command =
+      std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1";
   const int status = std::system(command.c_str());
   if (output) {
     std::ifstream in(log);
@@ -41,7 +44,9 @@ int run_cli(const std::string& args, std::string* output = nullptr) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string paper() { return perigran::testing::paper_scene_path(); }
+std::string paper() {
+  return perigran::testing::paper_scene_path();
+}
 
 // No NaN, no sphere beyond the wall, energy bounded (below every sphere moving at 3c).
 void expect_stable(const Scene& scene, std::int64_t steps, const std::string& label) {
@@ -57,13 +62,22 @@ void expect_stable(const Scene& scene, std::int64_t steps, const std::string& la
 
 } // namespace
 
-TEST(HardCases, DensestSceneFor20000Steps) { expect_stable(paper_scene({"control.N=600"}), 20000, "N = 600"); }
-TEST(HardCases, NarrowBottleneck) { expect_stable(paper_scene({"control.w=1.2"}), 20000, "w = 1.2"); }
-TEST(HardCases, SlowWave) { expect_stable(paper_scene({"control.strain_rate=0.0456"}), 20000, "strain 0.0456"); }
-TEST(HardCases, FastWaveStartedWithTheWave) {
-  expect_stable(paper_scene({"control.strain_rate=0.365", "run.initial=comoving"}), 20000, "strain 0.365 comoving");
+TEST(HardCases, DensestSceneFor20000Steps) {
+  expect_stable(paper_scene({"control.N=600"}), 20000, "N = 600");
 }
-TEST(HardCases, PapersSceneFor200000Steps) { expect_stable(paper_scene(), 200000, "paper, 200000 steps"); }
+TEST(HardCases, NarrowBottleneck) {
+  expect_stable(paper_scene({"control.w=1.2"}), 20000, "w = 1.2");
+}
+TEST(HardCases, SlowWave) {
+  expect_stable(paper_scene({"control.strain_rate=0.0456"}), 20000, "strain 0.0456");
+}
+TEST(HardCases, FastWaveStartedWithTheWave) {
+  expect_stable(paper_scene({"control.strain_rate=0.365", "run.initial=comoving"}), 20000,
+                "strain 0.365 comoving");
+}
+TEST(HardCases, PapersSceneFor200000Steps) {
+  expect_stable(paper_scene(), 200000, "paper, 200000 steps");
+}
 
 TEST(HardCases, HeavyOverlapsAtTheStart) {
   // No relaxation at all: random insertion leaves overlaps up to most of a diameter.
@@ -86,7 +100,10 @@ TEST(HardCases, FastWaveFromRestStopsWithTheSphereThatLeft) {
   // must stop with the step, the sphere and what happened, keep its outputs and exit non-zero.
   const fs::path dir = fresh_dir("escape");
   std::string output;
-  EXPECT_EQ(run_cli("run " + paper() + " --out " + dir.string() + " --set control.strain_rate=0.365", &output), 3);
+  EXPECT_EQ(
+      run_cli("run " + paper() + " --out " + dir.string() + " --set control.strain_rate=0.365",
+              &output),
+      3);
   EXPECT_NE(output.find("left the tube"), std::string::npos) << output;
   const RunFileContents c = read_run_file((dir / "run.h5").string());
   ASSERT_FALSE(c.log.empty());
@@ -122,14 +139,19 @@ TEST(Guards, OverlapBeyondTheLimitStops) {
 }
 
 TEST(Checkpoints, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
-  for (const std::string extra : {"", " --set run.integrator=velocity_verlet --set effects.friction=true"}) {
+  for (const std::string extra :
+       {"", " --set run.integrator=velocity_verlet --set effects.friction=true"}) {
     const fs::path a = fresh_dir("whole"), b = fresh_dir("parts");
-    const std::string common = " --set run.steps=3000 --set output.frame_every=500 --set output.checkpoint_every=1000" + extra;
+    const std::string common =
+        " --set run.steps=3000 --set output.frame_every=500 --set output.checkpoint_every=1000" +
+        extra;
     ASSERT_EQ(run_cli("run " + paper() + " --out " + a.string() + common), 0);
-    ASSERT_EQ(run_cli("run " + paper() + " --out " + b.string() + common + " --halt-after 1500"), 0);
+    ASSERT_EQ(run_cli("run " + paper() + " --out " + b.string() + common + " --halt-after 1500"),
+              0);
     EXPECT_LT(read_run_file((b / "run.h5").string()).step.back(), 3000);
     ASSERT_EQ(run_cli("run --resume " + b.string()), 0);
-    const RunFileContents x = read_run_file((a / "run.h5").string()), y = read_run_file((b / "run.h5").string());
+    const RunFileContents x = read_run_file((a / "run.h5").string()),
+                          y = read_run_file((b / "run.h5").string());
     EXPECT_EQ(x.t, y.t) << extra;
     EXPECT_EQ(x.J, y.J) << extra; // bitwise: operator== on doubles
     EXPECT_EQ(x.kinetic_energy, y.kinetic_energy) << extra;
@@ -145,8 +167,10 @@ TEST(Checkpoints, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
     EXPECT_EQ(cx.state.step, 3000);
     EXPECT_EQ(cx.state.position, cy.state.position);
     EXPECT_EQ(cx.state.velocity, cy.state.velocity);
-    std::ifstream fa(a / "frames/particles_0000003000.vtp", std::ios::binary), fb(b / "frames/particles_0000003000.vtp", std::ios::binary);
-    const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}), bytes_b((std::istreambuf_iterator<char>(fb)), {});
+    std::ifstream fa(a / "frames/particles_0000003000.vtp", std::ios::binary),
+        fb(b / "frames/particles_0000003000.vtp", std::ios::binary);
+    const std::string bytes_a((std::istreambuf_iterator<char>(fa)), {}),
+        bytes_b((std::istreambuf_iterator<char>(fb)), {});
     EXPECT_FALSE(bytes_a.empty());
     EXPECT_EQ(bytes_a, bytes_b);
     fs::remove_all(a);
@@ -160,8 +184,9 @@ TEST(Checkpoints, SigtermWritesACheckpointAndExitsCleanly) {
   ASSERT_GE(child, 0);
   if (child == 0) {
     const std::string out = dir.string();
-    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", paper().c_str(), "--out", out.c_str(), "--set",
-          "run.steps=100000000", "--set", "output.frame_every=0", static_cast<char*>(nullptr));
+    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", paper().c_str(), "--out", out.c_str(),
+          "--set", "run.steps=100000000", "--set", "output.frame_every=0",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   for (int i = 0; i < 100 && !fs::exists(dir / "checkpoint.h5"); ++i)
@@ -183,7 +208,9 @@ TEST(Checkpoints, SigtermWritesACheckpointAndExitsCleanly) {
 
 TEST(Checkpoints, DamagedCheckpointIsReportedAndNothingIsOverwritten) {
   const fs::path dir = fresh_dir("damaged");
-  ASSERT_EQ(run_cli("run " + paper() + " --out " + dir.string() + " --set run.steps=600 --set output.checkpoint_every=300 --halt-after 300"), 0);
+  ASSERT_EQ(run_cli("run " + paper() + " --out " + dir.string() +
+                    " --set run.steps=600 --set output.checkpoint_every=300 --halt-after 300"),
+            0);
   fs::resize_file(dir / "checkpoint.h5", fs::file_size(dir / "checkpoint.h5") / 3);
   const auto run_bytes = fs::file_size(dir / "run.h5");
   const auto run_time = fs::last_write_time(dir / "run.h5");
@@ -208,7 +235,27 @@ TEST(Preflight, FlagsExplicitEulerAndAStepNearTheBound) {
   EXPECT_GT(euler.restitution, 1.05);
   EXPECT_NE(euler.warnings[0].find("super-elastic"), std::string::npos);
   const Scene scene = paper_scene();
-  const Preflight near = preflight(paper_scene({"run.dt=" + std::to_string(0.8 * scene.derived.dt_stable)}));
+  const Preflight near =
+      preflight(paper_scene({"run.dt=" + std::to_string(0.8 * scene.derived.dt_stable)}));
   ASSERT_FALSE(near.warnings.empty());
   EXPECT_NE(near.warnings[0].find("stability bound"), std::string::npos);
+}
+
+TEST(Preflight, WarningsReachStderrOffATerminal) {
+  // Batch logs have no terminal: the warning must be on stderr there too, not only in /events/log.
+  const fs::path dir = fresh_dir("warn");
+  std::string output;
+  ASSERT_EQ(
+      run_cli(
+          "run " + paper() + " --out " + dir.string() +
+              " --set run.integrator=explicit_euler --set run.steps=10 --set output.frame_every=0",
+          &output),
+      0)
+      << output;
+  EXPECT_NE(output.find("perigran: warning: explicit_euler is super-elastic"), std::string::npos)
+      << output;
+  EXPECT_EQ(run_cli("run /tmp --out " + fresh_dir("dir-scene").string(), &output),
+            2); // a directory is no scene
+  EXPECT_NE(output.find("/tmp: is a directory"), std::string::npos) << output;
+  fs::remove_all(dir);
 }
