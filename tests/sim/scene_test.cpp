@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <sstream>
 
 #include "scene/scene.h"
 #include "test_scenes.h"
@@ -144,4 +146,100 @@ TEST(Scene, TheTubeHoldsAWholeNumberOfWavelengths) {
             std::string::npos);
   EXPECT_NO_THROW(
       load_scene_string("", {"tube.length=30", "tube.wavelength=7.5"}, "ok")); // 4 waves
+}
+
+namespace {
+// Splits a table cell at ", " and " / " outside brackets: "1.5, 50, 10", "0.296 / –", "[0, 0, 0]".
+std::vector<std::string> cell_items(const std::string& cell) {
+  std::vector<std::string> items;
+  std::string current;
+  int depth = 0;
+  for (std::size_t i = 0; i < cell.size(); ++i) {
+    const char c = cell[i];
+    depth += c == '[' ? 1 : c == ']' ? -1 : 0;
+    const bool comma = depth == 0 && c == ',' && i + 1 < cell.size() && cell[i + 1] == ' ';
+    const bool slash = depth == 0 && c == '/' && i > 0 && cell[i - 1] == ' ' &&
+                       i + 1 < cell.size() && cell[i + 1] == ' ';
+    if (comma || slash) {
+      items.push_back(current);
+      current.clear();
+      ++i;
+      continue;
+    }
+    current += c;
+  }
+  items.push_back(current);
+  for (auto& item : items) {
+    std::string t;
+    for (char c : item)
+      if (c != '`') t += c;
+    while (!t.empty() && t.front() == ' ')
+      t.erase(t.begin());
+    while (!t.empty() && t.back() == ' ')
+      t.pop_back();
+    item = t;
+  }
+  return items;
+}
+
+bool same_value(const std::string& readme, const std::string& code) {
+  auto numbers = [](std::string text, std::vector<double>& out) {
+    for (char& c : text)
+      if (c == '[' || c == ']' || c == ',') c = ' ';
+    std::istringstream in(text);
+    std::string word;
+    while (in >> word) {
+      try {
+        std::size_t used = 0;
+        out.push_back(std::stod(word, &used));
+        if (used != word.size()) return false;
+      } catch (const std::exception&) {
+        return false;
+      }
+    }
+    return !out.empty();
+  };
+  std::vector<double> a, b;
+  if (numbers(readme, a) && numbers(code, b)) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (std::abs(a[i] - b[i]) > 1e-12 * std::max(1.0, std::abs(b[i]))) return false;
+    return true;
+  }
+  return readme == code;
+}
+} // namespace
+
+TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
+  std::ifstream in(std::string(PERIGRAN_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md";
+  const Scene defaults = load_scene_string("", {}, "defaults");
+  const auto resolved = defaults.resolved();
+  std::map<std::string, std::string> code(resolved.begin(), resolved.end());
+  std::string line;
+  bool in_table = false;
+  int checked = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("| key | default | meaning |", 0) == 0) {
+      in_table = true;
+      continue;
+    }
+    if (!in_table) continue;
+    if (line.empty() || line[0] != '|') break;
+    if (line.rfind("|---", 0) == 0) continue;
+    const auto second = line.find('|', 1), third = line.find('|', second + 1);
+    const auto keys = cell_items(line.substr(1, second - 1));
+    const auto values = cell_items(line.substr(second + 1, third - second - 1));
+    ASSERT_EQ(keys.size(), values.size()) << line;
+    for (std::size_t i = 0; i < keys.size(); ++i) {
+      ASSERT_TRUE(code.count(keys[i]))
+          << "README lists " << keys[i] << ", which is not a scene key";
+      if (values[i] == "–") continue; // no default (e.g. control.N: derived from the density)
+      EXPECT_TRUE(same_value(values[i], code[keys[i]]))
+          << keys[i] << ": README says " << values[i] << ", the code's default is "
+          << code[keys[i]];
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 30);
 }
