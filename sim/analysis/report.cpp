@@ -181,6 +181,7 @@ Analysis analyze_results(const SweepResults& results) {
       const double wc = s.w_c;
       const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
       a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error});
+      a.w_c_divergence_sources.push_back(format("%.17g", s.strain_rate) + "|" + s.w_c_source);
       x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
       for (std::size_t p : s.divergence_points) {
         const auto& e = results.points[p];
@@ -608,14 +609,18 @@ std::string write_report(const std::string& dir) {
   for (const auto& line : a.summary_lines)
     md << "    " << line << "\n";
   md << "\n## w_c per series (rest starts)\n\n"
-     << "| series | w_c (τ divergence) | α | w_c (α = 1) | widths in the fit | w_c (J_st jump) | "
+     << "| series | w_c (τ divergence, free α) | α | w_c (α = 1) | widths in the fit | w_c (J_st jump) | "
         "run length |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& s : a.series) {
     if (s.initial != "rest") continue;
     const DivergenceFit& d = s.divergence;
-    md << "| " << series_name(s) << " | " << (d.ok ? with_error(d.w_c, d.w_c_error) : "—") << " | "
-       << (d.ok ? with_error(d.alpha, d.alpha_error) : "—") << " | "
+    const bool free_ok = d.ok && !d.w_c_at_bound;
+    const std::string free_w_c = free_ok ? with_error(d.w_c, d.w_c_error)
+                                 : d.ok  ? "at its bound (" + format("%.3f", d.w_c) + "): not fixed"
+                                         : "—";
+    md << "| " << series_name(s) << " | " << free_w_c << " | "
+       << (free_ok ? with_error(d.alpha, d.alpha_error) : d.ok ? "→ " + format("%.2f", d.alpha) : "—") << " | "
        << (d.ok_alpha1 ? with_error(d.w_c_alpha1, d.w_c_alpha1_error) : "—") << " | " << d.points
        << " | " << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—") << " | "
        << format("%g", s.t_max) << " |\n";
@@ -630,10 +635,16 @@ std::string write_report(const std::string& dir) {
   if (!a.w_c_divergence_by_strain_rate.empty()) {
     md << "\nw_c against the strain rate (rest start, τ divergence), beside the paper's w_c ≃ "
           "−3.75 ε̇ + w_max "
-          "(w_max fitted with that slope):\n\n| ε̇ | w_c | paper's line |\n|---|---|---|\n";
-    for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate)
-      md << "| " << format("%g", x) << " | " << with_error(y, e) << " | "
+          "(w_max fitted with that slope):\n\n| ε̇ | w_c | from the fit with | paper's line |\n|---|---|---|---|\n";
+    for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate) {
+      std::string source;
+      for (const auto& entry : a.w_c_divergence_sources)
+        if (entry.rfind(format("%.17g", x) + "|", 0) == 0) source = entry.substr(entry.find('|') + 1);
+      md << "| " << format("%g", x) << " | " << with_error(y, e) << " | " << source << " | "
          << format("%.3f", a.w_max_paper_slope - 3.75 * x) << " |\n";
+    }
+    md << "\nThe errors are statistical (bootstrap over runs); the choice of fit (free α or α = 1) moves w_c by "
+          "more than that where both exist (the table above).\n";
   }
   if (!a.w_c_by_strain_rate.empty()) {
     md << "\nw_c against the strain rate (rest start, jump of J_st/J̃):\n\n| ε̇ | w_c |\n|---|---|\n";

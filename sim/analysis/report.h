@@ -48,6 +48,7 @@ struct Analysis {
   // w_c(ε̇) from the τ divergence (rest series at the primary's ρ̄): a free line, and the paper's
   // slope −3.75 with w_max fitted; (ε̇, w_c, error) per series.
   std::vector<std::array<double, 3>> w_c_divergence_by_strain_rate;
+  std::vector<std::string> w_c_divergence_sources; // "free α" or "α = 1", in the same order
   LinearFit w_c_divergence_vs_strain_rate;
   double w_max_paper_slope = 0, w_max_paper_slope_error = 0;
   // Data collapses over the strain rates (rest series at the primary's ρ̄, w_c from the τ fits):

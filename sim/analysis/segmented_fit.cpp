@@ -120,28 +120,37 @@ SegmentedFit fit_segments(const std::vector<double>& t, const std::vector<double
         for (std::size_t c = b + 1; c < C; ++c)
           consider({coarse[a], coarse[b], coarse[c]});
   if (!best.ok) return best;
-  // Fine pass: every sample within one coarse step of each best knot, repeated until it settles.
-  for (int pass = 0; pass < 4; ++pass) {
-    std::vector<std::size_t> centre;
-    for (double k : best.knots)
-      centre.push_back(
-          static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), k) - t.begin()));
-    const double before = best_sse;
-    const auto lo = [&](std::size_t c) { return c > stride ? c - stride : 1; };
-    const auto hi = [&](std::size_t c) { return std::min(n - 2, c + stride); };
-    if (knot_count == 1)
-      for (std::size_t a = lo(centre[0]); a <= hi(centre[0]); ++a)
-        consider({a});
-    else if (knot_count == 2)
-      for (std::size_t a = lo(centre[0]); a <= hi(centre[0]); ++a)
-        for (std::size_t b = lo(centre[1]); b <= hi(centre[1]); ++b)
-          consider({a, b});
-    else
-      for (std::size_t a = lo(centre[0]); a <= hi(centre[0]); ++a)
-        for (std::size_t b = lo(centre[1]); b <= hi(centre[1]); ++b)
-          for (std::size_t c = lo(centre[2]); c <= hi(centre[2]); ++c)
-            consider({a, b, c});
-    if (!(best_sse < before)) break;
+  // Fine passes: around the best knots, every combination of offsets {−2h, −h, 0, h, 2h} per knot,
+  // repeated while it improves, with h halved from half a coarse step down to one sample. A few
+  // hundred trials per level, whatever the number of samples (an exhaustive window of ±stride
+  // samples per knot would cost stride³ trials: 10⁸ for a long run at a fast wave).
+  auto centres = [&] {
+    std::vector<long> c;
+    for (double k : best.knots) c.push_back(static_cast<long>(std::lower_bound(t.begin(), t.end(), k) - t.begin()));
+    return c;
+  };
+  const long last = static_cast<long>(n) - 2;
+  for (long h = std::max<long>(1, static_cast<long>(stride) / 2);; h /= 2) {
+    for (int round = 0; round < 20; ++round) {
+      const double before = best_sse;
+      const std::vector<long> c = centres();
+      std::vector<long> offset(c.size(), -2);
+      while (true) {
+        std::vector<std::size_t> trial;
+        bool inside = true;
+        for (std::size_t a = 0; a < c.size(); ++a) {
+          const long v = c[a] + offset[a] * h;
+          if (v < 1 || v > last) inside = false;
+          trial.push_back(static_cast<std::size_t>(std::clamp(v, 1L, last)));
+        }
+        if (inside) consider(trial);
+        std::size_t a = 0; // next combination of offsets
+        while (a < offset.size() && ++offset[a] > 2) offset[a++] = -2;
+        if (a == offset.size()) break;
+      }
+      if (!(best_sse < before)) break;
+    }
+    if (h == 1) break;
   }
   return best;
 }
