@@ -23,3 +23,10 @@ endif()
 add_subdirectory(${PROJECT_SOURCE_DIR}/sim/accuracy ${CMAKE_BINARY_DIR}/sim/accuracy)
 target_sources(perigran PRIVATE accuracy_command.cpp)
 target_link_libraries(perigran PRIVATE perigran_accuracy)
+# The commit and build type in `perigran --version`, refreshed at every build (build_info.cmake).
+add_custom_target(perigran_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/build_info.h
+          -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/build_info.h)
+add_dependencies(perigran perigran_build_info)
+target_include_directories(perigran PRIVATE ${CMAKE_BINARY_DIR}/generated)

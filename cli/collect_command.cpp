@@ -13,7 +13,8 @@ void add_collect_command(CLI::App& app, int& exit_status) {
   cmd->add_option("dir", *dir, "Sweep directory (the --out of the shards)")->required();
   cmd->callback([dir, &exit_status] {
     try {
-      std::cerr << "perigran: " << analysis::collect_sweep(*dir) << "\n";
+      const std::string written = analysis::collect_sweep(*dir); // before printing: it may throw
+      std::cerr << "perigran: " << written << "\n";
       exit_status = 0;
     } catch (const analysis::SweepError& e) {
       std::cerr << "perigran: " << e.what() << "\n";

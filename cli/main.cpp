@@ -1,12 +1,18 @@
 // perigran: DEM of granular matter in a peristaltic tube. One executable, one file per subcommand.
+#include "build_info.h"
 #include "commands.h"
 #include "sim/version.h"
 
+#include <algorithm>
 #include <iostream>
+#include <string>
+#include <vector>
 
 int main(int argc, char** argv) {
   CLI::App app{"perigran: discrete-element simulation of granular peristaltic transport"};
-  app.set_version_flag("--version", std::string(perigran::kVersion));
+  app.set_version_flag("--version", std::string(perigran::kVersion) + " (commit " +
+                                        PERIGRAN_GIT_COMMIT + ", " + PERIGRAN_BUILD_TYPE +
+                                        " build)");
   app.require_subcommand(1);
   int exit_status = 0;
   perigran::cli::add_run_command(app, exit_status);
@@ -22,6 +28,41 @@ int main(int argc, char** argv) {
   perigran::cli::add_render_command(app, exit_status);
   perigran::cli::add_compare_command(app, exit_status);
 #endif
+  // An unknown first word is most likely a mistyped command: name it and suggest the nearest.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), word) == names.end()) {
+      auto distance = [](const std::string& a, const std::string& b) { // Levenshtein
+        std::vector<std::size_t> row(b.size() + 1);
+        for (std::size_t j = 0; j <= b.size(); ++j)
+          row[j] = j;
+        for (std::size_t i = 1; i <= a.size(); ++i) {
+          std::size_t diagonal = row[0];
+          row[0] = i;
+          for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
+            diagonal = up;
+          }
+        }
+        return row[b.size()];
+      };
+      std::string nearest;
+      std::size_t best = 1000;
+      for (const auto& name : names)
+        if (distance(word, name) < best) best = distance(word, name), nearest = name;
+      std::cerr << "perigran: unknown command '" << word << "'";
+      if (best <= 2) std::cerr << "; did you mean '" << nearest << "'?";
+      std::cerr << "\n  commands:";
+      for (const auto& name : names)
+        std::cerr << " " << name;
+      std::cerr << "\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
