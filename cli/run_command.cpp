@@ -53,6 +53,7 @@ struct RunArgs {
   std::string scene_path, out_dir, resume_dir;
   std::vector<std::string> overrides;
   bool force = false;
+  bool print_scene = false;
   std::int64_t halt_after = -1; // tests: stop as if interrupted after this many steps
 };
 
@@ -265,6 +266,16 @@ int run(const RunArgs& args) {
     }
     return execute(scene, dir, &checkpoint, args.halt_after);
   }
+  if (args.print_scene) { // the resolved scene, and nothing run
+    if (args.scene_path.empty()) {
+      std::cerr << "perigran: --print-scene needs SCENE.toml\n";
+      return 2;
+    }
+    Scene scene;
+    if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
+    std::cout << scene.annotated_toml();
+    return 0;
+  }
   if (args.scene_path.empty() || args.out_dir.empty()) {
     std::cerr << "perigran: run needs SCENE.toml and --out DIR (or --resume DIR)\n";
     return 2;
@@ -310,6 +321,9 @@ void add_run_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--out", args->out_dir, "Output directory");
   cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value (repeatable)");
   cmd->add_flag("--force", args->force, "Overwrite the outputs of an earlier run in --out");
+  cmd->add_flag("--print-scene", args->print_scene,
+                "Print the resolved scene (every key, derived quantities as comments) as TOML and "
+                "run nothing");
   cmd->add_option("--resume", args->resume_dir,
                   "Continue the run in this directory from its checkpoint.h5 (bit-identical)")
       ->excludes("--out")

@@ -21,7 +21,8 @@ double number(const RunFileContents& run, const std::string& file, const std::st
 
 // Scene attributes that may differ between the members of an ensemble.
 bool differs_between_members(const std::string& key) {
-  return key == "run.seed" || key == "seed" || key == "source" || key == "output.flush_seconds";
+  return key == "run.seed" || key == "seed" || key == "source" || key == "output.flush_seconds" ||
+         key == "resolved_toml"; // the whole scene as text, seed included
 }
 
 std::vector<double> line_row(const Line& l) {
@@ -41,7 +42,7 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   std::vector<std::vector<double>> times;
   double hold_periods = 20, jammed_level = 0.8;
   std::set<std::string> missing_keys; // noted once each
-  std::int64_t planned_rows = 0; // rows of a run that goes to its last step
+  std::int64_t planned_rows = 0;      // rows of a run that goes to its last step
   for (std::size_t k = 0; k < run_files.size(); ++k) {
     const std::string& file = run_files[k];
     const RunFileContents run = read_run_file(file);
@@ -71,8 +72,9 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
         const std::string other = run.attribute(key);
         if (other.empty() != value.empty()) { // a key newer than one of the two files
           if (missing_keys.insert(key).second)
-            s.notes.push_back((other.empty() ? file : run_files[0]) + " (and maybe others) has no scene key " + key +
-                              " (written by a perigran before the key existed; its default applied)");
+            s.notes.push_back(
+                (other.empty() ? file : run_files[0]) + " (and maybe others) has no scene key " +
+                key + " (written by a perigran before the key existed; its default applied)");
           continue;
         }
         if (other != value)

@@ -108,7 +108,8 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
   if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
 
   const hid_t scene_group = create_group(file_, "scene");
-  for (const auto& [key, value] : scene.resolved()) write_attribute(scene_group, key, value);
+  for (const auto& [key, value] : scene.resolved())
+    write_attribute(scene_group, key, value);
   const auto& D = scene.derived;
   const std::pair<const char*, std::string> derived[] = {
       {"N", std::to_string(D.N)},
@@ -131,8 +132,10 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
       {"source", scene.source},
       {"format_version", std::to_string(kFormatVersion)},
       {"perigran_version", std::string(kVersion)},
+      {"resolved_toml", scene.annotated_toml()}, // the text `perigran run --print-scene` prints
   };
-  for (const auto& [key, value] : derived) write_attribute(scene_group, key, value);
+  for (const auto& [key, value] : derived)
+    write_attribute(scene_group, key, value);
   H5Gclose(scene_group);
 
   const hid_t ts = create_group(file_, "timeseries");
@@ -217,7 +220,8 @@ RunFile::~RunFile() {
   }
 }
 
-void RunFile::log(double t, std::int64_t step, const std::string& kind, const std::string& message) {
+void RunFile::log(double t, std::int64_t step, const std::string& kind,
+                  const std::string& message) {
   LogRecord r{};
   r.t = t;
   r.step = step;
@@ -233,11 +237,13 @@ void RunFile::flush() {
     std::vector<double> column(n);
     std::vector<std::int64_t> integers(n);
     auto write_double = [&](hid_t ds, auto member) {
-      for (hsize_t i = 0; i < n; ++i) column[i] = rows_[i].*member;
+      for (hsize_t i = 0; i < n; ++i)
+        column[i] = rows_[i].*member;
       append_rows(ds, H5T_NATIVE_DOUBLE, column.data(), n, rows_total_);
     };
     auto write_int = [&](hid_t ds, auto member) {
-      for (hsize_t i = 0; i < n; ++i) integers[i] = rows_[i].*member;
+      for (hsize_t i = 0; i < n; ++i)
+        integers[i] = rows_[i].*member;
       append_rows(ds, H5T_NATIVE_INT64, integers.data(), n, rows_total_);
     };
     write_double(t_, &TimeseriesRow::t);
@@ -270,7 +276,8 @@ void RunFile::flush() {
 void RunFile::close() {
   if (file_ < 0) return;
   flush();
-  for (hid_t ds : {t_, step_, J_, Jn_, ke_, overlap_, contacts_, crossings_ds_, log_ds_}) H5Dclose(ds);
+  for (hid_t ds : {t_, step_, J_, Jn_, ke_, overlap_, contacts_, crossings_ds_, log_ds_})
+    H5Dclose(ds);
   H5Tclose(crossing_type_);
   H5Tclose(log_type_);
   H5Fclose(file_);
@@ -323,7 +330,8 @@ herr_t collect_attribute(hid_t object, const char* name, const H5A_info_t*, void
     value = buffer.c_str();
     break;
   }
-  default: value = "?";
+  default:
+    value = "?";
   }
   H5Tclose(type);
   H5Aclose(attr);
@@ -349,7 +357,8 @@ RunFileContents read_run_file(const std::string& path) {
     if (scene < 0) throw std::runtime_error("missing group /scene");
     hsize_t index = 0;
     H5Aiterate2(scene, H5_INDEX_CRT_ORDER, H5_ITER_INC, &index, collect_attribute, &c.scene);
-    if (c.scene.empty()) H5Aiterate2(scene, H5_INDEX_NAME, H5_ITER_INC, &index, collect_attribute, &c.scene);
+    if (c.scene.empty())
+      H5Aiterate2(scene, H5_INDEX_NAME, H5_ITER_INC, &index, collect_attribute, &c.scene);
     H5Gclose(scene);
     c.t = read_series<double>(file, "/timeseries/t", H5T_NATIVE_DOUBLE);
     c.step = read_series<std::int64_t>(file, "/timeseries/step", H5T_NATIVE_INT64);

@@ -627,6 +627,20 @@ std::string Scene::to_toml() const {
   return out.str();
 }
 
+std::string Scene::annotated_toml() const {
+  const auto& D = derived;
+  std::ostringstream out;
+  out << "# The resolved scene (" << (source.empty() ? std::string("built-in defaults") : source)
+      << "): every key, as run.\n"
+      << "# Derived: N = " << D.N << " spheres, N_wall = " << D.N_wall << " (" << D.per_layer
+      << " per layer x " << D.layers << " layers), b = " << show(D.b) << ", c = " << show(D.c)
+      << ", J~ = N c / L = " << show(D.J_tilde) << ",\n#   rho_bar = " << show(D.rho_bar)
+      << ", phi = b/a = " << show(D.phi) << ", period T = lambda/c = " << show(D.period)
+      << ", restitution e = " << show(D.restitution) << ", dt_stable = " << show(D.dt_stable)
+      << "\n\n";
+  return out.str() + to_toml();
+}
+
 std::vector<std::pair<std::string, std::string>> Scene::resolved() const {
   std::vector<std::pair<std::string, std::string>> out;
   for (const auto& b : bindings())

@@ -150,6 +150,9 @@ struct Scene {
   std::vector<std::pair<std::string, std::string>> resolved() const;
   // The resolved scene as TOML text that loads back to the same Scene (for --resume).
   std::string to_toml() const;
+  // to_toml() headed by the derived quantities as comments (N, N_w, b, c, J̃, ρ̄, φ, T, e, the
+  // stability bound): what `perigran run --print-scene` prints and run.h5 keeps in /scene.
+  std::string annotated_toml() const;
 };
 
 // Loads a TOML scene, applies "section.key=value" overrides, validates and derives.

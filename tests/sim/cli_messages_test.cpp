@@ -1,5 +1,6 @@
 // Messages that point the right way: a mistyped command is named with the nearest command,
-// --version says which commit and build it is, collect does not double its prefix.
+// --version says which commit and build it is, collect does not double its prefix, and
+// --print-scene shows the resolved scene.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -7,6 +8,9 @@
 #include <fstream>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include "io/run_file.h"
+#include "scene/scene.h"
 
 namespace fs = std::filesystem;
 
@@ -49,4 +53,36 @@ TEST(CliMessages, CollectSaysPerigranOnce) {
   EXPECT_NE(out.find("not a sweep directory"), std::string::npos) << out;
   EXPECT_EQ(out.find("perigran: perigran:"), std::string::npos) << out;
   fs::remove_all(empty);
+}
+
+TEST(CliMessages, PrintSceneShowsTheResolvedSceneAndRunsNothing) {
+  std::string out;
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  ASSERT_EQ(run_cli("run " + scene + " --set control.w=2.5 --print-scene", &out), 0) << out;
+  EXPECT_NE(out.find("# Derived: N = 200 spheres, N_wall = 9984"), std::string::npos) << out;
+  EXPECT_NE(out.find("b = 0.25"), std::string::npos) << out;
+  EXPECT_NE(out.find("[control]\nw = 2.5\n"), std::string::npos) << out;
+  EXPECT_NE(out.find("stop_when = \"never\""), std::string::npos) << out; // every key, defaults too
+  // It is a scene: it loads back to the same resolved scene.
+  const perigran::Scene printed = perigran::load_scene_string(out, {}, "printed");
+  const perigran::Scene direct = perigran::load_scene_file(scene, {"control.w=2.5"});
+  EXPECT_EQ(printed.resolved(), direct.resolved());
+  // The same text is kept in run.h5.
+  const fs::path dir = fs::temp_directory_path() / ("perigran-print-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  ASSERT_EQ(
+      run_cli("run " + scene +
+                  " --set control.w=2.5 --set run.steps=10 --set output.frame_every=0 --out " +
+                  dir.string(),
+              &out),
+      0)
+      << out;
+  const perigran::RunFileContents run = perigran::read_run_file((dir / "run.h5").string());
+  const std::string kept = run.attribute("resolved_toml");
+  const std::string expected =
+      perigran::load_scene_file(scene, {"control.w=2.5", "run.steps=10", "output.frame_every=0"})
+          .annotated_toml();
+  EXPECT_EQ(kept.substr(kept.find("\n[tube]")), expected.substr(expected.find("\n[tube]")));
+  EXPECT_NE(run.attribute("resolved_toml").find("[control]\nw = 2.5\n"), std::string::npos);
+  fs::remove_all(dir);
 }
