@@ -1,5 +1,6 @@
 // perigran run SCENE.toml --out DIR [--set section.key=value ...] [--force]
 // perigran run --resume DIR [--set run.steps=N]
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -227,6 +228,9 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
     file.log(s.time, s.step, "end",
              "finished " + std::to_string(s.step) +
                  " steps"); // no wall-clock time: same run, same bytes
+    // A final checkpoint: `--resume DIR --set run.steps=M` then continues from the end, not from
+    // the last periodic checkpoint (step 0 for a run shorter than output.checkpoint_every).
+    write_checkpoint(checkpoint_path.string(), make_checkpoint(sim, out));
     file.close();
     if (terminal) {
       std::fprintf(stderr, "\r%100s\r", "");
@@ -263,6 +267,21 @@ int run(const RunArgs& args) {
       std::cerr << "perigran: --resume " << dir.string() << ": " << e.what()
                 << "\n  nothing was changed\n";
       return 2;
+    }
+    const std::int64_t done = checkpoint.state.step;
+    if (scene.run.steps < done) {
+      std::cerr << "perigran: --resume " << dir.string() << ": run.steps = " << scene.run.steps
+                << " is below the " << done << " steps already done; nothing was changed\n";
+      return 2;
+    }
+    const bool stopped = std::isfinite(checkpoint.jam_watch.stopped_time);
+    if (scene.run.steps == done || stopped) {
+      std::cerr << "perigran: --resume " << dir.string() << ": nothing more to do: the run "
+                << (stopped ? "stopped jammed (run.stop_when)" : "is finished") << " at step "
+                << done << (stopped ? "" : " of run.steps = " + std::to_string(scene.run.steps))
+                << "; no file was changed" << (stopped ? "" : " (extend it with --set run.steps=N)")
+                << "\n";
+      return 0;
     }
     return execute(scene, dir, &checkpoint, args.halt_after);
   }

@@ -259,3 +259,43 @@ TEST(Preflight, WarningsReachStderrOffATerminal) {
   EXPECT_NE(output.find("/tmp: is a directory"), std::string::npos) << output;
   fs::remove_all(dir);
 }
+
+TEST(Checkpoints, ExtendingAFinishedRunContinuesFromItsEnd) {
+  // The run ends with a checkpoint of its own: extending it gives, bit for bit, one longer run
+  // (before, a run shorter than output.checkpoint_every was recomputed from step 0).
+  const fs::path whole = fresh_dir("long"), extended = fresh_dir("extended");
+  const std::string common = " --set output.frame_every=0";
+  ASSERT_EQ(
+      run_cli("run " + paper() + " --out " + whole.string() + common + " --set run.steps=6000"), 0);
+  ASSERT_EQ(
+      run_cli("run " + paper() + " --out " + extended.string() + common + " --set run.steps=3000"),
+      0);
+  EXPECT_EQ(read_checkpoint((extended / "checkpoint.h5").string()).state.step, 3000);
+  std::string out;
+  ASSERT_EQ(run_cli("run --resume " + extended.string() + " --set run.steps=6000", &out), 0) << out;
+  const RunFileContents a = read_run_file((whole / "run.h5").string()),
+                        b = read_run_file((extended / "run.h5").string());
+  EXPECT_EQ(a.t, b.t);
+  EXPECT_EQ(a.J, b.J);
+  EXPECT_EQ(a.kinetic_energy, b.kinetic_energy);
+  ASSERT_EQ(a.crossings.size(), b.crossings.size());
+  bool resumed_from_the_end = false;
+  for (const auto& entry : b.log)
+    if (entry.kind == "resume") resumed_from_the_end = entry.step == 3000;
+  EXPECT_TRUE(resumed_from_the_end);
+
+  // Nothing more to do: said, exit 0, no file changed.
+  std::ifstream before_stream(extended / "run.h5", std::ios::binary);
+  const std::string before((std::istreambuf_iterator<char>(before_stream)), {});
+  EXPECT_EQ(run_cli("run --resume " + extended.string(), &out), 0);
+  EXPECT_NE(out.find("nothing more to do"), std::string::npos) << out;
+  // Fewer steps than already done: refused.
+  EXPECT_EQ(run_cli("run --resume " + extended.string() + " --set run.steps=2000", &out), 2);
+  EXPECT_NE(out.find("run.steps = 2000 is below the 6000 steps already done"), std::string::npos)
+      << out;
+  std::ifstream after_stream(extended / "run.h5", std::ios::binary);
+  const std::string after((std::istreambuf_iterator<char>(after_stream)), {});
+  EXPECT_TRUE(before == after) << "run.h5 changed";
+  fs::remove_all(whole);
+  fs::remove_all(extended);
+}
