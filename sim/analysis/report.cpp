@@ -197,8 +197,8 @@ Analysis analyze_results(const SweepResults& results) {
       }
     }
     std::sort(a.w_c_divergence_by_strain_rate.begin(), a.w_c_divergence_by_strain_rate.end());
-    if (x.size() >= 2) {
-      a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
+    if (x.size() >= 2) a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
+    if (!x.empty()) {
       // The paper's slope, −3.75: w_max is the weighted mean of w_c + 3.75 ε̇.
       double S = 0, Sy = 0;
       for (std::size_t i = 0; i < x.size(); ++i)
