@@ -17,6 +17,7 @@
 
 #include "analysis/ensemble.h"
 #include "analysis/sweep_store.h"
+#include "shell.h"
 
 namespace fs = std::filesystem;
 using namespace perigran::analysis;
@@ -27,35 +28,8 @@ const std::string kExe = PERIGRAN_EXECUTABLE;
 const std::string kScene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
 const std::string kFast = "--set tube.length=20 --set control.N=80 ";
 
-const fs::path kScratchRoot =
-    fs::temp_directory_path() / ("perigran-analysis-test-" + std::to_string(getpid()));
-struct RemoveScratchAtExit {
-  ~RemoveScratchAtExit() {
-    std::error_code ec;
-    fs::remove_all(kScratchRoot, ec);
-  }
-} remove_scratch_at_exit;
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = kScratchRoot / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
-
-// Runs a shell command; returns its exit status and its stderr+stdout in `output`.
-int shell(const std::string& command, std::string* output = nullptr) {
-  const std::string log =
-      (fs::temp_directory_path() / ("perigran-analysis-cmd-" + std::to_string(getpid()))).string();
-  const int raw = std::system((command + " >" + log + " 2>&1").c_str());
-  if (output) {
-    std::ifstream in(log);
-    std::stringstream s;
-    s << in.rdbuf();
-    *output = s.str();
-  }
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-}
+const perigran::analysis::testing::ScratchRoot scratch("analysis-test");
+using perigran::analysis::testing::shell;
 
 // A sweep file of two widths × `runs` seeds, in dir.
 std::string write_sweep(const fs::path& dir, int runs, int steps) {

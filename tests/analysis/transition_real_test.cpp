@@ -19,6 +19,7 @@
 
 #include "analysis/ensemble.h"
 #include "analysis/sweep_store.h"
+#include "shell.h"
 
 namespace fs = std::filesystem;
 using namespace perigran::analysis;
@@ -28,35 +29,8 @@ namespace {
 const std::string kExe = PERIGRAN_EXECUTABLE;
 const std::string kScene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
 
-const fs::path kScratchRoot =
-    fs::temp_directory_path() / ("perigran-transition-test-" + std::to_string(getpid()));
-struct RemoveScratchAtExit {
-  ~RemoveScratchAtExit() {
-    std::error_code ec;
-    fs::remove_all(kScratchRoot, ec);
-  }
-} remove_scratch_at_exit;
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = kScratchRoot / name;
-  fs::remove_all(p);
-  fs::create_directories(p.parent_path());
-  return p;
-}
-
-int shell(const std::string& command, std::string* output = nullptr) {
-  const std::string log =
-      (fs::temp_directory_path() / ("perigran-transition-cmd-" + std::to_string(getpid())))
-          .string();
-  const int raw = std::system((command + " >" + log + " 2>&1").c_str());
-  if (output) {
-    std::ifstream in(log);
-    std::stringstream s;
-    s << in.rdbuf();
-    *output = s.str();
-  }
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128;
-}
+const perigran::analysis::testing::ScratchRoot scratch("transition-test");
+using perigran::analysis::testing::shell;
 
 // J/J̃ averaged over the samples within ±T/2 of each sample (written out, not the library's).
 std::vector<double> period_average(const std::vector<double>& t, const std::vector<double>& y,

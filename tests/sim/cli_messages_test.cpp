@@ -3,6 +3,8 @@
 // --print-scene shows the resolved scene.
 #include <gtest/gtest.h>
 
+#include "cli_runner.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,14 +17,10 @@
 namespace fs = std::filesystem;
 
 namespace {
-int run_cli(const std::string& args, std::string* output) {
-  const fs::path log =
-      fs::temp_directory_path() / ("perigran-msg-" + std::to_string(::getpid()) + ".txt");
-  const int status = std::system(
-      (std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1").c_str());
-  std::ifstream in(log);
-  output->assign(std::istreambuf_iterator<char>(in), {});
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+
+using perigran::testing::run_cli;
+fs::path fresh_dir(const std::string& name) {
+  return perigran::testing::fresh_dir("msg", name);
 }
 } // namespace
 

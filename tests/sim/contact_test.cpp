@@ -42,13 +42,13 @@ double expected_restitution() {
 
 TEST(SpringDashpot, ForceIsTheFormula) {
   SpringDashpot law{1.0, 0.1};
-  const double dx[3] = {0.6, 0.0, 0.0}; // ξ = 0.4, n = x̂
+  const double dx[3] = {0.6, 0.0, 0.0};  // ξ = 0.4, n = x̂
   const double dv[3] = {-0.5, 0.3, 0.0}; // approaching at 0.5
   double f[3];
   const double xi = law.evaluate(dx, dv, 0.36, 1.0, f);
   EXPECT_DOUBLE_EQ(xi, 0.4);
   EXPECT_NEAR(f[0], 1.0 * 0.4 + 0.1 * 0.5, 1e-15); // k ξ − η (v·n)
-  EXPECT_NEAR(f[1], 0.0, 1e-15); // no tangential force
+  EXPECT_NEAR(f[1], 0.0, 1e-15);                   // no tangential force
   EXPECT_NEAR(f[2], 0.0, 1e-15);
 }
 
@@ -66,7 +66,8 @@ TEST(Restitution, ErrorStaysSmallForEveryContactPhase) {
     double worst = 0, sum = 0;
     const int phases = 24;
     for (int p = 0; p < phases; ++p) {
-      const double err = head_on_restitution(integrator, p / double(phases)) - expected_restitution();
+      const double err =
+          head_on_restitution(integrator, p / double(phases)) - expected_restitution();
       worst = std::max(worst, std::fabs(err));
       sum += err;
     }
@@ -119,7 +120,8 @@ TEST(Conservation, TotalMomentumIsConservedWithoutTheWall) {
   };
   for (std::int64_t i = 0; i < n; ++i) {
     s.position.col(i) << 0.8 * (uniform() - 0.5), 0.8 * (uniform() - 0.5), 1.05 * i;
-    s.velocity.col(i) << 0.02 * (uniform() - 0.5), 0.02 * (uniform() - 0.5), 0.3 * (uniform() - 0.5);
+    s.velocity.col(i) << 0.02 * (uniform() - 0.5), 0.02 * (uniform() - 0.5),
+        0.3 * (uniform() - 0.5);
   }
   const Eigen::Vector3d p0 = s.velocity.rowwise().sum();
   Simulation sim(scene, s);
@@ -128,7 +130,8 @@ TEST(Conservation, TotalMomentumIsConservedWithoutTheWall) {
     sim.step();
     contact_steps += sim.contact_stats().contacts > 0;
     const auto& pos = sim.state().position;
-    for (std::int64_t i = 0; i < n; ++i) ASSERT_LT(std::hypot(pos(0, i), pos(1, i)), 5.45); // wall contact starts at 5.495
+    for (std::int64_t i = 0; i < n; ++i)
+      ASSERT_LT(std::hypot(pos(0, i), pos(1, i)), 5.45); // wall contact starts at 5.495
   }
   const Eigen::Vector3d p1 = sim.state().velocity.rowwise().sum();
   EXPECT_GT(contact_steps, 100); // the test is not vacuous

@@ -34,8 +34,8 @@ TEST(SectionCrossings, SphereCarriedAcrossThePeriodicBoundary) {
       s.velocity.col(0) << 0, 0, v;
       Simulation sim(scene, s);
       std::vector<CrossingEvent> events;
-      sim.attach(std::make_shared<SectionCrossings>(section, 50.0,
-                                                    [&](const CrossingEvent& e) { events.push_back(e); }),
+      sim.attach(std::make_shared<SectionCrossings>(
+                     section, 50.0, [&](const CrossingEvent& e) { events.push_back(e); }),
                  {1});
       const std::int64_t steps = 6000; // 6000 × 0.0548 × |v|: several lengths L
       sim.run(steps);
@@ -43,7 +43,8 @@ TEST(SectionCrossings, SphereCarriedAcrossThePeriodicBoundary) {
       // The sphere moved freely: its unwrapped displacement is v t.
       EXPECT_NEAR(z_end - 25.0, v * steps * scene.run.dt, 1e-8);
       int net = 0;
-      for (const auto& e : events) net += e.direction;
+      for (const auto& e : events)
+        net += e.direction;
       const int expected = copies_between(25.0, z_end, section, 50.0);
       ASSERT_GE(expected, 3);
       // Moving toward −z is moving with the wave: positive crossings.
@@ -85,7 +86,8 @@ TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
     crossings.observe({scene, s, wall, stats});
   }
   int net = 0;
-  for (const auto& e : events) net += e.direction;
+  for (const auto& e : events)
+    net += e.direction;
   const double J_section = net / s.time;
   EXPECT_NEAR(J_section, J, n / s.time);
   EXPECT_GT(std::fabs(J), 0.1); // not a trivial zero

@@ -27,8 +27,9 @@ TEST(Gravity, FreeFallIsExact) {
     const double z = sim.state().position(2, 0) + 50.0 * sim.state().image[0];
     EXPECT_NEAR(sim.state().velocity(2, 0), g * t, 1e-12) << integrator;
     // Semi-implicit Euler: z_n = z_0 + g dt² n(n+1)/2; velocity Verlet: z_0 + g t²/2 exactly.
-    const double expected = std::string(integrator) == "velocity_verlet" ? 40.0 + 0.5 * g * t * t
-                                                                         : 40.0 + g * dt * dt * n * (n + 1) / 2;
+    const double expected = std::string(integrator) == "velocity_verlet"
+                                ? 40.0 + 0.5 * g * t * t
+                                : 40.0 + g * dt * dt * n * (n + 1) / 2;
     EXPECT_NEAR(z, expected, 1e-9) << integrator;
     EXPECT_EQ(sim.state().velocity(0, 0), 0.0); // nothing else acts
   }
@@ -48,7 +49,8 @@ TEST(SmoothWall, ContactIsAtTheNearestSurfacePoint) {
   const Scene scene = perigran::testing::paper_scene({"effects.wall=smooth", "control.w=1.6"});
   SmoothWall wall(scene);
   wall.update(1.7);
-  const double b = scene.derived.b, k = 2 * M_PI / 10.0, phase = k * std::fmod(scene.derived.c * 1.7, 10.0);
+  const double b = scene.derived.b, k = 2 * M_PI / 10.0,
+               phase = k * std::fmod(scene.derived.c * 1.7, 10.0);
   auto S = [&](double z) { return 1.5 + b * std::sin(phase + k * z); };
   int contacts = 0;
   for (int trial = 0; trial < 200; ++trial) {
@@ -61,31 +63,34 @@ TEST(SmoothWall, ContactIsAtTheNearestSurfacePoint) {
       const double zp = z + m * 2.5e-5;
       best = std::min(best, std::hypot(r - S(zp), z - zp));
     }
-    wall.for_each_contact(x, y, z, std::atan2(y, x), 1.0,
-                          [&](std::int64_t, const double dx[3], double r2, double sigma, const double v[3]) {
-                            ++contacts;
-                            EXPECT_NEAR(std::sqrt(r2), best, 1e-6); // the distance to the nearest point
-                            EXPECT_LT(std::sqrt(r2), sigma);
-                            // The contact point P = C − dx lies on the surface.
-                            const double P[3] = {x - dx[0], y - dx[1], z - dx[2]};
-                            EXPECT_NEAR(std::hypot(P[0], P[1]), S(P[2]), 1e-9);
-                            // dx is normal to the surface: orthogonal to the meridian tangent.
-                            const double dS = b * k * std::cos(phase + k * P[2]);
-                            const double tangent[3] = {dS * std::cos(theta), dS * std::sin(theta), 1.0};
-                            EXPECT_NEAR(dx[0] * tangent[0] + dx[1] * tangent[1] + dx[2] * tangent[2], 0.0, 1e-9);
-                            EXPECT_DOUBLE_EQ(v[2], 0.0); // the wall moves radially only
-                          });
+    wall.for_each_contact(
+        x, y, z, std::atan2(y, x), 1.0,
+        [&](std::int64_t, const double dx[3], double r2, double sigma, const double v[3]) {
+          ++contacts;
+          EXPECT_NEAR(std::sqrt(r2), best, 1e-6); // the distance to the nearest point
+          EXPECT_LT(std::sqrt(r2), sigma);
+          // The contact point P = C − dx lies on the surface.
+          const double P[3] = {x - dx[0], y - dx[1], z - dx[2]};
+          EXPECT_NEAR(std::hypot(P[0], P[1]), S(P[2]), 1e-9);
+          // dx is normal to the surface: orthogonal to the meridian tangent.
+          const double dS = b * k * std::cos(phase + k * P[2]);
+          const double tangent[3] = {dS * std::cos(theta), dS * std::sin(theta), 1.0};
+          EXPECT_NEAR(dx[0] * tangent[0] + dx[1] * tangent[1] + dx[2] * tangent[2], 0.0, 1e-9);
+          EXPECT_DOUBLE_EQ(v[2], 0.0); // the wall moves radially only
+        });
   }
   EXPECT_GT(contacts, 50);
   EXPECT_LT(contacts, 200);
 }
 
 TEST(SmoothWall, RunsThePapersSceneAndHoldsTheSpheres) {
-  const Scene scene = perigran::testing::paper_scene({"effects.wall=smooth", "run.initial=comoving", "control.w=1.4"});
+  const Scene scene = perigran::testing::paper_scene(
+      {"effects.wall=smooth", "run.initial=comoving", "control.w=1.4"});
   Simulation sim(scene);
   const GuardTrip trip = sim.run(3000);
   EXPECT_FALSE(trip) << trip.what;
-  EXPECT_NEAR(flux(scene, sim.state()) / scene.derived.J_tilde, 1.0, 0.1); // jammed flow rides the wave
+  EXPECT_NEAR(flux(scene, sim.state()) / scene.derived.J_tilde, 1.0,
+              0.1); // jammed flow rides the wave
 }
 
 namespace {
@@ -96,10 +101,11 @@ namespace {
 std::pair<double, double> incline(double alpha, double mu) {
   const double G = 0.01;
   // A tangential dashpot damps the spring's stick oscillation, so that rolling shows as no slip.
-  Scene scene = straight_tube(1, {"tube.a=20", "control.w=39.999", "effects.wall=smooth", "effects.friction=true",
-                                  "contact.mu=" + std::to_string(mu), "contact.eta_t=0.3",
-                                  "effects.gravity=[" + std::to_string(G * std::cos(alpha)) + ", 0, " +
-                                      std::to_string(-G * std::sin(alpha)) + "]"});
+  Scene scene = straight_tube(1, {"tube.a=20", "control.w=39.999", "effects.wall=smooth",
+                                  "effects.friction=true", "contact.mu=" + std::to_string(mu),
+                                  "contact.eta_t=0.3",
+                                  "effects.gravity=[" + std::to_string(G * std::cos(alpha)) +
+                                      ", 0, " + std::to_string(-G * std::sin(alpha)) + "]"});
   ParticleState s(1);
   s.position.col(0) << 20.0 - 0.5 + G * std::cos(alpha), 0, 25.0; // resting at its static overlap
   Simulation sim(scene, s);
@@ -136,15 +142,16 @@ TEST(Friction, SphereOnAnInclineRollsBelowAndSlidesAboveTheLimit) {
     // Without friction it slides freely at G sin α and never turns.
     const double alpha = std::atan(0.3);
     Scene scene = straight_tube(1, {"tube.a=20", "control.w=39.999", "effects.wall=smooth",
-                                    "effects.gravity=[" + std::to_string(G * std::cos(alpha)) + ", 0, " +
-                                        std::to_string(-G * std::sin(alpha)) + "]"});
+                                    "effects.gravity=[" + std::to_string(G * std::cos(alpha)) +
+                                        ", 0, " + std::to_string(-G * std::sin(alpha)) + "]"});
     ParticleState s(1);
     s.position.col(0) << 20.0 - 0.5 + G * std::cos(alpha), 0, 25.0;
     Simulation sim(scene, s);
     sim.run(1500);
     const double t1 = sim.state().time, v1 = sim.state().velocity(2, 0);
     sim.run(1500);
-    EXPECT_NEAR(-(sim.state().velocity(2, 0) - v1) / (sim.state().time - t1), G * std::sin(alpha), 1e-3 * G);
+    EXPECT_NEAR(-(sim.state().velocity(2, 0) - v1) / (sim.state().time - t1), G * std::sin(alpha),
+                1e-3 * G);
     EXPECT_FALSE(sim.state().rotates());
   }
 }
@@ -173,8 +180,9 @@ TEST(Polydisperse, HeadOnCollisionOfUnequalSpheres) {
 }
 
 TEST(Polydisperse, PlacementDrawsSizesFromTheDistribution) {
-  const Scene scene = perigran::testing::paper_scene(
-      {"particles.distribution=uniform", "particles.diameter_min=0.7", "particles.diameter_max=1.1"});
+  const Scene scene =
+      perigran::testing::paper_scene({"particles.distribution=uniform",
+                                      "particles.diameter_min=0.7", "particles.diameter_max=1.1"});
   const Placement p = place_spheres(scene);
   EXPECT_GE(p.state.diameter.minCoeff(), 0.7);
   EXPECT_LE(p.state.diameter.maxCoeff(), 1.1);

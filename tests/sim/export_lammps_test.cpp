@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_runner.h"
 #include "run/simulation.h"
 #include "test_scenes.h"
 
@@ -19,16 +20,10 @@ namespace fs = std::filesystem;
 using namespace perigran;
 
 namespace {
-int run_cli(const std::string& args, std::string* output = nullptr) {
-  const fs::path log =
-      fs::temp_directory_path() / ("perigran-export-cli-" + std::to_string(::getpid()) + ".txt");
-  const int status = std::system(
-      (std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1").c_str());
-  if (output) {
-    std::ifstream in(log);
-    output->assign(std::istreambuf_iterator<char>(in), {});
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+
+using perigran::testing::run_cli;
+fs::path fresh_dir(const std::string& name) {
+  return perigran::testing::fresh_dir("export", name);
 }
 } // namespace
 

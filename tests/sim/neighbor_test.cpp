@@ -41,7 +41,8 @@ void brute_force(const Scene& scene, const WallLattice& wall, const ParticleStat
 
 TEST(NeighbourSearch, FindsExactlyTheBruteForceContacts) {
   for (double w : {2.0, 1.2, 2.8}) {
-    const Scene scene = perigran::testing::paper_scene({"control.w=" + std::to_string(w), "control.N=300"});
+    const Scene scene =
+        perigran::testing::paper_scene({"control.w=" + std::to_string(w), "control.N=300"});
     WallLattice wall(scene);
     wall.update(3.21);
     SplitMix64 rng(99);
@@ -73,7 +74,8 @@ TEST(NeighbourSearch, ApproximateAzimuthIsWithinItsSlack) {
   for (int k = 0; k < 100000; ++k) {
     const double th = -M_PI + 2 * M_PI * (k + 0.5) / 100000;
     for (double r : {1e-6, 0.3, 2.0}) {
-      const double err = std::remainder(approximate_atan2(r * std::sin(th), r * std::cos(th)) - th, 2 * M_PI);
+      const double err =
+          std::remainder(approximate_atan2(r * std::sin(th), r * std::cos(th)) - th, 2 * M_PI);
       worst = std::max(worst, std::fabs(err));
     }
   }

@@ -29,7 +29,8 @@ using namespace perigran;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("perigran-test-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("perigran-test-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   return dir;
 }
@@ -40,7 +41,9 @@ int run_cli(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-std::string scene_path() { return perigran::testing::paper_scene_path(); }
+std::string scene_path() {
+  return perigran::testing::paper_scene_path();
+}
 
 // The DataSet entries of a .pvd, parsed with VTK's XML parser.
 std::vector<std::pair<double, std::string>> read_collection(const fs::path& pvd) {
@@ -63,9 +66,10 @@ std::vector<std::pair<double, std::string>> read_collection(const fs::path& pvd)
 
 TEST(Outputs, RunFileAndFramesReadBack) {
   const fs::path dir = fresh_dir("outputs");
-  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
-                     " --set run.steps=300 --set output.timeseries_every=10 --set output.frame_every=100"),
-            0);
+  ASSERT_EQ(
+      run_cli("run " + scene_path() + " --out " + dir.string() +
+              " --set run.steps=300 --set output.timeseries_every=10 --set output.frame_every=100"),
+      0);
 
   const RunFileContents c = read_run_file((dir / "run.h5").string());
   EXPECT_EQ(c.attribute("N"), "200");
@@ -146,7 +150,8 @@ TEST(Outputs, ExistingOutputIsNeverOverwrittenWithoutForce) {
   const auto written = fs::last_write_time(dir / "run.h5");
   EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=20"), 2);
   EXPECT_EQ(fs::last_write_time(dir / "run.h5"), written);
-  EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=30 --force"), 0);
+  EXPECT_EQ(
+      run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=30 --force"), 0);
   EXPECT_EQ(read_run_file((dir / "run.h5").string()).step.back(), 30);
   EXPECT_EQ(run_cli("info " + (dir / "run.h5").string()), 0);
   fs::remove_all(dir);
@@ -159,8 +164,8 @@ TEST(Outputs, RunKilledWithSigkillLeavesAReadableFile) {
   if (child == 0) {
     // Flush at every opportunity (every 256 steps) so the test does not wait.
     const std::string out = dir.string();
-    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", scene_path().c_str(), "--out", out.c_str(),
-          "--set", "run.steps=100000000", "--set", "output.flush_seconds=0", "--set",
+    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", scene_path().c_str(), "--out",
+          out.c_str(), "--set", "run.steps=100000000", "--set", "output.flush_seconds=0", "--set",
           "output.frame_every=0", static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -178,7 +183,8 @@ TEST(Outputs, RunKilledWithSigkillLeavesAReadableFile) {
   EXPECT_GT(c.t.size(), 10u);
   EXPECT_EQ(c.t.size(), c.J.size());
   EXPECT_EQ(c.t.size(), c.contacts.size());
-  for (std::size_t i = 1; i < c.t.size(); ++i) ASSERT_GT(c.t[i], c.t[i - 1]);
+  for (std::size_t i = 1; i < c.t.size(); ++i)
+    ASSERT_GT(c.t[i], c.t[i - 1]);
   EXPECT_EQ(c.log.front().kind, "start"); // and no "end": it was killed
   EXPECT_NE(c.log.back().kind, "end");
   fs::remove_all(dir);
@@ -193,7 +199,8 @@ TEST(Outputs, SameSeedSameSceneSameBytes) {
     std::ifstream in(p, std::ios::binary);
     return std::string((std::istreambuf_iterator<char>(in)), {});
   };
-  for (const char* file : {"run.h5", "particles.pvd", "frames/particles_0000000400.vtp", "frames/wall_0000000400.vtp"}) {
+  for (const char* file : {"run.h5", "particles.pvd", "frames/particles_0000000400.vtp",
+                           "frames/wall_0000000400.vtp"}) {
     const std::string x = bytes(a / file), y = bytes(b / file);
     EXPECT_FALSE(x.empty()) << file;
     EXPECT_TRUE(x == y) << file << " differs between two identical runs";

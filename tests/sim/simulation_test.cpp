@@ -14,10 +14,13 @@ namespace {
 
 // Largest distance from the axis a centre may have at (t, z) and still be inside the wall's
 // inner surface: r(t; z) − d/2 (the wall spheres' inner surface), with a margin for overlaps.
-bool inside_tube(const Scene& scene, const WallLattice& wall, const ParticleState& s, double margin) {
+bool inside_tube(const Scene& scene, const WallLattice& wall, const ParticleState& s,
+                 double margin) {
   for (std::int64_t i = 0; i < s.size(); ++i) {
     const double r = std::hypot(s.position(0, i), s.position(1, i));
-    if (!(r < wall.radius_formula(s.time, s.position(2, i)) - 0.5 * scene.particles.diameter + margin)) return false;
+    if (!(r <
+          wall.radius_formula(s.time, s.position(2, i)) - 0.5 * scene.particles.diameter + margin))
+      return false;
   }
   return true;
 }
@@ -52,7 +55,7 @@ TEST(Placement, InitialConditions) {
   const Scene rest = paper_scene({"run.initial=rest"});
   const Scene moving = paper_scene({"run.initial=comoving"});
   Simulation a(rest), b(moving);
-  EXPECT_EQ(flux(rest, a.state()), 0.0); // J(0) = 0
+  EXPECT_EQ(flux(rest, a.state()), 0.0);                                   // J(0) = 0
   EXPECT_DOUBLE_EQ(flux(moving, b.state()) / moving.derived.J_tilde, 1.0); // J(0) = J̃
   // Same seed: the same positions whatever the velocities.
   EXPECT_EQ(a.state().position, b.state().position);
@@ -105,6 +108,7 @@ TEST(Simulation, DenseAndNarrowCasesStayFiniteAndInside) {
     EXPECT_TRUE(sim.state().velocity.allFinite()) << overrides[0];
     EXPECT_TRUE(inside_tube(scene, sim.wall(), sim.state(), 0.5)) << overrides[0];
     // Bounded energy: below that of every sphere moving at 3 c.
-    EXPECT_LT(kinetic_energy(scene, sim.state()), 0.5 * scene.derived.N * std::pow(3 * scene.derived.c, 2));
+    EXPECT_LT(kinetic_energy(scene, sim.state()),
+              0.5 * scene.derived.N * std::pow(3 * scene.derived.c, 2));
   }
 }

@@ -11,6 +11,7 @@
 #include <thread>
 #include <unistd.h>
 
+#include "cli_runner.h"
 #include "io/checkpoint.h"
 #include "io/run_file.h"
 #include "observe/diagnostics.h"
@@ -24,24 +25,9 @@ using perigran::testing::paper_scene;
 
 namespace {
 
+using perigran::testing::run_cli;
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("perigran-stability-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-int run_cli(const std::string& args, std::string* output = nullptr) {
-  const fs::path log =
-      fs::temp_directory_path() / ("perigran-cli-" + std::to_string(::getpid()) + ".txt");
-  const std::string command =
-      std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  if (output) {
-    std::ifstream in(log);
-    output->assign(std::istreambuf_iterator<char>(in), {});
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return perigran::testing::fresh_dir("stability", name);
 }
 
 std::string paper() {

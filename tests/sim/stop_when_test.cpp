@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_runner.h"
 #include "io/run_file.h"
 #include "test_scenes.h"
 
@@ -18,23 +19,9 @@ using namespace perigran;
 
 namespace {
 
+using perigran::testing::run_cli;
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("perigran-stop-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
-
-int run_cli(const std::string& args, std::string* output = nullptr) {
-  const fs::path log =
-      fs::temp_directory_path() / ("perigran-stop-cli-" + std::to_string(::getpid()) + ".txt");
-  const int status = std::system(
-      (std::string(PERIGRAN_EXECUTABLE) + " " + args + " >" + log.string() + " 2>&1").c_str());
-  if (output) {
-    std::ifstream in(log);
-    output->assign(std::istreambuf_iterator<char>(in), {});
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return perigran::testing::fresh_dir("stop", name);
 }
 
 const std::string kJammingRun =

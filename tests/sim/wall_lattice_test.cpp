@@ -10,7 +10,8 @@ using namespace perigran;
 
 TEST(WallLattice, CountsAndPositionsFollowTheAppendix) {
   for (double lattice_radius : {2.5, 2.0}) {
-    const Scene s = load_scene_string("[tube]\nlattice_radius = " + std::to_string(lattice_radius) + "\n");
+    const Scene s =
+        load_scene_string("[tube]\nlattice_radius = " + std::to_string(lattice_radius) + "\n");
     WallLattice wall(s);
     const int per_layer = static_cast<int>(std::floor(2 * M_PI * lattice_radius / 0.3));
     EXPECT_EQ(wall.per_layer(), per_layer);
@@ -50,9 +51,11 @@ TEST(WallLattice, RadiusAndVelocityFollowTheSinusoidExactly) {
       const double z = p.z();
       const double expected = 2.0 + b * std::sin(2 * M_PI * (c * t + z) / 10.0);
       EXPECT_NEAR(std::hypot(p.x(), p.y()), expected, 1e-9 * (1 + t * 1e-3)) << "t=" << t;
-      const double expected_rate = b * (2 * M_PI * c / 10.0) * std::cos(2 * M_PI * (c * t + z) / 10.0);
+      const double expected_rate =
+          b * (2 * M_PI * c / 10.0) * std::cos(2 * M_PI * (c * t + z) / 10.0);
       const Eigen::Vector3d v = wall.velocity(i);
-      EXPECT_NEAR(v.head<2>().dot(p.head<2>()) / p.head<2>().norm(), expected_rate, 1e-9 * (1 + t * 1e-3));
+      EXPECT_NEAR(v.head<2>().dot(p.head<2>()) / p.head<2>().norm(), expected_rate,
+                  1e-9 * (1 + t * 1e-3));
       EXPECT_DOUBLE_EQ(v.z(), 0.0); // θ and z never change
     }
   }
@@ -71,5 +74,5 @@ TEST(WallLattice, WaveTravelsTowardMinusZ) {
   };
   const double z0 = narrowest_z(0.0), z1 = narrowest_z(0.5);
   const double shift = std::remainder(z1 - z0, 10.0); // the pattern repeats every λ = 10
-  EXPECT_NEAR(shift, -s.derived.c * 0.5, 0.27); // within one layer spacing
+  EXPECT_NEAR(shift, -s.derived.c * 0.5, 0.27);       // within one layer spacing
 }
