@@ -245,7 +245,9 @@ Analysis analyze_results(const SweepResults& results) {
     if (!s.w_c_source.empty())
       a.summary_lines.push_back(
           "w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source + " fit's, per strain rate" +
-          (s.w_c_source == "α = 1" ? " (the free fit's w_c is at the end of its range)" : ""));
+          (s.w_c_source != "α = 1"    ? ""
+                                 : d.ok ? " (the free fit's w_c is at the end of its range)"
+                                        : " (too few widths for a free α: it needs 4)"));
     for (const auto& series : a.series)
       if (series.largest_tau > 0 && 3 * series.largest_tau > series.t_max)
         a.summary_lines.push_back("warning: " + series_name(series) +
