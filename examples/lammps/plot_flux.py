@@ -18,9 +18,11 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 
-def smooth(y, n):
+def smooth(t, y, n):
+    """Moving average over n samples, only where the window is full (no edge artefacts)."""
     n = max(1, int(n) | 1)
-    return np.convolve(y, np.ones(n) / n, mode="same")
+    half = n // 2
+    return t[half:len(t) - half], np.convolve(y, np.ones(n) / n, mode="valid")
 
 
 def late_mean(t, y, period):
@@ -43,8 +45,8 @@ def main(out):
             period = float(f["scene"].attrs["period"])
         dt = t[1] - t[0]
         colour = f"C{k}"
-        ax.plot(t, smooth(y, period / dt), color=colour, label=f"perigran, w = {w}")
-        ax.plot(lam[:, 0], smooth(lam[:, 1], period / (lam[1, 0] - lam[0, 0])), color=colour, ls="--",
+        ax.plot(*smooth(t, y, period / dt), color=colour, label=f"perigran, w = {w}")
+        ax.plot(*smooth(lam[:, 0], lam[:, 1], period / (lam[1, 0] - lam[0, 0])), color=colour, ls="--",
                 label=f"LAMMPS, w = {w}")
         mp, sp = late_mean(t, y, period)
         ml, sl = late_mean(lam[:, 0], lam[:, 1], period)
