@@ -7,7 +7,7 @@
 # 16 runs per point, widths every 0.05 (0.025 at ε̇ = 0.274) across each transition, runs that
 # stop once jammed. Resumable: run it again after an interruption and only missing runs are done.
 #   examples/reproduce/reproduce.sh [OUT] [JOBS]     (defaults: out/reproduce, nproc)
-# Measured on the 2-core machine: about 35 minutes in all (README, docs/analysis.md).
+# Measured on the 2-core machine: about 40 minutes in all (README, docs/analysis.md).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
