@@ -100,8 +100,8 @@ int export_lammps(const ExportArgs& args) {
       }
       for (std::int64_t k = 0; k < Nw; ++k) {
         const Eigen::Vector3d p = wall.position(k);
-        data << N + k + 1 << " 2 1 " << density << " " << p.x() << " " << p.y() << " " << p.z()
-             << "\n";
+        data << N + k + 1 << " 2 " << wall.wall_diameter() << " " << density << " " << p.x() << " "
+             << p.y() << " " << p.z() << "\n";
       }
       data << "\nVelocities\n\n";
       for (std::int64_t i = 0; i < N; ++i)

@@ -3,7 +3,8 @@
 # plausibly have made, each analysed by `perigran analyze`; summarize.py collects w_c (τ divergence)
 # ± error, the runs and the cost of each into OUT/sensitivity.md (docs/sensitivity.md is its copy).
 #   examples/sensitivity/run.sh [OUT] [JOBS]     (defaults: out/sensitivity, nproc)
-# Resumable: run it again and only missing runs are done. About 20–30 minutes on two cores.
+# Resumable: run it again and only missing runs are done. About 30 minutes on two cores, and
+# 20 more for explicit Euler at dt/8 (SKIP="explicit Euler" leaves it out, marked in the table).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -12,7 +13,8 @@ jobs=${2:-$(nproc 2>/dev/null || echo 2)}
 perigran=${PERIGRAN:-$root/build/perigran}
 [[ -x $perigran ]] || { echo "run.sh: $perigran not found; build first (scripts/build)" >&2; exit 2; }
 mkdir -p "$out"
-# name|overrides (space-separated section.key=value)
+# name|overrides (space-separated section.key=value). Explicit Euler is super-elastic: at dt/4 a
+# sphere left the tube at t ≈ 46 (restitution 1.018), at dt/8 the spheres stay in (1.003).
 variants=(
   "paper|"
   "dt/4|run.dt=0.0137 run.steps=640000 output.timeseries_every=80"
@@ -24,6 +26,8 @@ variants=(
   "lattice radius a + d/2|tube.lattice_radius=2.0"
   "tube length 100|tube.length=100.0"
   "placement without relaxation|setup.relax_iterations=0"
+  "wall spheres of diameter 0.5|tube.wall_diameter=0.5"
+  "wall spheres of diameter 0.75|tube.wall_diameter=0.75"
   "explicit Euler, dt/8|run.integrator=explicit_euler run.dt=0.00685 run.steps=1280000 output.timeseries_every=160"
 )
 : >"$out/variants.txt"
@@ -31,6 +35,11 @@ for entry in "${variants[@]}"; do
   name=${entry%%|*}
   sets=${entry#*|}
   slug=$(echo "$name" | tr -c 'a-zA-Z0-9.\n' '_')
+  if [[ -n ${SKIP:-} && $name == *${SKIP}* ]]; then # SKIP=pattern: leave a costly change out, said in the table
+    printf '%s|%s|%s|%s|%s\n' "$name" "$sets" "$slug" "skipped" "-" >>"$out/variants.txt"
+    echo "   skipped (SKIP=$SKIP)" >&2
+    continue
+  fi
   args=()
   for s in $sets; do args+=(--set "$s"); done
   echo "== $name ($sets)" >&2
@@ -38,6 +47,9 @@ for entry in "${variants[@]}"; do
   status=0
   "$perigran" sweep "$here/sensitivity.toml" --out "$out/$slug" --jobs "$jobs" "${args[@]}" >"$out/$slug.log" 2>&1 || status=$?
   seconds=$(( $(date +%s) - start ))
+  # The first pass's time is the cost; a later pass over finished runs only re-summarizes.
+  [[ -f $out/$slug.seconds ]] || echo "$seconds" >"$out/$slug.seconds"
+  seconds=$(cat "$out/$slug.seconds")
   if ((status == 0)); then "$perigran" analyze "$out/$slug" >>"$out/$slug.log" 2>&1 || status=$?; fi
   printf '%s|%s|%s|%s|%s\n' "$name" "$sets" "$slug" "$status" "$seconds" >>"$out/variants.txt"
   echo "   status $status, $seconds s" >&2

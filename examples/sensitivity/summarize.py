@@ -37,6 +37,9 @@ def main(out):
                 pass
         wc = report_line(report, "w_c (tau divergence) =")
         free = report_line(report, "free α:")
+        if status == "skipped":
+            rows.append((name, sets or "(none)", "not run (SKIP)", "", "—", 0, 0, "—"))
+            continue
         if status != "0":
             log = open(os.path.join(out, slug + ".log")).read() if os.path.exists(os.path.join(out, slug + ".log")) else ""
             failed = re.findall(r"(\d+) runs? failed", log)

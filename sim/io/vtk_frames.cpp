@@ -62,8 +62,10 @@ FrameSeries::FrameSeries(const std::string& directory, const std::string& name, 
   w->SetDataModeToAppended();
   w->EncodeAppendedDataOff(); // raw binary
   w->SetHeaderTypeToUInt64();
-  if (lz4) w->SetCompressorTypeToLZ4();
-  else w->SetCompressorTypeToNone();
+  if (lz4)
+    w->SetCompressorTypeToLZ4();
+  else
+    w->SetCompressorTypeToNone();
 }
 
 FrameSeries::~FrameSeries() = default;
@@ -134,7 +136,8 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
   poly->GetFieldData()->AddArray(step_array);
 
   char file[64];
-  std::snprintf(file, sizeof file, "frames/%s_%010lld.vtp", name_.c_str(), static_cast<long long>(step));
+  std::snprintf(file, sizeof file, "frames/%s_%010lld.vtp", name_.c_str(),
+                static_cast<long long>(step));
   const fs::path final_path = fs::path(directory_) / file;
   const fs::path temporary = final_path.string() + ".tmp";
   // VTK's writer emits many small writes and seeks back to patch offsets; writing into its
@@ -191,7 +194,8 @@ void FrameWriter::write(const Frame& f) {
   if (wall_) {
     lattice_.update(f.time);
     lattice_.fill(wall_position_, wall_velocity_);
-    wall_->write(f.step, f.time, f.J_over_Jtilde, wall_position_, wall_velocity_, radius_);
+    wall_->write(f.step, f.time, f.J_over_Jtilde, wall_position_, wall_velocity_,
+                 0.5 * lattice_.wall_diameter());
   }
 }
 
@@ -226,8 +230,9 @@ void FrameWriter::observe(const Snapshot& snap) {
                         ? flux(snap.scene, snap.state) / snap.scene.derived.J_tilde
                         : 0.0;
   const bool poly = snap.scene.particles.distribution == SizeDistribution::Uniform;
-  Frame frame{snap.state.step, snap.state.time, Jn, snap.state.position, snap.state.velocity,
-              poly ? snap.state.diameter : Eigen::VectorXd()};
+  Frame frame{
+      snap.state.step,     snap.state.time,     Jn,
+      snap.state.position, snap.state.velocity, poly ? snap.state.diameter : Eigen::VectorXd()};
   if (!threaded_) return write(frame);
   std::unique_lock<std::mutex> lock(mutex_);
   if (failure_) std::rethrow_exception(failure_);

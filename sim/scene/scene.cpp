@@ -144,6 +144,8 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back(
         real("tube.lattice_radius", [](Scene& s) -> double& { return s.tube.lattice_radius; }));
     b.push_back(
+        real("tube.wall_diameter", [](Scene& s) -> double& { return s.tube.wall_diameter; }));
+    b.push_back(
         real("particles.diameter", [](Scene& s) -> double& { return s.particles.diameter; }));
     b.push_back(real("particles.mass", [](Scene& s) -> double& { return s.particles.mass; }));
     b.push_back({"particles.distribution",
@@ -463,6 +465,12 @@ void validate_and_derive(Scene& s) {
   }
   finite_positive("tube.lattice_constant", s.tube.lattice_constant);
   finite_positive("tube.lattice_radius", s.tube.lattice_radius);
+  require(std::isfinite(s.tube.wall_diameter) && s.tube.wall_diameter >= 0.2 &&
+              s.tube.wall_diameter <= 2,
+          "tube.wall_diameter", s.tube.wall_diameter, "0.2 <= d_w <= 2");
+  if (s.tube.wall_diameter != 1.0 && s.effects.wall != WallModel::Lattice)
+    throw SceneError("tube.wall_diameter = " + show(s.tube.wall_diameter) +
+                     ": wall spheres exist only with effects.wall = \"lattice\"");
   require(s.particles.diameter == 1.0, "particles.diameter", s.particles.diameter,
           "1 (lengths are in units of d)");
   require(s.particles.mass == 1.0, "particles.mass", s.particles.mass,

@@ -33,6 +33,10 @@ struct TubeParams {
   // Radius whose circumference sets the spheres per layer, N'_w = floor(2π R_lat / l).
   // The default a + d reproduces the paper's N_w = 9984; the appendix formula is R_lat = a + d/2.
   double lattice_radius = 2.5;
+  // Diameter of the wall spheres; their centres move on r(t; z) = a + d_w/2 + b sin(...), so the
+  // wall surface stays at a while the wall–sphere contact distance is (d_i + d_w)/2. The paper
+  // has d_w = d = 1; other values are a variant for docs/sensitivity.md (lattice wall only).
+  double wall_diameter = 1.0;
 };
 
 struct ParticleParams {

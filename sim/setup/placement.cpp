@@ -15,7 +15,8 @@ void reset_velocities(const Scene& scene, ParticleState& state) {
   state.velocity.setZero();
   if (state.rotates()) state.angular_velocity.setZero();
   // The wave sin(2π(ct + z)/λ) travels toward −z.
-  if (scene.run.initial == InitialCondition::Comoving) state.velocity.row(2).setConstant(-scene.derived.c);
+  if (scene.run.initial == InitialCondition::Comoving)
+    state.velocity.row(2).setConstant(-scene.derived.c);
 }
 
 namespace {
@@ -72,7 +73,7 @@ Placement place_spheres(const Scene& scene) {
     // r_free(z) = r(0; z) − (d_i + d)/2: the largest distance from the axis that clears the wall
     // spheres. z is drawn with weight r_free(z)² by rejection; w > 0 keeps part of the tube wider
     // than a sphere.
-    const double clearance = 0.5 * (s.diameter[i] + d);
+    const double clearance = 0.5 * (s.diameter[i] + scene.tube.wall_diameter);
     double z = 0, r_free = 0;
     for (int attempt = 0;; ++attempt) {
       z = L * rng.uniform();
@@ -91,11 +92,15 @@ Placement place_spheres(const Scene& scene) {
   if (scene.effects.wall == WallModel::Smooth) {
     SmoothWall smooth(scene);
     smooth.update(0.0);
-    if (poly) relax(scene, smooth, PerSphereSizes{}, out);
-    else relax(scene, smooth, UniformSizes{d}, out);
+    if (poly)
+      relax(scene, smooth, PerSphereSizes{}, out);
+    else
+      relax(scene, smooth, UniformSizes{d}, out);
   } else {
-    if (poly) relax(scene, wall, PerSphereSizes{}, out);
-    else relax(scene, wall, UniformSizes{d}, out);
+    if (poly)
+      relax(scene, wall, PerSphereSizes{}, out);
+    else
+      relax(scene, wall, UniformSizes{d}, out);
   }
   s.force.setZero();
   reset_velocities(scene, s);

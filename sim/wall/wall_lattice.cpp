@@ -7,9 +7,9 @@ namespace perigran {
 WallLattice::WallLattice(const Scene& scene)
     : layers_(scene.derived.layers), per_layer_(scene.derived.per_layer),
       length_(scene.tube.length), wavelength_(scene.tube.wavelength), speed_(scene.derived.c),
-      amplitude_(scene.derived.b), mean_radius_(scene.tube.a + scene.particles.diameter / 2),
+      amplitude_(scene.derived.b), mean_radius_(scene.tube.a + scene.tube.wall_diameter / 2),
       layer_spacing_(scene.tube.length / scene.derived.layers),
-      angle_step_(2 * M_PI / scene.derived.per_layer) {
+      angle_step_(2 * M_PI / scene.derived.per_layer), wall_diameter_(scene.tube.wall_diameter) {
   phase_cos_.resize(layers_);
   phase_sin_.resize(layers_);
   radius_.resize(layers_);
@@ -69,7 +69,8 @@ void WallLattice::fill(Eigen::Matrix3Xf& position, Eigen::Matrix3Xf& velocity) c
     const auto& s = sin_[k & 1];
     const double R = radius_[k], Rdot = radial_velocity_[k], z = layer_z(k);
     for (int j = 0; j < per_layer_; ++j, ++i) {
-      position.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]), static_cast<float>(z);
+      position.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]),
+          static_cast<float>(z);
       velocity.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]), 0.0f;
     }
   }

@@ -1,6 +1,6 @@
 // The tube wall: N_w = N'_w × N_l spheres of diameter d on the appendix's nearly hexagonal
-// (θ, z) lattice. Layer k sits at z_k = k L / N_l; sphere j of layer k at θ = (j + (k mod 2)/2)·2π/N'_w.
-// Each sphere's radial position follows Eq. (sinusoidal motion),
+// (θ, z) lattice. Layer k sits at z_k = k L / N_l; sphere j of layer k at θ = (j + (k mod
+// 2)/2)·2π/N'_w. Each sphere's radial position follows Eq. (sinusoidal motion),
 //   r(t; z) = (a + d/2) + b sin(2π (c t + z) / λ),
 // and θ, z never change. The radius depends on the layer only, so update(t) costs one sincos plus
 // N_l multiply-adds (an angle-addition table), not N_w trigonometric evaluations.
@@ -30,6 +30,7 @@ public:
   double layer_spacing() const { return layer_spacing_; }
   double angle_step() const { return angle_step_; }
   double mean_radius() const { return mean_radius_; }
+  double wall_diameter() const { return wall_diameter_; }
   double amplitude() const { return amplitude_; }
   double time() const { return time_; }
 
@@ -51,7 +52,8 @@ public:
   //   |r_i − r_w|² = (R − r)² + 4 r R sin²(Δθ/2) + Δz²  <  σ²   ⇔   sin²(Δθ/2) < s2,
   // a window bounded by Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2 (no asin per layer).
   template <class Visit>
-  void for_each_contact(double x, double y, double z, double theta, double d_i, Visit&& visit) const;
+  void for_each_contact(double x, double y, double z, double theta, double d_i,
+                        Visit&& visit) const;
   static constexpr bool kNeedsAzimuth = true; // the caller passes θ of the centre
 
   // All positions / velocities at the current time, as 3 × N_w columns (for frames).
@@ -62,6 +64,7 @@ private:
   int layers_, per_layer_;
   double length_, wavelength_, speed_, amplitude_, mean_radius_;
   double layer_spacing_, angle_step_;
+  double wall_diameter_;
   double time_ = 0;
   std::vector<double> phase_cos_, phase_sin_; // cos, sin of 2π z_k / λ
   std::vector<double> radius_, radial_velocity_;
@@ -86,7 +89,7 @@ inline constexpr double kAzimuthSlack = 1e-3; // rad, far above the approximatio
 template <class Visit>
 void WallLattice::for_each_contact(double x, double y, double z, double theta, double d_i,
                                    Visit&& visit) const {
-  const double sigma = 0.5 * (d_i + 1.0); // wall spheres have diameter d = 1
+  const double sigma = 0.5 * (d_i + wall_diameter_); // tube.wall_diameter (the paper's d = 1)
   const double cut2 = sigma * sigma;
   const double r = std::sqrt(x * x + y * y);
   const double dz = layer_spacing_, inv_step = 1.0 / angle_step_;

@@ -76,3 +76,40 @@ TEST(WallLattice, WaveTravelsTowardMinusZ) {
   const double shift = std::remainder(z1 - z0, 10.0); // the pattern repeats every λ = 10
   EXPECT_NEAR(shift, -s.derived.c * 0.5, 0.27);       // within one layer spacing
 }
+
+TEST(WallLattice, WallSphereDiameterSetsTheContactDistanceNotTheSurface) {
+  // tube.wall_diameter = d_w: centres on a + d_w/2 + b sin(...), so the wall surface stays at a,
+  // and a sphere of diameter 1 touches a wall sphere below the distance (1 + d_w)/2. Checked by
+  // brute force over every wall sphere against for_each_contact, for d_w = 0.5 and the paper's 1.
+  for (const double d_w : {0.5, 1.0}) {
+    const Scene scene =
+        perigran::testing::paper_scene({"tube.wall_diameter=" + std::to_string(d_w)});
+    WallLattice wall(scene);
+    wall.update(3.7);
+    EXPECT_DOUBLE_EQ(wall.mean_radius(), scene.tube.a + d_w / 2);
+    EXPECT_NEAR(wall.radius_formula(3.7, 1.0) - d_w / 2,
+                scene.tube.a +
+                    scene.derived.b * std::sin(2 * M_PI * (scene.derived.c * 3.7 + 1.0) / 10.0),
+                1e-12);
+    const double sigma = 0.5 * (1.0 + d_w);
+    for (int trial = 0; trial < 50; ++trial) {
+      const double z = 0.9 * trial + 0.3, theta = 0.41 * trial;
+      const double r = wall.radius_formula(3.7, z) - sigma + 0.2 * std::sin(1.7 * trial);
+      const double x = r * std::cos(theta), y = r * std::sin(theta);
+      std::set<std::int64_t> expected, found;
+      for (std::int64_t k = 0; k < wall.size(); ++k) {
+        const Eigen::Vector3d p = wall.position(k);
+        double dz = std::remainder(z - p.z(), scene.tube.length);
+        if (std::hypot(x - p.x(), y - p.y(), dz) < sigma) expected.insert(k);
+      }
+      wall.for_each_contact(x, y, z, std::atan2(y, x), 1.0,
+                            [&](std::int64_t key, const double*, double, double s, const double*) {
+                              EXPECT_DOUBLE_EQ(s, sigma);
+                              found.insert(key);
+                            });
+      EXPECT_EQ(found, expected) << "d_w = " << d_w << ", trial " << trial;
+    }
+  }
+  EXPECT_THROW(perigran::testing::paper_scene({"tube.wall_diameter=0.5", "effects.wall=smooth"}),
+               SceneError);
+}
