@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -226,9 +227,10 @@ void FrameWriter::drain() {
 }
 
 void FrameWriter::observe(const Snapshot& snap) {
-  const double Jn = snap.scene.derived.J_tilde > 0
-                        ? flux(snap.scene, snap.state) / snap.scene.derived.J_tilde
-                        : 0.0;
+  const double Jn =
+      snap.scene.derived.J_tilde > 0
+          ? flux(snap.scene, snap.state) / snap.scene.derived.J_tilde
+          : std::numeric_limits<double>::quiet_NaN(); // J~ = 0: undefined (preflight says so)
   const bool poly = snap.scene.particles.distribution == SizeDistribution::Uniform;
   Frame frame{
       snap.state.step,     snap.state.time,     Jn,

@@ -1,6 +1,8 @@
 // The time-series observer: J, J/J̃, kinetic energy, largest overlap and contacts, one row per
 // observation, handed to the run file.
 #pragma once
+#include <limits>
+
 #include "io/run_file.h"
 #include "observe/diagnostics.h"
 #include "run/observer.h"
@@ -13,7 +15,8 @@ public:
   void observe(const Snapshot& snap) override {
     const double J = flux(snap.scene, snap.state);
     const double Jt = snap.scene.derived.J_tilde;
-    file_.append(TimeseriesRow{snap.state.time, snap.state.step, J, Jt > 0 ? J / Jt : 0.0,
+    file_.append(TimeseriesRow{snap.state.time, snap.state.step, J,
+                               Jt > 0 ? J / Jt : std::numeric_limits<double>::quiet_NaN(),
                                kinetic_energy(snap.scene, snap.state), snap.contacts.max_overlap,
                                snap.contacts.contacts});
   }

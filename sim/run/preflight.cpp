@@ -11,6 +11,10 @@ Preflight preflight(const Scene& scene) {
   Preflight p;
   p.dt_share_of_bound = scene.run.dt / scene.derived.dt_stable;
   char buffer[240];
+  if (!(scene.derived.J_tilde > 0))
+    p.warnings.emplace_back(
+        "control.strain_rate = 0: the wall does not move and J~ = N c / L = 0, so every "
+        "J/J~ (run.h5 /timeseries/J_over_Jtilde, frames) is written as NaN; J itself is kept");
   if (p.dt_share_of_bound > 0.5) {
     std::snprintf(buffer, sizeof buffer,
                   "run.dt = %g is %.0f%% of the stability bound %.4g of the stiffest contact "
@@ -40,7 +44,8 @@ Preflight preflight(const Scene& scene) {
     std::snprintf(buffer, sizeof buffer,
                   "%s is super-elastic at dt = %g: a head-on collision comes out with restitution "
                   "%.4f (> 1; the contact law's is %.4f)",
-                  to_string(scene.run.integrator), scene.run.dt, p.restitution, scene.derived.restitution);
+                  to_string(scene.run.integrator), scene.run.dt, p.restitution,
+                  scene.derived.restitution);
     p.warnings.emplace_back(buffer);
   }
   return p;

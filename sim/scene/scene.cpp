@@ -589,6 +589,9 @@ void validate_and_derive(Scene& s) {
     throw SceneError("contact.wall_damping = \"sphere\" is a variant of the paper's frictionless "
                      "lattice wall only; "
                      "it cannot be combined with effects.friction or effects.wall = \"smooth\"");
+  if (s.run.stop_when == StopWhen::Jammed && !(s.control.strain_rate > 0))
+    throw SceneError("run.stop_when = \"jammed\" with control.strain_rate = 0: J/J~ is undefined "
+                     "without a wave");
   if (s.run.stop_when == StopWhen::Jammed && s.run.initial == InitialCondition::Comoving)
     throw SceneError(
         "run.stop_when = \"jammed\" with run.initial = \"comoving\": a comoving start begins "

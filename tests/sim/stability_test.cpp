@@ -285,3 +285,27 @@ TEST(Checkpoints, ExtendingAFinishedRunContinuesFromItsEnd) {
   fs::remove_all(whole);
   fs::remove_all(extended);
 }
+
+TEST(Preflight, AStillWallMarksEveryNormalisedFluxUndefined) {
+  // control.strain_rate = 0 (used by the accuracy study): J~ = 0, so J/J~ is NaN, and said.
+  const fs::path dir = fresh_dir("still");
+  std::string output;
+  ASSERT_EQ(
+      run_cli("run " + paper() + " --out " + dir.string() +
+                  " --set control.strain_rate=0 --set run.steps=20 --set output.frame_every=0",
+              &output),
+      0)
+      << output;
+  EXPECT_NE(output.find("control.strain_rate = 0"), std::string::npos) << output;
+  const RunFileContents r = read_run_file((dir / "run.h5").string());
+  ASSERT_FALSE(r.J_over_Jtilde.empty());
+  for (double v : r.J_over_Jtilde)
+    EXPECT_TRUE(std::isnan(v));
+  for (double v : r.J)
+    EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(run_cli("run " + paper() + " --out " + fresh_dir("still2").string() +
+                        " --set control.strain_rate=0 --set run.stop_when=jammed",
+                    &output),
+            2);
+  fs::remove_all(dir);
+}
