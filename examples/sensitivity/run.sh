@@ -13,13 +13,14 @@ jobs=${2:-$(nproc 2>/dev/null || echo 2)}
 perigran=${PERIGRAN:-$root/build/perigran}
 [[ -x $perigran ]] || { echo "run.sh: $perigran not found; build first (scripts/build)" >&2; exit 2; }
 mkdir -p "$out"
-# name|overrides (space-separated section.key=value). Explicit Euler is super-elastic: at dt/4 a
+# name|overrides (space-separated section.key=value)[|sweep file, default sensitivity.toml]. Explicit Euler is super-elastic: at dt/4 a
 # sphere left the tube at t ≈ 46 (restitution 1.018), at dt/8 the spheres stay in (1.003).
 variants=(
   "paper|"
   "dt/4|run.dt=0.0137 run.steps=640000 output.timeseries_every=80"
   "eta x 0.1|contact.eta=5.48e-4"
   "eta x 10|contact.eta=5.48e-2"
+  "eta x 10, widths 1.9 to 2.4|contact.eta=5.48e-2|sensitivity_low.toml"
   "wall velocity not damped|contact.wall_damping=sphere"
   "lattice constant 0.2|tube.lattice_constant=0.2"
   "lattice constant 0.4|tube.lattice_constant=0.4"
@@ -32,8 +33,8 @@ variants=(
 )
 : >"$out/variants.txt"
 for entry in "${variants[@]}"; do
-  name=${entry%%|*}
-  sets=${entry#*|}
+  IFS='|' read -r name sets sweep_file <<<"$entry"
+  sweep_file=${sweep_file:-sensitivity.toml}
   slug=$(echo "$name" | tr -c 'a-zA-Z0-9.\n' '_')
   if [[ -n ${SKIP:-} && $name == *${SKIP}* ]]; then # SKIP=pattern: leave a costly change out, said in the table
     printf '%s|%s|%s|%s|%s\n' "$name" "$sets" "$slug" "skipped" "-" >>"$out/variants.txt"
@@ -45,7 +46,7 @@ for entry in "${variants[@]}"; do
   echo "== $name ($sets)" >&2
   start=$(date +%s)
   status=0
-  "$perigran" sweep "$here/sensitivity.toml" --out "$out/$slug" --jobs "$jobs" "${args[@]}" >"$out/$slug.log" 2>&1 || status=$?
+  "$perigran" sweep "$here/$sweep_file" --out "$out/$slug" --jobs "$jobs" "${args[@]}" >"$out/$slug.log" 2>&1 || status=$?
   seconds=$(( $(date +%s) - start ))
   # The first pass's time is the cost; a later pass over finished runs only re-summarizes.
   [[ -f $out/$slug.seconds ]] || echo "$seconds" >"$out/$slug.seconds"

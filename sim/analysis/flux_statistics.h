@@ -62,7 +62,8 @@ const char* to_string(TransitionStatus status);
 // (n ln(SSE/n) + p ln n; p = 8 or 6) wins: a start-up segment must earn its two parameters.
 // Outcomes (TransitionStatus):
 //   none:      |y_after − y(0)| < min_jump, or y_after on the side of jammed_level that y(0) is on;
-//   unsettled: ŷ reaches 90 % of its way only in the stationary window (the run ended too soon);
+//   unsettled: ŷ still moves by more than min_jump/2 within the stationary window, or reaches
+//              90 % of its way only there (the run ended too soon);
 //   startup:   the gentle segment is shorter than min_plateau_periods·T, or climbs at half the
 //              steep rate or more: there was no gentle stretch before the rise; tau_bound = t80;
 //   found:     otherwise.
