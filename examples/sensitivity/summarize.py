@@ -37,8 +37,14 @@ def main(out):
                 pass
         wc = report_line(report, "w_c (tau divergence) =")
         free = report_line(report, "free α:")
+        one = report_line(report, "w_c (tau divergence, alpha = 1) =").split("  (")[0] or "—"
+        if free.startswith("not determined"):
+            m = re.search(r"α → ([0-9.]+)", free)
+            free = "w_c at its bound 2a" + (f", α → {m.group(1)}" if m else "")
+        elif free.startswith("w_c ="):
+            free = free.split("  (")[0]
         if status == "skipped":
-            rows.append((name, sets or "(none)", "not run (SKIP)", "", "—", 0, 0, "—"))
+            rows.append((name, sets or "(none)", "not run (SKIP)", "—", "", "—", 0, 0, "—"))
             continue
         if status != "0":
             log = open(os.path.join(out, slug + ".log")).read() if os.path.exists(os.path.join(out, slug + ".log")) else ""
@@ -47,9 +53,9 @@ def main(out):
         m = re.match(r"([0-9.]+) ± ([0-9.]+)\s+\((.*?) fit", wc)
         value = f"{m.group(1)} ± {m.group(2)}" if m else (wc or "—")
         source = m.group(3) if m else ""
-        rows.append((name, sets or "(none)", value, source, free or "—", runs, steps, seconds))
-    lines = ["| change | overrides | w_c (τ divergence) | fit | free α | runs | steps | wall s |",
-             "|---|---|---|---|---|---|---|---|"]
+        rows.append((name, sets or "(none)", one, value, source, free or "—", runs, steps, seconds))
+    lines = ["| change | overrides | w_c (α = 1) | w_c (τ divergence, as quoted) | fit | free α | runs | steps | wall s |",
+             "|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append("| " + " | ".join(str(x) for x in r) + " |")
     text = "\n".join(lines) + "\n"
