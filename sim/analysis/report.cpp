@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -243,9 +244,9 @@ Analysis analyze_results(const SweepResults& results) {
           "w_c (tau divergence, alpha = 1) = " + with_error(d.w_c_alpha1, d.w_c_alpha1_error) +
           "  (1/⟨τ⟩ linear in w, the paper's α)");
     if (!s.w_c_source.empty())
-      a.summary_lines.push_back(
-          "w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source + " fit's, per strain rate" +
-          (s.w_c_source != "α = 1"    ? ""
+      a.summary_lines.push_back("w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source +
+                                " fit's, per strain rate" +
+                                (s.w_c_source != "α = 1" ? ""
                                  : d.ok ? " (the free fit's w_c is at the end of its range)"
                                         : " (too few widths for a free α: it needs 4)"));
     for (const auto& series : a.series)
@@ -585,6 +586,93 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
 
 } // namespace
 
+// One ensemble: no widths to compare, so no w_c; its own flux with the spread over runs, χ_J(t),
+// and every run's τ (or why it has none) and J_st.
+std::string write_ensemble_report(const std::string& dir, const EnsembleSummary& e,
+                                  const std::string& source) {
+  const fs::path plots = fs::path(dir) / "plots";
+  fs::create_directories(plots);
+  std::vector<std::string> written, notes;
+  auto save = [&](const Figure& f, const std::string& name) {
+    try {
+      save_png(f, (plots / name).string());
+      written.push_back(name);
+    } catch (const std::runtime_error& err) {
+      notes.push_back(std::string(err.what()));
+    }
+  };
+  const auto& par = e.parameters;
+  const std::string what = "w = " + format("%g", par.w) + ", strain rate " +
+                           format("%g", par.strain_rate) + ", density " +
+                           format("%.3g", par.density) + ", " + par.initial;
+  {
+    Figure f;
+    f.title = "Flow rate over " + std::to_string(e.runs.size()) + " runs (" + what + ")";
+    f.x_label = "t  [(m/k)#u1/2#d]";
+    f.y_label = "J / J̃";
+    Curve mean, lo, hi;
+    for (std::size_t i = 0; i < e.t.size(); ++i) {
+      const double spread = std::sqrt(std::max(0.0, e.chi_J[i]));
+      mean.x.push_back(e.t[i]), mean.y.push_back(e.J_mean[i]);
+      lo.x.push_back(e.t[i]), lo.y.push_back(e.J_mean[i] - spread);
+      hi.x.push_back(e.t[i]), hi.y.push_back(e.J_mean[i] + spread);
+    }
+    mean.color = 2, mean.label = "⟨J⟩ / J̃";
+    lo.color = hi.color = 8, lo.line_style = hi.line_style = 2,
+    lo.label = "± one standard deviation over runs";
+    f.curves = {lo, hi, mean};
+    f.y_min = -0.2, f.y_max = 1.3;
+    f.legend_top_left = true;
+    save(f, "flux_vs_time.png");
+  }
+  {
+    Figure f;
+    f.title = "Second moment of the flow rate (" + what + ")";
+    f.x_label = "t  [(m/k)#u1/2#d]";
+    f.y_label = "χ#dJ#u = (⟨J#u2#d⟩ − ⟨J⟩#u2#d) / J̃#u2#d";
+    Curve c;
+    c.x = e.t, c.y = e.chi_J, c.color = 2;
+    f.curves = {c};
+    save(f, "chi_J_vs_time.png");
+  }
+  int counts[5] = {0, 0, 0, 0, 0};
+  for (const auto& run : e.runs)
+    ++counts[std::clamp(static_cast<int>(run.transition.status), 0, 4)];
+  std::ostringstream md;
+  md << "# perigran analysis of an ensemble\n\nSource: `" << source << "` (" << e.runs.size()
+     << " runs of one scene: " << what
+     << "). An ensemble has one width: w_c needs a sweep (`perigran sweep`).\n\n## Summary\n\n";
+  const double tau_error = e.tau.transitions > 1
+                               ? std::sqrt(e.tau.chi_tau / (e.tau.transitions - 1))
+                               : std::numeric_limits<double>::quiet_NaN();
+  md << "    <tau> = "
+     << (e.tau.transitions ? with_error(e.tau.tau_mean, tau_error) : std::string("—")) << "  (over "
+     << e.tau.transitions << " of " << e.runs.size()
+     << " runs; chi_tau = " << format("%.4g", e.tau.chi_tau) << ")\n"
+     << "    runs: " << counts[1] << " with a transition, " << counts[2]
+     << " jammed during the start-up, " << counts[0] << " without a transition, " << counts[3]
+     << " unsettled\n"
+     << "    J_st/J~ = " << with_error(e.J_st_mean, std::isfinite(e.J_st_sem) ? e.J_st_sem : 0.0)
+     << "\n"
+     << "    chi_J max = " << format("%.4g", e.chi_J_max)
+     << " at t = " << format("%.4g", e.t_chi_J_max) << "\n";
+  md << "\n## Runs\n\n| seed | status | τ | τ bound | J_st/J̃ | stopped at "
+        "|\n|---|---|---|---|---|---|\n";
+  for (const auto& run : e.runs)
+    md << "| " << run.seed << " | " << to_string(run.transition.status) << " | "
+       << format("%.4g", run.transition.tau) << " | " << format("%.4g", run.transition.tau_bound)
+       << " | " << format("%.4f", run.J_st) << " | " << format("%.4g", run.t_stop) << " |\n";
+  md << "\n## Plots\n\n";
+  for (const auto& p : written)
+    md << "- [plots/" << p << "](plots/" << p << ")\n";
+  for (const auto& n : notes)
+    md << "- " << n << "\n";
+  md << "\nτ, its status and J_st as in docs/analysis.md.\n";
+  const std::string path = (fs::path(dir) / "report.md").string();
+  std::ofstream(path) << md.str();
+  return path;
+}
+
 std::string write_report(const std::string& dir) {
   const fs::path sweep = fs::path(dir) / "sweep.h5", ensemble = fs::path(dir) / "ensemble.h5";
   SweepResults r;
@@ -593,9 +681,7 @@ std::string write_report(const std::string& dir) {
     r = read_sweep_file(sweep.string());
     source = sweep.string();
   } else if (fs::exists(ensemble)) {
-    r.points.push_back(read_ensemble_file(ensemble.string()));
-    r.values.push_back({});
-    source = ensemble.string();
+    return write_ensemble_report(dir, read_ensemble_file(ensemble.string()), ensemble.string());
   } else {
     throw SweepError(
         dir +
@@ -611,7 +697,8 @@ std::string write_report(const std::string& dir) {
   for (const auto& line : a.summary_lines)
     md << "    " << line << "\n";
   md << "\n## w_c per series (rest starts)\n\n"
-     << "| series | w_c (τ divergence, free α) | α | w_c (α = 1) | widths in the fit | w_c (J_st jump) | "
+     << "| series | w_c (τ divergence, free α) | α | w_c (α = 1) | widths in the fit | w_c (J_st "
+        "jump) | "
         "run length |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const auto& s : a.series) {
@@ -622,10 +709,12 @@ std::string write_report(const std::string& dir) {
                                  : d.ok  ? "at its bound (" + format("%.3f", d.w_c) + "): not fixed"
                                          : "—";
     md << "| " << series_name(s) << " | " << free_w_c << " | "
-       << (free_ok ? with_error(d.alpha, d.alpha_error) : d.ok ? "→ " + format("%.2f", d.alpha) : "—") << " | "
-       << (d.ok_alpha1 ? with_error(d.w_c_alpha1, d.w_c_alpha1_error) : "—") << " | " << d.points
-       << " | " << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—") << " | "
-       << format("%g", s.t_max) << " |\n";
+       << (free_ok ? with_error(d.alpha, d.alpha_error)
+           : d.ok  ? "→ " + format("%.2f", d.alpha)
+                   : "—")
+       << " | " << (d.ok_alpha1 ? with_error(d.w_c_alpha1, d.w_c_alpha1_error) : "—") << " | "
+       << d.points << " | " << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—")
+       << " | " << format("%g", s.t_max) << " |\n";
   }
   for (const auto& s : a.series) {
     for (const auto& why : s.excluded)
@@ -637,15 +726,18 @@ std::string write_report(const std::string& dir) {
   if (!a.w_c_divergence_by_strain_rate.empty()) {
     md << "\nw_c against the strain rate (rest start, τ divergence), beside the paper's w_c ≃ "
           "−3.75 ε̇ + w_max "
-          "(w_max fitted with that slope):\n\n| ε̇ | w_c | from the fit with | paper's line |\n|---|---|---|---|\n";
+          "(w_max fitted with that slope):\n\n| ε̇ | w_c | from the fit with | paper's line "
+          "|\n|---|---|---|---|\n";
     for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate) {
       std::string source;
       for (const auto& entry : a.w_c_divergence_sources)
-        if (entry.rfind(format("%.17g", x) + "|", 0) == 0) source = entry.substr(entry.find('|') + 1);
+        if (entry.rfind(format("%.17g", x) + "|", 0) == 0)
+          source = entry.substr(entry.find('|') + 1);
       md << "| " << format("%g", x) << " | " << with_error(y, e) << " | " << source << " | "
          << format("%.3f", a.w_max_paper_slope - 3.75 * x) << " |\n";
     }
-    md << "\nThe errors are statistical (bootstrap over runs); the choice of fit (free α or α = 1) moves w_c by "
+    md << "\nThe errors are statistical (bootstrap over runs); the choice of fit (free α or α = 1) "
+          "moves w_c by "
           "more than that where both exist (the table above).\n";
   }
   if (!a.w_c_by_strain_rate.empty()) {

@@ -64,5 +64,9 @@ Analysis analyze_results(const SweepResults& results);
 // Reads DIR/sweep.h5 or, failing that, DIR/ensemble.h5; writes report.md and plots/. Returns the
 // report's path. Throws SweepError if DIR holds neither.
 std::string write_report(const std::string& dir);
+// DIR/ensemble.h5 alone: the ensemble's own report (⟨J⟩/J̃ with its spread, χ_J(t), every run's
+// τ and J_st), not a sweep's.
+std::string write_ensemble_report(const std::string& dir, const EnsembleSummary& summary,
+                                  const std::string& source);
 
 } // namespace perigran::analysis

@@ -126,7 +126,8 @@ SegmentedFit fit_segments(const std::vector<double>& t, const std::vector<double
   // samples per knot would cost stride³ trials: 10⁸ for a long run at a fast wave).
   auto centres = [&] {
     std::vector<long> c;
-    for (double k : best.knots) c.push_back(static_cast<long>(std::lower_bound(t.begin(), t.end(), k) - t.begin()));
+    for (double k : best.knots)
+      c.push_back(static_cast<long>(std::lower_bound(t.begin(), t.end(), k) - t.begin()));
     return c;
   };
   const long last = static_cast<long>(n) - 2;
@@ -145,7 +146,8 @@ SegmentedFit fit_segments(const std::vector<double>& t, const std::vector<double
         }
         if (inside) consider(trial);
         std::size_t a = 0; // next combination of offsets
-        while (a < offset.size() && ++offset[a] > 2) offset[a++] = -2;
+        while (a < offset.size() && ++offset[a] > 2)
+          offset[a++] = -2;
         if (a == offset.size()) break;
       }
       if (!(best_sse < before)) break;

@@ -40,7 +40,9 @@ std::string scalar_text(const toml::node& node, const std::string& where) {
   throw SweepError(where + ": expected a number, a string or a boolean");
 }
 
-void fill_fingerprint(SweepPlan& plan) {
+} // namespace
+
+std::string plan_fingerprint(const SweepPlan& plan) {
   std::ostringstream text;
   text << read_text(plan.scene_path, "scene file") << "\n--\n";
   for (const auto& o : plan.fixed)
@@ -54,7 +56,13 @@ void fill_fingerprint(SweepPlan& plan) {
     text << "\n";
   }
   text << "runs " << plan.runs << "\nseed " << plan.base_seed << "\n";
-  plan.fingerprint = fnv1a_hex(text.str());
+  return fnv1a_hex(text.str());
+}
+
+namespace {
+
+void fill_fingerprint(SweepPlan& plan) {
+  plan.fingerprint = plan_fingerprint(plan);
 }
 
 void check_and_seed(SweepPlan& plan, const std::string& source) {

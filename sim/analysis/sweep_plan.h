@@ -64,6 +64,9 @@ SweepPlan read_plan_file(const std::string& path);
 // "i/n" → (i, n) with 0 <= i < n; throws SweepError naming the value otherwise.
 std::pair<int, int> parse_shard(const std::string& text);
 
+// The fingerprint of a plan: its scene text, overrides, grid, runs and seed (what plan.txt keeps).
+std::string plan_fingerprint(const SweepPlan& plan);
+
 // Hex FNV-1a 64 of a text (the fingerprint of a plan).
 std::string fnv1a_hex(const std::string& text);
 

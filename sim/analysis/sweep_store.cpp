@@ -65,6 +65,22 @@ void adopt_plan(const std::string& out_dir, const SweepPlan& plan) {
   const std::string path = (fs::path(out_dir) / "plan.txt").string();
   if (fs::exists(path)) {
     const SweepPlan existing = read_plan_file(path);
+    if (existing.fingerprint != plan.fingerprint && plan.points.size() == 1) {
+      // An ensemble asked for another number of seeds: the same plan otherwise?
+      SweepPlan same_runs = plan;
+      same_runs.runs = existing.runs;
+      if (plan_fingerprint(same_runs) == existing.fingerprint) {
+        if (plan.runs < existing.runs)
+          throw SweepError("--out " + out_dir + ": holds an ensemble of " +
+                           std::to_string(existing.runs) + " runs; --runs " +
+                           std::to_string(plan.runs) + " would leave some out (pass --runs " +
+                           std::to_string(existing.runs) + " or more to keep or extend it)");
+        std::cerr << "perigran: extending the ensemble in " << out_dir << " from " << existing.runs
+                  << " to " << plan.runs << " runs; the first " << existing.runs << " are kept\n";
+        write_plan_file(path, plan);
+        return;
+      }
+    }
     if (existing.fingerprint != plan.fingerprint)
       throw SweepError("--out " + out_dir + ": holds a different sweep (plan.txt fingerprint " +
                        existing.fingerprint + ", this sweep " + plan.fingerprint +

@@ -303,3 +303,33 @@ TEST(Analyze, WritesTheReportWithWcAndThePlots) {
   EXPECT_EQ(shell(kExe + " analyze " + scratch("empty").string(), &out), 2);
   EXPECT_NE(out.find("neither sweep.h5 nor ensemble.h5"), std::string::npos) << out;
 }
+
+TEST(Ensemble, MoreSeedsExtendAnEnsembleAndItsReportIsItsOwn) {
+  const fs::path dir = scratch("extend");
+  const std::string common =
+      " --jobs 2 --out " + dir.string() + " " + kFast + "--set run.steps=1500 --set control.w=2.8";
+  std::string out;
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2" + common, &out), 0) << out;
+  const EnsembleSummary two = read_ensemble_file((dir / "ensemble.h5").string());
+  ASSERT_EQ(shell(kExe + " ensemble " + kScene + " --runs 3" + common, &out), 0) << out;
+  EXPECT_NE(out.find("extending the ensemble"), std::string::npos) << out;
+  EXPECT_NE(out.find("2 of 3 runs already finished"), std::string::npos) << out;
+  const EnsembleSummary three = read_ensemble_file((dir / "ensemble.h5").string());
+  ASSERT_EQ(three.runs.size(), 3u);
+  EXPECT_EQ(three.runs[2].seed, 3);
+  EXPECT_EQ(three.J_runs[0], two.J_runs[0]); // the first runs are kept, bit for bit
+  EXPECT_EQ(three.J_runs[1], two.J_runs[1]);
+  EXPECT_EQ(shell(kExe + " ensemble " + kScene + " --runs 2" + common, &out), 2); // fewer: refused
+  EXPECT_NE(out.find("holds an ensemble of 3 runs"), std::string::npos) << out;
+  // analyze on an ensemble: its own report, not a one-point sweep's.
+  ASSERT_EQ(shell(kExe + " analyze " + dir.string(), &out), 0) << out;
+  std::ifstream in(dir / "report.md");
+  std::stringstream report;
+  report << in.rdbuf();
+  EXPECT_NE(report.str().find("# perigran analysis of an ensemble"), std::string::npos)
+      << report.str();
+  EXPECT_NE(report.str().find("| 3 | none |"), std::string::npos) << report.str();
+  EXPECT_EQ(report.str().find("J_st jump"), std::string::npos) << report.str();
+  EXPECT_TRUE(fs::exists(dir / "plots" / "flux_vs_time.png"));
+  EXPECT_TRUE(fs::exists(dir / "plots" / "chi_J_vs_time.png"));
+}
