@@ -25,13 +25,11 @@
 
 #include "commands.h"
 #include "run/simulation.h"
+#include "run_options.h"
 #include "scene/scene.h"
 #include "wall/wall_lattice.h"
 
 namespace perigran::cli {
-
-bool load_scene_or_report(const std::string& path, const std::vector<std::string>& overrides,
-                          Scene& scene);
 
 namespace {
 

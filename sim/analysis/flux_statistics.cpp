@@ -37,27 +37,6 @@ std::vector<double> moving_average(const std::vector<double>& y, std::size_t win
   return out;
 }
 
-Line fit_line(const std::vector<double>& t, const std::vector<double>& y, double t_begin,
-              double t_end) {
-  // Centred sums: slope = Σ(t−t̄)(y−ȳ) / Σ(t−t̄)².
-  Line line;
-  line.t_begin = t_begin, line.t_end = t_end;
-  double st = 0, sy = 0;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= t_begin && t[i] <= t_end) st += t[i], sy += y[i], ++n;
-  line.samples = n;
-  if (n == 0) return line;
-  const double tm = st / n, ym = sy / n;
-  double stt = 0, sty = 0;
-  for (std::size_t i = 0; i < t.size(); ++i)
-    if (t[i] >= t_begin && t[i] <= t_end)
-      stt += (t[i] - tm) * (t[i] - tm), sty += (t[i] - tm) * (y[i] - ym);
-  line.slope = stt > 0 ? sty / stt : 0.0;
-  line.intercept = ym - line.slope * tm;
-  return line;
-}
-
 std::size_t period_window(double period, double dt) {
   if (!(dt > 0) || !(period > 0)) return 1;
   const auto n = static_cast<std::size_t>(std::lround(period / dt));

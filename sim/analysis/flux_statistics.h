@@ -11,16 +11,13 @@ namespace perigran::analysis {
 // Moving average over a centred window of `window` samples (odd; shrinks at the ends).
 std::vector<double> moving_average(const std::vector<double>& y, std::size_t window);
 
-// Straight line y = slope t + intercept fitted by least squares to the samples with
-// t_begin <= t <= t_end.
+// A straight line y = slope t + intercept over its window (the τ lines).
 struct Line {
   double slope = 0, intercept = 0;
   double t_begin = 0, t_end = 0; // the window it was fitted on
   std::size_t samples = 0;
   double at(double t) const { return slope * t + intercept; }
 };
-Line fit_line(const std::vector<double>& t, const std::vector<double>& y, double t_begin,
-              double t_end);
 
 struct TransitionOptions {
   double period = 0;                 // wave period T = λ/c: smoothing width and time resolution

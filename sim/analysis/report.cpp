@@ -181,8 +181,7 @@ Analysis analyze_results(const SweepResults& results) {
         continue;
       const double wc = s.w_c;
       const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
-      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error});
-      a.w_c_divergence_sources.push_back(format("%.17g", s.strain_rate) + "|" + s.w_c_source);
+      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error, s.w_c_source});
       x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
       for (std::size_t p : s.divergence_points) {
         const auto& e = results.points[p];
@@ -517,8 +516,8 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
     f.x_label = "ε̇";
     f.y_label = "w#dc#u";
     Curve c;
-    for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate)
-      c.x.push_back(x), c.y.push_back(y), c.y_error.push_back(e);
+    for (const auto& p : a.w_c_divergence_by_strain_rate)
+      c.x.push_back(p.strain_rate), c.y.push_back(p.w_c), c.y_error.push_back(p.error);
     c.points = true, c.line = false, c.color = 2, c.label = "perigran, τ divergence";
     if (!c.x.empty()) {
       f.curves.push_back(c);
@@ -728,14 +727,10 @@ std::string write_report(const std::string& dir) {
           "−3.75 ε̇ + w_max "
           "(w_max fitted with that slope):\n\n| ε̇ | w_c | from the fit with | paper's line "
           "|\n|---|---|---|---|\n";
-    for (const auto& [x, y, e] : a.w_c_divergence_by_strain_rate) {
-      std::string source;
-      for (const auto& entry : a.w_c_divergence_sources)
-        if (entry.rfind(format("%.17g", x) + "|", 0) == 0)
-          source = entry.substr(entry.find('|') + 1);
-      md << "| " << format("%g", x) << " | " << with_error(y, e) << " | " << source << " | "
-         << format("%.3f", a.w_max_paper_slope - 3.75 * x) << " |\n";
-    }
+    for (const auto& p : a.w_c_divergence_by_strain_rate)
+      md << "| " << format("%g", p.strain_rate) << " | " << with_error(p.w_c, p.error) << " | "
+         << p.source << " | " << format("%.3f", a.w_max_paper_slope - 3.75 * p.strain_rate)
+         << " |\n";
     md << "\nThe errors are statistical (bootstrap over runs); the choice of fit (free α or α = 1) "
           "moves w_c by "
           "more than that where both exist (the table above).\n";

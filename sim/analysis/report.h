@@ -8,7 +8,6 @@
 // A series is the set of points sharing ε̇, ρ̄ and the initial condition; the primary series (whose
 // w_c is the summary's) is the rest-start series with the most widths, nearest ε̇ = 0.183.
 #pragma once
-#include <array>
 #include <string>
 #include <vector>
 
@@ -47,8 +46,12 @@ struct Analysis {
   LinearFit w_c_vs_strain_rate; // over rest series with a jump, one per ε̇ (at the primary's ρ̄)
   // w_c(ε̇) from the τ divergence (rest series at the primary's ρ̄): a free line, and the paper's
   // slope −3.75 with w_max fitted; (ε̇, w_c, error) per series.
-  std::vector<std::array<double, 3>> w_c_divergence_by_strain_rate;
-  std::vector<std::string> w_c_divergence_sources; // "free α" or "α = 1", in the same order
+  struct RateWc {
+    double strain_rate = 0, w_c = 0, error = 0;
+    std::string source; // "free α" or "α = 1"
+    bool operator<(const RateWc& o) const { return strain_rate < o.strain_rate; }
+  };
+  std::vector<RateWc> w_c_divergence_by_strain_rate;
   LinearFit w_c_divergence_vs_strain_rate;
   double w_max_paper_slope = 0, w_max_paper_slope_error = 0;
   // Data collapses over the strain rates (rest series at the primary's ρ̄, w_c from the τ fits):

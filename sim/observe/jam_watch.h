@@ -55,6 +55,8 @@ public:
     if (memory_.held >= hold_samples_) memory_.stopped_time = snap.state.time;
   }
 
+  bool may_stop() const override { return true; }
+  bool stop_requested() const override { return std::isfinite(memory_.stopped_time); }
   std::string stop_reason() const override {
     if (!std::isfinite(memory_.stopped_time)) return {};
     std::ostringstream why; // shortest form of the numbers: 0.8, not 0.800000

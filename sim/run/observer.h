@@ -28,8 +28,11 @@ public:
   virtual void flush() {}
   // Observers that look at snap.wall say so; the wall is brought to the state's time only for them.
   virtual bool reads_wall() const { return false; }
-  // Non-empty: the run's question is answered (e.g. run.stop_when = "jammed"); the step loop ends
-  // after the current step, and the run says why.
+  // Observers that may end the run (e.g. run.stop_when = "jammed") say so once, at attach; only
+  // they are asked, after each step they observed, whether the run's question is answered. The
+  // step loop then ends after that step, and the run reports stop_reason().
+  virtual bool may_stop() const { return false; }
+  virtual bool stop_requested() const { return false; }
   virtual std::string stop_reason() const { return {}; }
   // Called once after the last step.
   virtual void finish(const Snapshot& snapshot) {

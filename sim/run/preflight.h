@@ -11,8 +11,8 @@
 namespace perigran {
 
 struct Preflight {
-  double restitution = 0;         // measured with the scene's integrator and dt
-  double dt_share_of_bound = 0;   // dt / dt_stable
+  double restitution = 0;       // measured with the scene's integrator and dt
+  double dt_share_of_bound = 0; // dt / dt_stable
   std::vector<std::string> warnings;
 };
 

@@ -76,7 +76,8 @@ void Simulation::prepare() {
         state_.size() + wall_.size() + 1);
   else
     normal_ = std::make_unique<SpringDashpot>(
-        SpringDashpot{sc.contact.k, sc.contact.eta, sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0});
+        SpringDashpot{sc.contact.k, sc.contact.eta,
+                      sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0});
 
   // One instantiation of the loop per combination of the declared effects, chosen here once.
   auto with_integrator = [&](auto next) {
@@ -185,7 +186,17 @@ void Simulation::resume_from(const ParticleState& saved, const ContactStats& sta
 }
 
 void Simulation::attach(std::shared_ptr<Observer> observer, Schedule schedule) {
+  if (observer->may_stop()) stoppers_.push_back(observer.get());
   observers_.emplace_back(std::move(observer), schedule);
+}
+
+bool Simulation::stop_requested() {
+  for (const Observer* o : stoppers_)
+    if (o->stop_requested()) {
+      if (stop_reason_.empty()) stop_reason_ = o->stop_reason();
+      return true;
+    }
+  return false;
 }
 
 void Simulation::notify(bool initial) {
@@ -196,7 +207,6 @@ void Simulation::notify(bool initial) {
     // Euler schemes); observers see it at the state's time. Done only when someone looks.
     if (!wall_current && observer->reads_wall()) wall_.update(state_.time), wall_current = true;
     observer->observe(snapshot());
-    if (stop_reason_.empty()) stop_reason_ = observer->stop_reason();
   }
 }
 
@@ -234,7 +244,7 @@ GuardTrip Simulation::run(std::int64_t steps,
         last_flush_ = now;
       }
     }
-    if (!stop_reason_.empty()) break; // an observer's question is answered
+    if (!stoppers_.empty() && stop_requested()) break; // an observer's question is answered
     if (progress && (n + 1) % progress_every == 0 && !progress(state_)) break;
   }
   return {};

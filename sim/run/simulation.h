@@ -59,7 +59,8 @@ public:
   FrictionalSpringDashpot* friction_law() { return friction_.get(); }
   const FrictionalSpringDashpot* friction_law() const { return friction_.get(); }
   // Continues from a checkpoint: the state's force and torque are those of the interrupted run
-  // (velocity Verlet's force was evaluated at a predicted velocity), and step 0 is not observed again.
+  // (velocity Verlet's force was evaluated at a predicted velocity), and step 0 is not observed
+  // again.
   void resume_from(const ParticleState& saved, const ContactStats& stats);
 
 private:
@@ -67,6 +68,7 @@ private:
   template <class Integrator, class Law, class Sizes, class Wall, bool kGravity, bool kMasses>
   void bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall* wall);
   void notify(bool initial);
+  bool stop_requested(); // asks the stoppers; keeps the first one's reason
 
   Scene scene_;
   WallLattice wall_;
@@ -81,6 +83,7 @@ private:
   std::vector<std::string> setup_notes_;
   bool observed_initial_ = false;
   std::string stop_reason_;
+  std::vector<const Observer*> stoppers_; // the observers that may end the run (may_stop())
   std::chrono::steady_clock::time_point last_flush_;
 };
 

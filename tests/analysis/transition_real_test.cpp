@@ -3,7 +3,7 @@
 // reported τ ≈ 60–90 at w = 2.5, where the runs leave their plateau at t ≈ 250–400).
 //   - a small real ensemble at w = 2.5 (4 runs, 16,000 steps, a few seconds): each run's τ lies
 //     between an independent marker of when its smoothed J/J̃ leaves the plateau and the time it
-//     reaches the jammed level;
+//     reaches the jammed level, shortly before it is midway; χ_J peaks after ⟨τ⟩;
 //   - a real sweep over w = 2.45, 2.5, 2.55 (4 runs each, stopped once jammed): ⟨τ⟩ rises with w
 //     toward w_c.
 // The markers are computed here, with code of their own, from the runs' J/J̃ in ensemble.h5.
@@ -48,7 +48,7 @@ std::vector<double> period_average(const std::vector<double>& t, const std::vect
 
 struct Markers {
   double level = 0, jammed = 0;
-  double t_leave = NAN, t_jammed = NAN;
+  double t_leave = NAN, t_jammed = NAN, t_half = NAN;
 };
 
 // The run's level at t_plateau (well after the start-up, before any rise), its jammed level (mean
@@ -71,6 +71,7 @@ Markers markers(const std::vector<double>& t, const std::vector<double>& y, doub
   std::size_t i_half = i_p;
   while (i_half < t.size() && s[i_half] < half)
     ++i_half;
+  if (i_half < t.size()) m.t_half = t[i_half];
   for (std::size_t i = i_p; i < i_half; ++i)
     if (s[i] <= m.level + 0.1) m.t_leave = t[i];
   for (std::size_t i = i_p; i < t.size(); ++i)
@@ -107,6 +108,10 @@ TEST(TransitionOnRealRuns, TauLiesBetweenLeavingThePlateauAndReachingTheJammedLe
                                  << ") at t = " << m.t_leave;
     EXPECT_LE(tr.tau, m.t_jammed) << "run " << k
                                   << " reaches its jammed level at t = " << m.t_jammed;
+    // τ marks where the rise begins: before the smoothed J/J̃ is midway to the jammed level, and
+    // not long before (plateau to midway takes ~30–45 here; the old fit's τ was ~300 earlier).
+    EXPECT_LE(tr.tau, m.t_half) << "run " << k << " is midway at t = " << m.t_half;
+    EXPECT_LT(m.t_half - tr.tau, 100.0) << "run " << k << " is midway at t = " << m.t_half;
     // Neither line is fitted to the steep part of the spin-up (J/J̃ from 0 to ~0.2 in the first
     // ~80 time units), and the gentle line is the gentler of the two.
     EXPECT_GE(tr.gentle.t_begin, 80.0) << "run " << k;
@@ -114,6 +119,12 @@ TEST(TransitionOnRealRuns, TauLiesBetweenLeavingThePlateauAndReachingTheJammedLe
     EXPECT_GT(tr.steep.slope, 0.0) << "run " << k;
   }
   EXPECT_EQ(e.tau.transitions, 4);
+  // χ_J peaks while the runs jump at different times: after ⟨τ⟩, before the last run is jammed.
+  EXPECT_GT(e.t_chi_J_max, e.tau.tau_mean);
+  double last_jammed = 0;
+  for (std::size_t k = 0; k < e.runs.size(); ++k)
+    last_jammed = std::max(last_jammed, markers(e.t, e.J_runs[k], T, 150.0).t_jammed);
+  EXPECT_LT(e.t_chi_J_max, last_jammed);
 }
 
 TEST(TransitionOnRealRuns, MeanTauRisesWithTheWidthTowardWc) {

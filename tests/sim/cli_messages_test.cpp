@@ -19,9 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using perigran::testing::run_cli;
-fs::path fresh_dir(const std::string& name) {
-  return perigran::testing::fresh_dir("msg", name);
-}
 } // namespace
 
 TEST(CliMessages, AMistypedCommandIsNamedWithTheNearestOne) {

@@ -22,9 +22,6 @@ using namespace perigran;
 namespace {
 
 using perigran::testing::run_cli;
-fs::path fresh_dir(const std::string& name) {
-  return perigran::testing::fresh_dir("export", name);
-}
 } // namespace
 
 TEST(ExportLammps, DataHoldsThePlacedSpheresAndTheWallAtTimeZero) {
