@@ -1,4 +1,5 @@
-set(PERIGRAN_CLI_SOURCES main.cpp run_command.cpp info_command.cpp bench_command.cpp export_lammps_command.cpp)
+set(PERIGRAN_CLI_SOURCES main.cpp run_command.cpp info_command.cpp bench_command.cpp export_lammps_command.cpp
+    output_folder.cpp)
 if(PERIGRAN_RENDER)
   list(APPEND PERIGRAN_CLI_SOURCES render_command.cpp compare_command.cpp)
 endif()
@@ -11,7 +12,8 @@ endif()
 # The executable lives at build/perigran, where the scripts and README point.
 set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Ensembles, sweeps and their analysis (sim/analysis/); MPI for `perigran sweep` when available.
-target_sources(perigran PRIVATE ensemble_command.cpp sweep_command.cpp collect_command.cpp analyze_command.cpp)
+target_sources(perigran PRIVATE ensemble_command.cpp sweep_command.cpp collect_command.cpp analyze_command.cpp
+    study_folder.cpp)
 target_link_libraries(perigran PRIVATE perigran_analysis)
 find_package(MPI COMPONENTS C QUIET)
 if(MPI_C_FOUND)

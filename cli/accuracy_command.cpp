@@ -13,6 +13,7 @@
 #include "accuracy/accuracy_report.h"
 #include "accuracy/accuracy_study.h"
 #include "commands.h"
+#include "output_folder.h"
 
 namespace perigran::cli {
 
@@ -21,7 +22,8 @@ namespace {
 struct AccuracyArgs {
   bool quick = false;
   bool tiny = false; // hidden: runs short enough for the test suite
-  std::string out = ".";
+  bool force = false;
+  std::string out = "accuracy";
   std::string scene_path; // empty: the built-in paper scene
   std::vector<std::string> overrides;
 };
@@ -48,21 +50,23 @@ int accuracy(const AccuracyArgs& args) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 2;
   }
-  std::error_code error;
-  fs::create_directories(args.out, error);
-  if (error || !fs::is_directory(args.out)) {
-    std::cerr << "perigran: cannot create the output folder " << args.out << "\n";
-    return 2;
-  }
-  const StudyPlan plan = args.tiny ? StudyPlan::tiny() : args.quick ? StudyPlan::quick() : StudyPlan::full();
+  // Its three files are replaced; anything else in the folder needs --force (and is left alone).
+  const OwnOutputs own{"accuracy", {"accuracy.md", "accuracy.csv", "accuracy.png"}};
+  if (!prepare_output_folder(args.out, own, args.force).ok) return 2;
+  const StudyPlan plan = args.tiny    ? StudyPlan::tiny()
+                         : args.quick ? StudyPlan::quick()
+                                      : StudyPlan::full();
   std::string command = "perigran accuracy";
-  if (args.tiny) command += " --tiny";
-  else if (args.quick) command += " --quick";
+  if (args.tiny)
+    command += " --tiny";
+  else if (args.quick)
+    command += " --quick";
   if (!args.scene_path.empty()) command += " --scene " + args.scene_path;
-  for (const auto& o : args.overrides) command += " --set " + o;
-  std::printf("%s: %s plan, %zu steps x %zu integrators x %zu wall models, on %s\n", command.c_str(),
-              plan.name.c_str(), plan.dt_factors.size(), plan.integrators.size(), plan.walls.size(),
-              base.name.c_str());
+  for (const auto& o : args.overrides)
+    command += " --set " + o;
+  std::printf("%s: %s plan, %zu steps x %zu integrators x %zu wall models, on %s\n",
+              command.c_str(), plan.name.c_str(), plan.dt_factors.size(), plan.integrators.size(),
+              plan.walls.size(), base.name.c_str());
   std::fflush(stdout);
   const StudyResult study = run_study(base, plan, [](const std::string& line) {
     std::printf("%s\n", line.c_str());
@@ -77,8 +81,8 @@ int accuracy(const AccuracyArgs& args) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 1;
   }
-  std::printf("wrote %s, %s and %s (%.0f s)\n", (dir / "accuracy.md").c_str(), (dir / "accuracy.csv").c_str(),
-              (dir / "accuracy.png").c_str(), study.total_seconds);
+  std::printf("wrote %s, %s and %s (%.0f s)\n", (dir / "accuracy.md").c_str(),
+              (dir / "accuracy.csv").c_str(), (dir / "accuracy.png").c_str(), study.total_seconds);
   return study.rows.empty() ? 1 : 0;
 }
 
@@ -86,13 +90,18 @@ int accuracy(const AccuracyArgs& args) {
 
 void add_accuracy_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<AccuracyArgs>();
-  auto* cmd = app.add_subcommand(
-      "accuracy", "Measure what accuracy costs: errors and wall-clock cost per integrator, wall model and time step");
+  auto* cmd = app.add_subcommand("accuracy", "Measure what accuracy costs: errors and wall-clock "
+                                             "cost per integrator, wall model and time step");
   cmd->add_flag("--quick", args->quick, "dt/2, dt and 2dt with shorter runs (about a minute)");
   cmd->add_flag("--tiny", args->tiny, "Very short runs, for the test suite")->group("");
-  cmd->add_option("--out", args->out, "Folder for accuracy.md, accuracy.csv and accuracy.png (default: .)");
-  cmd->add_option("--scene", args->scene_path, "Scene file to start from (default: the paper's scene)");
-  cmd->add_option("--set", args->overrides, "Override a key of that scene: section.key=value (repeatable)");
+  cmd->add_option("--out", args->out,
+                  "Folder for accuracy.md, accuracy.csv and accuracy.png (default: accuracy)");
+  cmd->add_flag("--force", args->force,
+                "Write into an --out folder that holds other files (they are left alone)");
+  cmd->add_option("--scene", args->scene_path,
+                  "Scene file to start from (default: the paper's scene)");
+  cmd->add_option("--set", args->overrides,
+                  "Override a key of that scene: section.key=value (repeatable)");
   cmd->callback([args, &exit_status] { exit_status = accuracy(*args); });
 }
 

@@ -12,6 +12,7 @@
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
 #include "commands.h"
+#include "study_folder.h"
 
 namespace perigran::cli {
 
@@ -23,6 +24,7 @@ namespace {
 struct EnsembleArgs {
   std::string scene_path, out_dir;
   int runs = 0, jobs = 1;
+  bool force = false;
   std::vector<std::string> overrides;
 };
 
@@ -40,14 +42,11 @@ int run_ensemble(const EnsembleArgs& args) {
   SweepPlan plan;
   try {
     plan = ensemble_plan(args.scene_path, args.runs, args.overrides);
-    adopt_plan(args.out_dir, plan);
   } catch (const SweepError& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 2;
-  } catch (const fs::filesystem_error& e) {
-    std::cerr << "perigran: --out " << args.out_dir << ": " << e.what() << "\n";
-    return 2;
   }
+  if (!adopt_study_folder(args.out_dir, plan, args.force, "ensemble")) return 2;
   std::vector<RunJob> jobs;
   std::vector<std::string> files;
   for (int k = 0; k < plan.runs; ++k) {
@@ -111,7 +110,10 @@ void add_ensemble_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--runs", args->runs, "Number of runs (seeds run.seed, run.seed + 1, ...)")
       ->required();
   cmd->add_option("--jobs", args->jobs, "Runs at a time (default 1)");
-  cmd->add_option("--out", args->out_dir, "Output directory")->required();
+  cmd->add_option("--out", args->out_dir, "Output directory (the same ensemble there resumes)")
+      ->required();
+  cmd->add_flag("--force", args->force,
+                "Replace another study in --out, or write beside foreign files");
   cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value (repeatable)");
   cmd->callback([args, &exit_status] { exit_status = run_ensemble(*args); });
 }

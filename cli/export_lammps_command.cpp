@@ -24,6 +24,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "output_folder.h"
 #include "run/simulation.h"
 #include "run_options.h"
 #include "scene/scene.h"
@@ -59,17 +60,19 @@ int export_lammps(const ExportArgs& args) {
               << unsupported << "\n";
     return 2;
   }
-  std::error_code ec;
   const fs::path dir = args.out_dir;
-  if (fs::exists(dir / "in.lammps", ec) && !args.force) {
-    std::cerr << "perigran: --out " << dir.string()
-              << ": holds an export already; pass --force to replace it\n";
-    return 2;
-  }
-  fs::create_directories(dir, ec);
-  if (ec) {
-    std::cerr << "perigran: --out " << dir.string() << ": " << ec.message() << "\n";
-    return 2;
+  // The export and what LAMMPS writes when run in the folder (compare.sh runs it there).
+  const OwnOutputs own{"export-lammps",
+                       {"in.lammps", "data.lammps", "flux.txt", "log.lammps", "log.cite"}};
+  const FolderCheck folder = prepare_output_folder(args.out_dir, own, args.force);
+  if (!folder.ok) return 2;
+  if (!folder.own.empty()) {
+    if (!args.force) {
+      std::cerr << "perigran export-lammps: --out " << dir.string()
+                << ": holds an export already; pass --force to replace it\n";
+      return 2;
+    }
+    if (!remove_entries(args.out_dir, folder.own)) return 2;
   }
   try {
     const Simulation sim(scene); // places and relaxes the spheres as a run would

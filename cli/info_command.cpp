@@ -1,30 +1,113 @@
-// perigran info DIR/run.h5: a human summary of a run file.
+// perigran info PATH: a human summary of what a run, an ensemble or a sweep wrote: PATH is a
+// run.h5, ensemble.h5 or sweep.h5, or a folder holding one of them.
+#include <hdf5.h>
+
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <map>
 #include <numeric>
 
+#include "analysis/ensemble.h"
+#include "analysis/h5_tables.h"
+#include "analysis/sweep_store.h"
 #include "commands.h"
+#include "io/file_diagnosis.h"
 #include "io/run_file.h"
 
 namespace perigran::cli {
 
 namespace {
 
-int info(const std::string& path) {
+namespace fs = std::filesystem;
+
+enum class FileKind { run, ensemble, sweep, foreign };
+
+// What perigran wrote `path`, from what its root holds; throws naming the path if it cannot be
+// opened.
+FileKind kind_of(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (file < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
+  FileKind kind = FileKind::foreign;
+  if (H5Lexists(file, "scene", H5P_DEFAULT) > 0)
+    kind = FileKind::run;
+  else if (H5Aexists(file, "format") > 0 && H5Lexists(file, "parameters", H5P_DEFAULT) > 0)
+    kind = FileKind::sweep;
+  else if (H5Lexists(file, "J_runs", H5P_DEFAULT) > 0)
+    kind = FileKind::ensemble;
+  H5Fclose(file);
+  return kind;
+}
+
+std::string status_counts(const analysis::EnsembleSummary& e) {
+  std::map<std::string, int> counts;
+  for (const auto& r : e.runs)
+    ++counts[analysis::to_string(r.transition.status)];
+  std::string s;
+  for (const auto& [name, n] : counts)
+    s += (s.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  return s;
+}
+
+void print_ensemble_line(const analysis::EnsembleSummary& e) {
+  std::printf(
+      "J_st/J~ = %.4f +- %.4f, <tau> = %s (%d of %zu runs: %s), chi_J max %.4g at t = %.4g\n",
+      e.J_st_mean, e.J_st_sem,
+      std::isnan(e.tau.tau_mean) ? "-" : std::to_string(e.tau.tau_mean).c_str(), e.tau.transitions,
+      e.runs.size(), status_counts(e).c_str(), e.chi_J_max, e.t_chi_J_max);
+}
+
+int ensemble_info(const std::string& path) {
+  const analysis::EnsembleSummary e = analysis::read_ensemble_file(path);
+  const auto& p = e.parameters;
+  std::printf("%s  (an ensemble of %zu runs)\n", path.c_str(), e.runs.size());
+  std::printf("  control      w = %g, strain rate = %g, density = %g (N = %lld), initial = %s\n",
+              p.w, p.strain_rate, p.density, static_cast<long long>(p.N), p.initial.c_str());
+  if (!e.t.empty())
+    std::printf("  time grid    %zu rows, t = %g ... %g\n", e.t.size(), e.t.front(), e.t.back());
+  std::printf("  result       ");
+  print_ensemble_line(e);
+  std::printf("  runs         seed      status       tau         J_st/J~\n");
+  for (const auto& r : e.runs)
+    std::printf("               %-9lld %-12s %-11.5g %.4f\n", static_cast<long long>(r.seed),
+                analysis::to_string(r.transition.status), r.transition.tau, r.J_st);
+  return 0;
+}
+
+int sweep_info(const std::string& path) {
+  const analysis::SweepResults s = analysis::read_sweep_file(path);
+  std::string keys;
+  for (const auto& k : s.grid_keys)
+    keys += (keys.empty() ? "" : ", ") + k;
+  std::printf("%s  (a sweep of %zu points over %s)\n", path.c_str(), s.points.size(), keys.c_str());
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    std::string values;
+    for (std::size_t j = 0; j < s.grid_keys.size(); ++j)
+      values += (j ? ", " : "") + s.grid_keys[j] + " = " + s.values[i][j];
+    std::printf("  %-44s ", values.c_str());
+    print_ensemble_line(s.points[i]);
+  }
+  return 0;
+}
+
+int run_info(const std::string& path) {
   RunFileContents c;
   try {
     c = read_run_file(path);
   } catch (const std::exception& e) {
-    std::cerr << "perigran: " << e.what() << "\n";
+    std::cerr << "perigran info: " << e.what() << "\n";
     return 2;
   }
   auto a = [&](const char* k) { return c.attribute(k); };
   std::printf("%s  (perigran %s, format %s)\n", path.c_str(), a("perigran_version").c_str(),
               a("format_version").c_str());
   std::printf("  scene        %s\n", a("source").c_str());
-  std::printf("  control      w = %s, strain rate = %s, density = %s (N = %s)\n", a("control.w").c_str(),
-              a("control.strain_rate").c_str(), a("rho_bar").c_str(), a("N").c_str());
+  std::printf("  control      w = %s, strain rate = %s, density = %s (N = %s)\n",
+              a("control.w").c_str(), a("control.strain_rate").c_str(), a("rho_bar").c_str(),
+              a("N").c_str());
   std::printf("  tube         a = %s, L = %s, lambda = %s, b = %s, c = %s, N_wall = %s (%s x %s)\n",
               a("tube.a").c_str(), a("tube.length").c_str(), a("tube.wavelength").c_str(),
               a("b").c_str(), a("c").c_str(), a("N_wall").c_str(), a("N_layers").c_str(),
@@ -40,15 +123,17 @@ int info(const std::string& path) {
         std::accumulate(c.J_over_Jtilde.begin() + half, c.J_over_Jtilde.end(), 0.0) / (n - half);
     std::printf("  time series  %zu rows, t = %g ... %g (step %lld)\n", n, c.t.front(), c.t.back(),
                 static_cast<long long>(c.step.back()));
-    std::printf("  J/J_tilde    last %.4f, mean over the second half %.4f\n", c.J_over_Jtilde.back(),
-                mean_late);
+    std::printf("  J/J_tilde    last %.4f, mean over the second half %.4f\n",
+                c.J_over_Jtilde.back(), mean_late);
     std::printf("  overlap      largest %.4g d; contacts at the end %lld\n",
                 *std::max_element(c.max_overlap.begin(), c.max_overlap.end()),
                 static_cast<long long>(c.contacts.back()));
   }
   long long net = 0;
-  for (const auto& e : c.crossings) net += e.direction;
-  std::printf("  crossings    %zu events at the section, net %+lld along the wave", c.crossings.size(), net);
+  for (const auto& e : c.crossings)
+    net += e.direction;
+  std::printf("  crossings    %zu events at the section, net %+lld along the wave",
+              c.crossings.size(), net);
   if (!c.t.empty() && c.t.back() > c.t.front())
     std::printf(" (J_z' = %.4g over the run)", net / (c.t.back() - c.t.front()));
   std::printf("\n  log\n");
@@ -58,12 +143,51 @@ int info(const std::string& path) {
   return 0;
 }
 
+int info(const std::string& given) {
+  std::string path = given;
+  std::error_code ec;
+  if (fs::is_directory(given, ec)) { // a run's, an ensemble's or a sweep's folder
+    path.clear();
+    for (const char* name : {"run.h5", "ensemble.h5", "sweep.h5"})
+      if (fs::exists(fs::path(given) / name, ec)) {
+        path = (fs::path(given) / name).string();
+        break;
+      }
+    if (path.empty()) {
+      std::cerr << "perigran info: " << given
+                << ": a folder holding no run.h5, ensemble.h5 or sweep.h5 (expected the --out of "
+                   "perigran run, ensemble or sweep, or one of those files)\n";
+      return 2;
+    }
+  }
+  try {
+    switch (kind_of(path)) {
+    case FileKind::run:
+      return run_info(path);
+    case FileKind::ensemble:
+      return ensemble_info(path);
+    case FileKind::sweep:
+      return sweep_info(path);
+    case FileKind::foreign:
+      std::cerr << "perigran info: " << path
+                << ": an HDF5 file, but not a run.h5, ensemble.h5 or sweep.h5 (no /scene, no "
+                   "ensemble or sweep data)\n";
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "perigran info: " << e.what() << "\n";
+  }
+  return 2;
+}
+
 } // namespace
 
 void add_info_command(CLI::App& app, int& exit_status) {
   auto path = std::make_shared<std::string>();
-  auto* cmd = app.add_subcommand("info", "Print a summary of a run file (run.h5)");
-  cmd->add_option("file", *path, "run.h5")->required();
+  auto* cmd = app.add_subcommand(
+      "info", "Summarise a run, an ensemble or a sweep (its .h5 file or its folder)");
+  cmd->add_option("path", *path, "run.h5, ensemble.h5, sweep.h5, or the folder holding one")
+      ->required();
   cmd->callback([path, &exit_status] { exit_status = info(*path); });
 }
 

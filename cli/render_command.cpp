@@ -1,13 +1,16 @@
 // perigran render DIR --out FRAMES: draws the frames a run saved (particles.pvd / wall.pvd
 // and their .vtp files) into numbered PNGs or one montage, off-screen through OSMesa.
 #include "commands.h"
+#include "output_folder.h"
 
 #include "render/input_error.h"
 #include "render/option_values.h"
 #include "render/render_job.h"
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace perigran::cli {
 
@@ -21,6 +24,8 @@ struct RenderOptions {
   bool perspective = false, no_wall = false, no_labels = false;
   CLI::Option* from_option = nullptr;
   CLI::Option* to_option = nullptr;
+  CLI::Option* montage_option = nullptr;
+  bool force = false;
 };
 
 render::RenderRequest to_request(const RenderOptions& o) {
@@ -30,7 +35,8 @@ render::RenderRequest to_request(const RenderOptions& o) {
   if (!o.beside.empty()) r.beside_run_dir = o.beside;
   r.out = o.out;
   const auto preset = parse_view_preset(o.view);
-  if (!preset) throw InputError("unknown --view \"" + o.view + "\" (expected side, end or oblique)");
+  if (!preset)
+    throw InputError("unknown --view \"" + o.view + "\" (expected side, end or oblique)");
   r.camera.preset = *preset;
   r.camera.projection = o.perspective ? Projection::perspective : Projection::orthographic;
   r.camera.zoom = o.zoom;
@@ -44,11 +50,13 @@ render::RenderRequest to_request(const RenderOptions& o) {
   if (o.from_option->count()) r.selection.from = o.from;
   if (o.to_option->count()) r.selection.to = o.to;
   const auto colour_by = parse_colour_by(o.colour_by);
-  if (!colour_by) throw InputError("unknown --color-by \"" + o.colour_by + "\" (expected speed, vz or none)");
+  if (!colour_by)
+    throw InputError("unknown --color-by \"" + o.colour_by + "\" (expected speed, vz or none)");
   r.colour_by = *colour_by;
   if (!o.range.empty()) {
     const auto v = parse_number_list(o.range, ',', "--range");
-    if (v.size() != 2 || !(v[0] < v[1])) throw InputError("--range \"" + o.range + "\" must be LOW,HIGH with LOW < HIGH");
+    if (v.size() != 2 || !(v[0] < v[1]))
+      throw InputError("--range \"" + o.range + "\" must be LOW,HIGH with LOW < HIGH");
     r.colour_range = ValueRange{v[0], v[1]};
   }
   r.cutaway_degrees = o.cutaway;
@@ -57,11 +65,64 @@ render::RenderRequest to_request(const RenderOptions& o) {
   return r;
 }
 
+// The --out contract (output_folder.h): a frame sequence goes into a folder, never a .png name; a
+// montage into a folder or a .png file. Returns the folder's earlier render outputs (to clear
+// once the new ones are written), or nullopt after printing why --out is refused.
+std::optional<std::vector<std::string>> check_out(const RenderOptions& o) {
+  namespace fs = std::filesystem;
+  if (o.montage_option->count() && o.montage < 1) {
+    std::cerr << "perigran render: --montage " << o.montage
+              << ": expected the number of frames in the montage (>= 1)\n";
+    return std::nullopt;
+  }
+  const fs::path out(o.out);
+  const bool png_name = out.extension() == ".png" || out.extension() == ".PNG";
+  if (png_name && o.montage == 0) {
+    std::cerr << "perigran render: --out " << o.out
+              << ": a single image's name, but without --montage N render writes one PNG per frame "
+                 "into a folder; "
+                 "give a folder, or --montage N for one picture\n";
+    return std::nullopt;
+  }
+  if (png_name) { // one montage file: its folder must exist or be creatable; the file is replaced
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_regular_file(out, ec)) {
+      std::cerr << "perigran render: --out " << o.out << ": exists and is not a file\n";
+      return std::nullopt;
+    }
+    const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+    if (!fs::is_directory(parent, ec)) {
+      const OwnOutputs none{"render", {}};
+      if (!prepare_output_folder(parent.string(), none, false).ok) return std::nullopt;
+    }
+    return std::vector<std::string>{};
+  }
+  const OwnOutputs own{"render", {"frame_*.png", "montage.png"}};
+  const FolderCheck folder = prepare_output_folder(o.out, own, o.force);
+  if (!folder.ok) return std::nullopt;
+  return folder.own;
+}
+
 int render_run(const RenderOptions& options) {
   try {
     const render::RenderRequest request = to_request(options);
+    const auto earlier = check_out(options);
+    if (!earlier) return 2;
     render::SphereRenderer renderer;
-    render::run_render(request, renderer, std::cout);
+    const render::RenderSummary summary = render::run_render(request, renderer, std::cout);
+    // What an earlier render left that this one did not rewrite would be mistaken for its output.
+    std::vector<std::string> stale;
+    for (const std::string& name : *earlier) {
+      bool rewritten = false;
+      for (const auto& image : summary.images)
+        rewritten = rewritten || image.filename() == name;
+      if (!rewritten) stale.push_back(name);
+    }
+    if (!stale.empty()) {
+      if (!remove_entries(options.out, stale)) return 1;
+      std::cerr << "perigran render: removed " << stale.size()
+                << " image(s) of an earlier render from " << options.out << "\n";
+    }
     return 0;
   } catch (const render::InputError& e) {
     std::cerr << "perigran render: " << e.what() << "\n";
@@ -76,29 +137,43 @@ int render_run(const RenderOptions& options) {
 
 void add_render_command(CLI::App& app, int& exit_status) {
   auto o = std::make_shared<RenderOptions>();
-  auto* cmd = app.add_subcommand("render", "Render the frames saved by `perigran run` to PNG images (off-screen)");
-  cmd->add_option("dir", o->run_dir, "run folder (the --out of perigran run, holding particles.pvd)")->required();
-  cmd->add_option("--out", o->out, "output folder for frame_NNNNNN.png; with --montage a folder or a .png file")
+  auto* cmd = app.add_subcommand(
+      "render", "Render the frames saved by `perigran run` to PNG images (off-screen)");
+  cmd->add_option("dir", o->run_dir,
+                  "run folder (the --out of perigran run, holding particles.pvd)")
       ->required();
-  cmd->add_option("--view", o->view, "camera preset: side (axis vertical, wave upward), end, oblique")
+  cmd->add_option("--out", o->out,
+                  "output folder for frame_NNNNNN.png; with --montage a folder or a .png file")
+      ->required();
+  cmd->add_option("--view", o->view,
+                  "camera preset: side (axis vertical, wave upward), end, oblique")
       ->capture_default_str();
   cmd->add_option("--size", o->size, "image size WIDTHxHEIGHT in pixels")->capture_default_str();
   cmd->add_option("--every", o->every, "use every K-th saved frame")->capture_default_str();
   o->from_option = cmd->add_option("--from", o->from, "first time to render");
   o->to_option = cmd->add_option("--to", o->to, "last time to render");
-  cmd->add_option("--color-by", o->colour_by, "colour transported spheres by speed, vz or none (viridis, with a bar)")
+  cmd->add_option("--color-by", o->colour_by,
+                  "colour transported spheres by speed, vz or none (viridis, with a bar)")
       ->capture_default_str();
-  cmd->add_option("--range", o->range, "colour-map range LOW,HIGH (default: over the selected frames)");
-  cmd->add_option("--montage", o->montage, "one image of N frames side by side in time order (like Fig. 1(b))");
-  cmd->add_option("--beside", o->beside, "a second run folder drawn to the right at the same times");
+  cmd->add_option("--range", o->range,
+                  "colour-map range LOW,HIGH (default: over the selected frames)");
+  o->montage_option = cmd->add_option(
+      "--montage", o->montage, "one image of N frames side by side in time order (like Fig. 1(b))");
+  cmd->add_option("--beside", o->beside,
+                  "a second run folder drawn to the right at the same times");
   cmd->add_flag("--perspective", o->perspective, "perspective instead of orthographic projection");
-  cmd->add_option("--fov", o->fov, "vertical field of view in degrees (perspective)")->capture_default_str();
+  cmd->add_option("--fov", o->fov, "vertical field of view in degrees (perspective)")
+      ->capture_default_str();
   cmd->add_option("--zoom", o->zoom, "magnification about the target")->capture_default_str();
   cmd->add_option("--eye", o->eye, "explicit camera position x,y,z (overrides --view)");
   cmd->add_option("--target", o->target, "point looked at x,y,z (default: centre of the tube)");
-  cmd->add_option("--up", o->up, "camera up vector x,y,z (default -z: the paper's wave travels upward)");
-  cmd->add_option("--cutaway", o->cutaway, "half-angle in degrees of the wall wedge removed facing the viewer (0: none)")
+  cmd->add_option("--up", o->up,
+                  "camera up vector x,y,z (default -z: the paper's wave travels upward)");
+  cmd->add_option("--cutaway", o->cutaway,
+                  "half-angle in degrees of the wall wedge removed facing the viewer (0: none)")
       ->capture_default_str();
+  cmd->add_flag("--force", o->force,
+                "Write into an --out folder that holds other files (they are left alone)");
   cmd->add_flag("--no-wall", o->no_wall, "draw the transported spheres only");
   cmd->add_flag("--no-labels", o->no_labels, "leave out the time and J/J~ label");
   cmd->callback([o, &exit_status] { exit_status = render_run(*o); });

@@ -15,6 +15,7 @@
 #include "observe/jam_watch.h"
 #include "observe/section_crossings.h"
 #include "observe/timeseries.h"
+#include "output_folder.h"
 #include "run/preflight.h"
 #include "run/simulation.h"
 #include "run_options.h"
@@ -302,31 +303,22 @@ int run(const RunArgs& args) {
   Scene scene;
   if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
 
-  std::error_code ec;
-  if (fs::exists(args.out_dir, ec)) {
-    if (!fs::is_directory(args.out_dir, ec)) {
-      std::cerr << "perigran: --out " << args.out_dir << ": exists and is not a directory\n";
-      return 2;
-    }
-    if (!fs::is_empty(args.out_dir, ec) && !args.force) {
-      std::cerr << "perigran: --out " << args.out_dir
-                << ": directory exists and is not empty; pass --force to overwrite it"
+  const OwnOutputs own{"run",
+                       {"run.h5", "particles.pvd*", "wall.pvd*", "checkpoint.h5*", "frames"}};
+  const FolderCheck folder = prepare_output_folder(args.out_dir, own, args.force);
+  if (!folder.ok) return 2;
+  if (!folder.own.empty()) {
+    if (!args.force) {
+      std::cerr << "perigran run: --out " << args.out_dir
+                << ": holds an earlier run; pass --force to replace it"
                 << (fs::exists(fs::path(args.out_dir) / "checkpoint.h5")
-                        ? " or --resume to continue it"
-                        : "")
+                        ? " or --resume " + args.out_dir + " to continue it"
+                        : std::string())
                 << "\n";
       return 2;
     }
-  }
-  fs::create_directories(args.out_dir, ec);
-  if (ec) {
-    std::cerr << "perigran: --out " << args.out_dir << ": " << ec.message() << "\n";
-    return 2;
-  }
-  if (args.force) { // remove what an earlier run wrote, nothing else
-    for (const char* old : {"run.h5", "particles.pvd", "wall.pvd", "checkpoint.h5"})
-      fs::remove(fs::path(args.out_dir) / old, ec);
-    fs::remove_all(fs::path(args.out_dir) / "frames", ec);
+    if (!remove_entries(args.out_dir, folder.own))
+      return 2; // what an earlier run wrote, nothing else
   }
   return execute(scene, args.out_dir, nullptr, args.halt_after);
 }

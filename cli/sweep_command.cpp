@@ -19,6 +19,7 @@
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
 #include "commands.h"
+#include "study_folder.h"
 
 namespace perigran::cli {
 
@@ -30,6 +31,7 @@ namespace {
 struct SweepArgs {
   std::string sweep_path, out_dir, shard = "0/1";
   int jobs = 1;
+  bool force = false;
   std::vector<std::string> overrides;
 };
 
@@ -43,18 +45,17 @@ struct Prepared {
 int prepare(const SweepArgs& args, Prepared& p, bool adopt) {
   try {
     std::tie(p.shard, p.shards) = parse_shard(args.shard);
-    if (args.jobs < 1) throw SweepError("--jobs " + std::to_string(args.jobs) + ": expected an integer >= 1");
+    if (args.jobs < 1)
+      throw SweepError("--jobs " + std::to_string(args.jobs) + ": expected an integer >= 1");
     p.plan = load_sweep_file(args.sweep_path, args.overrides);
-    if (adopt) adopt_plan(args.out_dir, p.plan);
   } catch (const SweepError& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 2;
-  } catch (const fs::filesystem_error& e) {
-    std::cerr << "perigran: --out " << args.out_dir << ": " << e.what() << "\n";
-    return 2;
   }
+  if (adopt && !adopt_study_folder(args.out_dir, p.plan, args.force, "sweep")) return 2;
   for (std::size_t u = 0; u < p.plan.units(); ++u)
-    if (u % static_cast<std::size_t>(p.shards) == static_cast<std::size_t>(p.shard)) p.units.push_back(u);
+    if (u % static_cast<std::size_t>(p.shards) == static_cast<std::size_t>(p.shard))
+      p.units.push_back(u);
   return 0;
 }
 
@@ -78,7 +79,8 @@ int finish(const SweepArgs& args, const Prepared& p) {
 std::string describe(const SweepPlan& plan, std::size_t unit) {
   std::string text = "point " + std::to_string(plan.point_of(unit));
   const auto& values = plan.points[plan.point_of(unit)];
-  for (std::size_t j = 0; j < values.size(); ++j) text += (j ? ", " : " (") + plan.grid_keys[j] + " = " + values[j];
+  for (std::size_t j = 0; j < values.size(); ++j)
+    text += (j ? ", " : " (") + plan.grid_keys[j] + " = " + values[j];
   if (!values.empty()) text += ")";
   return text + ", run " + std::to_string(plan.run_of(unit));
 }
@@ -87,25 +89,30 @@ int run_local(const SweepArgs& args) {
   Prepared p;
   if (const int status = prepare(args, p, true)) return status;
   std::vector<RunJob> jobs;
-  for (std::size_t u : p.units) jobs.push_back(p.plan.job(args.out_dir, u));
+  for (std::size_t u : p.units)
+    jobs.push_back(p.plan.job(args.out_dir, u));
   std::size_t finished_before = 0;
-  for (const auto& j : jobs) finished_before += run_finished(j.directory);
-  std::cerr << "perigran: sweep of " << p.plan.points.size() << " points x " << p.plan.runs << " runs; shard "
-            << p.shard << "/" << p.shards << " has " << jobs.size() << " runs, " << finished_before
-            << " already finished\n";
+  for (const auto& j : jobs)
+    finished_before += run_finished(j.directory);
+  std::cerr << "perigran: sweep of " << p.plan.points.size() << " points x " << p.plan.runs
+            << " runs; shard " << p.shard << "/" << p.shards << " has " << jobs.size() << " runs, "
+            << finished_before << " already finished\n";
   try {
-    const int failures = run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
-      std::cerr << "perigran: " << describe(p.plan, p.units[index])
-                << (status == 0 ? " finished" : " failed with status " + std::to_string(status) + ", see " +
-                                                    jobs[index].directory + "/run.log")
-                << "\n";
-    });
+    const int failures =
+        run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
+          std::cerr << "perigran: " << describe(p.plan, p.units[index])
+                    << (status == 0 ? " finished"
+                                    : " failed with status " + std::to_string(status) + ", see " +
+                                          jobs[index].directory + "/run.log")
+                    << "\n";
+        });
     if (interrupted()) {
       std::cerr << "perigran: interrupted; run the same command again to resume\n";
       return 130;
     }
     if (failures) {
-      std::cerr << "perigran: " << failures << " runs failed; run the same command again to retry them\n";
+      std::cerr << "perigran: " << failures
+                << " runs failed; run the same command again to retry them\n";
       return 1;
     }
     return finish(args, p);
@@ -133,9 +140,9 @@ int run_mpi(const SweepArgs& args, int rank, int size) {
   if (rank == 0) {
     std::size_t next = 0, failures = 0;
     int active = size - 1;
-    std::cerr << "perigran: MPI sweep of " << p.plan.points.size() << " points x " << p.plan.runs << " runs on "
-              << size - 1 << " worker ranks; shard " << p.shard << "/" << p.shards << " has " << p.units.size()
-              << " runs\n";
+    std::cerr << "perigran: MPI sweep of " << p.plan.points.size() << " points x " << p.plan.runs
+              << " runs on " << size - 1 << " worker ranks; shard " << p.shard << "/" << p.shards
+              << " has " << p.units.size() << " runs\n";
     while (active > 0) {
       // A worker asks for work and reports the result of its last unit: {unit, status} or {-1, 0}.
       long long report[2];
@@ -149,18 +156,24 @@ int run_mpi(const SweepArgs& args, int rank, int size) {
       }
       if (report[0] >= 0) {
         std::cerr << "perigran: " << describe(p.plan, static_cast<std::size_t>(report[0]))
-                  << (report[1] == 0 ? " finished" : " failed with status " + std::to_string(report[1])) << " (rank "
-                  << from.MPI_SOURCE << ")\n";
+                  << (report[1] == 0 ? " finished"
+                                     : " failed with status " + std::to_string(report[1]))
+                  << " (rank " << from.MPI_SOURCE << ")\n";
         if (report[1] != 0) ++failures;
       }
-      while (next < p.units.size() && run_finished(p.plan.job(args.out_dir, p.units[next]).directory)) ++next;
+      while (next < p.units.size() &&
+             run_finished(p.plan.job(args.out_dir, p.units[next]).directory))
+        ++next;
       long long unit = -1;
-      if (next < p.units.size()) unit = static_cast<long long>(p.units[next++]);
-      else --active;
+      if (next < p.units.size())
+        unit = static_cast<long long>(p.units[next++]);
+      else
+        --active;
       MPI_Send(&unit, 1, MPI_LONG_LONG, from.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
     }
     if (failures) {
-      std::cerr << "perigran: " << failures << " runs failed; run the same command again to retry them\n";
+      std::cerr << "perigran: " << failures
+                << " runs failed; run the same command again to retry them\n";
       return 1;
     }
     return finish(args, p);
@@ -204,12 +217,19 @@ int run_sweep(const SweepArgs& args) {
 
 void add_sweep_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<SweepArgs>();
-  auto* cmd = app.add_subcommand("sweep", "Run a sweep of ensembles (resumable, shardable, MPI); write DIR/sweep.h5");
+  auto* cmd = app.add_subcommand(
+      "sweep", "Run a sweep of ensembles (resumable, shardable, MPI); write DIR/sweep.h5");
   cmd->add_option("sweep", args->sweep_path, "Sweep file (TOML)")->required();
-  cmd->add_option("--out", args->out_dir, "Output directory")->required();
-  cmd->add_option("--jobs", args->jobs, "Runs at a time on this machine (default 1; one per rank under MPI)");
-  cmd->add_option("--shard", args->shard, "Run only part i of n (0 <= i < n), e.g. 0/4; then perigran collect DIR");
-  cmd->add_option("--set", args->overrides, "Override a scene key for every run: section.key=value (repeatable)");
+  cmd->add_option("--out", args->out_dir, "Output directory (the same sweep there resumes)")
+      ->required();
+  cmd->add_flag("--force", args->force,
+                "Replace another study in --out, or write beside foreign files");
+  cmd->add_option("--jobs", args->jobs,
+                  "Runs at a time on this machine (default 1; one per rank under MPI)");
+  cmd->add_option("--shard", args->shard,
+                  "Run only part i of n (0 <= i < n), e.g. 0/4; then perigran collect DIR");
+  cmd->add_option("--set", args->overrides,
+                  "Override a scene key for every run: section.key=value (repeatable)");
   cmd->callback([args, &exit_status] { exit_status = run_sweep(*args); });
 }
 

@@ -8,6 +8,7 @@ add_library(perigran_sim
   io/run_file.cpp
   io/vtk_frames.cpp
   io/checkpoint.cpp
+  io/file_diagnosis.cpp
 )
 target_include_directories(perigran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
 target_link_libraries(perigran_sim

@@ -1,5 +1,7 @@
 #include "analysis/h5_tables.h"
 
+#include "io/file_diagnosis.h"
+
 #include <stdexcept>
 
 namespace perigran::analysis::h5 {
@@ -91,7 +93,7 @@ Handle create_file(const std::string& path) {
 Handle open_file_read(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (f < 0) throw std::runtime_error(path + ": not a readable HDF5 file");
+  if (f < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
   return f;
 }
 

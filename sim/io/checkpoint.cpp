@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "io/file_diagnosis.h"
 #include "sim/version.h"
 
 namespace perigran {
@@ -186,7 +187,7 @@ Checkpoint read_checkpoint(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   if (!fs::exists(path)) throw std::runtime_error(path + ": no checkpoint here");
   File f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)};
-  if (f.id < 0) throw std::runtime_error(path + ": not a readable HDF5 checkpoint (damaged?)");
+  if (f.id < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
   Checkpoint c;
   try {
     int version = 0;

@@ -1,9 +1,12 @@
 #include "io/run_file.h"
 
 #include <algorithm>
+#include <cerrno>
+#include <charconv>
 #include <cstring>
 #include <stdexcept>
 
+#include "io/file_diagnosis.h"
 #include "sim/version.h"
 
 namespace perigran {
@@ -94,10 +97,10 @@ void write_attribute(hid_t object, const std::string& name, const std::string& v
   H5Sclose(space);
 }
 
+// The shortest text that reads back to the same double ("0.0548", not 0.054800000000000001).
 std::string fmt(double v) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
+  return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
 }
 
 } // namespace
@@ -105,7 +108,8 @@ std::string fmt(double v) {
 RunFile::RunFile(const std::string& path, const Scene& scene) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by exceptions
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw std::runtime_error(path + ": cannot create the HDF5 file");
+  if (file_ < 0)
+    throw std::runtime_error(path + ": cannot create the HDF5 file (" + std::strerror(errno) + ")");
 
   const hid_t scene_group = create_group(file_, "scene");
   for (const auto& [key, value] : scene.resolved())
@@ -350,7 +354,7 @@ std::string RunFileContents::attribute(const std::string& name) const {
 RunFileContents read_run_file(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  if (file < 0) throw std::runtime_error(path + ": not a readable HDF5 file");
+  if (file < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
   RunFileContents c;
   try {
     const hid_t scene = H5Gopen2(file, "scene", H5P_DEFAULT);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <sys/wait.h>
 
 using namespace perigran::render;
@@ -12,21 +13,25 @@ namespace fs = std::filesystem;
 namespace {
 
 int perigran(const std::string& arguments) {
-  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " " + arguments + " > /dev/null 2>&1";
+  const std::string command =
+      std::string(PERIGRAN_EXECUTABLE) + " " + arguments + " > /dev/null 2>&1";
   const int status = std::system(command.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
 fs::path fixture(const std::string& name) {
   const fs::path dir = fixtures::fresh_folder("cli_" + name);
-  fixtures::write_fixture_run(dir / "run", {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(1.0, 100),
-                                           fixtures::make_small_frame(2.0, 200)});
+  fixtures::write_fixture_run(dir / "run", {fixtures::make_small_frame(0.0, 0),
+                                            fixtures::make_small_frame(1.0, 100),
+                                            fixtures::make_small_frame(2.0, 200)});
   return dir;
 }
 
 TEST(RenderCommand, WritesOneNumberedPngPerSelectedFrame) {
   const fs::path dir = fixture("frames");
-  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "png").string() + " --size 64x48"), 0);
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "png").string() +
+                     " --size 64x48"),
+            0);
   EXPECT_TRUE(fs::exists(dir / "png/frame_000000.png"));
   EXPECT_TRUE(fs::exists(dir / "png/frame_000002.png"));
   EXPECT_FALSE(fs::exists(dir / "png/frame_000003.png"));
@@ -47,8 +52,9 @@ TEST(RenderCommand, MontageAndSideBySideRuns) {
             0);
   const Image montage = read_png(dir / "m.png");
   EXPECT_GT(montage.width, 3 * 40);
-  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --beside " + (dir / "run").string() + " --out " +
-                     (dir / "pair").string() + " --size 50x60 --view oblique --perspective"),
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --beside " + (dir / "run").string() +
+                     " --out " + (dir / "pair").string() +
+                     " --size 50x60 --view oblique --perspective"),
             0);
   const Image pair = read_png(dir / "pair/frame_000001.png");
   EXPECT_GE(pair.width, 2 * 50);
@@ -73,6 +79,36 @@ TEST(RenderCommand, BadInputGivesExitStatusTwo) {
   EXPECT_EQ(perigran("render " + run + out + " --size 32x32"), 2);
 }
 
+// The --out contract (README, "Output folders"): a frame sequence goes into a folder, an earlier
+// render's images that this one does not rewrite are removed, foreign files need --force.
+TEST(RenderCommand, KeepsTheOutputFolderContract) {
+  const fs::path dir = fixture("out_contract");
+  const std::string run = "render " + (dir / "run").string() + " --size 32x32";
+  // A single image's name for a frame sequence, and an empty montage, are refused.
+  EXPECT_EQ(perigran(run + " --out " + (dir / "x.png").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "x.png"));
+  EXPECT_EQ(perigran(run + " --out " + (dir / "m").string() + " --montage 0"), 2);
+  EXPECT_FALSE(fs::exists(dir / "m"));
+  // Three frames, then every second one: frame_000002.png of the first render is gone.
+  ASSERT_EQ(perigran(run + " --out " + (dir / "png").string()), 0);
+  ASSERT_TRUE(fs::exists(dir / "png/frame_000002.png"));
+  ASSERT_EQ(perigran(run + " --out " + (dir / "png").string() + " --every 2"), 0);
+  EXPECT_TRUE(fs::exists(dir / "png/frame_000001.png"));
+  EXPECT_FALSE(fs::exists(dir / "png/frame_000002.png"));
+  // A montage into the folder replaces the earlier frames too.
+  ASSERT_EQ(perigran(run + " --out " + (dir / "png").string() + " --montage 2"), 0);
+  EXPECT_TRUE(fs::exists(dir / "png/montage.png"));
+  EXPECT_FALSE(fs::exists(dir / "png/frame_000000.png"));
+  // A folder with someone else's file: refused, and with --force written beside it.
+  fs::create_directories(dir / "mine");
+  { std::ofstream(dir / "mine/notes.txt") << "keep me"; }
+  EXPECT_EQ(perigran(run + " --out " + (dir / "mine").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "mine/frame_000000.png"));
+  EXPECT_EQ(perigran(run + " --out " + (dir / "mine").string() + " --force"), 0);
+  EXPECT_TRUE(fs::exists(dir / "mine/frame_000000.png"));
+  EXPECT_TRUE(fs::exists(dir / "mine/notes.txt"));
+}
+
 TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
   const fs::path dir = fixtures::fresh_folder("cli_compare");
   fs::create_directories(dir / "a");
@@ -80,7 +116,8 @@ TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
   Image grey(40, 30, {128, 128, 128});
   write_png(dir / "a/x.png", grey);
   write_png(dir / "b/x.png", grey);
-  EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "b/x.png").string()), 0);
+  EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "b/x.png").string()),
+            0);
   fill_rect(grey, 0, 0, 20, 30, {0, 0, 0});
   write_png(dir / "b/x.png", grey);
   EXPECT_EQ(perigran("compare " + (dir / "a").string() + " " + (dir / "b").string() + " --out " +
@@ -91,8 +128,23 @@ TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
   EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "b/x.png").string() +
                      " --tolerance 100 --max-share 0.6"),
             0);
-  EXPECT_EQ(perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "missing.png").string()), 2);
+  EXPECT_EQ(
+      perigran("compare " + (dir / "a/x.png").string() + " " + (dir / "missing.png").string()), 2);
   EXPECT_EQ(perigran("compare " + (dir / "a").string() + " " + (dir / "b/x.png").string()), 2);
+  // The report folder keeps the --out contract: images of pairs no longer compared are removed,
+  // a folder with other files needs --force.
+  write_png(dir / "a/y.png", grey);
+  write_png(dir / "b/y.png", grey);
+  fs::remove(dir / "a/x.png");
+  fs::remove(dir / "b/x.png");
+  EXPECT_EQ(perigran("compare " + (dir / "a").string() + " " + (dir / "b").string() + " --out " +
+                     (dir / "report").string()),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "report/y_panel.png"));
+  EXPECT_FALSE(fs::exists(dir / "report/x_panel.png"));
+  EXPECT_EQ(perigran("compare " + (dir / "a").string() + " " + (dir / "b").string() + " --out " +
+                     (dir / "b").string()),
+            2);
 }
 
 } // namespace

@@ -11,6 +11,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <hdf5.h>
+
 #include "io/run_file.h"
 #include "scene/scene.h"
 
@@ -79,5 +81,47 @@ TEST(CliMessages, PrintSceneShowsTheResolvedSceneAndRunsNothing) {
           .annotated_toml();
   EXPECT_EQ(kept.substr(kept.find("\n[tube]")), expected.substr(expected.find("\n[tube]")));
   EXPECT_NE(run.attribute("resolved_toml").find("[control]\nw = 2.5\n"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// perigran info tells a missing file, a folder, a file being written and a file that is not HDF5
+// apart; takes a run's, an ensemble's or a sweep's folder; and summarises an ensemble.h5 instead
+// of asking it for a /scene.
+TEST(CliMessages, InfoSaysWhatItWasGiven) {
+  std::string out;
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  const fs::path dir = perigran::testing::fresh_dir("info", "kinds");
+  fs::create_directories(dir / "empty-folder");
+  EXPECT_EQ(run_cli("info " + (dir / "missing.h5").string(), &out), 2);
+  EXPECT_NE(out.find("missing.h5: no such file"), std::string::npos) << out;
+  EXPECT_EQ(run_cli("info " + (dir / "empty-folder").string(), &out), 2);
+  EXPECT_NE(out.find("a folder holding no run.h5, ensemble.h5 or sweep.h5"), std::string::npos)
+      << out;
+  std::ofstream(dir / "text.h5") << "not hdf5";
+  EXPECT_EQ(run_cli("info " + (dir / "text.h5").string(), &out), 2);
+  EXPECT_NE(out.find("is not an HDF5 file"), std::string::npos) << out;
+
+  const std::string tiny = " --set tube.length=20 --set control.N=80 --set run.steps=200 ";
+  ASSERT_EQ(run_cli("run " + scene + tiny + "--out " + (dir / "run").string(), &out), 0) << out;
+  EXPECT_EQ(run_cli("info " + (dir / "run").string(), &out), 0) << out; // the folder will do
+  EXPECT_NE(out.find("run.h5  (perigran"), std::string::npos) << out;
+  EXPECT_NE(out.find("dt = 0.0548,"), std::string::npos) << out; // shortest round-trip digits
+  {
+    // A writer holds HDF5's file lock for as long as the file is open.
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    const hid_t writer = H5Fopen((dir / "run/run.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(writer, 0);
+    EXPECT_EQ(run_cli("info " + (dir / "run/run.h5").string(), &out), 2);
+    EXPECT_NE(out.find("is being written by another process"), std::string::npos) << out;
+    H5Fclose(writer);
+  }
+  ASSERT_EQ(
+      run_cli("ensemble " + scene + " --runs 2" + tiny + "--out " + (dir / "ens").string(), &out),
+      0)
+      << out;
+  EXPECT_EQ(run_cli("info " + (dir / "ens").string(), &out), 0) << out;
+  EXPECT_NE(out.find("ensemble.h5  (an ensemble of 2 runs)"), std::string::npos) << out;
+  EXPECT_NE(out.find("J_st/J~ = "), std::string::npos) << out;
+  EXPECT_EQ(out.find("/scene"), std::string::npos) << out;
   fs::remove_all(dir);
 }

@@ -1,0 +1,115 @@
+#include "output_folder.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+
+namespace perigran::cli {
+
+namespace fs = std::filesystem;
+
+bool matches_own(const OwnOutputs& outputs, const std::string& name) {
+  for (const std::string& p : outputs.patterns) {
+    if (!p.empty() && p.back() == '*') {
+      if (name.compare(0, p.size() - 1, p, 0, p.size() - 1) == 0) return true;
+    } else if (p.find('*') != std::string::npos) { // "frame_*.png": prefix and suffix
+      const auto star = p.find('*');
+      const std::string head = p.substr(0, star), tail = p.substr(star + 1);
+      if (name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
+          name.compare(name.size() - tail.size(), tail.size(), tail) == 0)
+        return true;
+    } else if (name == p) {
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+std::string listing(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size() && i < 3; ++i)
+    s += (i ? ", " : "") + names[i];
+  if (names.size() > 3) s += " and " + std::to_string(names.size() - 3) + " more";
+  return s;
+}
+
+// The system's reason why nothing can be created in `folder`, or "" when a file can be.
+std::string why_not_writable(const fs::path& folder) {
+  const fs::path probe = folder / (".perigran-write-test-" + std::to_string(::getpid()));
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0600);
+  if (fd < 0) return errno == EEXIST ? "" : std::strerror(errno); // EEXIST: another shard's probe
+  ::close(fd);
+  ::unlink(probe.c_str());
+  return "";
+}
+
+} // namespace
+
+FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& outputs, bool force,
+                                  const std::string& option) {
+  FolderCheck check;
+  const std::string who = "perigran " + outputs.command + ": " + option + " " + path + ": ";
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) {
+      std::cerr << who << "exists and is not a folder (expected a folder, new or holding earlier "
+                << outputs.command << " outputs)\n";
+      return check;
+    }
+    check.existed = true;
+    for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      (matches_own(outputs, name) ? check.own : check.other).push_back(name);
+    }
+    if (ec) {
+      std::cerr << who << "cannot list the folder: " << ec.message() << "\n";
+      return check;
+    }
+    std::sort(check.own.begin(), check.own.end());
+    std::sort(check.other.begin(), check.other.end());
+    if (!check.other.empty() && !force) {
+      std::cerr << who << "holds " << check.other.size() << " entr"
+                << (check.other.size() == 1 ? "y" : "ies") << " that perigran " << outputs.command
+                << " did not write (" << listing(check.other)
+                << "); choose another folder, or pass --force to write beside them (they are left "
+                   "alone)\n";
+      return check;
+    }
+  } else {
+    fs::create_directories(path, ec);
+    if (ec) {
+      std::cerr << who << "cannot create the folder: " << ec.message() << "\n";
+      return check;
+    }
+  }
+  const std::string reason = why_not_writable(path);
+  if (!reason.empty()) {
+    std::cerr << who << "cannot write into the folder: " << reason << "\n";
+    return check;
+  }
+  check.ok = true;
+  return check;
+}
+
+bool remove_entries(const std::string& folder, const std::vector<std::string>& entries) {
+  for (const std::string& name : entries) {
+    std::error_code ec;
+    fs::remove_all(fs::path(folder) / name, ec);
+    if (ec) {
+      std::cerr << "perigran: cannot remove " << (fs::path(folder) / name).string() << ": "
+                << ec.message() << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+} // namespace perigran::cli
