@@ -9,7 +9,8 @@ namespace perigran::cli {
 
 void add_analyze_command(CLI::App& app, int& exit_status) {
   auto dir = std::make_shared<std::string>();
-  auto* cmd = app.add_subcommand("analyze", "Estimate w_c, w_c', alpha; write DIR/report.md and DIR/plots/*.png");
+  auto* cmd = app.add_subcommand(
+      "analyze", "Estimate w_c, w_c', alpha; write DIR/report.md and DIR/plots/*.png");
   cmd->add_option("dir", *dir, "Directory holding sweep.h5 or ensemble.h5")->required();
   cmd->callback([dir, &exit_status] {
     try {
@@ -18,8 +19,10 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
       std::string line;
       bool summary = false;
       while (std::getline(in, line)) { // echo the summary
-        if (line.rfind("## ", 0) == 0) summary = line == "## Summary";
-        else if (summary && line.rfind("    ", 0) == 0) std::cout << line.substr(4) << "\n";
+        if (line.rfind("## ", 0) == 0)
+          summary = line == "## Summary";
+        else if (summary && line.rfind("    ", 0) == 0)
+          std::cout << line.substr(4) << "\n";
       }
       std::cerr << "perigran: " << report << "\n";
       exit_status = 0;

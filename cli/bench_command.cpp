@@ -71,9 +71,10 @@ int bench(const BenchArgs& args) {
       RunFile file((dir / "run.h5").string(), scene);
       Simulation sim(scene, start);
       sim.attach(std::make_shared<TimeseriesRecorder>(file), {1});
-      sim.attach(std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
-                                                    [&file](const CrossingEvent& e) { file.append(e); }),
-                 {1});
+      sim.attach(
+          std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
+                                             [&file](const CrossingEvent& e) { file.append(e); }),
+          {1});
       if (particle_frames) {
         Scene with_frames = scene;
         with_frames.output.wall_frames = wall_frames;
@@ -82,7 +83,8 @@ int bench(const BenchArgs& args) {
       }
       const auto t0 = std::chrono::steady_clock::now();
       if (const GuardTrip trip = sim.run(args.steps))
-        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " + trip.what);
+        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " +
+                                 trip.what);
       sim.finish_observers();
       file.close();
       rate = args.steps / seconds_since(t0);
@@ -90,9 +92,11 @@ int bench(const BenchArgs& args) {
     std::uintmax_t bytes = 0;
     for (const auto& e : fs::recursive_directory_iterator(dir))
       if (e.is_regular_file()) bytes += e.file_size();
-    const std::string what = !particle_frames ? "time series every step + crossings"
-                             : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
-                                   (thread ? " (writer thread)" : " (in the step loop)");
+    const std::string what =
+        !particle_frames
+            ? "time series every step + crossings"
+            : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
+                  (thread ? " (writer thread)" : " (in the step loop)");
     std::printf("%-50s %10.0f steps/s  %5.1f%% slower  %6.1f MB written\n", what.c_str(), rate,
                 100.0 * (1 - rate / bare_rate), bytes / 1e6);
   };

@@ -25,6 +25,7 @@ struct EnsembleArgs {
   std::string scene_path, out_dir;
   int runs = 0, jobs = 1;
   bool force = false;
+  std::string guard_stops = "fail";
   std::vector<std::string> overrides;
 };
 
@@ -41,18 +42,18 @@ int run_ensemble(const EnsembleArgs& args) {
   }
   SweepPlan plan;
   try {
-    plan = ensemble_plan(args.scene_path, args.runs, args.overrides);
+    if (args.guard_stops != "fail" && args.guard_stops != "exclude")
+      throw SweepError("--guard-stops " + args.guard_stops + ": expected fail or exclude");
+    plan = ensemble_plan(args.scene_path, args.runs, args.overrides, args.guard_stops == "exclude");
   } catch (const SweepError& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 2;
   }
   if (!adopt_study_folder(args.out_dir, plan, args.force, "ensemble")) return 2;
   std::vector<RunJob> jobs;
-  std::vector<std::string> files;
   for (int k = 0; k < plan.runs; ++k) {
     RunJob job = plan.job(args.out_dir, static_cast<std::size_t>(k));
     job.directory = run_directory(args.out_dir, k);
-    files.push_back((fs::path(job.directory) / "run.h5").string());
     jobs.push_back(std::move(job));
   }
   try {
@@ -65,11 +66,7 @@ int run_ensemble(const EnsembleArgs& args) {
     const int failures =
         run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
           std::cerr << "perigran: run " << index + 1 << "/" << plan.runs << " (seed "
-                    << plan.base_seed + index << ") "
-                    << (status == 0 ? "finished"
-                                    : "failed with status " + std::to_string(status) + ", see " +
-                                          jobs[index].directory + "/run.log")
-                    << "\n";
+                    << plan.base_seed + index << ") " << describe_exit(jobs[index], status) << "\n";
         });
     if (interrupted()) {
       std::cerr << "perigran: interrupted; run the same command again to finish the ensemble\n";
@@ -80,7 +77,10 @@ int run_ensemble(const EnsembleArgs& args) {
                 << " runs failed; ensemble.h5 not written\n";
       return 1;
     }
-    const EnsembleSummary s = summarize_runs(files);
+    std::vector<std::string> dirs;
+    for (const auto& j : jobs)
+      dirs.push_back(j.directory);
+    const EnsembleSummary s = summarize_run_folders(dirs);
     for (const auto& note : s.notes)
       std::cerr << "perigran: note: " << note << "\n";
     const std::string path = (fs::path(args.out_dir) / "ensemble.h5").string();
@@ -112,6 +112,10 @@ void add_ensemble_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--jobs", args->jobs, "Runs at a time (default 1)");
   cmd->add_option("--out", args->out_dir, "Output directory (the same ensemble there resumes)")
       ->required();
+  cmd->add_option("--guard-stops", args->guard_stops,
+                  "A run stopped by a guard fails the ensemble (fail), or is left out of its "
+                  "statistics and counted (exclude)")
+      ->capture_default_str();
   cmd->add_flag("--force", args->force,
                 "Replace another study in --out, or write beside foreign files");
   cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value (repeatable)");

@@ -58,6 +58,9 @@ void print_ensemble_line(const analysis::EnsembleSummary& e) {
       e.J_st_mean, e.J_st_sem,
       std::isnan(e.tau.tau_mean) ? "-" : std::to_string(e.tau.tau_mean).c_str(), e.tau.transitions,
       e.runs.size(), status_counts(e).c_str(), e.chi_J_max, e.t_chi_J_max);
+  if (!e.excluded.empty())
+    std::printf("               %zu more runs stopped by a guard and left out of these numbers\n",
+                e.excluded.size());
 }
 
 int ensemble_info(const std::string& path) {

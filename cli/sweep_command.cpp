@@ -100,11 +100,8 @@ int run_local(const SweepArgs& args) {
   try {
     const int failures =
         run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
-          std::cerr << "perigran: " << describe(p.plan, p.units[index])
-                    << (status == 0 ? " finished"
-                                    : " failed with status " + std::to_string(status) + ", see " +
-                                          jobs[index].directory + "/run.log")
-                    << "\n";
+          std::cerr << "perigran: " << describe(p.plan, p.units[index]) << " "
+                    << describe_exit(jobs[index], status) << "\n";
         });
     if (interrupted()) {
       std::cerr << "perigran: interrupted; run the same command again to resume\n";
@@ -155,11 +152,11 @@ int run_mpi(const SweepArgs& args, int rank, int size) {
         if (!arrived) usleep(20000);
       }
       if (report[0] >= 0) {
-        std::cerr << "perigran: " << describe(p.plan, static_cast<std::size_t>(report[0]))
-                  << (report[1] == 0 ? " finished"
-                                     : " failed with status " + std::to_string(report[1]))
-                  << " (rank " << from.MPI_SOURCE << ")\n";
-        if (report[1] != 0) ++failures;
+        const RunJob job = p.plan.job(args.out_dir, static_cast<std::size_t>(report[0]));
+        const int status = static_cast<int>(report[1]);
+        std::cerr << "perigran: " << describe(p.plan, static_cast<std::size_t>(report[0])) << " "
+                  << describe_exit(job, status) << " (rank " << from.MPI_SOURCE << ")\n";
+        if (!exit_counts_as_done(job, status)) ++failures;
       }
       while (next < p.units.size() &&
              run_finished(p.plan.job(args.out_dir, p.units[next]).directory))

@@ -1,11 +1,13 @@
 #include "analysis/ensemble.h"
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <set>
 #include <stdexcept>
 
 #include "analysis/h5_tables.h"
+#include "analysis/run_pool.h"
 #include "io/run_file.h"
 
 namespace perigran::analysis {
@@ -226,6 +228,14 @@ void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::set_attribute(group, "J_tilde", p.J_tilde);
   h5::set_attribute(group, "period", p.period);
   h5::set_attribute(group, "a", p.a);
+  if (!s.excluded.empty()) {
+    std::vector<std::int64_t> seeds;
+    std::vector<std::string> reasons;
+    for (const auto& e : s.excluded)
+      seeds.push_back(e.seed), reasons.push_back(e.reason);
+    h5::write(group, "excluded_seeds", seeds);
+    h5::write(group, "excluded_reasons", reasons);
+  }
 }
 
 EnsembleSummary read_ensemble(hid_t group) {
@@ -280,6 +290,46 @@ EnsembleSummary read_ensemble(hid_t group) {
   p.J_tilde = h5::double_attribute(group, "J_tilde");
   p.period = h5::double_attribute(group, "period");
   p.a = h5::double_attribute(group, "a");
+  if (h5::exists(group, "excluded_seeds")) {
+    const auto seeds = h5::read_int64s(group, "excluded_seeds");
+    const auto reasons = h5::read_strings(group, "excluded_reasons");
+    for (std::size_t k = 0; k < seeds.size(); ++k)
+      s.excluded.push_back({seeds[k], reasons.at(k)});
+  }
+  return s;
+}
+
+EnsembleSummary summarize_run_folders(const std::vector<std::string>& run_dirs) {
+  std::vector<std::string> files;
+  std::vector<ExcludedRun> excluded;
+  for (const auto& dir : run_dirs) {
+    const std::string file = (std::filesystem::path(dir) / "run.h5").string();
+    if (!run_excluded(dir)) {
+      files.push_back(file);
+      continue;
+    }
+    const RunFileContents c = read_run_file(file);
+    ExcludedRun e{std::stoll(c.attribute("seed")), "stopped by a guard"};
+    for (const auto& l : c.log)
+      if (l.kind == "error") e.reason = l.message;
+    excluded.push_back(e);
+  }
+  if (files.empty())
+    throw std::runtime_error(
+        run_dirs.empty()
+            ? "no runs"
+            : run_dirs.front() + " and the other " + std::to_string(run_dirs.size() - 1) +
+                  " runs of its point were all stopped by a guard: nothing to summarize");
+  EnsembleSummary s = summarize_runs(files);
+  s.excluded = excluded;
+  if (!excluded.empty()) {
+    std::string seeds;
+    for (const auto& e : excluded)
+      seeds += (seeds.empty() ? "" : ", ") + std::to_string(e.seed);
+    s.notes.push_back(std::to_string(excluded.size()) + " of " + std::to_string(run_dirs.size()) +
+                      " runs stopped by a guard and left out (seeds " + seeds +
+                      "); the statistics are over the others, which favours runs the wall held");
+  }
   return s;
 }
 

@@ -9,6 +9,8 @@
 //   attributes chi_J_max, t_chi_J_max, tau_mean, chi_tau, transitions, runs, J_st_mean,
 //              J_st_sem (standard error over runs), and the point's parameters w, strain_rate,
 //              density, N, initial, J_tilde, period, a
+//   excluded   only when runs were left out (guard_stops = "exclude"): excluded_seeds and
+//              excluded_reasons (the guard's message), one entry per excluded run
 #pragma once
 #include <hdf5.h>
 
@@ -36,11 +38,18 @@ struct EnsembleParameters {
   std::string initial;
 };
 
+// A run that a guard stopped and that was left out of the statistics.
+struct ExcludedRun {
+  std::int64_t seed = 0;
+  std::string reason;
+};
+
 struct EnsembleSummary {
   EnsembleParameters parameters;
   std::vector<double> t, J_mean, chi_J;
   std::vector<std::vector<double>> J_runs;
   std::vector<RunSummary> runs;
+  std::vector<ExcludedRun> excluded; // not in runs, t, J_runs or any statistic
   double chi_J_max = 0, t_chi_J_max = 0;
   TauStatistics tau;
   double J_st_mean = 0, J_st_sem = 0;
@@ -55,6 +64,10 @@ struct EnsembleSummary {
 // the file when a run's scene differs from the first's in anything but the seed, or its time
 // grid does.
 EnsembleSummary summarize_runs(const std::vector<std::string>& run_files);
+// The same for run folders (DIR/run.h5 each), leaving out the runs a guard stopped that were
+// marked excluded (run_pool.h) and listing them in `excluded`, with a note. Throws
+// std::runtime_error when every run was excluded.
+EnsembleSummary summarize_run_folders(const std::vector<std::string>& run_dirs);
 
 void write_ensemble(hid_t group, const EnsembleSummary& summary);
 EnsembleSummary read_ensemble(hid_t group);

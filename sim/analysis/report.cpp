@@ -583,6 +583,27 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
   }
 }
 
+// The runs a guard stopped and that were left out (guard_stops = "exclude"), point by point.
+void write_excluded_runs(std::ostream& md, const SweepResults& r) {
+  std::size_t total = 0, runs = 0;
+  for (const auto& e : r.points)
+    total += e.excluded.size(), runs += e.excluded.size() + e.runs.size();
+  if (total == 0) return;
+  md << "\n## Runs stopped by a guard\n\n"
+     << total << " of " << runs
+     << " runs were stopped by a guard (a sphere beyond the wall, or an overlap beyond "
+        "guards.max_overlap) and are left out of every number above (guard_stops = "
+        "\"exclude\"): where a point lost runs, its statistics favour the runs the wall held.\n\n"
+     << "| point | seed | guard |\n|---|---|---|\n";
+  for (std::size_t p = 0; p < r.points.size(); ++p) {
+    std::string values;
+    for (std::size_t j = 0; j < r.grid_keys.size(); ++j)
+      values += (j ? ", " : "") + r.grid_keys[j] + " = " + r.values[p][j];
+    for (const auto& x : r.points[p].excluded)
+      md << "| " << values << " | " << x.seed << " | " << x.reason << " |\n";
+  }
+}
+
 } // namespace
 
 // One ensemble: no widths to compare, so no w_c; its own flux with the spread over runs, χ_J(t),
@@ -655,6 +676,12 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
      << "\n"
      << "    chi_J max = " << format("%.4g", e.chi_J_max)
      << " at t = " << format("%.4g", e.t_chi_J_max) << "\n";
+  if (!e.excluded.empty()) {
+    md << "    excluded: " << e.excluded.size()
+       << " runs stopped by a guard, not in any number above:\n";
+    for (const auto& x : e.excluded)
+      md << "      seed " << x.seed << ": " << x.reason << "\n";
+  }
   md << "\n## Runs\n\n| seed | status | τ | τ bound | J_st/J̃ | stopped at "
         "|\n|---|---|---|---|---|---|\n";
   for (const auto& run : e.runs)
@@ -746,9 +773,10 @@ std::string write_report(const std::string& dir) {
       md << "| " << format("%.3g", x) << " | " << format("%.3f", y) << " |\n";
   }
   md << "\n## Points\n\n"
-     << "| series | w | runs | transitions | start-up jams | stopped jammed | ⟨τ⟩ | χ_τ | J_st/J̃ | "
-        "± (s.e.) | Stokes 3φ/(2+φ²) | χ_J^max | t at χ_J^max |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "| series | w | runs | excluded (guard) | transitions | start-up jams | stopped jammed | "
+        "⟨τ⟩ | χ_τ | "
+        "J_st/J̃ | ± (s.e.) | Stokes 3φ/(2+φ²) | χ_J^max | t at χ_J^max |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : a.series)
     for (std::size_t p : s.points) {
       const auto& e = r.points[p];
@@ -758,12 +786,14 @@ std::string write_report(const std::string& dir) {
         stopped += std::isfinite(run.t_stop);
       }
       md << "| " << series_name(s) << " | " << format("%g", e.parameters.w) << " | "
-         << e.runs.size() << " | " << e.tau.transitions << " | " << startup << " | " << stopped
-         << " | " << format("%.4g", e.tau.tau_mean) << " | " << format("%.4g", e.tau.chi_tau)
-         << " | " << format("%.4f", e.J_st_mean) << " | " << format("%.4f", e.J_st_sem) << " | "
+         << e.runs.size() << " | " << e.excluded.size() << " | " << e.tau.transitions << " | "
+         << startup << " | " << stopped << " | " << format("%.4g", e.tau.tau_mean) << " | "
+         << format("%.4g", e.tau.chi_tau) << " | " << format("%.4f", e.J_st_mean) << " | "
+         << format("%.4f", e.J_st_sem) << " | "
          << format("%.4f", stokes_flux(e.parameters.w, e.parameters.a)) << " | "
          << format("%.4g", e.chi_J_max) << " | " << format("%.4g", e.t_chi_J_max) << " |\n";
     }
+  write_excluded_runs(md, r);
   md << "\n## Plots\n\n";
   for (const auto& p : plots)
     md << "- [plots/" << p << "](plots/" << p << ")\n";

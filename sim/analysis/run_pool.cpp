@@ -76,9 +76,13 @@ int status_of(int wait_status) {
   return 1;
 }
 
-void mark_finished(const RunJob& job) {
-  // Written after the child's exit: run.h5 is complete and closed by then.
-  std::ofstream(fs::path(job.directory) / "done") << "finished\n";
+// Written after the child's exit: run.h5 is complete and closed by then. Returns whether the run
+// counts as done: it finished, or a guard stopped it and the job excludes such runs.
+bool mark_done(const RunJob& job, int status) {
+  if (!exit_counts_as_done(job, status)) return false;
+  std::ofstream(fs::path(job.directory) / "done")
+      << (status == 0 ? "finished\n" : "excluded: stopped by a guard\n");
+  return true;
 }
 } // namespace
 
@@ -86,6 +90,27 @@ bool run_finished(const std::string& directory) {
   std::error_code ec;
   return fs::exists(fs::path(directory) / "done", ec) &&
          fs::exists(fs::path(directory) / "run.h5", ec);
+}
+
+bool exit_counts_as_done(const RunJob& job, int status) {
+  return status == 0 || (status == kGuardStopStatus && job.guard_stop_excludes);
+}
+
+std::string describe_exit(const RunJob& job, int status) {
+  const std::string log = (fs::path(job.directory) / "run.log").string();
+  if (status == 0) return "finished";
+  if (exit_counts_as_done(job, status))
+    return "stopped by a guard, excluded from its point's statistics (guard_stops = \"exclude\"; "
+           "see " +
+           log + ")";
+  return "failed with status " + std::to_string(status) + ", see " + log;
+}
+
+bool run_excluded(const std::string& directory) {
+  std::ifstream done(fs::path(directory) / "done");
+  std::string first;
+  std::getline(done, first);
+  return first.rfind("excluded", 0) == 0;
 }
 
 std::string own_executable() {
@@ -110,7 +135,7 @@ int run_job(const std::string& executable, const RunJob& job) {
     if (g_signal) kill(pid, g_signal); // pass the signal on; the child writes what it has and stops
   }
   const int status = status_of(wait_status);
-  if (status == 0) mark_finished(job);
+  mark_done(job, status);
   return status;
 }
 
@@ -147,10 +172,7 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     const std::size_t index = it->second;
     running.erase(it);
     const int status = status_of(wait_status);
-    if (status == 0)
-      mark_finished(jobs[index]);
-    else
-      ++failures;
+    if (!mark_done(jobs[index], status)) ++failures;
     if (on_exit) on_exit(index, status);
   }
   for (std::size_t i = next; i < jobs.size(); ++i)

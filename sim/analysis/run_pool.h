@@ -13,9 +13,17 @@ struct RunJob {
   std::string scene_path;             // absolute
   std::vector<std::string> overrides; // "section.key=value", in order
   std::string directory;              // its own output directory
+  // A stop by a guard (exit status 3) finishes the run as "excluded" instead of failing it.
+  bool guard_stop_excludes = false;
 };
 
+// The exit status of `perigran run` when a guard stopped the run (run_command.cpp).
+constexpr int kGuardStopStatus = 3;
+
 bool run_finished(const std::string& directory);
+// A finished run that a guard stopped, to be left out of its ensemble
+// (RunJob::guard_stop_excludes).
+bool run_excluded(const std::string& directory);
 
 // The path of the running executable (/proc/self/exe), to start `perigran run` children with.
 std::string own_executable();
@@ -28,6 +36,12 @@ int run_job(const std::string& executable, const RunJob& job);
 // new child is started. Returns the number of jobs that did not finish with status 0.
 int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int parallel,
              const std::function<void(std::size_t index, int status)>& on_exit = {});
+
+// How a run ended, for the progress lines: "finished", "stopped by a guard, excluded from its
+// point's statistics (see DIR/run.log)" or "failed with status N, see DIR/run.log".
+std::string describe_exit(const RunJob& job, int status);
+// Whether a run that ended with `status` is done (finished, or excluded).
+bool exit_counts_as_done(const RunJob& job, int status);
 
 // True once SIGINT or SIGTERM arrived during run_jobs / run_job.
 bool interrupted();

@@ -56,6 +56,7 @@ std::string plan_fingerprint(const SweepPlan& plan) {
     text << "\n";
   }
   text << "runs " << plan.runs << "\nseed " << plan.base_seed << "\n";
+  if (plan.exclude_guard_stops) text << "guard_stops exclude\n"; // absent: the plans made before it
   return fnv1a_hex(text.str());
 }
 
@@ -100,7 +101,7 @@ std::vector<std::string> SweepPlan::overrides(std::size_t point, int run) const 
 
 RunJob SweepPlan::job(const std::string& out_dir, std::size_t unit) const {
   return {scene_path, overrides(point_of(unit), run_of(unit)),
-          run_directory(out_dir, point_of(unit), run_of(unit))};
+          run_directory(out_dir, point_of(unit), run_of(unit)), exclude_guard_stops};
 }
 
 std::string SweepPlan::point_directory(const std::string& out_dir, std::size_t point) {
@@ -150,9 +151,16 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
 
   if (const auto* ensemble = root["ensemble"].as_table()) {
     for (const auto& [key, node] : *ensemble)
-      if (key.str() != "runs")
+      if (key.str() != "runs" && key.str() != "guard_stops")
         throw SweepError(path + ": [ensemble] " + std::string(key.str()) +
-                         ": unknown key (expected runs)");
+                         ": unknown key (expected runs or guard_stops)");
+    if (const auto* node = ensemble->get("guard_stops")) {
+      const auto value = node->value<std::string>();
+      if (!value || (*value != "fail" && *value != "exclude"))
+        throw SweepError(path + ": [ensemble] guard_stops = " + scalar_text(*node, path) +
+                         ": expected \"fail\" or \"exclude\"");
+      plan.exclude_guard_stops = *value == "exclude";
+    }
     const auto runs = (*ensemble)["runs"].value<std::int64_t>();
     if (!runs || *runs < 1 || *runs > 100000)
       throw SweepError(path + ": [ensemble] runs = " +
@@ -233,7 +241,7 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
 }
 
 SweepPlan ensemble_plan(const std::string& scene_path, int runs,
-                        const std::vector<std::string>& extra) {
+                        const std::vector<std::string>& extra, bool exclude_guard_stops) {
   if (runs < 1) throw SweepError("--runs " + std::to_string(runs) + ": expected an integer >= 1");
   SweepPlan plan;
   plan.scene_path = fs::absolute(scene_path).lexically_normal().string();
@@ -241,6 +249,7 @@ SweepPlan ensemble_plan(const std::string& scene_path, int runs,
   plan.fixed = extra;
   plan.points = {{}};
   plan.runs = runs;
+  plan.exclude_guard_stops = exclude_guard_stops;
   check_and_seed(plan, scene_path);
   return plan;
 }
@@ -253,6 +262,7 @@ void write_plan_file(const std::string& path, const SweepPlan& plan) {
       << "scene " << plan.scene_path << "\n"
       << "runs " << plan.runs << "\n"
       << "base_seed " << plan.base_seed << "\n";
+  if (plan.exclude_guard_stops) out << "guard_stops exclude\n";
   for (const auto& o : plan.fixed)
     out << "set " << o << "\n";
   for (const auto& k : plan.grid_keys)
@@ -287,6 +297,8 @@ SweepPlan read_plan_file(const std::string& path) {
       plan.runs = std::stoi(value);
     else if (tag == "base_seed")
       plan.base_seed = std::stoull(value);
+    else if (tag == "guard_stops" && (value == "exclude" || value == "fail"))
+      plan.exclude_guard_stops = value == "exclude";
     else if (tag == "set")
       plan.fixed.push_back(value);
     else if (tag == "key")

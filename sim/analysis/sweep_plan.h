@@ -12,6 +12,10 @@
 //                                their union (every block names the same keys in the same order)
 //   [ensemble]
 //   runs = 4                     seeds per point: run k has run.seed = (the scene's seed) + k
+//   guard_stops = "fail"         a run stopped by a guard (a sphere through the wall, an overlap
+//                                beyond guards.max_overlap) fails the sweep ("fail", the default),
+//                                or "exclude": it counts as done, is left out of its point's
+//                                statistics, and every report and file says how many and why
 //   [set]                        fixed overrides for every run
 //   "run.steps" = 200000
 #pragma once
@@ -36,7 +40,8 @@ struct SweepPlan {
   std::vector<std::vector<std::string>> points; // points[p][j]: value of grid_keys[j] (TOML text)
   int runs = 1;
   std::uint64_t base_seed = 1;
-  std::string fingerprint; // hex; identifies the scene text and everything above
+  bool exclude_guard_stops = false; // [ensemble] guard_stops = "exclude"
+  std::string fingerprint;          // hex; identifies the scene text and everything above
 
   std::size_t units() const { return points.size() * static_cast<std::size_t>(runs); }
   std::size_t point_of(std::size_t unit) const { return unit / runs; }
@@ -55,7 +60,7 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
 
 // An ensemble is a sweep of one point without grid keys.
 SweepPlan ensemble_plan(const std::string& scene_path, int runs,
-                        const std::vector<std::string>& extra);
+                        const std::vector<std::string>& extra, bool exclude_guard_stops = false);
 
 // plan.txt in a sweep directory: what `collect` needs to know without the sweep file.
 void write_plan_file(const std::string& path, const SweepPlan& plan);

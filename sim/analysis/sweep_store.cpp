@@ -129,17 +129,17 @@ std::string collect_sweep(const std::string& out_dir) {
 
   std::vector<EnsembleSummary> points;
   for (std::size_t p = 0; p < plan.points.size(); ++p) {
-    std::vector<std::string> files;
+    std::vector<std::string> dirs;
     for (int k = 0; k < plan.runs; ++k) {
       const std::string dir = SweepPlan::run_directory(out_dir, p, k);
       if (!run_finished(dir))
         throw SweepError(
             dir + ": run " + std::to_string(k) + " of point " + std::to_string(p) +
             " has not finished, though its shard says so (was it removed or not copied?)");
-      files.push_back((fs::path(dir) / "run.h5").string());
+      dirs.push_back(dir);
     }
     try {
-      points.push_back(summarize_runs(files));
+      points.push_back(summarize_run_folders(dirs));
       for (const auto& note : points.back().notes)
         std::cerr << "perigran: note: point " << p << ": " << note << "\n";
     } catch (const std::runtime_error& e) {

@@ -333,3 +333,54 @@ TEST(Ensemble, MoreSeedsExtendAnEnsembleAndItsReportIsItsOwn) {
   EXPECT_TRUE(fs::exists(dir / "plots" / "flux_vs_time.png"));
   EXPECT_TRUE(fs::exists(dir / "plots" / "chi_J_vs_time.png"));
 }
+
+// A run stopped by a guard fails an ensemble unless guard_stops = "exclude": then it counts as
+// done (not redone on resume), is left out of every statistic, and ensemble.h5, the report and
+// info say so. guards.max_overlap = 0.975 stops seed 3 alone on this tiny scene (its overlap
+// reaches 0.987; the other seeds stay below 0.97).
+TEST(Ensemble, GuardStoppedRunsFailUnlessExcludedAndAreThenCounted) {
+  const std::string common =
+      " --runs 4 --jobs 2 " + kFast +
+      "--set run.steps=400 --set control.w=2.0 --set guards.max_overlap=0.975";
+  std::string out;
+  const fs::path failing = scratch("guard-fail");
+  EXPECT_EQ(shell(kExe + " ensemble " + kScene + common + " --out " + failing.string(), &out), 1);
+  EXPECT_NE(out.find("(seed 3) failed with status 3"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(failing / "ensemble.h5"));
+
+  const fs::path dir = scratch("guard-exclude");
+  const std::string excluding =
+      kExe + " ensemble " + kScene + common + " --guard-stops exclude --out " + dir.string();
+  ASSERT_EQ(shell(excluding, &out), 0) << out;
+  EXPECT_NE(out.find("(seed 3) stopped by a guard, excluded"), std::string::npos) << out;
+  EXPECT_NE(out.find("1 of 4 runs stopped by a guard and left out (seeds 3)"), std::string::npos)
+      << out;
+  const EnsembleSummary e = read_ensemble_file((dir / "ensemble.h5").string());
+  ASSERT_EQ(e.runs.size(), 3u);
+  ASSERT_EQ(e.excluded.size(), 1u);
+  EXPECT_EQ(e.excluded[0].seed, 3);
+  EXPECT_NE(e.excluded[0].reason.find("exceeds guards.max_overlap"), std::string::npos);
+  for (const auto& r : e.runs)
+    EXPECT_NE(r.seed, 3);
+  EXPECT_EQ(e.J_runs.size(), 3u);
+  ASSERT_EQ(shell(excluding, &out), 0) << out; // resumed: nothing is redone
+  EXPECT_NE(out.find("4 of 4 runs already finished"), std::string::npos) << out;
+  ASSERT_EQ(shell(kExe + " info " + dir.string(), &out), 0) << out;
+  EXPECT_NE(out.find("1 more runs stopped by a guard"), std::string::npos) << out;
+  ASSERT_EQ(shell(kExe + " analyze " + dir.string(), &out), 0) << out;
+  std::ifstream in(dir / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(report.find("seed 3: stopped by a guard"), std::string::npos) << report;
+  // In a sweep file the same is [ensemble] guard_stops; other values are refused.
+  const fs::path defs = scratch("guard-defs");
+  fs::create_directories(defs);
+  std::ofstream(defs / "bad.toml")
+      << "scene = \"" << kScene << "\"\n[grid]\n\"control.w\" = [2.0]\n"
+      << "[ensemble]\nruns = 1\nguard_stops = \"ignore\"\n";
+  EXPECT_EQ(shell(kExe + " sweep " + (defs / "bad.toml").string() + " --out " +
+                      scratch("guard-bad").string(),
+                  &out),
+            2);
+  EXPECT_NE(out.find("guard_stops = ignore: expected \"fail\" or \"exclude\""), std::string::npos)
+      << out;
+}
