@@ -5,6 +5,7 @@
 // time (definitions: sim/accuracy/accuracy_study.h, docs/accuracy.md). Writes accuracy.csv,
 // accuracy.md and accuracy.png into --out (default: the current folder).
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -43,7 +44,21 @@ int accuracy(const AccuracyArgs& args) {
     base.toml = text.str();
     base.name = args.scene_path;
   }
+  // The study sets these per case itself; a --set of one would be replaced without a word.
+  for (const auto& o : args.overrides)
+    for (const char* varied : {"run.dt=", "run.integrator=", "effects.wall="})
+      if (o.rfind(varied, 0) == 0) {
+        std::cerr << "perigran accuracy: --set " << o << ": the study varies "
+                  << std::string(varied, std::strlen(varied) - 1)
+                  << " itself (every integrator, wall model and dt/4 ... 4 dt); leave it out\n";
+        return 2;
+      }
   base.overrides = args.overrides;
+  if (!args.overrides.empty()) {
+    base.name += " with";
+    for (const auto& o : args.overrides)
+      base.name += " --set " + o;
+  }
   try {
     base.load({});
   } catch (const SceneError& e) {

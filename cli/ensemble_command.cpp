@@ -87,12 +87,13 @@ int run_ensemble(const EnsembleArgs& args) {
     write_ensemble_file(path, s);
     std::fprintf(stderr,
                  "perigran: %s\n  w = %g, strain rate = %g, density = %g, initial = %s\n"
-                 "  transitions %d/%zu, <tau> = %.4g, chi_tau = %.4g, J_st/J~ = %.4f +- %.4f, "
-                 "chi_J max = %.4g at t = %.4g\n",
+                 "  transitions %d/%zu, <tau> = %.4g, chi_tau = %.4g, J_st/J~ = %.4f +- %.4g, "
+                 "chi_J max = %.4g at t = %.4g%s\n",
                  path.c_str(), s.parameters.w, s.parameters.strain_rate, s.parameters.density,
                  s.parameters.initial.c_str(), s.tau.transitions, s.runs.size(), s.tau.tau_mean,
-                 s.tau.chi_tau, s.J_st_mean, std::isfinite(s.J_st_sem) ? s.J_st_sem : 0.0,
-                 s.chi_J_max, s.t_chi_J_max);
+                 s.tau.chi_tau, s.J_st_mean, s.J_st_sem, s.chi_J_max, s.t_chi_J_max,
+                 s.runs.size() < 2 ? " (one run: no spread, chi_J and the error need two or more)"
+                                   : "");
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";

@@ -28,6 +28,10 @@ int main(int argc, char** argv) {
   perigran::cli::add_render_command(app, exit_status);
   perigran::cli::add_compare_command(app, exit_status);
 #endif
+  // Each --set takes one section.key=value: otherwise CLI11 lets a repeated vector option swallow
+  // the positional arguments after it (`run --set run.steps=100 scene.toml` lost the scene).
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; }))
+    if (CLI::Option* set = command->get_option_no_throw("--set")) set->allow_extra_args(false);
   // An unknown first word is most likely a mistyped command: name it and suggest the nearest.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string word = argv[1];

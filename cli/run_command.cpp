@@ -256,6 +256,9 @@ int run(const RunArgs& args) {
     Checkpoint checkpoint;
     Scene scene;
     try {
+      std::error_code ec;
+      if (!fs::is_directory(dir, ec))
+        throw std::runtime_error(fs::exists(dir, ec) ? "not a folder" : "no such folder");
       checkpoint = read_checkpoint((dir / "checkpoint.h5").string());
       // Only the length of the run may change on resume; anything else would not continue it.
       for (const auto& o : args.overrides)
@@ -263,7 +266,14 @@ int run(const RunArgs& args) {
           throw SceneError("--set " + o + ": only run.steps may be changed with --resume");
       scene = load_scene_string(checkpoint.scene_toml, args.overrides,
                                 (dir / "checkpoint.h5").string());
-      read_run_file((dir / "run.h5").string()); // fails clearly if run.h5 is damaged
+      const RunFileContents before = read_run_file((dir / "run.h5").string()); // damaged: clear
+      // A guard stopped it: its last state is not a solution, and its checkpoint is older than
+      // the stop; continuing would rerun into the same stop and drop the error from the log.
+      for (const auto& entry : before.log)
+        if (entry.kind == "error")
+          throw std::runtime_error("the run was " + entry.message +
+                                   "; a run stopped by a guard cannot be continued (run it again "
+                                   "with other parameters, e.g. a smaller run.dt)");
     } catch (const std::exception& e) {
       std::cerr << "perigran: --resume " << dir.string() << ": " << e.what()
                 << "\n  nothing was changed\n";

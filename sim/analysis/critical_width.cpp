@@ -17,7 +17,7 @@ double stokes_flux(double w, double a) {
 }
 
 JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st,
-                                 double min_jump) {
+                                 double min_jump, double jammed_level) {
   JumpEstimate e;
   std::vector<std::size_t> order(w.size());
   std::iota(order.begin(), order.end(), 0);
@@ -31,7 +31,7 @@ JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector
       e.J_below = J_st[order[k]], e.J_above = J_st[order[k + 1]];
     }
   }
-  e.found = largest >= min_jump;
+  e.found = largest >= min_jump && e.J_below >= jammed_level && e.J_above < jammed_level;
   return e;
 }
 

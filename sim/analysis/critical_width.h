@@ -19,8 +19,11 @@ struct JumpEstimate {
   double w_c() const { return 0.5 * (w_below + w_above); }
   double uncertainty() const { return 0.5 * (w_above - w_below); }
 };
+// The largest change of J_st/J̃ between neighbouring widths, if it is at least min_jump and leaves
+// jammed flow (J_st/J̃ >= jammed_level on the narrow side, below it on the wide side): a fall
+// within the unjammed branch is not a transition.
 JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st,
-                                 double min_jump = 0.25);
+                                 double min_jump = 0.25, double jammed_level = 0.8);
 
 // Weighted straight line y = slope x + intercept (weights 1/σ²; σ = 1 for all if sigma is empty).
 // Errors are the standard ones, scaled by sqrt(χ²/(n − 2)) when that exceeds 1 (scatter larger

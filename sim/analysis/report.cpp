@@ -262,9 +262,9 @@ Analysis analyze_results(const SweepResults& results) {
           format("%g", s.jump.w_above) + " in runs to t = " + format("%g", s.t_max) +
           "; it moves with the run length, " + series_name(s) + ")");
     else
-      a.summary_lines.push_back(
-          "w_c (J_st jump): no jump of J_st/J̃ >= 0.25 between neighbouring widths of " +
-          series_name(s) + " in runs to t = " + format("%g", s.t_max));
+      a.summary_lines.push_back("w_c (J_st jump): no jump of J_st/J̃ >= 0.25 out of jammed flow "
+                                "(J_st/J̃ >= 0.8) between neighbouring widths of " +
+                                series_name(s) + " in runs to t = " + format("%g", s.t_max));
     if (a.primary_comoving >= 0) {
       const Series& c = a.series[a.primary_comoving];
       if (c.jump.found) {
@@ -282,8 +282,9 @@ Analysis analyze_results(const SweepResults& results) {
                                          : "  (no hysteresis resolved at this spacing of w)"));
         }
       } else {
-        a.summary_lines.push_back(
-            "w_c': no jump of J_st/J̃ >= 0.25 between neighbouring widths of " + series_name(c));
+        a.summary_lines.push_back("w_c': no jump of J_st/J̃ >= 0.25 out of jammed flow (J_st/J̃ >= "
+                                  "0.8) between neighbouring widths of " +
+                                  series_name(c));
       }
     }
     if (a.w_c_divergence_vs_strain_rate.ok)
@@ -831,7 +832,7 @@ std::string write_report(const std::string& dir) {
         "width (200 "
         "resamples, fixed seed).\n"
      << "- w_c (J_st jump): bracketed by the neighbouring widths with the largest change of J_st/J̃ "
-        "(at least 0.25), "
+        "(at least 0.25, from J_st/J̃ >= 0.8 on the narrow side to below it on the wide side), "
         "reported as midpoint ± half the spacing; it depends on the run length. w_c' the same for "
         "comoving starts.\n"
      << "- Collapses: (ν, κ) on a grid minimise the rms of log10(Q ε̇^κ) about one quadratic in "

@@ -73,6 +73,10 @@ void check_and_seed(SweepPlan& plan, const std::string& source) {
       o.pop_back(); // the seed override, which needs the base seed we are about to read
       const Scene scene = load_scene_file(plan.scene_path, o);
       if (p == 0) plan.base_seed = scene.run.seed;
+      // Found now, not after every run has been paid for: the summary is built on J/J̃(t).
+      if (scene.output.timeseries_every == 0)
+        throw SceneError("output.timeseries_every = 0: an ensemble needs each run's time series "
+                         "(J/J~ over time); give a number of steps >= 1");
     } catch (const SceneError& e) {
       std::string where = source;
       if (!plan.grid_keys.empty()) {
@@ -235,6 +239,16 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
       throw SweepError(path + ": grid = []: expected at least one [[grid]] block");
   } else {
     plan.points = {{}};
+  }
+  // The grid's values are applied after [set] and --set, so a fixed value for a grid key would be
+  // silently replaced at every point.
+  for (std::size_t i = 0; i < plan.fixed.size(); ++i) {
+    const std::string key = plan.fixed[i].substr(0, plan.fixed[i].find('='));
+    if (std::find(plan.grid_keys.begin(), plan.grid_keys.end(), key) != plan.grid_keys.end())
+      throw SweepError(path + ": " + (i < plan.fixed.size() - extra.size() ? "[set] " : "--set ") +
+                       plan.fixed[i] + ": " + key +
+                       " is a grid key of this sweep, whose values would replace it at every "
+                       "point; change the grid instead");
   }
   check_and_seed(plan, path);
   return plan;

@@ -111,7 +111,15 @@ std::string collect_sweep(const std::string& out_dir) {
       throw SweepError(m.path + ": fingerprint " + m.fingerprint + ", but plan.txt has " +
                        plan.fingerprint +
                        ": this shard ran a different sweep (scene, grid, runs or --set differ)");
-  // The largest consistent set: every manifest must agree on n.
+  // A whole-sweep manifest (0 of 1) covers every run by itself: a sweep run whole into the folder
+  // of a sharded one (or the other way round) is complete without the shards' manifests.
+  for (const auto& m : manifests)
+    if (m.shards == 1) {
+      const Manifest whole = m;
+      manifests = {whole};
+      break;
+    }
+  // Otherwise every manifest must agree on n.
   for (const auto& m : manifests)
     if (m.shards != manifests.front().shards)
       throw SweepError(m.path + ": shard " + std::to_string(m.shard) + " of " +

@@ -326,11 +326,14 @@ void read_table(Scene& scene, const toml::table& root, const std::string& origin
       const std::string full = section + "." + std::string(key.str());
       const auto* binding = find_binding(full);
       if (!binding)
-        throw SceneError(origin + ": unknown key '" + full + "' (sections: " + known_sections() +
-                         "; see examples/scenes/paper.toml for every key)");
+        throw SceneError(
+            origin + ": unknown key '" + full + "' (sections: " + known_sections() +
+            "; the README's key table, or perigran run SCENE --print-scene, lists every key)");
       binding->read(scene, node);
     }
   }
+  const auto* control = root["control"].as_table();
+  scene.density_and_N_in_file = control && control->contains("density") && control->contains("N");
 }
 
 void reject_non_ascii_outside_strings(const std::string& text, const std::string& source);
@@ -354,6 +357,9 @@ void apply_override(Scene& scene, const std::string& assignment) {
     parsed = toml::table{{"v", value}};
   }
   binding->read(scene, *parsed.get("v"));
+  // The last word on the number of spheres wins: a density set here replaces the file's N.
+  if (key == "control.density") scene.control.N = -1;
+  if (key == "control.density" || key == "control.N") scene.density_and_N_in_file = false;
 }
 
 Scene load(const toml::table& root, const std::vector<std::string>& overrides,
@@ -503,8 +509,13 @@ void validate_and_derive(Scene& s) {
   require(s.tube.length >= 4 * d, "tube.length", s.tube.length, ">= 4 (several diameters)");
   require(s.tube.lattice_constant <= 0.5 * d, "tube.lattice_constant", s.tube.lattice_constant,
           "<= 0.5 so that spheres cannot pass between wall spheres");
-  require(s.tube.lattice_constant * 1e5 >= s.tube.length, "tube.lattice_constant",
-          s.tube.lattice_constant, "a lattice with fewer than 1e5 layers");
+  require(s.tube.lattice_constant * 1e5 >= s.tube.length, "tube.length", s.tube.length,
+          "L / tube.lattice_constant = L / " + show(s.tube.lattice_constant) +
+              " <= 1e5 lattice layers");
+  // The wave must be resolved by the lattice, or r(t; z) is sampled below its own wavelength.
+  require(s.tube.wavelength >= 4 * s.tube.lattice_constant, "tube.wavelength", s.tube.wavelength,
+          ">= 4 tube.lattice_constant = " + show(4 * s.tube.lattice_constant) +
+              " (at least 4 lattice layers per wavelength)");
   require(s.tube.lattice_radius <= 100 * a, "tube.lattice_radius", s.tube.lattice_radius,
           "<= 100 a");
   require(std::isfinite(s.control.w) && s.control.w > 0 && s.control.w < 2 * a, "control.w",
@@ -521,6 +532,12 @@ void validate_and_derive(Scene& s) {
   const auto N_max = static_cast<std::int64_t>(std::floor(tube_volume_unit));
   if (s.control.N > 0) {
     D.N = s.control.N;
+    // N wins over a density; a density that implies another N was meant for a different run.
+    if (s.density_and_N_in_file && std::llround(tube_volume_unit * s.control.density) != D.N)
+      throw SceneError("control.density = " + show(s.control.density) +
+                       " and control.N = " + std::to_string(D.N) +
+                       " disagree (N = " + std::to_string(D.N) + " is density " +
+                       show(D.N / tube_volume_unit) + " in this tube): give one of them");
   } else if (s.control.N == -1) {
     require(std::isfinite(s.control.density) && s.control.density > 0 && s.control.density <= 1,
             "control.density", s.control.density, "0 < density <= 1");
@@ -533,6 +550,7 @@ void validate_and_derive(Scene& s) {
   require(D.N >= 1 && D.N <= N_max, "control.N", static_cast<double>(D.N),
           "1 <= N <= " + std::to_string(N_max) + " (density <= 1)");
   D.rho_bar = static_cast<double>(D.N) / tube_volume_unit;
+  if (s.control.N > 0) s.control.density = D.rho_bar; // what runs, never a stale default
   if (s.particles.distribution == SizeDistribution::Uniform) {
     // ⟨d³⟩ for d uniform in [d0, d1] is (d1⁴ − d0⁴) / (4 (d1 − d0)).
     const double d0 = s.particles.diameter_min, d1 = s.particles.diameter_max;

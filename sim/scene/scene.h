@@ -149,6 +149,9 @@ struct Scene {
   OutputParams output;
   Derived derived;
   std::string source; // where it came from, for the log
+  // The scene file gives both control.density and control.N: they must agree. (A --set of
+  // either wins over the file's other one: density clears N, N overrides the density.)
+  bool density_and_N_in_file = false;
 
   // Every resolved parameter as (key, printable value), in a stable order, for /scene.
   std::vector<std::pair<std::string, std::string>> resolved() const;

@@ -182,6 +182,8 @@ TEST(CriticalWidth, JumpIsBracketedByTheNeighbouringWidths) {
   EXPECT_NEAR(e.w_c(), 2.35, 1e-12);
   EXPECT_NEAR(e.uncertainty(), 0.05, 1e-12);
   EXPECT_FALSE(jump_critical_width({2.0, 2.2}, {0.98, 0.9}).found);
+  // A fall within the unjammed branch is no transition, however steep.
+  EXPECT_FALSE(jump_critical_width({2.2, 2.6}, {0.50, 0.10}).found);
 }
 
 TEST(CriticalWidth, PowerLawFitRecoversAlphaAndWc) {

@@ -137,6 +137,11 @@ TEST(Sweep, ShardUnionEqualsTheWholeSweep) {
   EXPECT_FALSE(fs::exists(sharded / "sweep.h5")); // only collect merges shards
   ASSERT_EQ(shell(kExe + " collect " + sharded.string()), 0);
   expect_same_results((whole_sweep() / "sweep.h5").string(), (sharded / "sweep.h5").string());
+  // The whole sweep run again into the collected folder: nothing to do, and it stays collectable.
+  std::string out;
+  EXPECT_EQ(shell(kExe + " sweep " + sweep + " --out " + sharded.string(), &out), 0) << out;
+  EXPECT_EQ(shell(kExe + " collect " + sharded.string(), &out), 0) << out;
+  expect_same_results((whole_sweep() / "sweep.h5").string(), (sharded / "sweep.h5").string());
 }
 
 TEST(Sweep, ResumeAfterAnInterruptionFinishesWithIdenticalResults) {
@@ -382,5 +387,19 @@ TEST(Ensemble, GuardStoppedRunsFailUnlessExcludedAndAreThenCounted) {
                   &out),
             2);
   EXPECT_NE(out.find("guard_stops = ignore: expected \"fail\" or \"exclude\""), std::string::npos)
+      << out;
+}
+
+// A --set (or [set]) of a grid key would be replaced at every point: refused.
+TEST(Sweep, AFixedValueForAGridKeyIsRefused) {
+  const fs::path defs = scratch("grid-set");
+  const std::string sweep = write_sweep(defs, 1, 100);
+  std::string out;
+  EXPECT_EQ(shell(kExe + " sweep " + sweep + " --set control.w=2.4 --out " +
+                      scratch("grid-set-out").string(),
+                  &out),
+            2);
+  EXPECT_NE(out.find("--set control.w=2.4: control.w is a grid key of this sweep"),
+            std::string::npos)
       << out;
 }

@@ -125,3 +125,74 @@ TEST(CliMessages, InfoSaysWhatItWasGiven) {
   EXPECT_EQ(out.find("/scene"), std::string::npos) << out;
   fs::remove_all(dir);
 }
+
+// The silent surprises of a new-user pass, each now said or refused.
+TEST(CliMessages, ConflictingOrIgnoredInputIsRefusedNotDropped) {
+  std::string out;
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  const fs::path dir = perigran::testing::fresh_dir("surprises", "cli");
+  fs::create_directories(dir);
+  // A density and an N that disagree in one file; a --set of the density replaces the file's N.
+  std::ofstream(dir / "both.toml") << "[control]\nN = 80\ndensity = 0.5\n";
+  EXPECT_EQ(run_cli("run " + (dir / "both.toml").string() + " --print-scene", &out), 2);
+  EXPECT_NE(out.find("control.density = 0.5 and control.N = 80 disagree"), std::string::npos)
+      << out;
+  std::ofstream(dir / "n.toml") << "[tube]\nlength = 20.0\n[control]\nN = 80\n";
+  ASSERT_EQ(run_cli("run " + (dir / "n.toml").string() + " --set control.density=0.5 --print-scene",
+                    &out),
+            0);
+  EXPECT_NE(out.find("rho_bar = 0.5"), std::string::npos) << out;
+  ASSERT_EQ(run_cli("run " + (dir / "n.toml").string() + " --print-scene", &out), 0);
+  EXPECT_NE(out.find("\ndensity = 0.2962962962962963\n"), std::string::npos) << out; // what runs
+  // A wave the lattice cannot resolve; a tube too long for the lattice names tube.length.
+  EXPECT_EQ(
+      run_cli("run " + scene + " --set tube.wavelength=1e-9 --set tube.length=50.0 --print-scene",
+              &out),
+      2);
+  EXPECT_NE(out.find("tube.wavelength = 1e-09: expected >= 4 tube.lattice_constant"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(
+      run_cli("run " + scene + " --set tube.length=1e9 --set tube.wavelength=10.0 --print-scene",
+              &out),
+      2);
+  EXPECT_NE(out.find("tube.length = 1000000000: expected L / tube.lattice_constant"),
+            std::string::npos)
+      << out;
+  // --set takes one value: the scene after it stays the scene.
+  EXPECT_EQ(run_cli("run --set control.w=2.5 " + scene + " --print-scene", &out), 0) << out;
+  EXPECT_NE(out.find("[control]\nw = 2.5\n"), std::string::npos) << out;
+  // The accuracy study varies run.dt itself.
+  EXPECT_EQ(run_cli("accuracy --tiny --set run.dt=0.01 --out " + (dir / "acc").string(), &out), 2);
+  EXPECT_NE(out.find("--set run.dt=0.01: the study varies run.dt itself"), std::string::npos)
+      << out;
+  // An ensemble without time series is refused before any run.
+  EXPECT_EQ(run_cli("ensemble " + scene + " --runs 2 --set output.timeseries_every=0 --out " +
+                        (dir / "ens").string(),
+                    &out),
+            2);
+  EXPECT_NE(out.find("output.timeseries_every = 0: an ensemble needs"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "ens" / "run-000"));
+  fs::remove_all(dir);
+}
+
+// A run stopped by a guard is not continued by --resume: its error stays in the log.
+TEST(CliMessages, ResumeRefusesARunAGuardStopped) {
+  std::string out;
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  const fs::path dir = perigran::testing::fresh_dir("resume", "guard");
+  // Overlaps pass 0.5 d within the first steps from rest at w = 2 (the wall squeezes the spheres).
+  EXPECT_EQ(run_cli("run " + scene + " --set guards.max_overlap=0.5 --set run.steps=400 --out " +
+                        dir.string(),
+                    &out),
+            3)
+      << out;
+  EXPECT_EQ(run_cli("run --resume " + dir.string() + " --set run.steps=800", &out), 2);
+  EXPECT_NE(out.find("a run stopped by a guard cannot be continued"), std::string::npos) << out;
+  const perigran::RunFileContents run = perigran::read_run_file((dir / "run.h5").string());
+  ASSERT_FALSE(run.log.empty());
+  EXPECT_EQ(run.log.back().kind, "error");
+  EXPECT_EQ(run_cli("run --resume " + (dir / "nowhere").string(), &out), 2);
+  EXPECT_NE(out.find("no such folder"), std::string::npos) << out;
+  fs::remove_all(dir);
+}

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "scene/scene.h"
@@ -219,6 +220,7 @@ TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
   std::string line;
   bool in_table = false;
   int checked = 0;
+  std::set<std::string> listed;
   while (std::getline(in, line)) {
     if (line.rfind("| key | default | meaning |", 0) == 0) {
       in_table = true;
@@ -232,6 +234,7 @@ TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
     const auto values = cell_items(line.substr(second + 1, third - second - 1));
     ASSERT_EQ(keys.size(), values.size()) << line;
     for (std::size_t i = 0; i < keys.size(); ++i) {
+      listed.insert(keys[i]);
       ASSERT_TRUE(code.count(keys[i]))
           << "README lists " << keys[i] << ", which is not a scene key";
       if (values[i] == "–") continue; // no default (e.g. control.N: derived from the density)
@@ -242,4 +245,6 @@ TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
     }
   }
   EXPECT_GT(checked, 30);
+  for (const auto& [key, value] : resolved) // the README says the table lists every key
+    EXPECT_TRUE(listed.count(key)) << key << " is a scene key missing from the README's table";
 }
