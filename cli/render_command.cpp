@@ -53,6 +53,8 @@ render::RenderRequest to_request(const RenderOptions& o) {
   if (!colour_by)
     throw InputError("unknown --color-by \"" + o.colour_by + "\" (expected speed, vz or none)");
   r.colour_by = *colour_by;
+  if (!o.range.empty() && r.colour_by == ColourBy::none)
+    throw InputError("--range " + o.range + " colours nothing without --color-by speed or vz");
   if (!o.range.empty()) {
     const auto v = parse_number_list(o.range, ',', "--range");
     if (v.size() != 2 || !(v[0] < v[1]))

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iostream>
 #include <limits>
 #include <ostream>
 
@@ -20,7 +21,9 @@ namespace perigran::render {
 
 namespace {
 
-bool same_time(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); }
+bool same_time(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a));
+}
 
 std::string numbered(const char* stem, std::size_t index) {
   char name[64];
@@ -31,7 +34,8 @@ std::string numbered(const char* stem, std::size_t index) {
 void make_folder(const fs::path& folder) {
   std::error_code error;
   fs::create_directories(folder, error);
-  if (error || !fs::is_directory(folder)) throw InputError("cannot create output folder " + folder.string());
+  if (error || !fs::is_directory(folder))
+    throw InputError("cannot create output folder " + folder.string());
 }
 
 // Pairs frames of the second run with those of the first at the same times.
@@ -55,7 +59,9 @@ void widen(ValueRange& range, const SphereSet& spheres, ColourBy colour_by) {
   }
 }
 
-const char* colour_title(ColourBy c) { return c == ColourBy::speed ? "speed" : c == ColourBy::vz ? "vz" : ""; }
+const char* colour_title(ColourBy c) {
+  return c == ColourBy::speed ? "speed" : c == ColourBy::vz ? "vz" : "";
+}
 
 } // namespace
 
@@ -70,25 +76,32 @@ SceneBounds frame_bounds_of(const ParticleFrame& frame) {
       b.upper = {std::max(b.upper.x, c.x), std::max(b.upper.y, c.y), std::max(b.upper.z, c.z)};
       r_max = std::max(r_max, set->radii[i]);
     }
-  if (!(b.lower.x <= b.upper.x)) return tube_bounds(2.0, 50.0, 0.5);  // empty scene: the paper's tube
+  if (!(b.lower.x <= b.upper.x))
+    return tube_bounds(2.0, 50.0, 0.5); // empty scene: the paper's tube
   // Symmetric about the axis, so the side view centres the tube even if the frame does not fill it.
-  const double radial = std::max({std::abs(b.lower.x), std::abs(b.upper.x), std::abs(b.lower.y), std::abs(b.upper.y)});
-  return {{-radial - r_max, -radial - r_max, b.lower.z - r_max}, {radial + r_max, radial + r_max, b.upper.z + r_max}};
+  const double radial = std::max(
+      {std::abs(b.lower.x), std::abs(b.upper.x), std::abs(b.lower.y), std::abs(b.upper.y)});
+  return {{-radial - r_max, -radial - r_max, b.lower.z - r_max},
+          {radial + r_max, radial + r_max, b.upper.z + r_max}};
 }
 
 Camera make_camera(const CameraRequest& request, const SceneBounds& bounds, double aspect) {
   if (!(request.zoom > 0.0)) throw InputError("--zoom must be positive");
-  if (!(request.fov_y_degrees > 0.0 && request.fov_y_degrees < 180.0)) throw InputError("--fov must be in (0, 180) degrees");
+  if (!(request.fov_y_degrees > 0.0 && request.fov_y_degrees < 180.0))
+    throw InputError("--fov must be in (0, 180) degrees");
   try {
     if (request.eye)
-      return explicit_camera(*request.eye, request.target.value_or(bounds.centre()), request.up.value_or(Vec3{0, 0, -1}),
-                             request.projection, bounds, aspect, request.zoom, request.fov_y_degrees);
-    Camera camera = preset_camera(request.preset, bounds, aspect, request.projection, request.zoom, request.target);
+      return explicit_camera(*request.eye, request.target.value_or(bounds.centre()),
+                             request.up.value_or(Vec3{0, 0, -1}), request.projection, bounds,
+                             aspect, request.zoom, request.fov_y_degrees);
+    Camera camera = preset_camera(request.preset, bounds, aspect, request.projection, request.zoom,
+                                  request.target);
     if (request.up) {
       camera.up = *request.up;
       (void)camera_basis(camera);
     }
-    if (request.projection == Projection::perspective && request.fov_y_degrees != camera.fov_y_degrees) {
+    if (request.projection == Projection::perspective &&
+        request.fov_y_degrees != camera.fov_y_degrees) {
       camera.fov_y_degrees = request.fov_y_degrees;
       frame_bounds(camera, bounds, aspect, request.zoom);
     }
@@ -98,25 +111,31 @@ Camera make_camera(const CameraRequest& request, const SceneBounds& bounds, doub
   }
 }
 
-Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame, const Camera& camera,
-                           const RenderRequest& request, const ValueRange& range, bool with_colour_bar) {
+Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame,
+                           const Camera& camera, const RenderRequest& request,
+                           const ValueRange& range, bool with_colour_bar) {
   SceneStyle style;
   style.colour_by = request.colour_by;
   style.colour_range = range;
   style.cutaway.half_angle_degrees = request.cutaway_degrees;
   style.draw_wall = request.draw_wall;
   Image image = renderer.render(frame, camera, request.width, request.height, style);
-  if (request.labels) draw_corner_label(image, frame_label(frame.time, frame.has_j_over_jtilde, frame.j_over_jtilde));
-  if (with_colour_bar && request.colour_by != ColourBy::none) draw_colour_bar(image, range, colour_title(request.colour_by));
+  if (request.labels)
+    draw_corner_label(image, frame_label(frame.time, frame.has_j_over_jtilde, frame.j_over_jtilde));
+  if (with_colour_bar && request.colour_by != ColourBy::none)
+    draw_colour_bar(image, range, colour_title(request.colour_by));
   return image;
 }
 
-RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer, std::ostream& log) {
+RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
+                         std::ostream& log) {
   const auto started = std::chrono::steady_clock::now();
   const int limit = renderer.max_image_size();
   if (request.width < 1 || request.height < 1 || request.width > limit || request.height > limit)
-    throw InputError("--size " + std::to_string(request.width) + "x" + std::to_string(request.height) +
-                     " is outside what the renderer can draw (1 to " + std::to_string(limit) + " pixels per side)");
+    throw InputError("--size " + std::to_string(request.width) + "x" +
+                     std::to_string(request.height) +
+                     " is outside what the renderer can draw (1 to " + std::to_string(limit) +
+                     " pixels per side)");
   if (request.cutaway_degrees < 0.0 || request.cutaway_degrees > 180.0)
     throw InputError("--cutaway must be between 0 and 180 degrees");
 
@@ -124,18 +143,27 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   std::vector<std::optional<FrameFiles>> beside_all;
   if (request.beside_run_dir) {
     beside_all = match_beside(all, list_run_frames(*request.beside_run_dir));
-    if (std::none_of(beside_all.begin(), beside_all.end(), [](const auto& f) { return f.has_value(); }))
-      throw InputError("the runs " + request.run_dir.string() + " and " + request.beside_run_dir->string() +
-                       " saved no frame at a common time");
+    if (std::none_of(beside_all.begin(), beside_all.end(),
+                     [](const auto& f) { return f.has_value(); }))
+      throw InputError("the runs " + request.run_dir.string() + " and " +
+                       request.beside_run_dir->string() + " saved no frame at a common time");
+    const auto unmatched =
+        std::count_if(beside_all.begin(), beside_all.end(), [](const auto& f) { return !f; });
+    if (unmatched > 0)
+      std::cerr
+          << "perigran render: note: " << unmatched << " of " << all.size() << " frames of "
+          << request.run_dir.string() << " have no frame of " << request.beside_run_dir->string()
+          << " at the same time and are left out (save both runs' frames at the same steps)\n";
   }
   std::vector<double> times;
   for (std::size_t i = 0; i < all.size(); ++i)
     if (!request.beside_run_dir || beside_all[i]) times.push_back(all[i].time);
-  std::vector<std::size_t> usable;  // indices into `all` of the frames `times` lists
+  std::vector<std::size_t> usable; // indices into `all` of the frames `times` lists
   for (std::size_t i = 0; i < all.size(); ++i)
     if (!request.beside_run_dir || beside_all[i]) usable.push_back(i);
   std::vector<std::size_t> chosen;
-  for (std::size_t k : select_frames(times, request.selection)) chosen.push_back(usable[k]);
+  for (std::size_t k : select_frames(times, request.selection))
+    chosen.push_back(usable[k]);
 
   // One camera and one colour range for the whole sequence, so frames are comparable.
   const ParticleFrame first = read_frame(all[chosen.front()]);
@@ -151,7 +179,8 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
       range = {std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
       for (std::size_t i : chosen) {
         widen(range, read_sphere_file(all[i].particles), request.colour_by);
-        if (request.beside_run_dir) widen(range, read_sphere_file(beside_all[i]->particles), request.colour_by);
+        if (request.beside_run_dir)
+          widen(range, read_sphere_file(beside_all[i]->particles), request.colour_by);
       }
       if (!(range.low <= range.high)) range = {0.0, 1.0};
     }
@@ -167,9 +196,11 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
     montage_file = request.out / "montage.png";
   }
 
-  const std::string name_a = request.run_dir.filename().empty() ? request.run_dir.parent_path().filename().string()
-                                                                 : request.run_dir.filename().string();
-  const std::string name_b = request.beside_run_dir ? request.beside_run_dir->filename().string() : "";
+  const std::string name_a = request.run_dir.filename().empty()
+                                 ? request.run_dir.parent_path().filename().string()
+                                 : request.run_dir.filename().string();
+  const std::string name_b =
+      request.beside_run_dir ? request.beside_run_dir->filename().string() : "";
 
   RenderSummary summary;
   std::vector<Image> tiles;
@@ -182,7 +213,8 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
     Image image = draw_annotated_frame(renderer, frame, camera, request, range, bar_per_frame);
     ++summary.frames_drawn;
     if (request.beside_run_dir) {
-      const Image other = draw_annotated_frame(renderer, read_frame(*beside_all[i]), camera, request, range, false);
+      const Image other =
+          draw_annotated_frame(renderer, read_frame(*beside_all[i]), camera, request, range, false);
       ++summary.frames_drawn;
       image = compose_row({image, other}, 4, {235, 235, 235}, {name_a, name_b});
       if (!montage && request.colour_by != ColourBy::none)
@@ -198,14 +230,17 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   }
   if (montage) {
     Image picture = compose_row(tiles, 6, {255, 255, 255});
-    if (request.colour_by != ColourBy::none) picture = with_colour_bar_strip(picture, range, colour_title(request.colour_by));
+    if (request.colour_by != ColourBy::none)
+      picture = with_colour_bar_strip(picture, range, colour_title(request.colour_by));
     write_png(montage_file, picture);
     summary.images.push_back(montage_file);
   }
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  log << "rendered " << summary.frames_drawn << " frame(s) at " << request.width << "x" << request.height << " in "
-      << format_number(summary.seconds, 3) << " s (" << format_number(summary.frames_drawn / summary.seconds, 3)
-      << " frames/s, " << renderer.gl_renderer() << ") into "
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  log << "rendered " << summary.frames_drawn << " frame(s) at " << request.width << "x"
+      << request.height << " in " << format_number(summary.seconds, 3) << " s ("
+      << format_number(summary.frames_drawn / summary.seconds, 3) << " frames/s, "
+      << renderer.gl_renderer() << ") into "
       << (montage ? montage_file.string() : request.out.string()) << "\n";
   return summary;
 }

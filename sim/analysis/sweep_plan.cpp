@@ -103,6 +103,12 @@ std::vector<std::string> SweepPlan::overrides(std::size_t point, int run) const 
   return o;
 }
 
+bool SweepPlan::frames_requested() const {
+  for (const auto& o : fixed)
+    if (o.rfind("output.frame_every=", 0) == 0) return o != "output.frame_every=0";
+  return false;
+}
+
 RunJob SweepPlan::job(const std::string& out_dir, std::size_t unit) const {
   return {scene_path, overrides(point_of(unit), run_of(unit)),
           run_directory(out_dir, point_of(unit), run_of(unit)), exclude_guard_stops};

@@ -49,6 +49,8 @@ struct SweepPlan {
   // Overrides of one run, in order: output.frame_every=0, fixed, the point's grid values, seed.
   std::vector<std::string> overrides(std::size_t point, int run) const;
   RunJob job(const std::string& out_dir, std::size_t unit) const;
+  // The runs write VTK frames only when [set] or --set asks for them (output.frame_every).
+  bool frames_requested() const;
   // out/points/p0003, out/points/p0003/run-001
   static std::string point_directory(const std::string& out_dir, std::size_t point);
   static std::string run_directory(const std::string& out_dir, std::size_t point, int run);
