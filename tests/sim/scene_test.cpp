@@ -248,3 +248,17 @@ TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
   for (const auto& [key, value] : resolved) // the README says the table lists every key
     EXPECT_TRUE(listed.count(key)) << key << " is a scene key missing from the README's table";
 }
+
+// The paper as simulated (docs/paper-notes.md §12) is the paper's scene with one change.
+TEST(Scene, PaperAsSimulatedDiffersFromThePaperOnlyInTheDashpot) {
+  const std::string dir = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/";
+  const auto printed = load_scene_file(dir + "paper.toml").resolved();
+  const auto simulated = load_scene_file(dir + "paper_as_simulated.toml").resolved();
+  ASSERT_EQ(printed.size(), simulated.size());
+  std::vector<std::string> differing;
+  for (std::size_t i = 0; i < printed.size(); ++i)
+    if (printed[i] != simulated[i]) differing.push_back(printed[i].first);
+  EXPECT_EQ(differing, std::vector<std::string>{"contact.eta"});
+  EXPECT_DOUBLE_EQ(load_scene_file(dir + "paper_as_simulated.toml").contact.eta,
+                   10 * load_scene_file(dir + "paper.toml").contact.eta);
+}
