@@ -53,6 +53,9 @@ int export_lammps(const ExportArgs& args) {
     unsupported += " particles.distribution";
   if (scene.particles.diameter != 1.0 || scene.particles.mass != 1.0)
     unsupported += " particles.diameter/mass other than 1";
+  if (scene.contact.wall_damping != WallDamping::Relative)
+    unsupported += " contact.wall_damping = \"sphere\"";
+  if (!(scene.control.strain_rate > 0)) unsupported += " control.strain_rate = 0 (J~ = 0)";
   if (!unsupported.empty()) {
     std::cerr << "perigran: export-lammps writes the paper's model only (lattice wall, "
                  "frictionless, no gravity, "
@@ -60,6 +63,14 @@ int export_lammps(const ExportArgs& args) {
               << unsupported << "\n";
     return 2;
   }
+  // What LAMMPS does its own way, said rather than dropped.
+  std::cerr << "perigran export-lammps: note: LAMMPS integrates with velocity Verlet (fix "
+               "nve/sphere) whatever run.integrator says (here "
+            << to_string(scene.run.integrator) << ")"
+            << (scene.run.stop_when != StopWhen::Never
+                    ? "; run.stop_when is not exported (the LAMMPS run goes to run.steps)"
+                    : "")
+            << "\n";
   const fs::path dir = args.out_dir;
   // The export and what LAMMPS writes when run in the folder (compare.sh runs it there).
   const OwnOutputs own{"export-lammps",

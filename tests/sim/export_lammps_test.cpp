@@ -102,4 +102,20 @@ TEST(ExportLammps, EffectsLammpsWouldNotCarryAreRefused) {
   EXPECT_NE(out.find("effects.wall = \"smooth\""), std::string::npos) << out;
   EXPECT_NE(out.find("effects.friction = true"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(fs::path(dir) / "in.lammps"));
+  // Not translatable either: the other wall dashpot, and a wave at rest (J~ = 0).
+  EXPECT_EQ(run_cli("export-lammps " + perigran::testing::paper_scene_path() + " --out " + dir +
+                        " --set contact.wall_damping=sphere --set control.strain_rate=0",
+                    &out),
+            2);
+  EXPECT_NE(out.find("contact.wall_damping = \"sphere\""), std::string::npos) << out;
+  EXPECT_NE(out.find("control.strain_rate = 0"), std::string::npos) << out;
+  // What LAMMPS does its own way is said: the integrator, and a stop_when that is not exported.
+  EXPECT_EQ(run_cli("export-lammps " + perigran::testing::paper_scene_path() + " --out " + dir +
+                        " --set run.stop_when=jammed",
+                    &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("LAMMPS integrates with velocity Verlet"), std::string::npos) << out;
+  EXPECT_NE(out.find("run.stop_when is not exported"), std::string::npos) << out;
+  fs::remove_all(dir);
 }
