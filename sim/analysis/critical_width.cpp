@@ -24,14 +24,16 @@ JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return w[a] < w[b]; });
   double largest = 0;
   for (std::size_t k = 0; k + 1 < order.size(); ++k) {
-    const double change = std::abs(J_st[order[k + 1]] - J_st[order[k]]);
+    const double below = J_st[order[k]], above = J_st[order[k + 1]];
+    if (!(below >= jammed_level && above < jammed_level)) continue; // not out of jammed flow
+    const double change = below - above;
     if (change > largest && w[order[k + 1]] > w[order[k]]) {
       largest = change;
       e.w_below = w[order[k]], e.w_above = w[order[k + 1]];
       e.J_below = J_st[order[k]], e.J_above = J_st[order[k + 1]];
     }
   }
-  e.found = largest >= min_jump && e.J_below >= jammed_level && e.J_above < jammed_level;
+  e.found = largest >= min_jump;
   return e;
 }
 

@@ -19,9 +19,9 @@ struct JumpEstimate {
   double w_c() const { return 0.5 * (w_below + w_above); }
   double uncertainty() const { return 0.5 * (w_above - w_below); }
 };
-// The largest change of J_st/J̃ between neighbouring widths, if it is at least min_jump and leaves
-// jammed flow (J_st/J̃ >= jammed_level on the narrow side, below it on the wide side): a fall
-// within the unjammed branch is not a transition.
+// The largest fall of J_st/J̃ between neighbouring widths out of jammed flow (J_st/J̃ >=
+// jammed_level on the narrow side, below it on the wide side), if it is at least min_jump: a fall
+// within the unjammed branch is not a transition, however steep.
 JumpEstimate jump_critical_width(const std::vector<double>& w, const std::vector<double>& J_st,
                                  double min_jump = 0.25, double jammed_level = 0.8);
 

@@ -184,6 +184,11 @@ TEST(CriticalWidth, JumpIsBracketedByTheNeighbouringWidths) {
   EXPECT_FALSE(jump_critical_width({2.0, 2.2}, {0.98, 0.9}).found);
   // A fall within the unjammed branch is no transition, however steep.
   EXPECT_FALSE(jump_critical_width({2.2, 2.6}, {0.50, 0.10}).found);
+  // ... and a steeper unjammed fall beside the transition does not hide it.
+  const JumpEstimate beside = jump_critical_width({2.0, 2.4, 2.8}, {0.98, 0.60, 0.10});
+  ASSERT_TRUE(beside.found);
+  EXPECT_DOUBLE_EQ(beside.w_below, 2.0);
+  EXPECT_DOUBLE_EQ(beside.w_above, 2.4);
 }
 
 TEST(CriticalWidth, PowerLawFitRecoversAlphaAndWc) {

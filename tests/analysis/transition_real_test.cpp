@@ -17,8 +17,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/critical_width.h"
 #include "analysis/ensemble.h"
+#include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
+#include "io/run_file.h"
 #include "shell.h"
 
 namespace fs = std::filesystem;
@@ -155,4 +158,51 @@ TEST(TransitionOnRealRuns, MeanTauRisesWithTheWidthTowardWc) {
         << ", <tau>(w = " << tau_by_w[i + 1].first << ") = " << tau_by_w[i + 1].second;
   // Far from the old, start-up-fooled values (≈ 60–90 at w = 2.5).
   EXPECT_GT(tau_by_w.back().second, 250.0);
+}
+
+// The J_st jump on a real sweep, against a marker of its own: the runs' "stop" events (a run stops
+// once it has been jammed for 20 periods; read from each run.h5, not from J_st). At t = 1096 the
+// runs at w = 2.3 and 2.45 stop jammed (J_st/J̃ ≈ 0.94, 0.91) and none at 2.7 and 2.9, where the
+// unjammed flux still falls (≈ 0.37 → 0.15): the jump must be the bracket the stops give.
+TEST(TransitionOnRealRuns, TheJStJumpIsWhereRunsStopJamming) {
+  const fs::path dir = scratch("jump");
+  fs::create_directories(dir.parent_path() / "defs-jump");
+  const fs::path sweep = dir.parent_path() / "defs-jump" / "sweep.toml";
+  std::ofstream(sweep) << "scene = \"" << kScene
+                       << "\"\n[grid]\n\"control.w\" = [2.3, 2.45, 2.7, 2.9]\n"
+                       << "[ensemble]\nruns = 3\n[set]\n\"run.steps\" = 20000\n"
+                       << "\"output.timeseries_every\" = 20\n\"run.stop_when\" = \"jammed\"\n";
+  std::string out;
+  ASSERT_EQ(shell(kExe + " sweep " + sweep.string() + " --out " + dir.string() + " --jobs 2", &out),
+            0)
+      << out;
+  // The marker: the widest width where most runs stopped jammed, the narrowest where none did.
+  const SweepResults r = read_sweep_file((dir / "sweep.h5").string());
+  double widest_jammed = -1, narrowest_free = 1e9;
+  for (std::size_t p = 0; p < r.points.size(); ++p) {
+    int stopped = 0;
+    for (int k = 0; k < 3; ++k) {
+      const auto run = perigran::read_run_file(
+          (fs::path(SweepPlan::run_directory(dir.string(), p, k)) / "run.h5").string());
+      for (const auto& entry : run.log)
+        stopped += entry.kind == "stop";
+    }
+    const double w = r.points[p].parameters.w;
+    if (stopped >= 2) widest_jammed = std::max(widest_jammed, w);
+    if (stopped == 0) narrowest_free = std::min(narrowest_free, w);
+  }
+  ASSERT_DOUBLE_EQ(widest_jammed, 2.45);
+  ASSERT_DOUBLE_EQ(narrowest_free, 2.7);
+  std::vector<double> w, J;
+  for (const auto& p : r.points)
+    w.push_back(p.parameters.w), J.push_back(p.J_st_mean);
+  const JumpEstimate jump = jump_critical_width(w, J);
+  ASSERT_TRUE(jump.found);
+  EXPECT_DOUBLE_EQ(jump.w_below, widest_jammed);
+  EXPECT_DOUBLE_EQ(jump.w_above, narrowest_free);
+  // analyze reports the same bracket.
+  ASSERT_EQ(shell(kExe + " analyze " + dir.string(), &out), 0) << out;
+  std::ifstream in(dir / "report.md");
+  const std::string report((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(report.find("jump of J_st/J̃ between w = 2.45 and 2.7"), std::string::npos) << report;
 }
