@@ -41,19 +41,12 @@ int compare(const CompareOptions& o) {
     }
     const render::CompareReport report =
         render::compare_paths(o.a, o.b, out, o.tolerance, std::cout);
-    // An earlier compare's images for pairs this one did not compare would read as its results.
-    std::vector<std::string> stale;
-    for (const std::string& name : earlier) {
-      bool current = false;
-      for (const auto& pair : report.pairs) {
-        const std::string stem = std::filesystem::path(pair.name).stem().string();
-        current = current || name == stem + "_diff.png" || name == stem + "_panel.png";
-      }
-      if (!current) stale.push_back(name);
+    std::vector<std::string> written; // compare_job.h: NAME_diff.png and NAME_panel.png per pair
+    for (const auto& pair : report.pairs) {
+      const std::string stem = std::filesystem::path(pair.name).stem().string();
+      written.push_back(stem + "_diff.png"), written.push_back(stem + "_panel.png");
     }
-    if (!stale.empty() && remove_entries(o.out, stale))
-      std::cerr << "perigran compare: removed " << stale.size()
-                << " image(s) of an earlier compare from " << o.out << "\n";
+    if (out) remove_stale(o.out, earlier, written, "compare");
     return report.all_within() ? 0 : 1;
   } catch (const render::InputError& e) {
     std::cerr << "perigran compare: " << e.what() << "\n";

@@ -15,17 +15,16 @@ namespace fs = std::filesystem;
 
 bool matches_own(const OwnOutputs& outputs, const std::string& name) {
   for (const std::string& p : outputs.patterns) {
-    if (!p.empty() && p.back() == '*') {
-      if (name.compare(0, p.size() - 1, p, 0, p.size() - 1) == 0) return true;
-    } else if (p.find('*') != std::string::npos) { // "frame_*.png": prefix and suffix
-      const auto star = p.find('*');
-      const std::string head = p.substr(0, star), tail = p.substr(star + 1);
-      if (name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
-          name.compare(name.size() - tail.size(), tail.size(), tail) == 0)
-        return true;
-    } else if (name == p) {
-      return true;
+    const auto star = p.find('*');
+    if (star == std::string::npos) {
+      if (name == p) return true;
+      continue;
     }
+    // "run-*", "frame_*.png": what comes before and after the star.
+    const std::string head = p.substr(0, star), tail = p.substr(star + 1);
+    if (name.size() >= head.size() + tail.size() && name.compare(0, head.size(), head) == 0 &&
+        name.compare(name.size() - tail.size(), tail.size(), tail) == 0)
+      return true;
   }
   return false;
 }
@@ -97,6 +96,18 @@ FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& out
   }
   check.ok = true;
   return check;
+}
+
+bool remove_stale(const std::string& folder, const std::vector<std::string>& earlier,
+                  const std::vector<std::string>& written, const std::string& command) {
+  std::vector<std::string> stale;
+  for (const std::string& name : earlier)
+    if (std::find(written.begin(), written.end(), name) == written.end()) stale.push_back(name);
+  if (stale.empty()) return true;
+  if (!remove_entries(folder, stale)) return false;
+  std::cerr << "perigran " << command << ": removed " << stale.size() << " output(s) of an earlier "
+            << command << " from " << folder << "\n";
+  return true;
 }
 
 bool remove_entries(const std::string& folder, const std::vector<std::string>& entries) {

@@ -32,6 +32,12 @@ bool matches_own(const OwnOutputs& outputs, const std::string& name);
 FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& outputs, bool force,
                                   const std::string& option = "--out");
 
+// Removes the entries of an earlier run of `command` (`earlier`, from FolderCheck::own) that this
+// one did not write (`written`, entry names), and says how many on stderr: left in place, they
+// would be read as this run's outputs. Returns false (reason printed) if one cannot be removed.
+bool remove_stale(const std::string& folder, const std::vector<std::string>& earlier,
+                  const std::vector<std::string>& written, const std::string& command);
+
 // Removes the given entries of `folder` (files or folders); returns false and prints the reason
 // for the first that cannot be removed.
 bool remove_entries(const std::string& folder, const std::vector<std::string>& entries);

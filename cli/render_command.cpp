@@ -112,20 +112,10 @@ int render_run(const RenderOptions& options) {
     if (!earlier) return 2;
     render::SphereRenderer renderer;
     const render::RenderSummary summary = render::run_render(request, renderer, std::cout);
-    // What an earlier render left that this one did not rewrite would be mistaken for its output.
-    std::vector<std::string> stale;
-    for (const std::string& name : *earlier) {
-      bool rewritten = false;
-      for (const auto& image : summary.images)
-        rewritten = rewritten || image.filename() == name;
-      if (!rewritten) stale.push_back(name);
-    }
-    if (!stale.empty()) {
-      if (!remove_entries(options.out, stale)) return 1;
-      std::cerr << "perigran render: removed " << stale.size()
-                << " image(s) of an earlier render from " << options.out << "\n";
-    }
-    return 0;
+    std::vector<std::string> written;
+    for (const auto& image : summary.images)
+      written.push_back(image.filename().string());
+    return remove_stale(options.out, *earlier, written, "render") ? 0 : 1;
   } catch (const render::InputError& e) {
     std::cerr << "perigran render: " << e.what() << "\n";
     return 2;

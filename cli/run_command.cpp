@@ -8,6 +8,7 @@
 #include <iostream>
 #include <unistd.h>
 
+#include "analysis/run_pool.h"
 #include "commands.h"
 #include "io/checkpoint.h"
 #include "io/run_file.h"
@@ -200,7 +201,7 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
       std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time
                 << "): " << trip.what << "\n  outputs in " << dir.string()
                 << " hold everything up to that step\n";
-      return 3;
+      return analysis::kGuardStopStatus;
     }
     if (g_signal || halted) {
       const std::string why =

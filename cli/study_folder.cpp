@@ -27,27 +27,29 @@ bool adopt_study_folder(const std::string& out_dir, const analysis::SweepPlan& p
     }
     if (!remove_entries(out_dir, folder.own)) return false;
   }
-  try {
-    analysis::adopt_plan(out_dir, plan);
-    return true;
-  } catch (const analysis::SweepError& e) {
-    if (!force) {
-      std::cerr << "perigran " << command << ": " << e.what()
-                << " (or pass --force to replace it)\n";
-      return false;
+  // "" when the plan is adopted, else why not (SweepError's words, or the folder's).
+  auto adopt = [&]() -> std::string {
+    try {
+      analysis::adopt_plan(out_dir, plan);
+      return "";
+    } catch (const std::filesystem::filesystem_error& e) {
+      return "--out " + out_dir + ": " + e.code().message();
+    } catch (const std::exception& e) {
+      return e.what();
     }
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "perigran " << command << ": --out " << out_dir << ": " << e.code().message()
-              << "\n";
+  };
+  std::string why = adopt();
+  if (why.empty()) return true;
+  if (!force) {
+    std::cerr << "perigran " << command << ": " << why << " (or pass --force to replace it)\n";
     return false;
   }
   std::cerr << "perigran " << command << ": --force: replacing the earlier study in " << out_dir
             << "\n";
   if (!remove_entries(out_dir, folder.own)) return false;
-  try {
-    analysis::adopt_plan(out_dir, plan);
-  } catch (const std::exception& e) {
-    std::cerr << "perigran " << command << ": " << e.what() << "\n";
+  why = adopt();
+  if (!why.empty()) {
+    std::cerr << "perigran " << command << ": " << why << "\n";
     return false;
   }
   return true;

@@ -17,7 +17,7 @@ struct RunJob {
   bool guard_stop_excludes = false;
 };
 
-// The exit status of `perigran run` when a guard stopped the run (run_command.cpp).
+// The exit status of `perigran run` when a guard stopped the run (run_command.cpp returns it).
 constexpr int kGuardStopStatus = 3;
 
 bool run_finished(const std::string& directory);

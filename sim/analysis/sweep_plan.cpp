@@ -104,8 +104,9 @@ std::vector<std::string> SweepPlan::overrides(std::size_t point, int run) const 
 }
 
 bool SweepPlan::frames_requested() const {
-  for (const auto& o : fixed)
-    if (o.rfind("output.frame_every=", 0) == 0) return o != "output.frame_every=0";
+  // The last assignment wins, as when the overrides are applied.
+  for (auto o = fixed.rbegin(); o != fixed.rend(); ++o)
+    if (o->rfind("output.frame_every=", 0) == 0) return *o != "output.frame_every=0";
   return false;
 }
 
