@@ -146,6 +146,15 @@ void check_data_array_tags(const fs::path& vtp) {
     const std::size_t close = file.find('>', appended_tag);
     const std::size_t underscore = close == std::string::npos ? close : file.find('_', close);
     if (underscore == std::string::npos) throw InputError(vtp.string() + ": <AppendedData> without its '_' marker");
+    // VTK takes the first character after the tag that is not white space as the '_' marker and,
+    // when it is something else, scans on to a position of its own: the headers it then reads are
+    // not the ones checked below (a fuzz find, tests/fuzz/corpus/frame/broken_huge_allocation_no_marker.vtp).
+    std::size_t marker = close + 1;
+    while (marker < file.size() && std::isspace(static_cast<unsigned char>(file[marker]))) ++marker;
+    if (marker != underscore)
+      throw InputError(vtp.string() + ": <AppendedData> is not followed by its '_' marker (found byte " +
+                       std::to_string(marker < file.size() ? static_cast<unsigned char>(file[marker]) : 0) +
+                       " instead)");
     data_start = underscore + 1;
     base64 = tag_attribute(file.substr(appended_tag, close - appended_tag), "encoding").value_or("base64") != "raw";
   }
@@ -168,6 +177,48 @@ void check_data_array_tags(const fs::path& vtp) {
       return false;
     }
   };
+  // The sizes VTK allocates for an array come from the XML (NumberOfPoints, NumberOfTuples, the
+  // cell counts), not from the appended bytes. Each array's size is therefore worked out here from
+  // the same attributes and must be what its appended block holds, so no claim can exceed the file.
+  const std::size_t piece_at = xml.find("<Piece");
+  const std::string piece = piece_at == std::string::npos ? std::string() : xml.substr(piece_at, xml.find('>', piece_at) - piece_at);
+  auto piece_count = [&](const char* name) -> std::uint64_t {
+    const auto value = tag_attribute(piece, name);
+    if (!count_ok(value, 0, static_cast<long long>(file.size())))
+      throw InputError(vtp.string() + ": <Piece> " + name + "=\"" + value.value_or("") +
+                       "\" (expected a count no larger than the file's " + std::to_string(file.size()) + " bytes)");
+    return value ? static_cast<std::uint64_t>(std::stoll(*value)) : 0;
+  };
+  const std::uint64_t points = piece_count("NumberOfPoints");
+  const std::uint64_t cells = piece_count("NumberOfVerts") + piece_count("NumberOfLines") +
+                              piece_count("NumberOfStrips") + piece_count("NumberOfPolys");
+  // The innermost enclosing section of a DataArray, by the last section tag opened before it.
+  auto section_of = [&](std::size_t at) -> std::string {
+    static const char* const kSections[] = {"FieldData", "PointData", "CellData", "Points",
+                                            "Verts",     "Lines",     "Strips",   "Polys"};
+    std::string best;
+    std::size_t best_at = 0;
+    for (const char* section : kSections) {
+      const std::string open = std::string("<") + section;
+      std::size_t found = xml.rfind(open, at);
+      while (found != std::string::npos) {
+        const char next = found + open.size() < xml.size() ? xml[found + open.size()] : '>';
+        if (next == '>' || std::isspace(static_cast<unsigned char>(next))) break;
+        found = found == 0 ? std::string::npos : xml.rfind(open, found - 1);
+      }
+      if (found != std::string::npos && found + 1 > best_at) {
+        const std::size_t closed = xml.rfind(std::string("</") + section, at);
+        if (closed == std::string::npos || closed < found) best = section, best_at = found + 1;
+      }
+    }
+    return best;
+  };
+  auto cell_count = [&](const std::string& section) -> std::uint64_t {
+    return piece_count(("NumberOf" + section).c_str());
+  };
+  // The connectivity of the current cell section, whose length its offsets' last entry gives.
+  std::string connectivity_section;
+  std::uint64_t connectivity_values = 0;
   std::size_t pos = 0;
   while ((pos = xml.find("<DataArray", pos)) != std::string::npos) {
     const std::size_t end = xml.find('>', pos);
@@ -193,14 +244,40 @@ void check_data_array_tags(const fs::path& vtp) {
       throw InputError(vtp.string() + ": appended <DataArray> without valid offset or <AppendedData>");
     const auto at = static_cast<std::size_t>(std::stoll(*offset));
     check_appended_header(vtp, file, data_start, at, header_size, compressed, base64);
+    const auto name = tag_attribute(tag, "Name");
+    if (!name || name->empty())
+      throw InputError(vtp.string() + ": a <DataArray> of type " + *type + " has no Name attribute");
+    const std::uint64_t width = std::stoi(type->substr(type->find_first_of("0123456789"))) / 8;
+    const auto components_attribute = tag_attribute(tag, "NumberOfComponents");
+    const std::uint64_t components = components_attribute ? std::stoll(*components_attribute) : 1;
+    const std::string section = section_of(pos);
+    std::uint64_t tuples = 0;
+    if (section == "FieldData") {
+      const auto value = tag_attribute(tag, "NumberOfTuples");
+      if (!value) throw InputError(vtp.string() + ": field array \"" + *name + "\" has no NumberOfTuples");
+      tuples = std::stoll(*value);
+    } else if (section == "PointData" || section == "Points") {
+      tuples = points;
+    } else if (section == "CellData") {
+      tuples = cells;
+    } else if (!section.empty() && *name == "offsets") {
+      tuples = cell_count(section);
+    } else if (!section.empty() && *name == "connectivity") {
+      tuples = 0; // checked against its section's offsets, below
+    } else {
+      throw InputError(vtp.string() + ": <DataArray> \"" + *name + "\" outside the sections of a PolyData piece");
+    }
+    std::uint64_t bytes = 0;
+    for (std::size_t b = 0; b < header_size; ++b)
+      bytes |= static_cast<std::uint64_t>(static_cast<unsigned char>(file[data_start + at + b])) << (8 * b);
+    if (*name != "connectivity" && (tuples > file.size() || tuples * components * width != bytes))
+      throw InputError(vtp.string() + ": array \"" + *name + "\" in <" + section + "> should hold " +
+                       std::to_string(tuples) + " x " + std::to_string(components) + " values of " +
+                       std::to_string(width) + " bytes, but its appended block holds " + std::to_string(bytes) +
+                       " bytes");
     // Cell offsets must be non-decreasing and within their connectivity: VTK 9.1 allocates what the
     // last offset claims (2.6e14 entries in an input found by tests/fuzz).
-    const auto name = tag_attribute(tag, "Name");
-    if (name && *name == "offsets" && (*type == "Int64" || *type == "Int32")) {
-      const std::size_t width = *type == "Int64" ? 8 : 4;
-      std::uint64_t bytes = 0;
-      for (std::size_t b = 0; b < header_size; ++b)
-        bytes |= static_cast<std::uint64_t>(static_cast<unsigned char>(file[data_start + at + b])) << (8 * b);
+    if (*name == "offsets" && (*type == "Int64" || *type == "Int32")) {
       std::int64_t previous = 0;
       for (std::uint64_t k = 0; k < bytes / width; ++k) {
         std::int64_t v = 0;
@@ -210,6 +287,13 @@ void check_data_array_tags(const fs::path& vtp) {
           throw InputError(vtp.string() + ": cell offsets are not non-decreasing within the file's size");
         previous = v;
       }
+      if (connectivity_section == section && static_cast<std::uint64_t>(previous) != connectivity_values)
+        throw InputError(vtp.string() + ": the <" + section + "> offsets end at " + std::to_string(previous) +
+                         " but the connectivity holds " + std::to_string(connectivity_values) + " values");
+    }
+    if (*name == "connectivity") {
+      connectivity_section = section;
+      connectivity_values = bytes / width;
     }
     pos = end;
   }
