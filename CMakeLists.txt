@@ -10,6 +10,8 @@ endif()
 
 option(PERIGRAN_RENDER "Build the OSMesa renderer (render/)" ON)
 option(PERIGRAN_TESTS "Build the GoogleTest suite" ON)
+option(PERIGRAN_PLOTS "Draw the figures of analyze and accuracy with PLplot (when found)" ON)
+option(PERIGRAN_MPI "Let perigran sweep run under mpirun (when MPI is found)" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -19,10 +21,33 @@ find_package(CLI11 REQUIRED)
 # process with libOSMesa.
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 find_package(benchmark QUIET)
+# Optional: without PLplot the studies write their tables and reports but no figures, and say so;
+# without MPI, sweeps run their points as local processes only.
+if(PERIGRAN_PLOTS)
+  find_package(PkgConfig)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(PLPLOT IMPORTED_TARGET plplot)
+  endif()
+  if(NOT PLPLOT_FOUND)
+    message(WARNING "PLplot not found (Debian: libplplot-dev): analyze and accuracy will write no figures")
+    set(PERIGRAN_PLOTS OFF)
+  endif()
+endif()
+if(PERIGRAN_MPI)
+  find_package(MPI COMPONENTS C QUIET)
+  if(NOT MPI_C_FOUND)
+    message(STATUS "MPI not found: perigran sweep runs its points as local processes only")
+    set(PERIGRAN_MPI OFF)
+  endif()
+endif()
 
 add_compile_options(-Wall -Wextra)
 
+# The layers, each a folder and a library (ARCHITECTURE.md): the engine, the studies that drive
+# it, the renderer that reads its outputs, and the command line over all of them.
 add_subdirectory(sim)
+add_subdirectory(analysis)
+add_subdirectory(accuracy)
 if(PERIGRAN_RENDER AND NOT EXISTS ${PROJECT_SOURCE_DIR}/render/CMakeLists.txt)
   set(PERIGRAN_RENDER OFF)
 endif()

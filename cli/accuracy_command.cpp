@@ -13,8 +13,8 @@
 
 #include "accuracy/accuracy_report.h"
 #include "accuracy/accuracy_study.h"
-#include "commands.h"
-#include "output_folder.h"
+#include "cli/commands.h"
+#include "cli/output_folder.h"
 
 namespace perigran::cli {
 
@@ -91,13 +91,21 @@ int accuracy(const AccuracyArgs& args) {
   try {
     write_csv(dir / "accuracy.csv", study);
     write_markdown(dir / "accuracy.md", study, command);
-    if (!study.rows.empty()) write_plot(dir / "accuracy.png", study);
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 1;
   }
-  std::printf("wrote %s, %s and %s (%.0f s)\n", (dir / "accuracy.md").c_str(),
-              (dir / "accuracy.csv").c_str(), (dir / "accuracy.png").c_str(), study.total_seconds);
+  bool plotted = false;
+  if (!study.rows.empty()) {
+    try {
+      write_plot(dir / "accuracy.png", study);
+      plotted = true;
+    } catch (const std::exception& e) { // the tables are written: a missing figure is said, not fatal
+      std::cerr << "perigran: " << e.what() << "\n";
+    }
+  }
+  std::printf("wrote %s, %s%s%s (%.0f s)\n", (dir / "accuracy.md").c_str(), (dir / "accuracy.csv").c_str(),
+              plotted ? " and " : "", plotted ? (dir / "accuracy.png").c_str() : "", study.total_seconds);
   return study.rows.empty() ? 1 : 0;
 }
 

@@ -2,8 +2,9 @@
 #include <fstream>
 #include <iostream>
 
+#include "analysis/plots.h"
 #include "analysis/report.h"
-#include "commands.h"
+#include "cli/commands.h"
 
 namespace perigran::cli {
 
@@ -25,6 +26,8 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
           std::cout << line.substr(4) << "\n";
       }
       std::cerr << "perigran: " << report << "\n";
+      if (!analysis::plots_available())
+        std::cerr << "perigran: " << analysis::kPlotsMissing << ": the report has its tables but no figures\n";
       exit_status = 0;
     } catch (const analysis::SweepError& e) {
       std::cerr << "perigran: " << e.what() << "\n";

@@ -7,13 +7,13 @@
 #include <iostream>
 #include <sys/resource.h>
 
-#include "commands.h"
-#include "io/run_file.h"
-#include "io/vtk_frames.h"
-#include "observe/section_crossings.h"
-#include "observe/timeseries.h"
-#include "run/simulation.h"
-#include "run_options.h"
+#include "cli/commands.h"
+#include "sim/io/run_file.h"
+#include "sim/io/vtk_frames.h"
+#include "sim/observe/section_crossings.h"
+#include "sim/observe/timeseries.h"
+#include "sim/run/simulation.h"
+#include "cli/run_options.h"
 
 namespace perigran::cli {
 

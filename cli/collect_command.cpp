@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "analysis/sweep_store.h"
-#include "commands.h"
+#include "cli/commands.h"
 
 namespace perigran::cli {
 

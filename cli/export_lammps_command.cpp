@@ -23,12 +23,12 @@
 #include <iomanip>
 #include <iostream>
 
-#include "commands.h"
-#include "output_folder.h"
-#include "run/simulation.h"
-#include "run_options.h"
-#include "scene/scene.h"
-#include "wall/wall_lattice.h"
+#include "cli/commands.h"
+#include "cli/output_folder.h"
+#include "sim/run/simulation.h"
+#include "cli/run_options.h"
+#include "sim/scene/scene.h"
+#include "sim/wall/wall_lattice.h"
 
 namespace perigran::cli {
 

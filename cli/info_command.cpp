@@ -13,9 +13,9 @@
 #include "analysis/ensemble.h"
 #include "analysis/h5_tables.h"
 #include "analysis/sweep_store.h"
-#include "commands.h"
-#include "io/file_diagnosis.h"
-#include "io/run_file.h"
+#include "cli/commands.h"
+#include "sim/io/file_diagnosis.h"
+#include "sim/io/run_file.h"
 
 namespace perigran::cli {
 

@@ -1,6 +1,6 @@
 // perigran: DEM of granular matter in a peristaltic tube. One executable, one file per subcommand.
 #include "build_info.h"
-#include "commands.h"
+#include "cli/commands.h"
 #include "sim/version.h"
 
 #include <algorithm>

@@ -9,17 +9,17 @@
 #include <unistd.h>
 
 #include "analysis/run_pool.h"
-#include "commands.h"
-#include "io/checkpoint.h"
-#include "io/run_file.h"
-#include "io/vtk_frames.h"
-#include "observe/jam_watch.h"
-#include "observe/section_crossings.h"
-#include "observe/timeseries.h"
-#include "output_folder.h"
-#include "run/preflight.h"
-#include "run/simulation.h"
-#include "run_options.h"
+#include "cli/commands.h"
+#include "sim/io/checkpoint.h"
+#include "sim/io/run_file.h"
+#include "sim/io/vtk_frames.h"
+#include "sim/observe/jam_watch.h"
+#include "sim/observe/section_crossings.h"
+#include "sim/observe/timeseries.h"
+#include "cli/output_folder.h"
+#include "sim/run/preflight.h"
+#include "sim/run/simulation.h"
+#include "cli/run_options.h"
 #include "sim/version.h"
 
 namespace perigran::cli {

@@ -1,10 +1,10 @@
-#include "study_folder.h"
+#include "cli/study_folder.h"
 
 #include <filesystem>
 #include <iostream>
 
 #include "analysis/sweep_store.h"
-#include "output_folder.h"
+#include "cli/output_folder.h"
 
 namespace perigran::cli {
 

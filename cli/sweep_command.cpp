@@ -18,8 +18,8 @@
 #include "analysis/run_pool.h"
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
-#include "commands.h"
-#include "study_folder.h"
+#include "cli/commands.h"
+#include "cli/study_folder.h"
 
 namespace perigran::cli {
 

@@ -10,8 +10,8 @@ add_library(perigran_sim
   io/checkpoint.cpp
   io/file_diagnosis.cpp
 )
-target_include_directories(perigran_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+# One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
+target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(perigran_sim
   PUBLIC Eigen3::Eigen HDF5::HDF5
   PRIVATE tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-add_subdirectory(analysis)

@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "neighbor/cell_list.h"
-#include "state/particle_state.h"
-#include "wall/wall_lattice.h"
+#include "sim/neighbor/cell_list.h"
+#include "sim/state/particle_state.h"
+#include "sim/wall/wall_lattice.h"
 
 namespace perigran {
 

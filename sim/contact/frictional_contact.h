@@ -15,7 +15,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "contact/spring_dashpot.h"
+#include "sim/contact/spring_dashpot.h"
 
 namespace perigran {
 

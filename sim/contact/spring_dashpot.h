@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "state/particle_state.h"
+#include "sim/state/particle_state.h"
 
 namespace perigran {
 

@@ -8,7 +8,7 @@
 //
 // m = 1 (units of the sphere mass). Wrapping into the periodic cell is done by the caller.
 #pragma once
-#include "state/particle_state.h"
+#include "sim/state/particle_state.h"
 
 namespace perigran {
 

@@ -1,4 +1,4 @@
-#include "io/checkpoint.h"
+#include "sim/io/checkpoint.h"
 
 #include <hdf5.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "io/file_diagnosis.h"
+#include "sim/io/file_diagnosis.h"
 #include "sim/version.h"
 
 namespace perigran {

@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "contact/frictional_contact.h"
-#include "io/run_file.h"
-#include "io/vtk_frames.h"
-#include "observe/jam_watch.h"
-#include "observe/section_crossings.h"
-#include "state/particle_state.h"
+#include "sim/contact/frictional_contact.h"
+#include "sim/io/run_file.h"
+#include "sim/io/vtk_frames.h"
+#include "sim/observe/jam_watch.h"
+#include "sim/observe/section_crossings.h"
+#include "sim/state/particle_state.h"
 
 namespace perigran {
 

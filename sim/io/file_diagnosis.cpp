@@ -1,4 +1,4 @@
-#include "io/file_diagnosis.h"
+#include "sim/io/file_diagnosis.h"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -1,4 +1,4 @@
-#include "io/run_file.h"
+#include "sim/io/run_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -6,7 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "io/file_diagnosis.h"
+#include "sim/io/file_diagnosis.h"
 #include "sim/version.h"
 
 namespace perigran {

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "observe/section_crossings.h"
-#include "scene/scene.h"
+#include "sim/observe/section_crossings.h"
+#include "sim/scene/scene.h"
 
 namespace perigran {
 

@@ -1,4 +1,4 @@
-#include "io/vtk_frames.h"
+#include "sim/io/vtk_frames.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +20,7 @@
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataWriter.h>
 
-#include "observe/diagnostics.h"
+#include "sim/observe/diagnostics.h"
 
 namespace perigran {
 

@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "run/observer.h"
-#include "wall/wall_lattice.h"
+#include "sim/run/observer.h"
+#include "sim/wall/wall_lattice.h"
 
 namespace perigran {
 

@@ -1,4 +1,4 @@
-#include "neighbor/cell_list.h"
+#include "sim/neighbor/cell_list.h"
 
 #include <algorithm>
 #include <cmath>

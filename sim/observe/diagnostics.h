@@ -3,8 +3,8 @@
 //   J(t) = (1/L) Σ_i p_i · ŝ,   ŝ = −ẑ   (Eq. flow rate, with m = 1),
 // and a plug moving with the wall has J = J̃ = N c / L.
 #pragma once
-#include "scene/scene.h"
-#include "state/particle_state.h"
+#include "sim/scene/scene.h"
+#include "sim/state/particle_state.h"
 
 namespace perigran {
 

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "observe/diagnostics.h"
-#include "run/observer.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/observer.h"
 
 namespace perigran {
 

@@ -9,8 +9,8 @@
 #include <functional>
 #include <vector>
 
-#include "observe/diagnostics.h"
-#include "run/observer.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/observer.h"
 
 namespace perigran {
 

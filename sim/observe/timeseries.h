@@ -3,9 +3,9 @@
 #pragma once
 #include <limits>
 
-#include "io/run_file.h"
-#include "observe/diagnostics.h"
-#include "run/observer.h"
+#include "sim/io/run_file.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/observer.h"
 
 namespace perigran {
 

@@ -1,9 +1,9 @@
-#include "run/preflight.h"
+#include "sim/run/preflight.h"
 
 #include <cmath>
 #include <cstdio>
 
-#include "run/simulation.h"
+#include "sim/run/simulation.h"
 
 namespace perigran {
 

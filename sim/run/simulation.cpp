@@ -1,13 +1,13 @@
-#include "run/simulation.h"
+#include "sim/run/simulation.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-#include "contact/contact_forces.h"
-#include "contact/spring_dashpot.h"
-#include "integrate/integrators.h"
-#include "setup/placement.h"
+#include "sim/contact/contact_forces.h"
+#include "sim/contact/spring_dashpot.h"
+#include "sim/integrate/integrators.h"
+#include "sim/setup/placement.h"
 
 namespace perigran {
 

@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "contact/frictional_contact.h"
-#include "contact/spring_dashpot.h"
-#include "neighbor/cell_list.h"
-#include "run/observer.h"
-#include "scene/scene.h"
-#include "state/particle_state.h"
-#include "wall/smooth_wall.h"
-#include "wall/wall_lattice.h"
+#include "sim/contact/frictional_contact.h"
+#include "sim/contact/spring_dashpot.h"
+#include "sim/neighbor/cell_list.h"
+#include "sim/run/observer.h"
+#include "sim/scene/scene.h"
+#include "sim/state/particle_state.h"
+#include "sim/wall/smooth_wall.h"
+#include "sim/wall/wall_lattice.h"
 
 namespace perigran {
 

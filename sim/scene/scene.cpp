@@ -1,4 +1,4 @@
-#include "scene/scene.h"
+#include "sim/scene/scene.h"
 
 #include <charconv>
 #include <cmath>

@@ -1,13 +1,13 @@
-#include "setup/placement.h"
+#include "sim/setup/placement.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "contact/contact_forces.h"
-#include "contact/spring_dashpot.h"
-#include "neighbor/cell_list.h"
-#include "setup/random.h"
-#include "wall/smooth_wall.h"
+#include "sim/contact/contact_forces.h"
+#include "sim/contact/spring_dashpot.h"
+#include "sim/neighbor/cell_list.h"
+#include "sim/setup/random.h"
+#include "sim/wall/smooth_wall.h"
 
 namespace perigran {
 

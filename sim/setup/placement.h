@@ -12,9 +12,9 @@
 #pragma once
 #include <string>
 
-#include "scene/scene.h"
-#include "state/particle_state.h"
-#include "wall/wall_lattice.h"
+#include "sim/scene/scene.h"
+#include "sim/state/particle_state.h"
+#include "sim/wall/wall_lattice.h"
 
 namespace perigran {
 

@@ -15,7 +15,7 @@
 #include <cmath>
 #include <vector>
 
-#include "scene/scene.h"
+#include "sim/scene/scene.h"
 
 namespace perigran {
 

@@ -1,4 +1,4 @@
-#include "wall/wall_lattice.h"
+#include "sim/wall/wall_lattice.h"
 
 #include <cmath>
 

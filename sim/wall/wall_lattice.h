@@ -10,7 +10,7 @@
 #include <cmath>
 #include <vector>
 
-#include "scene/scene.h"
+#include "sim/scene/scene.h"
 
 namespace perigran {
 

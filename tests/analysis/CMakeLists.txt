@@ -1,11 +1,10 @@
 add_executable(analysis_tests statistics_test.cpp sweep_cli_test.cpp transition_real_test.cpp
   output_folder_test.cpp)
 target_link_libraries(analysis_tests PRIVATE perigran_analysis GTest::gtest_main)
-find_package(MPI COMPONENTS C QUIET)
 find_program(PERIGRAN_MPIRUN NAMES mpirun mpiexec)
 set(analysis_test_definitions PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PERIGRAN_EXECUTABLE="$<TARGET_FILE:perigran>")
 # The MPI test runs only when perigran was built with MPI (cli/CMakeLists.txt) and mpirun exists.
-if(MPI_C_FOUND AND PERIGRAN_MPIRUN)
+if(PERIGRAN_MPI AND PERIGRAN_MPIRUN)
   list(APPEND analysis_test_definitions PERIGRAN_MPIRUN="${PERIGRAN_MPIRUN}")
 endif()
 target_compile_definitions(analysis_tests PRIVATE ${analysis_test_definitions})

@@ -21,7 +21,7 @@
 #include "analysis/ensemble.h"
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
-#include "io/run_file.h"
+#include "sim/io/run_file.h"
 #include "shell.h"
 
 namespace fs = std::filesystem;

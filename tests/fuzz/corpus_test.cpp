@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "scene/scene.h"
+#include "sim/scene/scene.h"
 #ifdef PERIGRAN_HAVE_RENDER
 #include "render/frame_series.h"
 #include "render/input_error.h"

@@ -13,8 +13,8 @@
 
 #include <hdf5.h>
 
-#include "io/run_file.h"
-#include "scene/scene.h"
+#include "sim/io/run_file.h"
+#include "sim/scene/scene.h"
 
 namespace fs = std::filesystem;
 

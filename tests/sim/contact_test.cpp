@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "contact/spring_dashpot.h"
-#include "run/simulation.h"
+#include "sim/contact/spring_dashpot.h"
+#include "sim/run/simulation.h"
 #include "test_scenes.h"
 
 using namespace perigran;

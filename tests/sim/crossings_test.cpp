@@ -3,9 +3,9 @@
 #include <cmath>
 #include <vector>
 
-#include "observe/diagnostics.h"
-#include "observe/section_crossings.h"
-#include "run/simulation.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/observe/section_crossings.h"
+#include "sim/run/simulation.h"
 #include "test_scenes.h"
 
 using namespace perigran;

@@ -4,11 +4,11 @@
 
 #include <cmath>
 
-#include "observe/diagnostics.h"
-#include "run/simulation.h"
-#include "setup/placement.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/simulation.h"
+#include "sim/setup/placement.h"
 #include "test_scenes.h"
-#include "wall/smooth_wall.h"
+#include "sim/wall/smooth_wall.h"
 
 using namespace perigran;
 using perigran::testing::straight_tube;

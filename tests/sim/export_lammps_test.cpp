@@ -13,7 +13,7 @@
 #include <unistd.h>
 
 #include "cli_runner.h"
-#include "run/simulation.h"
+#include "sim/run/simulation.h"
 #include "test_scenes.h"
 
 namespace fs = std::filesystem;

@@ -4,9 +4,9 @@
 
 #include <cmath>
 
-#include "contact/contact_forces.h"
-#include "contact/spring_dashpot.h"
-#include "setup/random.h"
+#include "sim/contact/contact_forces.h"
+#include "sim/contact/spring_dashpot.h"
+#include "sim/setup/random.h"
 #include "test_scenes.h"
 
 using namespace perigran;

@@ -20,7 +20,7 @@
 #include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
 
-#include "io/run_file.h"
+#include "sim/io/run_file.h"
 #include "test_scenes.h"
 
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include <set>
 #include <sstream>
 
-#include "scene/scene.h"
+#include "sim/scene/scene.h"
 #include "test_scenes.h"
 
 using namespace perigran;

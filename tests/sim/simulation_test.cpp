@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "observe/diagnostics.h"
-#include "run/simulation.h"
-#include "setup/placement.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/simulation.h"
+#include "sim/setup/placement.h"
 #include "test_scenes.h"
 
 using namespace perigran;

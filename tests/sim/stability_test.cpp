@@ -12,11 +12,11 @@
 #include <unistd.h>
 
 #include "cli_runner.h"
-#include "io/checkpoint.h"
-#include "io/run_file.h"
-#include "observe/diagnostics.h"
-#include "run/preflight.h"
-#include "run/simulation.h"
+#include "sim/io/checkpoint.h"
+#include "sim/io/run_file.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/preflight.h"
+#include "sim/run/simulation.h"
 #include "test_scenes.h"
 
 namespace fs = std::filesystem;

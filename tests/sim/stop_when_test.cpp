@@ -11,7 +11,7 @@
 #include <unistd.h>
 
 #include "cli_runner.h"
-#include "io/run_file.h"
+#include "sim/io/run_file.h"
 #include "test_scenes.h"
 
 namespace fs = std::filesystem;

@@ -4,7 +4,7 @@
 #include <set>
 
 #include "test_scenes.h"
-#include "wall/wall_lattice.h"
+#include "sim/wall/wall_lattice.h"
 
 using namespace perigran;
 

@@ -16,7 +16,7 @@ set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
 
 add_library(fuzz_scene_sources STATIC ${PERIGRAN_SOURCE_DIR}/sim/scene/scene.cpp)
-target_include_directories(fuzz_scene_sources PUBLIC ${PERIGRAN_SOURCE_DIR}/sim)
+target_include_directories(fuzz_scene_sources PUBLIC ${PERIGRAN_SOURCE_DIR})
 target_compile_definitions(fuzz_scene_sources PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=1)
 target_compile_options(fuzz_scene_sources PRIVATE -fsanitize=fuzzer-no-link ${sanitizers}
   -include ${CMAKE_CURRENT_SOURCE_DIR}/toml_assertions_off.h)

@@ -1,6 +1,8 @@
 #include "analysis/plots.h"
 
+#ifdef PERIGRAN_HAVE_PLPLOT
 #include <plplot.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +11,15 @@
 
 namespace perigran::analysis {
 
+bool plots_available() {
+#ifdef PERIGRAN_HAVE_PLPLOT
+  return true;
+#else
+  return false;
+#endif
+}
+
+#ifdef PERIGRAN_HAVE_PLPLOT
 namespace {
 // White background, then black and seven distinguishable colours.
 const PLINT kRed[] = {255, 0, 215, 31, 44, 255, 148, 23, 127};
@@ -33,10 +44,6 @@ double transform(double v, bool log_axis) {
   return log_axis ? std::log10(v) : v;
 }
 } // namespace
-
-int palette_color(std::size_t k) {
-  return 2 + static_cast<int>(k % 7);
-}
 
 void save_png(const Figure& f, const std::string& path) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
@@ -131,6 +138,16 @@ void save_png(const Figure& f, const std::string& path) {
              symbol_numbers.data(), symbols.data());
   }
   plend();
+}
+
+#else
+void save_png(const Figure&, const std::string& path) {
+  throw std::runtime_error(std::string(kPlotsMissing) + ": " + path + " was not drawn");
+}
+#endif
+
+int palette_color(std::size_t k) {
+  return 2 + static_cast<int>(k % 7);
 }
 
 } // namespace perigran::analysis

@@ -8,7 +8,7 @@
 
 #include "analysis/h5_tables.h"
 #include "analysis/run_pool.h"
-#include "io/run_file.h"
+#include "sim/io/run_file.h"
 
 namespace perigran::analysis {
 

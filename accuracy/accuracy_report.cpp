@@ -1,6 +1,10 @@
 #include "accuracy/accuracy_report.h"
 
+#include "analysis/plots.h"
+
+#ifdef PERIGRAN_HAVE_PLPLOT
 #include <plplot.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -56,19 +60,6 @@ std::string with_error(double error) {
 }
 
 // e = exp(−πη/√(2 − η²)) of the scene the study ran on, read back from a row that has it.
-// Labels a log10 x axis from lo to hi (log10 of seconds) at 1, 2, 5 × 10^k, printed in ms.
-void label_log_axis_in_ms(double lo, double hi) {
-  for (int decade = static_cast<int>(std::floor(lo)) - 1; decade <= static_cast<int>(std::ceil(hi)); ++decade) {
-    for (const double mantissa : {1.0, 2.0, 5.0}) {
-      const double value = mantissa * std::pow(10.0, decade), position = std::log10(value);
-      if (position < lo || position > hi) continue;
-      char text[32];
-      std::snprintf(text, sizeof text, "%g", value * 1e3);
-      plmtex("b", 1.6, (position - lo) / (hi - lo), 0.5, text);
-    }
-  }
-}
-
 double exact_restitution(const StudyResult& study) {
   for (const AccuracyRow& r : study.rows)
     if (std::isfinite(r.restitution.mean_e)) return r.restitution.mean_e - r.restitution.mean_error;
@@ -149,26 +140,36 @@ void write_markdown(const std::filesystem::path& file, const StudyResult& study,
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-void write_plot(const std::filesystem::path& file, const StudyResult& study) {
-  struct Panel {
-    const char* y_label;
-    const char* title;
-    double (*value)(const AccuracyRow&);
-  };
-  const Panel panels[] = {
-      {"worst |e − e#dexact#u| over contact phases", "Restitution error", [](const AccuracyRow& r) { return r.restitution.worst_error; }},
-      {"|energy drift| (per unit time)", "Elastic energy drift (η = 0)", [](const AccuracyRow& r) { return std::fabs(r.energy.drift_per_time); }},
-      {"|J#dst#u/J̃ − reference|", "Flow-rate deviation", [](const AccuracyRow& r) { return std::fabs(r.jst_deviation); }},
-  };
-  const Integrator integrators[] = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler, Integrator::VelocityVerlet};
-  const int colours[] = {2, 3, 4}; // cmap0 entries set below: red, blue, green
-  std::vector<std::string> walls;
-  for (const AccuracyRow& r : study.rows)
-    if (std::find(walls.begin(), walls.end(), r.wall) == walls.end()) walls.push_back(r.wall);
+#ifdef PERIGRAN_HAVE_PLPLOT
+namespace {
 
+// Labels a log10 x axis from lo to hi (log10 of seconds) at 1, 2, 5 × 10^k, printed in ms.
+void label_log_axis_in_ms(double lo, double hi) {
+  for (int decade = static_cast<int>(std::floor(lo)) - 1; decade <= static_cast<int>(std::ceil(hi)); ++decade) {
+    for (const double mantissa : {1.0, 2.0, 5.0}) {
+      const double value = mantissa * std::pow(10.0, decade), position = std::log10(value);
+      if (position < lo || position > hi) continue;
+      char text[32];
+      std::snprintf(text, sizeof text, "%g", value * 1e3);
+      plmtex("b", 1.6, (position - lo) / (hi - lo), 0.5, text);
+    }
+  }
+}
+
+struct Panel {
+  const char* y_label;
+  const char* title;
+  double (*value)(const AccuracyRow&);
+};
+const Integrator kIntegrators[] = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler,
+                                   Integrator::VelocityVerlet};
+const int kColours[] = {2, 3, 4}; // cmap0 entries set in open_stream: red, blue, green
+
+// A PLplot stream of our own (no state shared with other plots in the process), 1800 × 720 px.
+PLINT open_stream(const std::filesystem::path& file) {
   PLINT previous_stream = 0, stream = 0;
   plgstrm(&previous_stream);
-  plmkstrm(&stream); // a stream of our own: no state shared with other plots in the process
+  plmkstrm(&stream);
   plsdev("pngcairo");
   plsfnam(file.c_str());
   plspage(0, 0, 1800, 720, 0, 0);
@@ -181,73 +182,81 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
   plinit();
   pladv(0);
   plschr(0, 0.75);
-  for (int k = 0; k < 3; ++k) {
-    const Panel& panel = panels[k];
-    double x_min = HUGE_VAL, x_max = -HUGE_VAL, y_min = HUGE_VAL, y_max = -HUGE_VAL;
-    for (const AccuracyRow& r : study.rows) {
-      const double x = r.flow.seconds_per_time_unit, y = panel.value(r);
-      if (!(x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y))) continue;
-      x_min = std::min(x_min, std::log10(x)), x_max = std::max(x_max, std::log10(x));
-      y_min = std::min(y_min, std::log10(y)), y_max = std::max(y_max, std::log10(y));
-    }
-    if (x_min > x_max) x_min = -3, x_max = 0;
-    if (y_min > y_max) y_min = -6, y_max = 0;
-    const double x_pad = std::max(0.15, 0.08 * (x_max - x_min)), y_pad = std::max(0.3, 0.08 * (y_max - y_min));
-    plvpor(0.065 + k * 0.333, 0.065 + k * 0.333 + 0.25, 0.30, 0.92);
-    plwind(x_min - x_pad, x_max + x_pad, y_min - y_pad, y_max + y_pad);
-    plcol0(1);
+  return previous_stream;
+}
+
+// The log10 data window of one panel over every row (cost on x, the panel's error on y).
+struct Window {
+  double x_min = HUGE_VAL, x_max = -HUGE_VAL, y_min = HUGE_VAL, y_max = -HUGE_VAL, x_pad = 0, y_pad = 0;
+};
+Window panel_window(const StudyResult& study, const Panel& panel) {
+  Window w;
+  for (const AccuracyRow& r : study.rows) {
+    const double x = r.flow.seconds_per_time_unit, y = panel.value(r);
+    if (!(x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y))) continue;
+    w.x_min = std::min(w.x_min, std::log10(x)), w.x_max = std::max(w.x_max, std::log10(x));
+    w.y_min = std::min(w.y_min, std::log10(y)), w.y_max = std::max(w.y_max, std::log10(y));
+  }
+  if (w.x_min > w.x_max) w.x_min = -3, w.x_max = 0;
+  if (w.y_min > w.y_max) w.y_min = -6, w.y_max = 0;
+  w.x_pad = std::max(0.15, 0.08 * (w.x_max - w.x_min)), w.y_pad = std::max(0.3, 0.08 * (w.y_max - w.y_min));
+  return w;
+}
+
+// The statistical resolution of ΔJ_st, per wall model: twice the median combined standard error.
+// Below its line a deviation is noise of the chaotic flow, not an integrator's error.
+void draw_noise_levels(const StudyResult& study, const std::vector<std::string>& walls, const Window& win) {
+  for (std::size_t w = 0; w < walls.size(); ++w) {
+    std::vector<double> errors;
+    for (const AccuracyRow& r : study.rows)
+      if (r.wall == walls[w] && r.jst_deviation_error > 0 && std::isfinite(r.jst_deviation_error))
+        errors.push_back(r.jst_deviation_error);
+    if (errors.empty()) continue;
+    std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
+    const double level = std::log10(2 * errors[errors.size() / 2]);
+    const double xs[2] = {win.x_min - win.x_pad, win.x_max + win.x_pad}, ys[2] = {level, level};
+    plcol0(5);
+    pllsty(w == 0 ? 1 : 2);
+    plline(2, xs, ys);
+    const std::string label = "2σ noise, " + walls[w];
+    plschr(0, 0.6);
+    plptex(win.x_min - 0.9 * win.x_pad, level + 0.015 * (win.y_max - win.y_min + 2 * win.y_pad), 0, 0, 0.0,
+           label.c_str());
+    plschr(0, 0.75);
     pllsty(1);
-    // x: log axis without PLplot's decade-only labels (the costs span about one decade);
-    // labels at 1, 2, 5 × 10^k in milliseconds instead.
-    plbox("bcglst", 0, 0, "bcglnstv", 0, 0);
-    label_log_axis_in_ms(x_min - x_pad, x_max + x_pad);
-    pllab("", panel.y_label, panel.title);
-    plmtex("b", 3.2, 0.5, 0.5, "wall-clock ms per unit of simulated time");
-    if (k == 2) {
-      // The statistical resolution of ΔJ_st, per wall model: twice the median combined standard
-      // error. Below its line a deviation is noise of the chaotic flow, not an integrator's error.
-      for (std::size_t w = 0; w < walls.size(); ++w) {
-        std::vector<double> errors;
-        for (const AccuracyRow& r : study.rows)
-          if (r.wall == walls[w] && r.jst_deviation_error > 0 && std::isfinite(r.jst_deviation_error))
-            errors.push_back(r.jst_deviation_error);
-        if (errors.empty()) continue;
-        std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-        const double level = std::log10(2 * errors[errors.size() / 2]);
-        const double xs[2] = {x_min - x_pad, x_max + x_pad}, ys[2] = {level, level};
-        plcol0(5);
-        pllsty(w == 0 ? 1 : 2);
-        plline(2, xs, ys);
-        const std::string label = "2σ noise, " + walls[w];
-        plschr(0, 0.6);
-        plptex(x_min - 0.9 * x_pad, level + 0.015 * (y_max - y_min + 2 * y_pad), 0, 0, 0.0, label.c_str());
-        plschr(0, 0.75);
-        pllsty(1);
+  }
+}
+
+// One curve per integrator and wall model: error against cost over the step sizes.
+void draw_curves(const StudyResult& study, const std::vector<std::string>& walls, const Panel& panel,
+                 const Window& win) {
+  for (int g = 0; g < 3; ++g) {
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+      std::vector<double> xs, ys, factors;
+      for (const AccuracyRow& r : study.rows) {
+        if (r.integrator != kIntegrators[g] || r.wall != walls[w]) continue;
+        const double x = r.flow.seconds_per_time_unit, y = panel.value(r);
+        if (!(x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y))) continue;
+        xs.push_back(std::log10(x)), ys.push_back(std::log10(y)), factors.push_back(r.dt_factor);
       }
-    }
-    for (int g = 0; g < 3; ++g) {
-      for (std::size_t w = 0; w < walls.size(); ++w) {
-        std::vector<double> xs, ys, factors;
-        for (const AccuracyRow& r : study.rows) {
-          if (r.integrator != integrators[g] || r.wall != walls[w]) continue;
-          const double x = r.flow.seconds_per_time_unit, y = panel.value(r);
-          if (!(x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y))) continue;
-          xs.push_back(std::log10(x)), ys.push_back(std::log10(y)), factors.push_back(r.dt_factor);
-        }
-        if (xs.empty()) continue;
-        plcol0(colours[g]);
-        pllsty(w == 0 ? 1 : 2); // lattice solid, smooth dashed
-        plwidth(2);
-        plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
-        plstring(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), w == 0 ? "#(840)" : "#(841)");
-        if (g == 1 && w == 0) // label the steps once, on the default integrator's curve
-          for (std::size_t i = 0; i < xs.size(); ++i)
-            plptex(xs[i], ys[i] + 0.05 * (y_max - y_min + 2 * y_pad), 0, 0, 0.5, dt_label(factors[i]).c_str());
-        plwidth(1);
-      }
+      if (xs.empty()) continue;
+      plcol0(kColours[g]);
+      pllsty(w == 0 ? 1 : 2); // lattice solid, smooth dashed
+      plwidth(2);
+      plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
+      plstring(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), w == 0 ? "#(840)" : "#(841)");
+      if (g == 1 && w == 0) // label the steps once, on the default integrator's curve
+        for (std::size_t i = 0; i < xs.size(); ++i)
+          plptex(xs[i], ys[i] + 0.05 * (win.y_max - win.y_min + 2 * win.y_pad), 0, 0, 0.5,
+                 dt_label(factors[i]).c_str());
+      plwidth(1);
     }
   }
-  // One legend for the figure: integrators by colour, walls by line style.
+}
+
+// One legend for the figure, below the panels: integrators by colour (columns), walls by line
+// style (rows).
+void draw_legend(const std::vector<std::string>& walls) {
   std::vector<std::string> texts;
   std::vector<PLINT> opts, text_colours, line_colours, line_styles, symbol_colours, symbol_numbers;
   std::vector<PLFLT> line_widths, symbol_scales;
@@ -258,10 +267,10 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
       texts.push_back(std::string(names[g]) + ", " + walls[w] + " wall");
       opts.push_back(PL_LEGEND_LINE | PL_LEGEND_SYMBOL);
       text_colours.push_back(1);
-      line_colours.push_back(colours[g]);
+      line_colours.push_back(kColours[g]);
       line_styles.push_back(w == 0 ? 1 : 2);
       line_widths.push_back(2);
-      symbol_colours.push_back(colours[g]);
+      symbol_colours.push_back(kColours[g]);
       symbol_scales.push_back(0.8);
       symbol_numbers.push_back(1);
       symbols.push_back(w == 0 ? "#(840)" : "#(841)");
@@ -273,16 +282,51 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
   plwind(0, 1, 0, 1);
   PLFLT legend_width = 0, legend_height = 0;
   pllsty(1);
-  // Below the panels, one column per integrator (rows: wall models).
-  pllegend(&legend_width, &legend_height, PL_LEGEND_BOUNDING_BOX,
-           PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0, 0.30, 0.05, 0, 1, 1,
-           static_cast<PLINT>(walls.size()), 3,
-           static_cast<PLINT>(texts.size()), opts.data(), 0.8, 0.7, 2.0, 0.0, text_colours.data(),
-           text_pointers.data(), nullptr, nullptr, nullptr, nullptr, line_colours.data(), line_styles.data(),
-           line_widths.data(), symbol_colours.data(), symbol_scales.data(), symbol_numbers.data(), symbols.data());
+  pllegend(&legend_width, &legend_height, PL_LEGEND_BOUNDING_BOX, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE,
+           0.0, 0.30, 0.05, 0, 1, 1, static_cast<PLINT>(walls.size()), 3, static_cast<PLINT>(texts.size()),
+           opts.data(), 0.8, 0.7, 2.0, 0.0, text_colours.data(), text_pointers.data(), nullptr, nullptr, nullptr,
+           nullptr, line_colours.data(), line_styles.data(), line_widths.data(), symbol_colours.data(),
+           symbol_scales.data(), symbol_numbers.data(), symbols.data());
+}
+
+} // namespace
+
+void write_plot(const std::filesystem::path& file, const StudyResult& study) {
+  const Panel panels[] = {
+      {"worst |e − e#dexact#u| over contact phases", "Restitution error",
+       [](const AccuracyRow& r) { return r.restitution.worst_error; }},
+      {"|energy drift| (per unit time)", "Elastic energy drift (η = 0)",
+       [](const AccuracyRow& r) { return std::fabs(r.energy.drift_per_time); }},
+      {"|J#dst#u/J̃ − reference|", "Flow-rate deviation", [](const AccuracyRow& r) { return std::fabs(r.jst_deviation); }},
+  };
+  std::vector<std::string> walls;
+  for (const AccuracyRow& r : study.rows)
+    if (std::find(walls.begin(), walls.end(), r.wall) == walls.end()) walls.push_back(r.wall);
+  const PLINT previous_stream = open_stream(file);
+  for (int k = 0; k < 3; ++k) {
+    const Window win = panel_window(study, panels[k]);
+    plvpor(0.065 + k * 0.333, 0.065 + k * 0.333 + 0.25, 0.30, 0.92);
+    plwind(win.x_min - win.x_pad, win.x_max + win.x_pad, win.y_min - win.y_pad, win.y_max + win.y_pad);
+    plcol0(1);
+    pllsty(1);
+    // x: log axis without PLplot's decade-only labels (the costs span about one decade);
+    // labels at 1, 2, 5 × 10^k in milliseconds instead.
+    plbox("bcglst", 0, 0, "bcglnstv", 0, 0);
+    label_log_axis_in_ms(win.x_min - win.x_pad, win.x_max + win.x_pad);
+    pllab("", panels[k].y_label, panels[k].title);
+    plmtex("b", 3.2, 0.5, 0.5, "wall-clock ms per unit of simulated time");
+    if (k == 2) draw_noise_levels(study, walls, win);
+    draw_curves(study, walls, panels[k], win);
+  }
+  draw_legend(walls);
   plend1();
   plsstrm(previous_stream);
   if (!std::filesystem::exists(file)) throw std::runtime_error("PLplot wrote no " + file.string());
 }
+#else
+void write_plot(const std::filesystem::path& file, const StudyResult&) {
+  throw std::runtime_error(std::string(analysis::kPlotsMissing) + ": " + file.string() + " was not drawn");
+}
+#endif
 
 } // namespace perigran::accuracy

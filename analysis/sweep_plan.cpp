@@ -8,7 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "scene/scene.h"
+#include "sim/scene/scene.h"
 
 namespace perigran::analysis {
 

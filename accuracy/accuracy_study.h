@@ -37,8 +37,8 @@
 #include <string>
 #include <vector>
 
-#include "scene/scene.h"
-#include "state/particle_state.h"
+#include "sim/scene/scene.h"
+#include "sim/state/particle_state.h"
 
 namespace perigran::accuracy {
 

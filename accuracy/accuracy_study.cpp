@@ -11,11 +11,11 @@
 #include <set>
 #include <sstream>
 
-#include "observe/diagnostics.h"
-#include "run/simulation.h"
-#include "setup/random.h"
-#include "wall/smooth_wall.h"
-#include "wall/wall_lattice.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/run/simulation.h"
+#include "sim/setup/random.h"
+#include "sim/wall/smooth_wall.h"
+#include "sim/wall/wall_lattice.h"
 
 namespace perigran::accuracy {
 

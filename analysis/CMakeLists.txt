@@ -1,0 +1,22 @@
+# perigran_analysis: ensembles, sweeps, the paper's diagnostics (τ, J_st, χ_J), fits and plots.
+# It runs `perigran run` as child processes and reads their run.h5; it never links the engine's
+# step loop. PLplot draws the report's figures when the build found it (PERIGRAN_PLOTS).
+add_library(perigran_analysis
+  flux_statistics.cpp
+  segmented_fit.cpp
+  h5_tables.cpp
+  ensemble.cpp
+  run_pool.cpp
+  sweep_plan.cpp
+  sweep_store.cpp
+  critical_width.cpp
+  plots.cpp
+  report.cpp
+)
+target_link_libraries(perigran_analysis
+  PUBLIC perigran_sim HDF5::HDF5
+  PRIVATE tomlplusplus::tomlplusplus)
+if(PERIGRAN_PLOTS)
+  target_link_libraries(perigran_analysis PRIVATE PkgConfig::PLPLOT)
+  target_compile_definitions(perigran_analysis PRIVATE PERIGRAN_HAVE_PLPLOT)
+endif()
