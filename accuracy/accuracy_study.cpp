@@ -14,8 +14,7 @@
 #include "sim/observe/diagnostics.h"
 #include "sim/run/simulation.h"
 #include "sim/setup/random.h"
-#include "sim/wall/smooth_wall.h"
-#include "sim/wall/wall_lattice.h"
+#include "sim/wall/wall_model.h"
 
 namespace perigran::accuracy {
 
@@ -46,10 +45,7 @@ std::string blow_up_reason(const ParticleState& s, double dt, double diameter) {
 
 // Radius of the wall spheres' centres at height z and time t, Eq. (sinusoidal motion):
 // r_w = a + d/2 + b sin(2π(ct + z)/λ). The inner surface of the wall is r_w − d/2.
-double wall_centre_radius(const Scene& scene, double z, double t) {
-  return scene.tube.a + scene.particles.diameter / 2 +
-         scene.derived.b * std::sin(2 * M_PI * (scene.derived.c * t + z) / scene.tube.wavelength);
-}
+double wall_centre_radius(const Scene& scene, double z, double t) { return scene.wall_centre_radius(t, z); }
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -65,11 +61,11 @@ struct ElasticEnergy {
 // The wall contacts come from the wall's own contact search, the one the engine's force loop
 // uses, so the overlap is ξ = σ − |dx| for either wall model (dx: from the contact point or the
 // wall sphere's centre to the sphere's centre).
-template <class Wall>
-void add_wall_energy(const Wall& wall, const ParticleState& s, double k, ElasticEnergy& out) {
+template <class Model>
+void add_wall_energy(const Model& wall, const ParticleState& s, double k, ElasticEnergy& out) {
   for (std::int64_t i = 0; i < s.size(); ++i) {
     const double x = s.position(0, i), y = s.position(1, i), z = s.position(2, i);
-    wall.for_each_contact(x, y, z, approximate_atan2(y, x), s.diameter[i],
+    wall.for_each_contact(x, y, z, s.diameter[i],
                           [&](std::int64_t key, const double*, double r2, double sigma, const double*) {
                             const double xi = sigma - std::sqrt(r2);
                             if (xi > 0) out.energy += 0.5 * k * xi * xi, out.contacts.emplace(i, -1 - key);
@@ -77,8 +73,7 @@ void add_wall_energy(const Wall& wall, const ParticleState& s, double k, Elastic
   }
 }
 
-ElasticEnergy elastic_energy(const Scene& scene, const ParticleState& s, WallLattice& lattice,
-                             SmoothWall* smooth) {
+ElasticEnergy elastic_energy(const Scene& scene, const ParticleState& s, Wall& wall) {
   const double k = scene.contact.k, L = scene.tube.length;
   ElasticEnergy out;
   const std::int64_t n = s.size();
@@ -90,13 +85,10 @@ ElasticEnergy elastic_energy(const Scene& scene, const ParticleState& s, WallLat
       if (xi > 0) out.energy += 0.5 * k * xi * xi, out.contacts.emplace(i, j);
     }
   }
-  if (smooth) {
-    smooth->update(s.time);
-    add_wall_energy(*smooth, s, k, out);
-  } else {
-    lattice.update(s.time);
-    add_wall_energy(lattice, s, k, out);
-  }
+  visit_wall(wall, [&](auto& model) {
+    model.update(s.time);
+    add_wall_energy(model, s, k, out);
+  });
   return out;
 }
 
@@ -222,12 +214,10 @@ EnergyResult measure_energy_drift(const BaseScene& base, Integrator integrator, 
     const ParticleState& st = sim.state();
     return 0.5 * (st.velocity.colwise().squaredNorm().transpose().array() * st.mass.array()).sum();
   };
-  // Our own copies of the wall, for the energy: the engine keeps its wall at the time of its
-  // last force evaluation, and the smooth wall is internal to it.
-  WallLattice lattice(scene);
-  std::unique_ptr<SmoothWall> smooth;
-  if (scene.effects.wall == WallModel::Smooth) smooth = std::make_unique<SmoothWall>(scene);
-  ElasticEnergy elastic = elastic_energy(scene, sim.state(), lattice, smooth.get());
+  // Our own copy of the wall, for the energy: the engine keeps its wall at the time of its last
+  // force evaluation.
+  Wall wall_copy = make_wall(scene);
+  ElasticEnergy elastic = elastic_energy(scene, sim.state(), wall_copy);
   const double e0 = kinetic() + elastic.energy;
   // Samples every 0.5 time units: shorter than any contact (π/√2 ≈ 2.2 for a pair), so every
   // collision is seen while it lasts.
@@ -249,7 +239,7 @@ EnergyResult measure_energy_drift(const BaseScene& base, Integrator integrator, 
       break;
     }
     if (n % sample_every != 0 && n != steps) continue;
-    elastic = elastic_energy(scene, sim.state(), lattice, smooth.get());
+    elastic = elastic_energy(scene, sim.state(), wall_copy);
     for (const auto& c : elastic.contacts) result.collisions += previous_contacts.count(c) == 0;
     previous_contacts = std::move(elastic.contacts);
     const double e = kinetic() + elastic.energy;

@@ -75,9 +75,9 @@ Checkpoint make_checkpoint(const Simulation& sim, RunOutputs& out) {
   c.scene_toml = sim.scene().to_toml();
   c.state = sim.state();
   c.stats = sim.contact_stats();
-  if (const auto* law = sim.friction_law()) {
-    c.springs = law->export_springs();
-    c.friction_evaluation = law->evaluation();
+  if (const auto* history = sim.contact_history()) {
+    c.springs = history->sorted();
+    c.friction_evaluation = history->evaluation();
   }
   c.crossings = out.crossings->memory();
   c.run_file = out.file.lengths();
@@ -118,8 +118,8 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
       file_holder->log(resume->state.time, resume->state.step, "resume",
                        "resumed from checkpoint.h5 at step " + std::to_string(resume->state.step));
       sim_holder = std::make_unique<Simulation>(scene, resume->state);
-      if (auto* law = sim_holder->friction_law())
-        law->import_springs(resume->springs, resume->friction_evaluation);
+      if (auto* history = sim_holder->contact_history())
+        history->restore(resume->springs, resume->friction_evaluation);
       sim_holder->resume_from(resume->state, resume->stats);
     } else {
       file_holder = std::make_unique<RunFile>((dir / "run.h5").string(), scene);

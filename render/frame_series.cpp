@@ -369,7 +369,7 @@ std::vector<FrameFiles> list_run_frames(const fs::path& run_dir) {
   return frames;
 }
 
-SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out) {
+SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out, bool* surface_out) {
   if (!fs::is_regular_file(vtp)) throw InputError("missing frame file " + vtp.string());
   check_data_array_tags(vtp);
   vtkNew<vtkXMLPolyDataReader> reader;
@@ -385,6 +385,10 @@ SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out) {
   vtkDataArray* radius = point_data->GetArray("radius");
   vtkDataArray* id = point_data->GetArray("id");
   vtkDataArray* velocity = point_data->GetArray("velocity");
+  if (!radius && surface_out && data->GetNumberOfPolys() > 0) { // a surface: no spheres to read
+    *surface_out = true;
+    return {};
+  }
   if (n > 0 && (!radius || radius->GetNumberOfTuples() != n))
     throw InputError(vtp.string() + " lacks the point array \"radius\"");
   if (velocity && (velocity->GetNumberOfComponents() != 3 || velocity->GetNumberOfTuples() != n))
@@ -419,7 +423,7 @@ SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out) {
 ParticleFrame read_frame(const FrameFiles& files) {
   ParticleFrame frame;
   frame.transported = read_sphere_file(files.particles, &frame);
-  if (files.wall) frame.wall = read_sphere_file(*files.wall);
+  if (files.wall) frame.wall = read_sphere_file(*files.wall, nullptr, &frame.wall_is_surface);
   return frame;
 }
 

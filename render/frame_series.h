@@ -33,8 +33,11 @@ std::vector<FrameFiles> list_run_frames(const std::filesystem::path& run_dir);
 // Reads one frame. Throws InputError if a file is missing, truncated or lacks the points.
 ParticleFrame read_frame(const FrameFiles& files);
 
-// Reads one .vtp of spheres; time, step and J/J̃ come from its FieldData when present.
-SphereSet read_sphere_file(const std::filesystem::path& vtp, ParticleFrame* labels_out = nullptr);
+// Reads one .vtp of spheres; time, step and J/J̃ come from its FieldData when present. With
+// surface_out, a file of polygons without radii (a smooth wall's surface) sets it and reads as no
+// spheres; without it, such a file is an InputError.
+SphereSet read_sphere_file(const std::filesystem::path& vtp, ParticleFrame* labels_out = nullptr,
+                           bool* surface_out = nullptr);
 
 // Writes spheres as the run does (vtkXMLPolyDataWriter, appended raw binary, verts cells, the
 // id/radius/velocity point arrays, TIME/step/J_over_Jtilde field data). Tests and the

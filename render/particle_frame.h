@@ -24,6 +24,9 @@ struct ParticleFrame {
   std::int64_t step = 0;
   double j_over_jtilde = 0.0;
   bool has_j_over_jtilde = false;
+  // wall.pvd holds a surface (a smooth-wall run), not spheres: `wall` is empty, and the renderer,
+  // which draws spheres only, leaves the wall out.
+  bool wall_is_surface = false;
 };
 
 } // namespace perigran::render

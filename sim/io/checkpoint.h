@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/contact/frictional_contact.h"
+#include "sim/contact/contact_history.h"
 #include "sim/io/run_file.h"
 #include "sim/io/vtk_frames.h"
 #include "sim/observe/jam_watch.h"

@@ -121,6 +121,11 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
   poly->GetPointData()->AddArray(c.radii);
   poly->GetPointData()->AddArray(vel);
   poly->GetPointData()->SetActiveScalars("radius");
+  write_polydata(poly, step, time, J_over_Jtilde);
+}
+
+// Field data (TIME, J_over_Jtilde, step) and the file frames/NAME_<step>.vtp, listed in the series.
+void FrameSeries::write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde) {
   auto field = [&](const char* name, double value) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
@@ -140,9 +145,9 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
   std::snprintf(file, sizeof file, "frames/%s_%010lld.vtp", name_.c_str(),
                 static_cast<long long>(step));
   const fs::path final_path = fs::path(directory_) / file;
-  const fs::path temporary = final_path.string() + ".tmp";
   // VTK's writer emits many small writes and seeks back to patch offsets; writing into its
   // output string and then the file in one call makes a frame several times cheaper.
+  Cache& c = *cache_;
   c.writer->SetInputData(poly);
   if (c.writer->Write() != 1)
     throw std::runtime_error(final_path.string() + ": VTK could not write the frame");
@@ -155,6 +160,34 @@ template void FrameSeries::write<double>(std::int64_t, double, double, const Eig
                                          const Eigen::Matrix3Xd&, double, const Eigen::VectorXd*);
 template void FrameSeries::write<float>(std::int64_t, double, double, const Eigen::Matrix3Xf&,
                                         const Eigen::Matrix3Xf&, double, const Eigen::VectorXd*);
+
+void FrameSeries::write_surface(std::int64_t step, double time, double J_over_Jtilde, const Eigen::Matrix3Xf& points,
+                                const Eigen::Matrix3Xf& velocity, const std::vector<std::int64_t>& triangles) {
+  using Array = vtkAOSDataArrayTemplate<float>;
+  const std::int64_t n = points.cols();
+  const std::int64_t cells = static_cast<std::int64_t>(triangles.size() / 3);
+  vtkNew<Array> xyz;
+  xyz->SetNumberOfComponents(3);
+  xyz->SetArray(const_cast<float*>(points.data()), 3 * n, 1);
+  vtkNew<vtkPoints> vtk_points;
+  vtk_points->SetData(xyz);
+  vtkNew<Array> vel;
+  vel->SetName("velocity");
+  vel->SetNumberOfComponents(3);
+  vel->SetArray(const_cast<float*>(velocity.data()), 3 * n, 1);
+  vtkNew<vtkIdTypeArray> offsets, connectivity;
+  offsets->SetNumberOfTuples(cells + 1);
+  connectivity->SetNumberOfTuples(3 * cells);
+  for (std::int64_t c = 0; c <= cells; ++c) offsets->SetValue(c, 3 * c);
+  for (std::int64_t k = 0; k < 3 * cells; ++k) connectivity->SetValue(k, triangles[k]);
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, connectivity);
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(vtk_points);
+  poly->SetPolys(polys);
+  poly->GetPointData()->AddArray(vel);
+  write_polydata(poly, step, time, J_over_Jtilde);
+}
 
 void FrameSeries::write_collection() const {
   std::ostringstream out;
@@ -173,7 +206,7 @@ void FrameSeries::write_collection() const {
 }
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
-    : radius_(0.5 * scene.particles.diameter), particles_(directory, "particles"), lattice_(scene),
+    : radius_(0.5 * scene.particles.diameter), particles_(directory, "particles"), wall_model_(make_wall(scene)),
       threaded_(scene.output.frame_thread) {
   if (scene.output.wall_frames) wall_ = std::make_unique<FrameSeries>(directory, "wall");
   if (threaded_) worker_ = std::thread([this] { work(); });
@@ -193,10 +226,15 @@ void FrameWriter::write(const Frame& f) {
   particles_.write(f.step, f.time, f.J_over_Jtilde, f.position, f.velocity, radius_,
                    f.diameter.size() ? &f.diameter : nullptr);
   if (wall_) {
-    lattice_.update(f.time);
-    lattice_.fill(wall_position_, wall_velocity_);
-    wall_->write(f.step, f.time, f.J_over_Jtilde, wall_position_, wall_velocity_,
-                 0.5 * lattice_.wall_diameter());
+    visit_wall(wall_model_, [&](auto& model) {
+      model.update(f.time);
+      model.frame(wall_frame_);
+    });
+    const WallFrame& w = wall_frame_;
+    if (w.sphere_diameter > 0)
+      wall_->write(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, 0.5 * w.sphere_diameter);
+    else
+      wall_->write_surface(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, w.triangles);
   }
 }
 

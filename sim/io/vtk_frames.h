@@ -17,7 +17,9 @@
 #include <vector>
 
 #include "sim/run/observer.h"
-#include "sim/wall/wall_lattice.h"
+#include "sim/wall/wall_model.h"
+
+class vtkPolyData;
 
 namespace perigran {
 
@@ -32,6 +34,9 @@ public:
              const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
              const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius,
              const Eigen::VectorXd* diameters = nullptr); // per-sphere sizes, if polydisperse
+  // A surface (a continuous wall): vertices, their velocities and triangles (3 indices each).
+  void write_surface(std::int64_t step, double time, double J_over_Jtilde, const Eigen::Matrix3Xf& points,
+                     const Eigen::Matrix3Xf& velocity, const std::vector<std::int64_t>& triangles);
   void write_collection() const; // NAME.pvd
   std::size_t frames() const { return entries_.size(); }
   using Entries = std::vector<std::pair<double, std::string>>; // time, relative file name
@@ -39,6 +44,7 @@ public:
   void restore(Entries entries) { entries_ = std::move(entries); }
 
 private:
+  void write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde);
   struct Cache;
   std::string directory_, name_;
   std::unique_ptr<Cache> cache_;
@@ -75,8 +81,8 @@ private:
   double radius_;
   FrameSeries particles_;
   std::unique_ptr<FrameSeries> wall_;
-  WallLattice lattice_; // the writer's own copy: the wall at any t follows from the scene
-  Eigen::Matrix3Xf wall_position_, wall_velocity_;
+  Wall wall_model_; // the writer's own copy: the wall at any t follows from the scene
+  WallFrame wall_frame_;
   bool threaded_;
   std::mutex mutex_;
   std::condition_variable changed_;

@@ -7,14 +7,14 @@
 
 #include "sim/scene/scene.h"
 #include "sim/state/particle_state.h"
-#include "sim/wall/wall_lattice.h"
+#include "sim/wall/wall_model.h"
 
 namespace perigran {
 
 struct Snapshot {
   const Scene& scene;
   const ParticleState& state;
-  const WallLattice& wall;      // at state.time
+  const Wall& wall;             // at state.time (for observers that say reads_wall())
   const ContactStats& contacts; // of the force evaluation at state.time
 };
 

@@ -5,14 +5,12 @@
 #include <cstdio>
 
 #include "sim/contact/contact_forces.h"
-#include "sim/contact/spring_dashpot.h"
-#include "sim/integrate/integrators.h"
 #include "sim/setup/placement.h"
 
 namespace perigran {
 
 Simulation::Simulation(const Scene& scene)
-    : scene_(scene), wall_(scene), cells_(scene.tube.length, scene.particles.diameter) {
+    : scene_(scene), wall_(make_wall(scene)), cells_(scene.tube.length, scene.particles.diameter) {
   Placement placement = place_spheres(scene_);
   state_ = std::move(placement.state);
   if (!placement.converged)
@@ -28,36 +26,25 @@ Simulation::Simulation(const Scene& scene)
 }
 
 Simulation::Simulation(const Scene& scene, ParticleState initial)
-    : scene_(scene), wall_(scene), cells_(scene.tube.length, scene.particles.diameter),
+    : scene_(scene), wall_(make_wall(scene)), cells_(scene.tube.length, scene.particles.diameter),
       state_(std::move(initial)) {
   prepare();
 }
 
-template <class Integrator, class Law, class Sizes, class Wall, bool kGravity, bool kMasses>
-void Simulation::bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall* wall) {
-  const double dt = scene_.run.dt, L = scene_.tube.length;
-  const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1],
-                          scene_.effects.gravity[2]);
-  auto evaluate = [this, law, sizes, wall, L, g](ParticleState& s) {
+template <class Law, class Sizes, class Model>
+void Simulation::bind_kernel(const Law* law, Sizes sizes, Model* wall) {
+  const double L = scene_.tube.length;
+  const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1], scene_.effects.gravity[2]);
+  const bool gravity = scene_.effects.has_gravity();
+  const bool masses = scene_.particles.distribution == SizeDistribution::Uniform; // m_i ≠ m
+  evaluate_ = [this, law, sizes, wall, L, g, gravity, masses](ParticleState& s) {
     wrap_periodic(s, L);
     wall->update(s.time);
-    compute_contact_forces(s, *wall, cells_, *law, sizes, L, stats_);
-    if constexpr (kMasses) s.force.array().rowwise() /= s.mass.transpose().array();
-    if constexpr (kGravity) s.force.colwise() += g;
+    compute_contact_forces(s, *wall, cells_, *law, sizes, L, stats_, history_.get());
+    if (masses) s.force.array().rowwise() /= s.mass.transpose().array();
+    if (gravity) s.force.colwise() += g;
   };
-  const bool rotates = state_.rotates();
-  step_impl_ = [this, integrator, evaluate, dt, rotates]() mutable {
-    integrator(state_, dt, evaluate);
-    if (rotates) {
-      // ω' = ω + dt τ / I, I = m d²/10 for a solid sphere (only with friction).
-      for (std::int64_t i = 0; i < state_.size(); ++i)
-        state_.angular_velocity.col(i) +=
-            dt * state_.torque.col(i) /
-            (0.1 * state_.mass[i] * state_.diameter[i] * state_.diameter[i]);
-    }
-    wrap_periodic(state_, scene_.tube.length);
-  };
-  evaluate(state_); // forces of the initial state (Verlet needs F(x0); observers see step 0)
+  evaluate_(state_); // forces of the initial state (Verlet needs F(x0); observers see step 0)
 }
 
 void Simulation::prepare() {
@@ -69,65 +56,42 @@ void Simulation::prepare() {
     state_.torque = Eigen::Matrix3Xd::Zero(3, state_.size());
   }
   cells_ = SlabCellList(sc.tube.length, sc.derived.max_diameter);
-  if (sc.effects.wall == WallModel::Smooth) smooth_wall_ = std::make_unique<SmoothWall>(sc);
-  if (friction)
-    friction_ = std::make_unique<FrictionalSpringDashpot>(
-        sc.contact.k, sc.contact.eta, sc.contact.k_t, sc.contact.eta_t, sc.contact.mu, sc.run.dt,
-        state_.size() + wall_.size() + 1);
-  else
-    normal_ = std::make_unique<SpringDashpot>(
-        SpringDashpot{sc.contact.k, sc.contact.eta,
-                      sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0});
-
-  // One instantiation of the loop per combination of the declared effects, chosen here once.
-  auto with_integrator = [&](auto next) {
-    switch (sc.run.integrator) {
-    case Integrator::ExplicitEuler:
-      next(ExplicitEulerStep{});
-      break;
-    case Integrator::SemiImplicitEuler:
-      next(SemiImplicitEulerStep{});
-      break;
-    case Integrator::VelocityVerlet:
-      next(VelocityVerletStep{});
-      break;
-    }
-  };
-  with_integrator([&](auto integrator) {
-    auto with_law = [&](auto next) {
-      if (friction_)
-        next(friction_.get());
+  normal_ = SpringDashpot{sc.contact.k, sc.contact.eta,
+                          sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0};
+  if (friction) {
+    friction_ = Friction<SpringDashpot>{normal_, sc.contact.k_t, sc.contact.eta_t, sc.contact.mu, sc.run.dt};
+    history_ = std::make_unique<ContactHistory>(state_.size() + sc.derived.N_wall + 1);
+  }
+  // One instantiation of the neighbour loop per law × sizes × wall model, chosen here once.
+  visit_wall(wall_, [&](auto& wall) {
+    auto with_sizes = [&](const auto* law) {
+      if (poly)
+        bind_kernel(law, PerSphereSizes{}, &wall);
       else
-        next(normal_.get());
+        bind_kernel(law, UniformSizes{sc.particles.diameter}, &wall);
     };
-    with_law([&](auto* law) {
-      auto with_wall = [&](auto next) {
-        if (smooth_wall_)
-          next(smooth_wall_.get());
-        else
-          next(&wall_);
-      };
-      with_wall([&](auto* wall) {
-        const bool gravity = sc.effects.has_gravity();
-        using I = decltype(integrator);
-        using Law = std::remove_pointer_t<decltype(law)>;
-        using Wall = std::remove_pointer_t<decltype(wall)>;
-        if (poly) {
-          if (gravity)
-            bind_kernel<I, Law, PerSphereSizes, Wall, true, true>(integrator, law, {}, wall);
-          else
-            bind_kernel<I, Law, PerSphereSizes, Wall, false, true>(integrator, law, {}, wall);
-        } else {
-          const UniformSizes sizes{sc.particles.diameter};
-          if (gravity)
-            bind_kernel<I, Law, UniformSizes, Wall, true, false>(integrator, law, sizes, wall);
-          else
-            bind_kernel<I, Law, UniformSizes, Wall, false, false>(integrator, law, sizes, wall);
-        }
-      });
-    });
+    if (friction)
+      with_sizes(&friction_);
+    else
+      with_sizes(&normal_);
   });
-  wall_.update(state_.time);
+  visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
+}
+
+void Simulation::advance() {
+  const double dt = scene_.run.dt;
+  switch (scene_.run.integrator) {
+  case Integrator::ExplicitEuler:
+    ExplicitEulerStep{}(state_, dt, evaluate_);
+    break;
+  case Integrator::SemiImplicitEuler:
+    SemiImplicitEulerStep{}(state_, dt, evaluate_);
+    break;
+  case Integrator::VelocityVerlet:
+    verlet_(state_, dt, evaluate_);
+    break;
+  }
+  wrap_periodic(state_, scene_.tube.length);
 }
 
 GuardTrip Simulation::check_guards(bool check_escape) const {
@@ -148,31 +112,25 @@ GuardTrip Simulation::check_guards(bool check_escape) const {
     return {s.step, -1, buffer};
   }
   if (check_escape && scene_.guards.stop_on_escape) {
-    // Beyond the wall: the centre is farther from the axis than the wall spheres' centres
-    // (lattice) or than the surface (smooth, d/2 inside them). The wall radius at z is
-    // interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d): no trigonometry.
-    const double inset = smooth_wall_ ? 0.5 * scene_.particles.diameter : 0.0;
-    const double inv_dz = 1.0 / wall_.layer_spacing();
-    const double r_min = wall_.mean_radius() - std::fabs(wall_.amplitude()) - inset;
-    for (std::int64_t i = 0; i < s.size(); ++i) {
-      const double r2 = s.position(0, i) * s.position(0, i) + s.position(1, i) * s.position(1, i);
-      if (r2 < r_min * r_min) continue; // inside the narrowest point: the common case
-      const double z = s.position(2, i);
-      const double u = z * inv_dz;
-      const int k = std::clamp(static_cast<int>(std::floor(u)), 0, wall_.layers() - 1);
-      const int k1 = k + 1 == wall_.layers() ? 0 : k + 1;
-      const double f = u - k;
-      const double limit = (1 - f) * wall_.layer_radius(k) + f * wall_.layer_radius(k1) - inset;
-      const double r = std::sqrt(r2);
-      if (r > limit) {
-        char buffer[200];
-        std::snprintf(buffer, sizeof buffer,
-                      "sphere %lld left the tube: its centre is %.4f from the axis at z = %.4f, "
-                      "beyond the wall at %.4f",
-                      static_cast<long long>(i), r, z, limit);
-        return {s.step, i, buffer};
+    // Beyond the wall: the wall model says where a centre has left the tube (escape_radius).
+    visit_wall(wall_, [&](const auto& wall) {
+      const double r_min = wall.escape_free_radius();
+      for (std::int64_t i = 0; i < s.size() && !trip; ++i) {
+        const double r2 = s.position(0, i) * s.position(0, i) + s.position(1, i) * s.position(1, i);
+        if (r2 < r_min * r_min) continue; // inside the narrowest point: the common case
+        const double z = s.position(2, i);
+        const double limit = wall.escape_radius(z);
+        const double r = std::sqrt(r2);
+        if (r > limit) {
+          char buffer[200];
+          std::snprintf(buffer, sizeof buffer,
+                        "sphere %lld left the tube: its centre is %.4f from the axis at z = %.4f, "
+                        "beyond the wall at %.4f",
+                        static_cast<long long>(i), r, z, limit);
+          trip = {s.step, i, buffer};
+        }
       }
-    }
+    });
   }
   return trip;
 }
@@ -182,7 +140,7 @@ void Simulation::resume_from(const ParticleState& saved, const ContactStats& sta
   if (state_.rotates() && saved.rotates()) state_.torque = saved.torque;
   stats_ = stats;
   observed_initial_ = true;
-  wall_.update(state_.time);
+  visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
 }
 
 void Simulation::attach(std::shared_ptr<Observer> observer, Schedule schedule) {
@@ -205,7 +163,10 @@ void Simulation::notify(bool initial) {
     if (!initial && !schedule.due(state_.step)) continue;
     // The last force evaluation left the wall at its own time (the start of the step for the
     // Euler schemes); observers see it at the state's time. Done only when someone looks.
-    if (!wall_current && observer->reads_wall()) wall_.update(state_.time), wall_current = true;
+    if (!wall_current && observer->reads_wall()) {
+      visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
+      wall_current = true;
+    }
     observer->observe(snapshot());
   }
 }
@@ -215,7 +176,7 @@ void Simulation::step() {
     observed_initial_ = true;
     notify(true);
   }
-  step_impl_();
+  advance();
   notify(false);
 }
 
@@ -229,9 +190,9 @@ GuardTrip Simulation::run(std::int64_t steps,
   last_flush_ = std::chrono::steady_clock::now();
   const auto flush_interval = std::chrono::duration<double>(scene_.output.flush_seconds);
   for (std::int64_t n = 0; n < steps; ++n) {
-    step_impl_();
+    advance();
     const bool escape_due = state_.step % scene_.guards.escape_check_every == 0;
-    if (escape_due) wall_.update(state_.time); // the guard reads the layer radii
+    if (escape_due) visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); }); // for the guard
     if (GuardTrip trip = check_guards(escape_due)) {
       notify(true); // observers record the state that tripped the guard
       return trip;
@@ -256,7 +217,7 @@ void Simulation::flush_observers() {
 }
 
 void Simulation::finish_observers() {
-  wall_.update(state_.time);
+  visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
   const Snapshot snap = snapshot();
   for (auto& entry : observers_)
     entry.first->finish(snap);

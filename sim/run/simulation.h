@@ -1,5 +1,7 @@
-// A Simulation prepares what the Scene declares (wall lattice, contact law, integrator, initial
-// placement) and runs the step loop, calling the attached observers on their schedules.
+// A Simulation prepares what the Scene declares (wall model, contact law, integrator, initial
+// placement) and runs the step loop, calling the attached observers on their schedules. The
+// neighbour loop is instantiated once per law × sphere sizes × wall model, chosen in prepare();
+// the integrator, gravity and per-sphere masses are O(N) per step and branch at run time.
 #pragma once
 #include <chrono>
 #include <functional>
@@ -7,14 +9,15 @@
 #include <string>
 #include <vector>
 
-#include "sim/contact/frictional_contact.h"
+#include "sim/contact/contact_history.h"
+#include "sim/contact/friction.h"
 #include "sim/contact/spring_dashpot.h"
+#include "sim/integrate/integrators.h"
 #include "sim/neighbor/cell_list.h"
 #include "sim/run/observer.h"
 #include "sim/scene/scene.h"
 #include "sim/state/particle_state.h"
-#include "sim/wall/smooth_wall.h"
-#include "sim/wall/wall_lattice.h"
+#include "sim/wall/wall_model.h"
 
 namespace perigran {
 
@@ -48,16 +51,16 @@ public:
   const std::string& stop_reason() const { return stop_reason_; }
   const Scene& scene() const { return scene_; }
   const ParticleState& state() const { return state_; }
-  const WallLattice& wall() const { return wall_; }
+  const Wall& wall() const { return wall_; }
   const ContactStats& contact_stats() const { return stats_; }
   Snapshot snapshot() const { return {scene_, state_, wall_, stats_}; }
   // Notes from setup (e.g. relaxation that stopped before reaching its tolerance).
   const std::vector<std::string>& setup_notes() const { return setup_notes_; }
   // Checks the state against the scene's guards (NaN/Inf, overlap, escape); also used by run().
   GuardTrip check_guards(bool check_escape) const;
-  // The friction law's tangential springs, for checkpoints (null without friction).
-  FrictionalSpringDashpot* friction_law() { return friction_.get(); }
-  const FrictionalSpringDashpot* friction_law() const { return friction_.get(); }
+  // The friction springs, state of the simulation handed to the law (null without friction).
+  ContactHistory* contact_history() { return history_.get(); }
+  const ContactHistory* contact_history() const { return history_.get(); }
   // Continues from a checkpoint: the state's force and torque are those of the interrupted run
   // (velocity Verlet's force was evaluated at a predicted velocity), and step 0 is not observed
   // again.
@@ -65,20 +68,21 @@ public:
 
 private:
   void prepare();
-  template <class Integrator, class Law, class Sizes, class Wall, bool kGravity, bool kMasses>
-  void bind_kernel(Integrator integrator, Law* law, Sizes sizes, Wall* wall);
+  template <class Law, class Sizes, class Model> void bind_kernel(const Law* law, Sizes sizes, Model* wall);
+  void advance(); // one step of the scene's integrator
   void notify(bool initial);
   bool stop_requested(); // asks the stoppers; keeps the first one's reason
 
   Scene scene_;
-  WallLattice wall_;
-  std::unique_ptr<SmoothWall> smooth_wall_; // only when the scene asks for it
+  Wall wall_;
   SlabCellList cells_;
-  std::unique_ptr<SpringDashpot> normal_;
-  std::unique_ptr<FrictionalSpringDashpot> friction_;
+  SpringDashpot normal_;
+  Friction<SpringDashpot> friction_;
+  std::unique_ptr<ContactHistory> history_; // only with friction
   ParticleState state_;
   ContactStats stats_;
-  std::function<void()> step_impl_; // integrator × law, chosen once in prepare()
+  std::function<void(ParticleState&)> evaluate_; // forces at the state's time, law × sizes × wall
+  VelocityVerletStep verlet_;                    // keeps its scratch between steps
   std::vector<std::pair<std::shared_ptr<Observer>, Schedule>> observers_;
   std::vector<std::string> setup_notes_;
   bool observed_initial_ = false;

@@ -1,5 +1,6 @@
 #include "sim/scene/scene.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -36,9 +37,7 @@ const char* to_string(StopWhen w) {
   return w == StopWhen::Never ? "never" : "jammed";
 }
 
-const char* to_string(WallModel w) {
-  return w == WallModel::Lattice ? "lattice" : "smooth";
-}
+const char* to_string(WallModel w) { return kWallModelNames[static_cast<int>(w)]; }
 
 const char* to_string(SizeDistribution d) {
   return d == SizeDistribution::Monodisperse ? "monodisperse" : "uniform";
@@ -182,13 +181,10 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back({"effects.wall",
                  [](Scene& s, const toml::node& n) {
                    const auto v = as_string("effects.wall", n);
-                   if (v == "lattice")
-                     s.effects.wall = WallModel::Lattice;
-                   else if (v == "smooth")
-                     s.effects.wall = WallModel::Smooth;
-                   else
-                     fail("effects.wall", n,
-                          "\"lattice\" (the paper's wall of spheres) or \"smooth\"");
+                   const auto* names = std::begin(kWallModelNames);
+                   const auto* found = std::find(names, std::end(kWallModelNames), v);
+                   if (found == std::end(kWallModelNames)) fail("effects.wall", n, kWallModelHint);
+                   s.effects.wall = static_cast<WallModel>(found - names);
                  },
                  [](const Scene& s) { return std::string(to_string(s.effects.wall)); }});
     b.push_back({"effects.gravity",

@@ -2,6 +2,7 @@
 // outputs. Loading checks every key; derived coefficients (b, c, N, J̃, lattice counts) are
 // computed once, here, from the user's parameters. Units: m = d = k = 1 (time in sqrt(m/k)).
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <stdexcept>
@@ -18,7 +19,11 @@ struct SceneError : std::runtime_error {
 enum class Integrator { ExplicitEuler, SemiImplicitEuler, VelocityVerlet };
 enum class InitialCondition { Rest, Comoving };
 enum class SizeDistribution { Monodisperse, Uniform };
+// The wall models, in the order of the alternatives of sim/wall/wall_model.h's Wall, and their
+// names in effects.wall (a new model adds one entry to each).
 enum class WallModel { Lattice, Smooth };
+inline constexpr const char* kWallModelNames[] = {"lattice", "smooth"};
+inline constexpr const char* kWallModelHint = "\"lattice\" (the paper's wall of spheres) or \"smooth\"";
 
 const char* to_string(Integrator);
 const char* to_string(InitialCondition);
@@ -160,6 +165,12 @@ struct Scene {
   // to_toml() headed by the derived quantities as comments (N, N_w, b, c, J̃, ρ̄, φ, T, e, the
   // stability bound): what `perigran run --print-scene` prints and run.h5 keeps in /scene.
   std::string annotated_toml() const;
+  // Eq. (sinusoidal motion): the distance from the axis of the wall spheres' centres at height z
+  // and time t, r(t; z) = (a + d_w/2) + b sin(2π(ct + z)/λ); the inner surface is r − d_w/2.
+  double wall_centre_radius(double t, double z) const {
+    return (tube.a + tube.wall_diameter / 2) +
+           derived.b * std::sin(2 * M_PI * (derived.c * t + z) / tube.wavelength);
+  }
 };
 
 // Loads a TOML scene, applies "section.key=value" overrides, validates and derives.

@@ -7,7 +7,7 @@
 #include "sim/contact/spring_dashpot.h"
 #include "sim/neighbor/cell_list.h"
 #include "sim/setup/random.h"
-#include "sim/wall/smooth_wall.h"
+#include "sim/wall/wall_model.h"
 
 namespace perigran {
 
@@ -54,7 +54,6 @@ void relax(const Scene& scene, const Wall& wall, Sizes sizes, Placement& out) {
 
 Placement place_spheres(const Scene& scene) {
   const double L = scene.tube.length, d = scene.particles.diameter;
-  const WallLattice wall(scene); // frozen at t = 0
   Placement out{ParticleState(scene.derived.N)};
   ParticleState& s = out.state;
   SplitMix64 rng(scene.run.seed);
@@ -68,7 +67,8 @@ Placement place_spheres(const Scene& scene) {
     }
   }
 
-  const double r_free_max = wall.mean_radius() + std::fabs(wall.amplitude()) - 0.5 * d;
+  // The envelope of the wall at t = 0, whatever the wall model (Scene::wall_centre_radius).
+  const double r_free_max = (scene.tube.a + scene.tube.wall_diameter / 2) + std::fabs(scene.derived.b) - 0.5 * d;
   for (std::int64_t i = 0; i < s.size(); ++i) {
     // r_free(z) = r(0; z) − (d_i + d)/2: the largest distance from the axis that clears the wall
     // spheres. z is drawn with weight r_free(z)² by rejection; w > 0 keeps part of the tube wider
@@ -77,7 +77,7 @@ Placement place_spheres(const Scene& scene) {
     double z = 0, r_free = 0;
     for (int attempt = 0;; ++attempt) {
       z = L * rng.uniform();
-      r_free = wall.radius_formula(0.0, z) - clearance;
+      r_free = scene.wall_centre_radius(0.0, z) - clearance;
       if (r_free > 0 && rng.uniform() * r_free_max * r_free_max < r_free * r_free) break;
       if (attempt > 100000) {
         r_free = 0; // cannot happen for a valid scene; stay on the axis
@@ -89,19 +89,14 @@ Placement place_spheres(const Scene& scene) {
     s.position.col(i) << radius * std::cos(theta), radius * std::sin(theta), z;
   }
 
-  if (scene.effects.wall == WallModel::Smooth) {
-    SmoothWall smooth(scene);
-    smooth.update(0.0);
+  Wall wall = make_wall(scene); // frozen at t = 0
+  visit_wall(wall, [&](auto& model) {
+    model.update(0.0);
     if (poly)
-      relax(scene, smooth, PerSphereSizes{}, out);
+      relax(scene, model, PerSphereSizes{}, out);
     else
-      relax(scene, smooth, UniformSizes{d}, out);
-  } else {
-    if (poly)
-      relax(scene, wall, PerSphereSizes{}, out);
-    else
-      relax(scene, wall, UniformSizes{d}, out);
-  }
+      relax(scene, model, UniformSizes{d}, out);
+  });
   s.force.setZero();
   reset_velocities(scene, s);
   return out;

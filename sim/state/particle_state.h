@@ -31,6 +31,9 @@ struct ParticleState {
   bool rotates() const { return angular_velocity.cols() == position.cols() && size() > 0; }
 };
 
+// The moment of inertia of a solid sphere of mass m and diameter d, I = m d²/10.
+inline double moment_of_inertia(double m, double d) { return 0.1 * m * d * d; }
+
 // Wraps every z into [0, L), counting the periodic images crossed in `image`. One image per call
 // is enough: between calls a sphere moves far less than L (a step, or one relaxation move).
 inline void wrap_periodic(ParticleState& s, double length) {

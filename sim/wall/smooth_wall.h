@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "sim/scene/scene.h"
+#include "sim/wall/wall_frame.h"
 
 namespace perigran {
 
@@ -23,7 +24,7 @@ class SmoothWall {
 public:
   explicit SmoothWall(const Scene& scene)
       : a_(scene.tube.a), b_(scene.derived.b), c_(scene.derived.c), lambda_(scene.tube.wavelength),
-        k_(2 * M_PI / scene.tube.wavelength), spacing_(scene.tube.length / kTable),
+        k_(2 * M_PI / scene.tube.wavelength), length_(scene.tube.length), spacing_(scene.tube.length / kTable),
         base_sin_(kTable + 1), base_cos_(kTable + 1), sin_(kTable + 1), cos_(kTable + 1) {
     for (int j = 0; j <= kTable; ++j) {
       base_sin_[j] = std::sin(k_ * j * spacing_);
@@ -48,8 +49,40 @@ public:
   double mean_radius() const { return a_; }
   double amplitude() const { return b_; }
 
-  // The wall search needs no azimuth (the contact lies in the centre's meridian plane).
-  static constexpr bool kNeedsAzimuth = false;
+  // The escape guard: a centre beyond the surface has left the tube (one sine, only for the few
+  // centres farther out than escape_free_radius()).
+  double escape_radius(double z) const { return surface(z); }
+  double escape_free_radius() const { return a_ - std::fabs(b_); }
+
+  // The frame: the surface at the current time, triangulated on a grid of kFrameAround points
+  // around by one ring per 0.25 d along the tube (the first ring repeated at z = L, so the tube is
+  // closed in a picture), with the radial velocity Ṡ of each vertex.
+  void frame(WallFrame& out) const {
+    const int around = kFrameAround;
+    const int rings = std::max(2, static_cast<int>(std::ceil(length_ / 0.25))) + 1;
+    out.sphere_diameter = 0;
+    out.points.resize(3, static_cast<std::int64_t>(around) * rings);
+    out.velocities.resize(3, out.points.cols());
+    out.triangles.clear();
+    for (int k = 0; k < rings; ++k) {
+      const double z = length_ * k / (rings - 1);
+      const double S = surface(z), S_dot = b_ * k_ * c_ * std::cos(phase_ + k_ * z);
+      for (int j = 0; j < around; ++j) {
+        const double theta = 2 * M_PI * j / around;
+        const std::int64_t p = static_cast<std::int64_t>(k) * around + j;
+        out.points.col(p) << static_cast<float>(S * std::cos(theta)), static_cast<float>(S * std::sin(theta)),
+            static_cast<float>(z);
+        out.velocities.col(p) << static_cast<float>(S_dot * std::cos(theta)),
+            static_cast<float>(S_dot * std::sin(theta)), 0.0f;
+        if (k + 1 == rings) continue;
+        const std::int64_t right = static_cast<std::int64_t>(k) * around + (j + 1) % around;
+        out.triangles.insert(out.triangles.end(), {p, right, p + around, right, right + around, p + around});
+      }
+    }
+  }
+
+  // For the stability bound: one spring per sphere, so a pressed sphere feels k itself.
+  double pressed_stiffness(double k, double /*depth*/) const { return k; }
 
   // (sin, cos) of angle + x for small x (|x| < 0.5: Taylor series, error below 1e-12).
   static void rotate(double& s, double& c, double x) {
@@ -91,7 +124,7 @@ public:
   // length of the signed distance (clamped at 1e-9 for a centre beyond the surface, which the
   // escape guard reports), σ = d_i/2.
   template <class Visit>
-  void for_each_contact(double x, double y, double z, double /*theta*/, double d_i, Visit&& visit) const {
+  void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const {
     const double sigma = 0.5 * d_i;
     const double r = std::sqrt(x * x + y * y);
     if (r + sigma <= a_ - std::fabs(b_)) return; // cannot reach the narrowest point
@@ -115,7 +148,8 @@ public:
 
 private:
   static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
-  double a_, b_, c_, lambda_, k_, spacing_;
+  static constexpr int kFrameAround = 48;
+  double a_, b_, c_, lambda_, k_, length_, spacing_;
   double time_ = 0, phase_ = 0;
   std::vector<double> base_sin_, base_cos_, sin_, cos_;
 };

@@ -9,7 +9,8 @@ WallLattice::WallLattice(const Scene& scene)
       length_(scene.tube.length), wavelength_(scene.tube.wavelength), speed_(scene.derived.c),
       amplitude_(scene.derived.b), mean_radius_(scene.tube.a + scene.tube.wall_diameter / 2),
       layer_spacing_(scene.tube.length / scene.derived.layers),
-      angle_step_(2 * M_PI / scene.derived.per_layer), wall_diameter_(scene.tube.wall_diameter) {
+      angle_step_(2 * M_PI / scene.derived.per_layer), wall_diameter_(scene.tube.wall_diameter),
+      arc_spacing_(2 * M_PI * (scene.tube.a + scene.particles.diameter / 2) / scene.derived.per_layer) {
   phase_cos_.resize(layers_);
   phase_sin_.resize(layers_);
   radius_.resize(layers_);
@@ -47,7 +48,7 @@ void WallLattice::update(double t) {
 }
 
 double WallLattice::radius_formula(double t, double z) const {
-  return mean_radius_ + amplitude_ * std::sin(2 * M_PI * (speed_ * t + z) / wavelength_);
+  return mean_radius_ + amplitude_ * std::sin(2 * M_PI * (speed_ * t + z) / wavelength_); // Scene::wall_centre_radius
 }
 
 Eigen::Vector3d WallLattice::position(std::int64_t index) const {
@@ -60,20 +61,25 @@ Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
   return {radial_velocity_[k] * cos_[k & 1][j], radial_velocity_[k] * sin_[k & 1][j], 0.0};
 }
 
-void WallLattice::fill(Eigen::Matrix3Xf& position, Eigen::Matrix3Xf& velocity) const {
-  position.resize(3, size());
-  velocity.resize(3, size());
+void WallLattice::frame(WallFrame& out) const {
+  out.points.resize(3, size());
+  out.velocities.resize(3, size());
+  out.sphere_diameter = wall_diameter_;
+  out.triangles.clear();
   std::int64_t i = 0;
   for (int k = 0; k < layers_; ++k) {
     const auto& c = cos_[k & 1];
     const auto& s = sin_[k & 1];
     const double R = radius_[k], Rdot = radial_velocity_[k], z = layer_z(k);
     for (int j = 0; j < per_layer_; ++j, ++i) {
-      position.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]),
-          static_cast<float>(z);
-      velocity.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]), 0.0f;
+      out.points.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]), static_cast<float>(z);
+      out.velocities.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]), 0.0f;
     }
   }
+}
+
+double WallLattice::pressed_stiffness(double k, double depth) const {
+  return k * M_PI * (2 * depth - depth * depth) / (arc_spacing_ * layer_spacing_);
 }
 
 } // namespace perigran

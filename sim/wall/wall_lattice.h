@@ -11,65 +11,9 @@
 #include <vector>
 
 #include "sim/scene/scene.h"
+#include "sim/wall/wall_frame.h"
 
 namespace perigran {
-
-class WallLattice {
-public:
-  explicit WallLattice(const Scene& scene);
-
-  // Sets the layer radii and radial velocities for time t.
-  void update(double t);
-
-  // Eq. (sinusoidal motion) evaluated directly, for checks.
-  double radius_formula(double t, double z) const;
-
-  int layers() const { return layers_; }
-  int per_layer() const { return per_layer_; }
-  std::int64_t size() const { return static_cast<std::int64_t>(layers_) * per_layer_; }
-  double layer_spacing() const { return layer_spacing_; }
-  double angle_step() const { return angle_step_; }
-  double mean_radius() const { return mean_radius_; }
-  double wall_diameter() const { return wall_diameter_; }
-  double amplitude() const { return amplitude_; }
-  double time() const { return time_; }
-
-  double layer_z(int layer) const { return layer * layer_spacing_; }
-  double layer_radius(int layer) const { return radius_[layer]; }
-  double layer_radial_velocity(int layer) const { return radial_velocity_[layer]; }
-  // Azimuth offset of a layer: alternate layers are shifted by half a step.
-  double layer_angle_offset(int layer) const { return (layer & 1) ? 0.5 * angle_step_ : 0.0; }
-  // cos θ and sin θ of sphere j in a layer of the given parity (tables, no trigonometry per step).
-  double cos_theta(int parity, int j) const { return cos_[parity][j]; }
-  double sin_theta(int parity, int j) const { return sin_[parity][j]; }
-
-  // Sphere index = layer * per_layer + j.
-  Eigen::Vector3d position(std::int64_t index) const;
-  Eigen::Vector3d velocity(std::int64_t index) const;
-  // Calls visit(wall_key, dx, r2, sigma, v_wall) for every wall sphere overlapping a mobile sphere
-  // of diameter d_i centred at (x, y, z) (z in [0, L)): dx = r_i − r_w (unwrapped along z),
-  // σ = (d_i + d)/2. Only layers with |z − z_k| < σ are visited and, in each, the azimuths with
-  //   |r_i − r_w|² = (R − r)² + 4 r R sin²(Δθ/2) + Δz²  <  σ²   ⇔   sin²(Δθ/2) < s2,
-  // a window bounded by Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2 (no asin per layer).
-  template <class Visit>
-  void for_each_contact(double x, double y, double z, double theta, double d_i,
-                        Visit&& visit) const;
-  static constexpr bool kNeedsAzimuth = true; // the caller passes θ of the centre
-
-  // All positions / velocities at the current time, as 3 × N_w columns (for frames).
-  // Both at once in single precision (wall frames), layer by layer.
-  void fill(Eigen::Matrix3Xf& position, Eigen::Matrix3Xf& velocity) const;
-
-private:
-  int layers_, per_layer_;
-  double length_, wavelength_, speed_, amplitude_, mean_radius_;
-  double layer_spacing_, angle_step_;
-  double wall_diameter_;
-  double time_ = 0;
-  std::vector<double> phase_cos_, phase_sin_; // cos, sin of 2π z_k / λ
-  std::vector<double> radius_, radial_velocity_;
-  std::vector<double> cos_[2], sin_[2];
-};
 
 // atan2 to within 2.1e-4 rad (a 7th-order polynomial on [0, 1] and octant folding), about
 // four times cheaper than std::atan2. It only places the azimuth window, which is widened by
@@ -86,9 +30,85 @@ inline double approximate_atan2(double y, double x) {
 }
 inline constexpr double kAzimuthSlack = 1e-3; // rad, far above the approximation's error
 
+class WallLattice {
+public:
+  explicit WallLattice(const Scene& scene);
+
+  // Sets the layer radii and radial velocities for time t.
+  void update(double t);
+
+  // Eq. (sinusoidal motion) evaluated directly, for checks.
+  double radius_formula(double t, double z) const;
+
+  int layers() const { return layers_; }
+  int per_layer() const { return per_layer_; }
+  std::int64_t size() const { return static_cast<std::int64_t>(layers_) * per_layer_; }
+  double layer_spacing() const { return layer_spacing_; }
+  double mean_radius() const { return mean_radius_; }
+  double wall_diameter() const { return wall_diameter_; }
+  double amplitude() const { return amplitude_; }
+  double time() const { return time_; }
+
+  double layer_z(int layer) const { return layer * layer_spacing_; }
+  double layer_radius(int layer) const { return radius_[layer]; }
+  // Azimuth offset of a layer: alternate layers are shifted by half a step.
+  double layer_angle_offset(int layer) const { return (layer & 1) ? 0.5 * angle_step_ : 0.0; }
+
+  // Sphere index = layer * per_layer + j.
+  Eigen::Vector3d position(std::int64_t index) const;
+  Eigen::Vector3d velocity(std::int64_t index) const;
+  // Calls visit(wall_key, dx, r2, sigma, v_wall) for every wall sphere overlapping a mobile sphere
+  // of diameter d_i centred at (x, y, z) (z in [0, L)): dx = r_i − r_w (unwrapped along z),
+  // σ = (d_i + d)/2. Only layers with |z − z_k| < σ are visited and, in each, the azimuths with
+  //   |r_i − r_w|² = (R − r)² + 4 r R sin²(Δθ/2) + Δz²  <  σ²   ⇔   sin²(Δθ/2) < s2,
+  // a window bounded by Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2 (no asin per layer).
+  // The azimuth window is placed with approximate_atan2 (below); for_each_contact_near takes θ
+  // of the centre from the caller (tests pass the exact one).
+  template <class Visit> void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const;
+  template <class Visit>
+  void for_each_contact_near(double x, double y, double z, double theta, double d_i, Visit&& visit) const;
+
+  // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
+  // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
+  // no trigonometry. Below escape_free_radius() no centre can have left.
+  double escape_radius(double z) const {
+    const double u = z * (1.0 / layer_spacing_);
+    const int k = std::clamp(static_cast<int>(std::floor(u)), 0, layers_ - 1);
+    const int k1 = k + 1 == layers_ ? 0 : k + 1;
+    const double f = u - k;
+    return (1 - f) * radius_[k] + f * radius_[k1];
+  }
+  double escape_free_radius() const { return mean_radius_ - std::fabs(amplitude_); }
+
+  // The frame: every sphere at the current time, layer by layer.
+  void frame(WallFrame& out) const;
+
+  // For the stability bound (Scene::derived.dt_stable): the normal stiffness a sphere pressed a
+  // depth δ into the lattice feels, k π(2δ − δ²)/A with A = l_θ l_z the area per wall sphere
+  // (about 18 springs at once at δ = 0.2 d on the paper's lattice).
+  double pressed_stiffness(double k, double depth) const;
+
+private:
+  int layers_, per_layer_;
+  double length_, wavelength_, speed_, amplitude_, mean_radius_;
+  double layer_spacing_, angle_step_;
+  double wall_diameter_;
+  double arc_spacing_; // 2π (a + d/2) / N'_w, the lattice's spacing where a sphere touches it
+  double time_ = 0;
+  std::vector<double> phase_cos_, phase_sin_; // cos, sin of 2π z_k / λ
+  std::vector<double> radius_, radial_velocity_;
+  std::vector<double> cos_[2], sin_[2];
+};
+
+
 template <class Visit>
-void WallLattice::for_each_contact(double x, double y, double z, double theta, double d_i,
-                                   Visit&& visit) const {
+void WallLattice::for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const {
+  for_each_contact_near(x, y, z, approximate_atan2(y, x), d_i, visit);
+}
+
+template <class Visit>
+void WallLattice::for_each_contact_near(double x, double y, double z, double theta, double d_i,
+                                        Visit&& visit) const {
   const double sigma = 0.5 * (d_i + wall_diameter_); // tube.wall_diameter (the paper's d = 1)
   const double cut2 = sigma * sigma;
   const double r = std::sqrt(x * x + y * y);

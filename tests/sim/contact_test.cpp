@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "sim/contact/contact_forces.h"
 #include "sim/contact/spring_dashpot.h"
 #include "sim/run/simulation.h"
 #include "test_scenes.h"
@@ -44,12 +45,13 @@ TEST(SpringDashpot, ForceIsTheFormula) {
   SpringDashpot law{1.0, 0.1};
   const double dx[3] = {0.6, 0.0, 0.0};  // ξ = 0.4, n = x̂
   const double dv[3] = {-0.5, 0.3, 0.0}; // approaching at 0.5
-  double f[3];
-  const double xi = law.evaluate(dx, dv, 0.36, 1.0, f);
-  EXPECT_DOUBLE_EQ(xi, 0.4);
-  EXPECT_NEAR(f[0], 1.0 * 0.4 + 0.1 * 0.5, 1e-15); // k ξ − η (v·n)
-  EXPECT_NEAR(f[1], 0.0, 1e-15);                   // no tangential force
-  EXPECT_NEAR(f[2], 0.0, 1e-15);
+  PairGeometry g;
+  pair_geometry<SpringDashpot>(g, dx, 0.36, 1.0, dv, 0.5, 0.5, nullptr, nullptr);
+  const ContactResult c = law.evaluate(g);
+  EXPECT_DOUBLE_EQ(g.xi, 0.4);
+  EXPECT_NEAR(c.force[0], 1.0 * 0.4 + 0.1 * 0.5, 1e-15); // k ξ − η (v·n)
+  EXPECT_NEAR(c.force[1], 0.0, 1e-15);                   // no tangential force
+  EXPECT_NEAR(c.force[2], 0.0, 1e-15);
 }
 
 TEST(Restitution, DefaultIntegratorGivesThePapersRestitution) {

@@ -64,7 +64,7 @@ TEST(SmoothWall, ContactIsAtTheNearestSurfacePoint) {
       best = std::min(best, std::hypot(r - S(zp), z - zp));
     }
     wall.for_each_contact(
-        x, y, z, std::atan2(y, x), 1.0,
+        x, y, z, 1.0,
         [&](std::int64_t, const double dx[3], double r2, double sigma, const double v[3]) {
           ++contacts;
           EXPECT_NEAR(std::sqrt(r2), best, 1e-6); // the distance to the nearest point

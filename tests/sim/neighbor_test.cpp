@@ -7,6 +7,7 @@
 #include "sim/contact/contact_forces.h"
 #include "sim/contact/spring_dashpot.h"
 #include "sim/setup/random.h"
+#include "sim/wall/wall_lattice.h"
 #include "test_scenes.h"
 
 using namespace perigran;
@@ -23,10 +24,11 @@ void brute_force(const Scene& scene, const WallLattice& wall, const ParticleStat
     dx.z() = std::remainder(dx.z(), L);
     const double r2 = dx.squaredNorm();
     if (r2 >= 1.0) return;
-    double f[3];
-    law.evaluate(dx.data(), dv.data(), r2, 1.0, f);
-    F.col(i) += Eigen::Vector3d(f[0], f[1], f[2]);
-    if (j >= 0) F.col(j) -= Eigen::Vector3d(f[0], f[1], f[2]);
+    PairGeometry g;
+    pair_geometry<SpringDashpot>(g, dx.data(), r2, 1.0, dv.data(), 0.5, 0.5, nullptr, nullptr);
+    const ContactResult c = law.evaluate(g);
+    F.col(i) += Eigen::Vector3d(c.force[0], c.force[1], c.force[2]);
+    if (j >= 0) F.col(j) -= Eigen::Vector3d(c.force[0], c.force[1], c.force[2]);
     ++contacts;
   };
   for (std::int64_t i = 0; i < s.size(); ++i) {

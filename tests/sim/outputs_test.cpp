@@ -2,6 +2,7 @@
 // and the command line's handling of bad input and of a killed run.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
@@ -207,4 +208,37 @@ TEST(Outputs, SameSeedSameSceneSameBytes) {
   }
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+TEST(WallFrames, ASmoothWallRunShowsTheSurfaceItSimulated) {
+  // effects.wall = "smooth": wall.pvd holds the surface r = S(t, z) = a + b sin(2π(ct + z)/λ) as
+  // triangles, not the lattice's spheres (which were not in the simulation).
+  const fs::path dir = fresh_dir("smooth-wall-frames");
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
+                    " --set run.steps=100 --set output.frame_every=100 --set effects.wall=smooth"
+                    " --set control.w=1.0 --set run.initial=comoving"),
+            0);
+  const Scene scene = perigran::testing::paper_scene({"effects.wall=smooth", "control.w=1.0"});
+  const auto entries = read_collection(dir / "wall.pvd");
+  ASSERT_EQ(entries.size(), 2u);
+  for (const auto& [t, file] : entries) {
+    vtkNew<vtkXMLPolyDataReader> reader;
+    reader->SetFileName((dir / file).c_str());
+    reader->Update();
+    vtkPolyData* poly = reader->GetOutput();
+    EXPECT_EQ(poly->GetNumberOfVerts(), 0) << "no spheres";
+    EXPECT_EQ(poly->GetPointData()->GetArray("radius"), nullptr);
+    ASSERT_GT(poly->GetNumberOfPolys(), 10000) << file;
+    ASSERT_NE(poly->GetPointData()->GetArray("velocity"), nullptr);
+    double worst = 0;
+    for (vtkIdType p = 0; p < poly->GetNumberOfPoints(); ++p) {
+      double x[3];
+      poly->GetPoint(p, x);
+      const double S = scene.tube.a + scene.derived.b * std::sin(2 * M_PI * (scene.derived.c * t + x[2]) /
+                                                                   scene.tube.wavelength);
+      worst = std::max(worst, std::fabs(std::hypot(x[0], x[1]) - S));
+    }
+    EXPECT_LT(worst, 1e-5) << file; // single precision
+  }
+  fs::remove_all(dir);
 }

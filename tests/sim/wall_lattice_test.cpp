@@ -4,6 +4,7 @@
 #include <set>
 
 #include "test_scenes.h"
+#include "sim/wall/smooth_wall.h"
 #include "sim/wall/wall_lattice.h"
 
 using namespace perigran;
@@ -102,7 +103,7 @@ TEST(WallLattice, WallSphereDiameterSetsTheContactDistanceNotTheSurface) {
         double dz = std::remainder(z - p.z(), scene.tube.length);
         if (std::hypot(x - p.x(), y - p.y(), dz) < sigma) expected.insert(k);
       }
-      wall.for_each_contact(x, y, z, std::atan2(y, x), 1.0,
+      wall.for_each_contact_near(x, y, z, std::atan2(y, x), 1.0,
                             [&](std::int64_t key, const double*, double, double s, const double*) {
                               EXPECT_DOUBLE_EQ(s, sigma);
                               found.insert(key);
@@ -112,4 +113,19 @@ TEST(WallLattice, WallSphereDiameterSetsTheContactDistanceNotTheSurface) {
   }
   EXPECT_THROW(perigran::testing::paper_scene({"tube.wall_diameter=0.5", "effects.wall=smooth"}),
                SceneError);
+}
+
+TEST(WallLattice, PressedStiffnessIsWhatTheStabilityBoundAssumes) {
+  // Scene::derived.dt_stable = 2/ω with ω² = (k_wall + 6 · 2k)/m and k_wall the lattice's
+  // stiffness at a depth of 0.2 d (sim/scene/scene.cpp); the lattice computes the same k_wall.
+  const Scene scene = perigran::testing::paper_scene();
+  const WallLattice wall(scene);
+  const double k = scene.contact.k;
+  const double k_wall = wall.pressed_stiffness(k, 0.2);
+  EXPECT_NEAR(scene.derived.dt_stable, 2.0 / std::sqrt((k_wall + 12 * k) / scene.particles.mass), 1e-12);
+  EXPECT_GT(k_wall, 17 * k); // about 18 springs at once: π(2δ − δ²) / A with A = 0.0629 d²
+  EXPECT_LT(k_wall, 19 * k);
+  // The smooth wall presents one spring, so the lattice's bound is the stricter of the two.
+  const SmoothWall smooth(perigran::testing::paper_scene({"effects.wall=smooth"}));
+  EXPECT_EQ(smooth.pressed_stiffness(k, 0.2), k);
 }
