@@ -1,6 +1,6 @@
 #include "analysis/h5_tables.h"
 
-#include "sim/io/file_diagnosis.h"
+#include "sim/hdf5/file_diagnosis.h"
 
 #include <stdexcept>
 

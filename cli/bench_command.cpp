@@ -8,12 +8,8 @@
 #include <sys/resource.h>
 
 #include "cli/commands.h"
-#include "sim/io/run_file.h"
-#include "sim/io/vtk_frames.h"
-#include "sim/observe/section_crossings.h"
-#include "sim/observe/timeseries.h"
-#include "sim/run/simulation.h"
 #include "cli/run_options.h"
+#include "sim/session/run_session.h"
 
 namespace perigran::cli {
 
@@ -68,25 +64,21 @@ int bench(const BenchArgs& args) {
     fs::create_directories(dir);
     double rate = 0;
     {
-      RunFile file((dir / "run.h5").string(), scene);
-      Simulation sim(scene, start);
-      sim.attach(std::make_shared<TimeseriesRecorder>(file), {1});
-      sim.attach(
-          std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
-                                             [&file](const CrossingEvent& e) { file.append(e); }),
-          {1});
-      if (particle_frames) {
-        Scene with_frames = scene;
-        with_frames.output.wall_frames = wall_frames;
-        with_frames.output.frame_thread = thread;
-        sim.attach(std::make_shared<FrameWriter>(dir.string(), with_frames), {args.frame_every});
-      }
+      // The outputs as a run makes them (sim/session), from the warmed-up state: time series
+      // every step, crossings, frames as asked, no checkpoints.
+      Scene measured = scene;
+      measured.output.timeseries_every = 1;
+      measured.output.frame_every = particle_frames ? args.frame_every : 0;
+      measured.output.wall_frames = wall_frames;
+      measured.output.frame_thread = thread;
+      measured.output.checkpoint_every = 0;
+      measured.run.stop_when = StopWhen::Never;
+      auto session = RunSession::from_state(measured, dir, start);
       const auto t0 = std::chrono::steady_clock::now();
-      if (const GuardTrip trip = sim.run(args.steps))
-        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " +
-                                 trip.what);
-      sim.finish_observers();
-      file.close();
+      if (const GuardTrip trip = session->simulation().run(args.steps))
+        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " + trip.what);
+      session->finish();
+      session->close();
       rate = args.steps / seconds_since(t0);
     }
     std::uintmax_t bytes = 0;

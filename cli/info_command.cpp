@@ -14,7 +14,7 @@
 #include "analysis/h5_tables.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
-#include "sim/io/file_diagnosis.h"
+#include "sim/hdf5/file_diagnosis.h"
 #include "sim/io/run_file.h"
 
 namespace perigran::cli {

@@ -10,17 +10,10 @@
 
 #include "analysis/run_pool.h"
 #include "cli/commands.h"
-#include "sim/io/checkpoint.h"
-#include "sim/io/run_file.h"
-#include "sim/io/vtk_frames.h"
-#include "sim/observe/jam_watch.h"
-#include "sim/observe/section_crossings.h"
-#include "sim/observe/timeseries.h"
 #include "cli/output_folder.h"
-#include "sim/run/preflight.h"
-#include "sim/run/simulation.h"
 #include "cli/run_options.h"
-#include "sim/version.h"
+#include "sim/observe/diagnostics.h"
+#include "sim/session/run_session.h"
 
 namespace perigran::cli {
 
@@ -60,110 +53,76 @@ struct RunArgs {
   std::int64_t halt_after = -1; // tests: stop as if interrupted after this many steps
 };
 
-// Everything attached to one run: the file, the observers, and the checkpoint that ties them.
-struct RunOutputs {
-  RunFile& file;
-  std::shared_ptr<SectionCrossings> crossings;
-  std::shared_ptr<FrameWriter> frames;
-  std::shared_ptr<JamWatch> jam_watch; // only with run.stop_when = "jammed"
-};
-
-Checkpoint make_checkpoint(const Simulation& sim, RunOutputs& out) {
-  out.file.flush(); // the checkpoint records what is on disk
-  if (out.frames) out.frames->flush();
-  Checkpoint c;
-  c.scene_toml = sim.scene().to_toml();
-  c.state = sim.state();
-  c.stats = sim.contact_stats();
-  if (const auto* history = sim.contact_history()) {
-    c.springs = history->sorted();
-    c.friction_evaluation = history->evaluation();
-  }
-  c.crossings = out.crossings->memory();
-  c.run_file = out.file.lengths();
-  if (out.jam_watch) c.jam_watch = out.jam_watch->memory();
-  if (out.frames) {
-    c.particle_frames = out.frames->particles().entries();
-    if (out.frames->wall()) c.wall_frames = out.frames->wall()->entries();
-  }
-  return c;
+// The terminal's progress line: steps, rate, t, J/J̃ and the time left.
+void print_progress(const Scene& scene, const ParticleState& s, std::int64_t first, std::int64_t total,
+                    double elapsed) {
+  const double rate = (s.step - first) / std::max(elapsed, 1e-9);
+  std::fprintf(stderr, "\r  step %lld/%lld  %8.0f steps/s  t = %-9.1f  J/J~ = %+.3f  ETA %s ",
+               static_cast<long long>(s.step), static_cast<long long>(total), rate, s.time,
+               flux(scene, s) / scene.derived.J_tilde, clock_text((total - s.step) / rate).c_str());
 }
 
-// Writes a checkpoint every output.checkpoint_every steps.
-class CheckpointWriter : public Observer {
-public:
-  CheckpointWriter(const Simulation& sim, RunOutputs& out, fs::path path)
-      : sim_(sim), out_(out), path_(std::move(path)) {}
-  void observe(const Snapshot& snap) override {
-    if (snap.state.step == last_) return; // not twice for one step (e.g. at a resume)
-    write_checkpoint(path_.string(), make_checkpoint(sim_, out_));
-    last_ = snap.state.step;
+// How the step loop ended, logged in run.h5 and said on stderr; returns the exit status.
+int report_end(RunSession& session, const Scene& scene, const fs::path& dir, const GuardTrip& trip, bool halted,
+               bool terminal, double elapsed, std::int64_t first) {
+  Simulation& sim = session.simulation();
+  RunFile& file = session.file();
+  const auto& s = sim.state();
+  const std::int64_t total = scene.run.steps;
+  if (trip) {
+    file.log(s.time, s.step, "error", "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
+    session.close();
+    if (terminal) std::fprintf(stderr, "\n");
+    std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
+              << "\n  outputs in " << dir.string() << " hold everything up to that step\n";
+    return analysis::kGuardStopStatus;
   }
+  if (g_signal || halted) {
+    const std::string why = halted ? std::string("--halt-after") : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+    file.log(s.time, s.step, "end",
+             "interrupted by " + why + " at step " + std::to_string(s.step) +
+                 "; checkpoint written, continue with --resume");
+    session.write_checkpoint();
+    session.close();
+    if (terminal) std::fprintf(stderr, "\n");
+    std::cerr << "perigran: interrupted at step " << s.step << "; checkpoint written. Continue with: "
+              << "perigran run --resume " << dir.string() << "\n";
+    return halted ? 0 : 128 + static_cast<int>(g_signal);
+  }
+  if (!sim.stop_reason().empty()) {
+    // The run's question is answered: recorded for the analysis, which treats the rest of the
+    // planned run as jammed.
+    file.log(s.time, s.step, "stop",
+             "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " + sim.stop_reason());
+    if (terminal) std::fprintf(stderr, "\r%100s\r", "");
+    std::cerr << "perigran: stopped at step " << s.step << " (t = " << s.time << ") of " << total << ": "
+              << sim.stop_reason() << "\n";
+  }
+  file.log(s.time, s.step, "end", "finished " + std::to_string(s.step) + " steps"); // no wall-clock time: same run, same bytes
+  // A final checkpoint: `--resume DIR --set run.steps=M` then continues from the end, not from
+  // the last periodic checkpoint (step 0 for a run shorter than output.checkpoint_every).
+  session.write_checkpoint();
+  session.close();
+  if (terminal) {
+    std::fprintf(stderr, "\r%100s\r", "");
+    std::cerr << "perigran: " << s.step << " steps in " << clock_text(elapsed) << " ("
+              << static_cast<long long>((s.step - first) / std::max(elapsed, 1e-9))
+              << " steps/s); J/J~ = " << flux(scene, s) / scene.derived.J_tilde << "\n"
+              << "  " << (dir / "run.h5").string() << "\n";
+    if (session.writes_frames())
+      std::cerr << "  " << (dir / "particles.pvd").string() << (scene.output.wall_frames ? " and wall.pvd" : "")
+                << " (open in ParaView)\n";
+  }
+  return 0;
+}
 
-private:
-  const Simulation& sim_;
-  RunOutputs& out_;
-  fs::path path_;
-  std::int64_t last_ = -1;
-};
-
-int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
-            std::int64_t halt_after) {
+int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t halt_after) {
   const bool terminal = isatty(STDERR_FILENO);
   try {
-    std::unique_ptr<RunFile> file_holder;
-    std::unique_ptr<Simulation> sim_holder;
-    if (resume) {
-      file_holder = std::make_unique<RunFile>((dir / "run.h5").string(), resume->run_file);
-      file_holder->log(resume->state.time, resume->state.step, "resume",
-                       "resumed from checkpoint.h5 at step " + std::to_string(resume->state.step));
-      sim_holder = std::make_unique<Simulation>(scene, resume->state);
-      if (auto* history = sim_holder->contact_history())
-        history->restore(resume->springs, resume->friction_evaluation);
-      sim_holder->resume_from(resume->state, resume->stats);
-    } else {
-      file_holder = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
-      file_holder->log(0, 0, "start",
-                       "perigran " + std::string(kVersion) + " run of " + scene.source +
-                           " (N = " + std::to_string(scene.derived.N) +
-                           ", N_wall = " + std::to_string(scene.derived.N_wall) + ", " +
-                           to_string(scene.run.integrator) + ")");
-      sim_holder = std::make_unique<Simulation>(scene);
-      for (const auto& note : sim_holder->setup_notes())
-        file_holder->log(0, 0, "setup", note);
-      const Preflight checks = preflight(scene);
-      for (const auto& warning : checks.warnings) {
-        file_holder->log(0, 0, "warning", warning);
-        std::cerr << "perigran: warning: " << warning
-                  << "\n"; // batch logs too, not only a terminal
-      }
-    }
-    RunFile& file = *file_holder;
-    Simulation& sim = *sim_holder;
-
-    RunOutputs out{file, nullptr, nullptr, nullptr};
-    if (scene.run.stop_when == StopWhen::Jammed) {
-      out.jam_watch = std::make_shared<JamWatch>(scene);
-      if (resume && !resume->jam_watch.window.empty()) out.jam_watch->restore(resume->jam_watch);
-      sim.attach(out.jam_watch, {JamWatch::stride(scene)});
-    }
-    sim.attach(std::make_shared<TimeseriesRecorder>(file), {scene.output.timeseries_every});
-    out.crossings =
-        std::make_shared<SectionCrossings>(scene.output.section_z, scene.tube.length,
-                                           [&file](const CrossingEvent& e) { file.append(e); });
-    if (resume) out.crossings->restore(resume->crossings);
-    sim.attach(out.crossings, {1});
-    if (scene.output.frame_every > 0) {
-      out.frames = std::make_shared<FrameWriter>(dir.string(), scene);
-      if (resume) {
-        out.frames->particles().restore(resume->particle_frames);
-        if (out.frames->wall()) out.frames->wall()->restore(resume->wall_frames);
-      }
-      sim.attach(out.frames, {scene.output.frame_every});
-    }
-    const fs::path checkpoint_path = dir / "checkpoint.h5";
-    auto checkpoints = std::make_shared<CheckpointWriter>(sim, out, checkpoint_path);
-    sim.attach(checkpoints, {scene.output.checkpoint_every});
+    std::unique_ptr<RunSession> session = resume ? RunSession::resume(scene, dir) : RunSession::start(scene, dir);
+    for (const auto& warning : session->warnings())
+      std::cerr << "perigran: warning: " << warning << "\n"; // batch logs too, not only a terminal
+    Simulation& sim = session->simulation();
 
     g_signal = 0;
     std::signal(SIGINT, on_signal);
@@ -179,72 +138,14 @@ int execute(const Scene& scene, const fs::path& dir, const Checkpoint* resume,
       const auto now = std::chrono::steady_clock::now();
       if (now - last_print < std::chrono::milliseconds(250)) return true;
       last_print = now;
-      const double elapsed = std::chrono::duration<double>(now - started).count();
-      const double rate = (s.step - first) / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "\r  step %lld/%lld  %8.0f steps/s  t = %-9.1f  J/J~ = %+.3f  ETA %s ",
-                   static_cast<long long>(s.step), static_cast<long long>(total), rate, s.time,
-                   flux(scene, s) / scene.derived.J_tilde,
-                   clock_text((total - s.step) / rate).c_str());
+      print_progress(scene, s, first, total, std::chrono::duration<double>(now - started).count());
       return true;
     };
     const std::int64_t every = halt_after > 0 ? std::min<std::int64_t>(500, halt_after) : 500;
     const GuardTrip trip = sim.run(std::max<std::int64_t>(0, total - first), progress, every);
-    sim.finish_observers();
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const auto& s = sim.state();
-    if (trip) {
-      file.log(s.time, s.step, "error",
-               "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
-      file.close();
-      if (terminal) std::fprintf(stderr, "\n");
-      std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time
-                << "): " << trip.what << "\n  outputs in " << dir.string()
-                << " hold everything up to that step\n";
-      return analysis::kGuardStopStatus;
-    }
-    if (g_signal || halted) {
-      const std::string why =
-          halted ? std::string("--halt-after") : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
-      file.log(s.time, s.step, "end",
-               "interrupted by " + why + " at step " + std::to_string(s.step) +
-                   "; checkpoint written, continue with --resume");
-      write_checkpoint(checkpoint_path.string(), make_checkpoint(sim, out));
-      file.close();
-      if (terminal) std::fprintf(stderr, "\n");
-      std::cerr << "perigran: interrupted at step " << s.step
-                << "; checkpoint written. Continue with: "
-                << "perigran run --resume " << dir.string() << "\n";
-      return halted ? 0 : 128 + static_cast<int>(g_signal);
-    }
-    if (!sim.stop_reason().empty()) {
-      // The run's question is answered: recorded for the analysis, which treats the rest of the
-      // planned run as jammed.
-      file.log(s.time, s.step, "stop",
-               "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " +
-                   sim.stop_reason());
-      if (terminal) std::fprintf(stderr, "\r%100s\r", "");
-      std::cerr << "perigran: stopped at step " << s.step << " (t = " << s.time << ") of " << total
-                << ": " << sim.stop_reason() << "\n";
-    }
-    file.log(s.time, s.step, "end",
-             "finished " + std::to_string(s.step) +
-                 " steps"); // no wall-clock time: same run, same bytes
-    // A final checkpoint: `--resume DIR --set run.steps=M` then continues from the end, not from
-    // the last periodic checkpoint (step 0 for a run shorter than output.checkpoint_every).
-    write_checkpoint(checkpoint_path.string(), make_checkpoint(sim, out));
-    file.close();
-    if (terminal) {
-      std::fprintf(stderr, "\r%100s\r", "");
-      std::cerr << "perigran: " << s.step << " steps in " << clock_text(elapsed) << " ("
-                << static_cast<long long>((s.step - first) / std::max(elapsed, 1e-9))
-                << " steps/s); J/J~ = " << flux(scene, s) / scene.derived.J_tilde << "\n"
-                << "  " << (dir / "run.h5").string() << "\n";
-      if (out.frames)
-        std::cerr << "  " << (dir / "particles.pvd").string()
-                  << (scene.output.wall_frames ? " and wall.pvd" : "") << " (open in ParaView)\n";
-    }
-    return 0;
+    session->finish();
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return report_end(*session, scene, dir, trip, halted, terminal, elapsed, first);
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 1;
@@ -286,7 +187,7 @@ int run(const RunArgs& args) {
                 << " is below the " << done << " steps already done; nothing was changed\n";
       return 2;
     }
-    const bool stopped = std::isfinite(checkpoint.jam_watch.stopped_time);
+    const bool stopped = checkpoint.stopped_jammed;
     if (scene.run.steps == done || stopped) {
       std::cerr << "perigran: --resume " << dir.string() << ": nothing more to do: the run "
                 << (stopped ? "stopped jammed (run.stop_when)" : "is finished") << " at step "
@@ -295,7 +196,7 @@ int run(const RunArgs& args) {
                 << "\n";
       return 0;
     }
-    return execute(scene, dir, &checkpoint, args.halt_after);
+    return execute(scene, dir, true, args.halt_after);
   }
   if (args.print_scene) { // the resolved scene, and nothing run
     if (args.scene_path.empty()) {
@@ -331,7 +232,7 @@ int run(const RunArgs& args) {
     if (!remove_entries(args.out_dir, folder.own))
       return 2; // what an earlier run wrote, nothing else
   }
-  return execute(scene, args.out_dir, nullptr, args.halt_after);
+  return execute(scene, args.out_dir, false, args.halt_after);
 }
 
 } // namespace

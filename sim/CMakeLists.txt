@@ -7,8 +7,9 @@ add_library(perigran_sim
   run/preflight.cpp
   io/run_file.cpp
   io/vtk_frames.cpp
-  io/checkpoint.cpp
-  io/file_diagnosis.cpp
+  session/run_session.cpp
+  hdf5/file_diagnosis.cpp
+  hdf5/checkpoint_group.cpp
 )
 # One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
 target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -14,6 +14,7 @@ add_executable(sim_tests
   sim/cli_messages_test.cpp
   sim/golden_outputs_test.cpp
   sim/contact_law_test.cpp
+  sim/run_session_test.cpp
 )
 target_link_libraries(sim_tests PRIVATE perigran_sim GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(sim_tests PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

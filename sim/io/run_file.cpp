@@ -6,7 +6,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "sim/io/file_diagnosis.h"
+#include "sim/hdf5/file_diagnosis.h"
 #include "sim/version.h"
 
 namespace perigran {
@@ -404,6 +404,20 @@ RunFileContents read_run_file(const std::string& path) {
   }
   H5Fclose(file);
   return c;
+}
+
+void RunFile::save_checkpoint(CheckpointGroup& group) {
+  flush();
+  group.put("rows", rows_total_);
+  group.put("crossings", crossings_total_);
+  group.put("logs", logs_total_);
+}
+
+RunFile::Lengths RunFile::checkpointed_lengths(const CheckpointGroup& group) {
+  Lengths keep{group.get_int("rows"), group.get_int("crossings"), group.get_int("logs")};
+  if (keep.rows < 0 || keep.crossings < 0 || keep.logs < 0)
+    throw std::runtime_error(group.name() + ": negative dataset lengths");
+  return keep;
 }
 
 } // namespace perigran

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/hdf5/checkpoint_group.h"
 #include "sim/observe/section_crossings.h"
 #include "sim/scene/scene.h"
 
@@ -50,6 +51,9 @@ public:
   void close();
 
   Lengths lengths() const { return {rows_total_, crossings_total_, logs_total_}; }
+  // Its slice of a checkpoint: the lengths of its datasets (flushed first, so they are on disk).
+  void save_checkpoint(CheckpointGroup& group);
+  static Lengths checkpointed_lengths(const CheckpointGroup& group);
 
 private:
   void make_types();

@@ -289,4 +289,32 @@ void FrameWriter::flush() {
   if (wall_) wall_->write_collection();
 }
 
+namespace {
+void save_entries(CheckpointGroup& g, const char* times, const char* files, const FrameSeries::Entries& entries) {
+  std::vector<double> t;
+  std::vector<std::string> names;
+  for (const auto& [time, file] : entries) t.push_back(time), names.push_back(file);
+  g.put(times, t.data(), t.size());
+  g.put_strings(files, names);
+}
+FrameSeries::Entries restore_entries(const CheckpointGroup& g, const char* times, const char* files) {
+  const std::vector<double> t = g.get_doubles(times);
+  const std::vector<std::string> names = g.get_strings(files, static_cast<std::int64_t>(t.size()));
+  FrameSeries::Entries entries;
+  for (std::size_t i = 0; i < t.size(); ++i) entries.emplace_back(t[i], names[i]);
+  return entries;
+}
+} // namespace
+
+void FrameWriter::save_checkpoint(CheckpointGroup& group) const {
+  save_entries(group, "particle_times", "particle_files", particles_.entries());
+  save_entries(group, "wall_times", "wall_files", wall_ ? wall_->entries() : FrameSeries::Entries{});
+}
+
+void FrameWriter::restore_checkpoint(const CheckpointGroup& group) {
+  particles_.restore(restore_entries(group, "particle_times", "particle_files"));
+  if (wall_) wall_->restore(restore_entries(group, "wall_times", "wall_files"));
+}
+
 } // namespace perigran
+

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/hdf5/checkpoint_group.h"
 #include "sim/run/observer.h"
 #include "sim/wall/wall_model.h"
 
@@ -57,7 +58,7 @@ private:
 // per-file overhead; flush() waits until every queued frame is on disk, so checkpoints and the
 // .pvd collections only ever name complete files. Errors on the writer thread surface at the next
 // observe() or flush().
-class FrameWriter : public Observer {
+class FrameWriter : public Observer, public Checkpointed {
 public:
   FrameWriter(const std::string& directory, const Scene& scene);
   ~FrameWriter() override;
@@ -66,6 +67,10 @@ public:
   bool reads_wall() const override { return false; } // the writer rebuilds the wall from t
   FrameSeries& particles() { return particles_; }
   FrameSeries* wall() { return wall_.get(); }
+  // Its slice of a checkpoint: the frames listed so far in particles.pvd and wall.pvd (after a
+  // flush, so that every file named is complete).
+  void save_checkpoint(CheckpointGroup& group) const override;
+  void restore_checkpoint(const CheckpointGroup& group) override;
 
 private:
   struct Frame {

@@ -12,12 +12,13 @@
 #include <string>
 #include <vector>
 
+#include "sim/hdf5/checkpoint_group.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/run/observer.h"
 
 namespace perigran {
 
-class JamWatch : public Observer {
+class JamWatch : public Observer, public Checkpointed {
 public:
   static constexpr int kSamplesPerPeriod = 20;
 
@@ -66,11 +67,18 @@ public:
   }
 
   const Memory& memory() const { return memory_; }
-  void restore(const Memory& m) {
-    if (m.window.size() != static_cast<std::size_t>(kSamplesPerPeriod))
-      throw std::runtime_error("checkpoint: jam watch window has " +
-                               std::to_string(m.window.size()) + " samples, expected " +
-                               std::to_string(kSamplesPerPeriod));
+  void save_checkpoint(CheckpointGroup& g) const override {
+    g.put("window", memory_.window.data(), memory_.window.size());
+    g.put("seen", memory_.seen);
+    g.put("held", memory_.held);
+    g.put("stopped_time", memory_.stopped_time);
+  }
+  void restore_checkpoint(const CheckpointGroup& g) override {
+    Memory m;
+    m.window = g.get_doubles("window", kSamplesPerPeriod);
+    m.seen = g.get_int("seen");
+    m.held = g.get_int("held");
+    m.stopped_time = g.get_double("stopped_time");
     memory_ = m;
   }
 

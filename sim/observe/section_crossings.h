@@ -9,6 +9,7 @@
 #include <functional>
 #include <vector>
 
+#include "sim/hdf5/checkpoint_group.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/run/observer.h"
 
@@ -20,7 +21,7 @@ struct CrossingEvent {
   int direction;         // +1 along the wave, −1 against it
 };
 
-class SectionCrossings : public Observer {
+class SectionCrossings : public Observer, public Checkpointed {
 public:
   using Sink = std::function<void(const CrossingEvent&)>;
   SectionCrossings(double section_z, double length, Sink sink)
@@ -58,17 +59,17 @@ public:
     previous_time_ = s.time;
   }
 
-  // What a checkpoint keeps so that a resumed run reports exactly the same crossings.
-  struct Memory {
-    std::vector<double> previous;
-    std::vector<std::int64_t> cell;
-    double previous_time = 0;
-  };
-  Memory memory() const { return {previous_, cell_, previous_time_}; }
-  void restore(Memory m) {
-    previous_ = std::move(m.previous);
-    cell_ = std::move(m.cell);
-    previous_time_ = m.previous_time;
+  // What a checkpoint keeps so that a resumed run reports exactly the same crossings: each
+  // sphere's last unwrapped z and section cell, and the time of the last observation.
+  void save_checkpoint(CheckpointGroup& g) const override {
+    g.put("previous_time", previous_time_);
+    g.put("previous", previous_.data(), previous_.size());
+    g.put("cell", cell_.data(), cell_.size());
+  }
+  void restore_checkpoint(const CheckpointGroup& g) override {
+    previous_time_ = g.get_double("previous_time");
+    previous_ = g.get_doubles("previous");
+    cell_ = g.get_ints("cell", static_cast<std::int64_t>(previous_.size()));
   }
 
 private:

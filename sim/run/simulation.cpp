@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "sim/contact/contact_forces.h"
 #include "sim/setup/placement.h"
@@ -135,10 +136,88 @@ GuardTrip Simulation::check_guards(bool check_escape) const {
   return trip;
 }
 
-void Simulation::resume_from(const ParticleState& saved, const ContactStats& stats) {
+void Simulation::save_checkpoint(CheckpointGroup& g) const {
+  const ParticleState& s = state_;
+  const auto n = static_cast<std::size_t>(s.size());
+  g.put("time", s.time);
+  g.put("step", s.step);
+  g.put("contacts", stats_.contacts);
+  g.put("max_overlap", stats_.max_overlap);
+  g.put("max_overlap_share", stats_.max_overlap_share);
+  g.put("position", s.position.data(), n, 3);
+  g.put("velocity", s.velocity.data(), n, 3);
+  g.put("force", s.force.data(), n, 3);
+  g.put("image", s.image.data(), n);
+  g.put("diameter", s.diameter.data(), n);
+  g.put("mass", s.mass.data(), n);
+  if (s.rotates()) {
+    g.put("angular_velocity", s.angular_velocity.data(), n, 3);
+    g.put("torque", s.torque.data(), n, 3);
+  }
+  if (history_) {
+    std::vector<std::int64_t> keys, touched;
+    std::vector<double> zeta;
+    for (const auto& [key, spring] : history_->sorted()) {
+      keys.push_back(key);
+      touched.push_back(spring.touched);
+      zeta.insert(zeta.end(), spring.zeta, spring.zeta + 3);
+    }
+    g.put("friction_evaluation", history_->evaluation());
+    g.put("spring_key", keys.data(), keys.size());
+    g.put("spring_touched", touched.data(), touched.size());
+    g.put("spring_zeta", zeta.data(), keys.size(), 3);
+  }
+}
+
+ParticleState Simulation::checkpointed_state(const CheckpointGroup& g) {
+  const std::int64_t values = g.extent("position");
+  if (values % 3 != 0) throw std::runtime_error(g.name() + "/position: not 3-vectors");
+  const std::vector<double> position = g.get_doubles("position", values);
+  const std::int64_t n = values / 3;
+  ParticleState s(n);
+  auto copy = [](const std::vector<double>& from, double* to) { std::copy(from.begin(), from.end(), to); };
+  copy(position, s.position.data());
+  copy(g.get_doubles("velocity", 3 * n), s.velocity.data());
+  copy(g.get_doubles("force", 3 * n), s.force.data());
+  const std::vector<std::int64_t> image = g.get_ints("image", n);
+  std::copy(image.begin(), image.end(), s.image.data());
+  copy(g.get_doubles("diameter", n), s.diameter.data());
+  copy(g.get_doubles("mass", n), s.mass.data());
+  if (g.has("angular_velocity")) {
+    s.angular_velocity = Eigen::Matrix3Xd::Zero(3, n);
+    s.torque = Eigen::Matrix3Xd::Zero(3, n);
+    copy(g.get_doubles("angular_velocity", 3 * n), s.angular_velocity.data());
+    copy(g.get_doubles("torque", 3 * n), s.torque.data());
+  }
+  s.time = g.get_double("time");
+  s.step = g.get_int("step");
+  if (!s.position.allFinite() || !s.velocity.allFinite())
+    throw std::runtime_error(g.name() + ": non-finite positions or velocities");
+  return s;
+}
+
+void Simulation::restore_checkpoint(const CheckpointGroup& g) {
+  const ParticleState saved = checkpointed_state(g);
+  if (saved.size() != state_.size()) throw std::runtime_error(g.name() + ": another number of spheres");
   state_.force = saved.force;
   if (state_.rotates() && saved.rotates()) state_.torque = saved.torque;
-  stats_ = stats;
+  stats_.contacts = g.get_int("contacts");
+  stats_.max_overlap = g.get_double("max_overlap");
+  stats_.max_overlap_share = g.get_double("max_overlap_share");
+  if (history_) {
+    const std::vector<std::int64_t> keys = g.get_ints("spring_key");
+    const auto count = static_cast<std::int64_t>(keys.size());
+    const std::vector<std::int64_t> touched = g.get_ints("spring_touched", count);
+    const std::vector<double> zeta = g.get_doubles("spring_zeta", 3 * count);
+    std::vector<std::pair<std::int64_t, TangentialSpring>> springs;
+    for (std::int64_t k = 0; k < count; ++k) {
+      TangentialSpring spring;
+      std::copy(&zeta[3 * k], &zeta[3 * k] + 3, spring.zeta);
+      spring.touched = touched[k];
+      springs.emplace_back(keys[k], spring);
+    }
+    history_->restore(springs, g.get_int("friction_evaluation"));
+  }
   observed_initial_ = true;
   visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
 }

@@ -12,6 +12,7 @@
 #include "sim/contact/contact_history.h"
 #include "sim/contact/friction.h"
 #include "sim/contact/spring_dashpot.h"
+#include "sim/hdf5/checkpoint_group.h"
 #include "sim/integrate/integrators.h"
 #include "sim/neighbor/cell_list.h"
 #include "sim/run/observer.h"
@@ -29,7 +30,7 @@ struct GuardTrip {
   explicit operator bool() const { return !what.empty(); }
 };
 
-class Simulation {
+class Simulation : public Checkpointed {
 public:
   // Places the spheres as the scene says (setup/placement.h).
   explicit Simulation(const Scene& scene);
@@ -61,10 +62,14 @@ public:
   // The friction springs, state of the simulation handed to the law (null without friction).
   ContactHistory* contact_history() { return history_.get(); }
   const ContactHistory* contact_history() const { return history_.get(); }
+  // Its slice of a checkpoint: the state arrays, the contact statistics and the friction springs.
+  void save_checkpoint(CheckpointGroup& group) const override;
+  // The state a checkpoint holds, to construct the Simulation from (Simulation(scene, state)).
+  static ParticleState checkpointed_state(const CheckpointGroup& group);
   // Continues from a checkpoint: the state's force and torque are those of the interrupted run
-  // (velocity Verlet's force was evaluated at a predicted velocity), and step 0 is not observed
-  // again.
-  void resume_from(const ParticleState& saved, const ContactStats& stats);
+  // (velocity Verlet's force was evaluated at a predicted velocity), the springs and statistics
+  // are restored, and step 0 is not observed again.
+  void restore_checkpoint(const CheckpointGroup& group) override;
 
 private:
   void prepare();

@@ -12,7 +12,7 @@
 #include <unistd.h>
 
 #include "cli_runner.h"
-#include "sim/io/checkpoint.h"
+#include "sim/session/run_session.h"
 #include "sim/io/run_file.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/run/preflight.h"

@@ -1,5 +1,5 @@
-// The time-series observer: J, J/J̃, kinetic energy, largest overlap and contacts, one row per
-// observation, handed to the run file.
+// The time-series writer: an observer that hands J, J/J̃, kinetic energy, largest overlap and
+// contacts to the run file, one row per observation.
 #pragma once
 #include <limits>
 

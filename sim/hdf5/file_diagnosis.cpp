@@ -1,4 +1,4 @@
-#include "sim/io/file_diagnosis.h"
+#include "sim/hdf5/file_diagnosis.h"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -1,0 +1,182 @@
+#include "sim/session/run_session.h"
+
+#include <hdf5.h>
+
+#include <stdexcept>
+
+#include "sim/hdf5/file_diagnosis.h"
+#include "sim/io/timeseries_writer.h"
+#include "sim/run/preflight.h"
+#include "sim/version.h"
+
+namespace perigran {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The layout of checkpoint.h5; version 1 was one flat group written by a single function.
+constexpr std::int64_t kCheckpointVersion = 2;
+
+struct H5File {
+  hid_t id;
+  ~H5File() {
+    if (id >= 0) H5Fclose(id);
+  }
+};
+
+// Writes a checkpoint every output.checkpoint_every steps.
+class PeriodicCheckpoints : public Observer {
+public:
+  explicit PeriodicCheckpoints(RunSession& session) : session_(session) {}
+  void observe(const Snapshot& snap) override {
+    if (snap.state.step == last_) return; // not twice for one step (e.g. at a resume)
+    session_.write_checkpoint();
+    last_ = snap.state.step;
+  }
+
+private:
+  RunSession& session_;
+  std::int64_t last_ = -1;
+};
+
+// Opens checkpoint.h5 and checks its version; the scene is the root's scene_toml.
+H5File open_checkpoint(const std::string& path) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  if (!fs::exists(path)) throw std::runtime_error(path + ": no checkpoint here");
+  H5File f{H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT)};
+  if (f.id < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
+  return f;
+}
+
+std::int64_t checked_version(hid_t file, const std::string& path) {
+  const CheckpointGroup root = CheckpointGroup::open(file, "/");
+  const std::int64_t version = root.get_int("checkpoint_version");
+  if (version != kCheckpointVersion)
+    throw std::runtime_error("checkpoint_version " + std::to_string(version) + ", expected " +
+                             std::to_string(kCheckpointVersion) +
+                             (version < kCheckpointVersion ? " (written by an earlier perigran: rerun it with this one)" : "") +
+                             " in " + path);
+  return version;
+}
+
+} // namespace
+
+Checkpoint read_checkpoint(const std::string& path) {
+  H5File f = open_checkpoint(path);
+  Checkpoint c;
+  try {
+    checked_version(f.id, path);
+    c.scene_toml = CheckpointGroup::open(f.id, "/").get_text("scene_toml");
+    c.state = Simulation::checkpointed_state(CheckpointGroup::open(f.id, "simulation"));
+    if (CheckpointGroup::exists(f.id, "jam_watch"))
+      c.stopped_jammed = std::isfinite(CheckpointGroup::open(f.id, "jam_watch").get_double("stopped_time"));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": damaged checkpoint: " + e.what());
+  }
+  return c;
+}
+
+RunSession::RunSession(const Scene& scene, fs::path dir)
+    : scene_(scene), dir_(std::move(dir)), checkpoint_path_(dir_ / "checkpoint.h5") {}
+
+RunSession::~RunSession() = default;
+
+std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path& dir) {
+  std::unique_ptr<RunSession> session(new RunSession(scene, dir));
+  session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
+  RunFile& file = *session->file_;
+  file.log(0, 0, "start",
+           "perigran " + std::string(kVersion) + " run of " + scene.source + " (N = " + std::to_string(scene.derived.N) +
+               ", N_wall = " + std::to_string(scene.derived.N_wall) + ", " + to_string(scene.run.integrator) + ")");
+  session->simulation_ = std::make_unique<Simulation>(scene);
+  for (const auto& note : session->simulation_->setup_notes()) file.log(0, 0, "setup", note);
+  for (const auto& warning : preflight(scene).warnings) {
+    file.log(0, 0, "warning", warning);
+    session->warnings_.push_back(warning);
+  }
+  session->attach_observers();
+  return session;
+}
+
+std::unique_ptr<RunSession> RunSession::from_state(const Scene& scene, const fs::path& dir, const ParticleState& state) {
+  std::unique_ptr<RunSession> session(new RunSession(scene, dir));
+  session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
+  session->simulation_ = std::make_unique<Simulation>(scene, state);
+  session->attach_observers();
+  return session;
+}
+
+std::unique_ptr<RunSession> RunSession::resume(const Scene& scene, const fs::path& dir) {
+  std::unique_ptr<RunSession> session(new RunSession(scene, dir));
+  session->restore(session->checkpoint_path_);
+  return session;
+}
+
+void RunSession::restore(const fs::path& path) {
+  H5File f = open_checkpoint(path.string());
+  try {
+    checked_version(f.id, path.string());
+    const CheckpointGroup simulation = CheckpointGroup::open(f.id, "simulation");
+    file_ = std::make_unique<RunFile>((dir_ / "run.h5").string(),
+                                      RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")));
+    simulation_ = std::make_unique<Simulation>(scene_, Simulation::checkpointed_state(simulation));
+    file_->log(simulation_->state().time, simulation_->state().step, "resume",
+               "resumed from checkpoint.h5 at step " + std::to_string(simulation_->state().step));
+    simulation_->restore_checkpoint(simulation);
+    attach_observers();
+    crossings_->restore_checkpoint(CheckpointGroup::open(f.id, "section_crossings"));
+    if (jam_watch_ && CheckpointGroup::exists(f.id, "jam_watch"))
+      jam_watch_->restore_checkpoint(CheckpointGroup::open(f.id, "jam_watch"));
+    if (frames_) frames_->restore_checkpoint(CheckpointGroup::open(f.id, "frames"));
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": damaged checkpoint: " + e.what());
+  }
+}
+
+void RunSession::attach_observers() {
+  Simulation& sim = *simulation_;
+  RunFile& file = *file_;
+  if (scene_.run.stop_when == StopWhen::Jammed) {
+    jam_watch_ = std::make_shared<JamWatch>(scene_);
+    sim.attach(jam_watch_, {JamWatch::stride(scene_)});
+  }
+  sim.attach(std::make_shared<TimeseriesRecorder>(file), {scene_.output.timeseries_every});
+  crossings_ = std::make_shared<SectionCrossings>(scene_.output.section_z, scene_.tube.length,
+                                                  [&file](const CrossingEvent& e) { file.append(e); });
+  sim.attach(crossings_, {1});
+  if (scene_.output.frame_every > 0) {
+    frames_ = std::make_shared<FrameWriter>(dir_.string(), scene_);
+    sim.attach(frames_, {scene_.output.frame_every});
+  }
+  sim.attach(std::make_shared<PeriodicCheckpoints>(*this), {scene_.output.checkpoint_every});
+}
+
+void RunSession::write_checkpoint() {
+  if (frames_) frames_->flush(); // the checkpoint names only frames that are on disk
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const std::string temporary = checkpoint_path_.string() + ".tmp";
+  {
+    H5File f{H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)};
+    if (f.id < 0) throw std::runtime_error(temporary + ": cannot create the checkpoint");
+    {
+      CheckpointGroup root = CheckpointGroup::open(f.id, "/");
+      root.put("checkpoint_version", kCheckpointVersion);
+      root.put("scene_toml", scene_.to_toml());
+      root.put("perigran_version", std::string(kVersion));
+    }
+    auto slice = [&](const char* name, const auto& save) {
+      CheckpointGroup group = CheckpointGroup::create(f.id, name);
+      save(group);
+    };
+    slice("simulation", [&](CheckpointGroup& g) { simulation_->save_checkpoint(g); });
+    slice("run_file", [&](CheckpointGroup& g) { file_->save_checkpoint(g); });
+    slice("section_crossings", [&](CheckpointGroup& g) { crossings_->save_checkpoint(g); });
+    if (jam_watch_) slice("jam_watch", [&](CheckpointGroup& g) { jam_watch_->save_checkpoint(g); });
+    if (frames_) slice("frames", [&](CheckpointGroup& g) { frames_->save_checkpoint(g); });
+    if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error(temporary + ": flush failed");
+  }
+  fs::rename(temporary, checkpoint_path_);
+}
+
+} // namespace perigran

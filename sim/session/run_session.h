@@ -1,0 +1,75 @@
+// One run as `perigran run` makes it, set up in one place: the run file, the simulation, the
+// observers on their schedules (jam watch, time series, crossings, frames, periodic checkpoints)
+// and the checkpoint that ties them. `run` and `bench` use it, and so do the tests.
+//
+// checkpoint.h5 holds the resolved scene (root attribute scene_toml) and one group per component,
+// written and read by the component itself (sim/hdf5/checkpoint_group.h):
+//   /simulation          state arrays, contact statistics, friction springs    (Simulation)
+//   /run_file            lengths of run.h5's datasets                           (RunFile)
+//   /section_crossings   each sphere's last unwrapped z and section cell        (SectionCrossings)
+//   /jam_watch           the last period's J/J̃ samples and the hold count       (JamWatch, if any)
+//   /frames              the frames listed so far in particles.pvd and wall.pvd (FrameWriter, if any)
+// It is written to checkpoint.h5.tmp and renamed, so a crash while writing leaves the previous one.
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/io/run_file.h"
+#include "sim/io/vtk_frames.h"
+#include "sim/observe/jam_watch.h"
+#include "sim/observe/section_crossings.h"
+#include "sim/run/simulation.h"
+
+namespace perigran {
+
+// What `run --resume` needs to know before it continues a run.
+struct Checkpoint {
+  std::string scene_toml;
+  ParticleState state;
+  bool stopped_jammed = false; // the jam watch ended the run (run.stop_when = "jammed")
+};
+// Throws std::runtime_error naming the file and what is wrong with it.
+Checkpoint read_checkpoint(const std::string& path);
+
+class RunSession {
+public:
+  // A new run into dir: run.h5 created, the spheres placed as the scene says, the setup notes and
+  // the preflight warnings logged (warnings() lists the latter, for the terminal).
+  static std::unique_ptr<RunSession> start(const Scene& scene, const std::filesystem::path& dir);
+  // A new run from a given state (bench: every measurement from the same warmed-up state).
+  static std::unique_ptr<RunSession> from_state(const Scene& scene, const std::filesystem::path& dir,
+                                                const ParticleState& state);
+  // Continues the run in dir from dir/checkpoint.h5 (scene: the checkpoint's, run.steps as given).
+  static std::unique_ptr<RunSession> resume(const Scene& scene, const std::filesystem::path& dir);
+  ~RunSession();
+
+  Simulation& simulation() { return *simulation_; }
+  RunFile& file() { return *file_; }
+  bool writes_frames() const { return frames_ != nullptr; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
+  const std::filesystem::path& checkpoint_path() const { return checkpoint_path_; }
+
+  // Writes checkpoint.h5 from every component's slice (after flushing run.h5 and the frames).
+  void write_checkpoint();
+  void finish() { simulation_->finish_observers(); }
+  void close() { file_->close(); }
+
+private:
+  RunSession(const Scene& scene, std::filesystem::path dir);
+  void attach_observers();
+  void restore(const std::filesystem::path& checkpoint);
+
+  Scene scene_;
+  std::filesystem::path dir_, checkpoint_path_;
+  std::unique_ptr<RunFile> file_;
+  std::unique_ptr<Simulation> simulation_;
+  std::shared_ptr<SectionCrossings> crossings_;
+  std::shared_ptr<FrameWriter> frames_;
+  std::shared_ptr<JamWatch> jam_watch_; // only with run.stop_when = "jammed"
+  std::vector<std::string> warnings_;
+};
+
+} // namespace perigran

@@ -1,0 +1,84 @@
+// The run session in-process: a run checkpointed half way and resumed from its checkpoint (every
+// component restoring its own slice: simulation with friction springs, run file, crossings, jam
+// watch, frames) ends in exactly the state and run file of the same run made in one go.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "cli_runner.h"
+#include "sim/session/run_session.h"
+#include "test_scenes.h"
+
+namespace fs = std::filesystem;
+using namespace perigran;
+
+TEST(RunSession, AResumedRunIsBitIdenticalToOneMadeInOneGo) {
+  const Scene scene = perigran::testing::paper_scene({"run.steps=600", "output.frame_every=100",
+                                                      "effects.friction=true", "run.stop_when=jammed",
+                                                      "output.checkpoint_every=0"});
+  const fs::path whole = perigran::testing::fresh_dir("session", "whole");
+  const fs::path split = perigran::testing::fresh_dir("session", "split");
+  fs::create_directories(whole);
+  fs::create_directories(split);
+  ParticleState expected;
+  {
+    auto session = RunSession::start(scene, whole);
+    ASSERT_FALSE(session->simulation().run(600));
+    session->finish();
+    session->close();
+    expected = session->simulation().state();
+  }
+  {
+    auto session = RunSession::start(scene, split);
+    ASSERT_FALSE(session->simulation().run(300));
+    session->finish();
+    session->write_checkpoint();
+    session->close();
+    EXPECT_GT(session->simulation().contact_history()->size(), 0u) << "the friction springs are in the checkpoint";
+  }
+  const Checkpoint checkpoint = read_checkpoint((split / "checkpoint.h5").string());
+  EXPECT_EQ(checkpoint.state.step, 300);
+  EXPECT_FALSE(checkpoint.stopped_jammed);
+  {
+    auto session = RunSession::resume(scene, split);
+    ASSERT_FALSE(session->simulation().run(300));
+    session->finish();
+    session->close();
+    const ParticleState& s = session->simulation().state();
+    EXPECT_EQ(s.step, 600);
+    EXPECT_EQ(s.position, expected.position); // bitwise
+    EXPECT_EQ(s.velocity, expected.velocity);
+    EXPECT_EQ(s.angular_velocity, expected.angular_velocity);
+  }
+  const RunFileContents a = read_run_file((whole / "run.h5").string()), b = read_run_file((split / "run.h5").string());
+  EXPECT_EQ(a.J, b.J);
+  EXPECT_EQ(a.t, b.t);
+  ASSERT_EQ(a.crossings.size(), b.crossings.size());
+  for (std::size_t i = 0; i < a.crossings.size(); ++i) EXPECT_EQ(a.crossings[i].t, b.crossings[i].t);
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
+TEST(RunSession, ACheckpointWithoutAComponentsSliceIsRefusedByName) {
+  const Scene scene = perigran::testing::paper_scene({"run.steps=100", "output.frame_every=0"});
+  const fs::path dir = perigran::testing::fresh_dir("session", "sliceless");
+  fs::create_directories(dir);
+  {
+    auto session = RunSession::start(scene, dir);
+    ASSERT_FALSE(session->simulation().run(100));
+    session->write_checkpoint();
+    session->close();
+  }
+  // Drop the crossings' slice: the resume names it.
+  const hid_t f = H5Fopen((dir / "checkpoint.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  H5Ldelete(f, "section_crossings", H5P_DEFAULT);
+  H5Fclose(f);
+  try {
+    RunSession::resume(scene, dir);
+    FAIL() << "resumed without the crossings' slice";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("section_crossings"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
