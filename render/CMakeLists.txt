@@ -17,7 +17,7 @@ find_package(PNG REQUIRED)
 add_library(perigran_render STATIC
   ambient_occlusion.cpp
   bitmap_font.cpp
-  frame_series.cpp
+  frame_reader.cpp
   gl_context_osmesa.cpp
   gl_functions.cpp
   png_io.cpp

@@ -1,7 +1,7 @@
 #include "render/render_job.h"
 
 #include "render/annotations.h"
-#include "render/frame_series.h"
+#include "render/frame_reader.h"
 #include "render/input_error.h"
 #include "render/montage.h"
 #include "render/png_io.h"

@@ -6,7 +6,7 @@ add_library(perigran_sim
   run/simulation.cpp
   run/preflight.cpp
   io/run_file.cpp
-  io/vtk_frames.cpp
+  io/frame_writer.cpp
   session/run_session.cpp
   hdf5/file_diagnosis.cpp
   hdf5/checkpoint_group.cpp

@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "sim/io/run_file.h"
-#include "sim/io/vtk_frames.h"
+#include "sim/io/frame_writer.h"
 #include "sim/observe/jam_watch.h"
 #include "sim/observe/section_crossings.h"
 #include "sim/run/simulation.h"

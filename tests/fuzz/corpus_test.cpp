@@ -1,7 +1,7 @@
 // Replays the committed fuzz corpus through the ordinary (gcc, Release) build: every valid
 // example must load, every broken_* one must be rejected with the input-error type, and nothing
 // may throw anything else. The regression inputs the fuzzers found stay here (broken_unknown_type.vtp
-// crashed VTK's reader before render/frame_series.cpp checked the DataArray tags).
+// crashed VTK's reader before render/frame_reader.cpp checked the DataArray tags).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "sim/scene/scene.h"
 #ifdef PERIGRAN_HAVE_RENDER
-#include "render/frame_series.h"
+#include "render/frame_reader.h"
 #include "render/input_error.h"
 #endif
 

@@ -1,3 +1,4 @@
+# The fixtures write run folders with the run's own frame writer (perigran_sim, sim/io/frame_writer.h).
 # Render tests. LP_NUM_THREADS is set so llvmpipe's rasterisation (and thus timing) does not
 # depend on the machine's core count; rendering is deterministic either way.
 include(GoogleTest)
@@ -11,20 +12,20 @@ add_executable(render_tests
   ambient_occlusion_test.cpp
   frame_selection_test.cpp
   image_2d_test.cpp
-  frame_series_test.cpp)
-target_link_libraries(render_tests PRIVATE perigran_render GTest::gtest_main)
+  frame_reader_test.cpp)
+target_link_libraries(render_tests PRIVATE perigran_render perigran_sim GTest::gtest_main)
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${PERIGRAN_RENDER_TEST_ENV}")
 
 # Through OSMesa: id-pass semantics, empty scene, size limits, golden images.
 add_executable(render_gl_tests id_pass_test.cpp golden_test.cpp)
-target_link_libraries(render_gl_tests PRIVATE perigran_render GTest::gtest_main)
+target_link_libraries(render_gl_tests PRIVATE perigran_render perigran_sim GTest::gtest_main)
 target_compile_definitions(render_gl_tests PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(render_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${PERIGRAN_RENDER_TEST_ENV}")
 
 # The commands end to end (needs the perigran executable).
 if(TARGET perigran)
   add_executable(render_cli_tests render_cli_test.cpp)
-  target_link_libraries(render_cli_tests PRIVATE perigran_render GTest::gtest_main)
+  target_link_libraries(render_cli_tests PRIVATE perigran_render perigran_sim GTest::gtest_main)
   target_compile_definitions(render_cli_tests PRIVATE PERIGRAN_EXECUTABLE="$<TARGET_FILE:perigran>")
   add_dependencies(render_cli_tests perigran)
   gtest_discover_tests(render_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${PERIGRAN_RENDER_TEST_ENV}")
@@ -37,5 +38,5 @@ endif()
 # Benchmark: frames/s at 800×800 for the paper's scene (not a test; run it by hand).
 if(benchmark_FOUND)
   add_executable(render_benchmark render_benchmark.cpp)
-  target_link_libraries(render_benchmark PRIVATE perigran_render benchmark::benchmark)
+  target_link_libraries(render_benchmark PRIVATE perigran_render perigran_sim benchmark::benchmark)
 endif()

@@ -1,7 +1,9 @@
 // Writes a run folder as `perigran run` does (particles.pvd, wall.pvd, frames/*.vtp) from
 // synthetic frames, so tests read through the same path users do.
 #pragma once
-#include "render/frame_series.h"
+#include "render/frame_reader.h"
+#include "sim/io/frame_layout.h"
+#include "sim/io/frame_writer.h"
 #include "synthetic_scene.h"
 
 #include <cstdio>
@@ -11,27 +13,30 @@
 
 namespace perigran::render::fixtures {
 
-inline std::string frame_file_name(const char* kind, std::int64_t step) {
-  char name[64];
-  std::snprintf(name, sizeof name, "frames/%s_%010lld.vtp", kind, static_cast<long long>(step));
-  return name;
+inline std::string frame_file_name(const char* kind, std::int64_t step) { return frame_layout::file_name(kind, step); }
+
+// Spheres as Eigen columns for the run's own frame writer (sim/io/frame_writer.h).
+inline void write_spheres(FrameSeriesWriter& series, const SphereSet& set, const ParticleFrame& f) {
+  const auto n = static_cast<Eigen::Index>(set.size());
+  Eigen::Matrix3Xd position(3, n), velocity = Eigen::Matrix3Xd::Zero(3, n);
+  Eigen::VectorXd diameters(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    position.col(i) << set.centres[i].x, set.centres[i].y, set.centres[i].z;
+    if (!set.velocities.empty()) velocity.col(i) << set.velocities[i].x, set.velocities[i].y, set.velocities[i].z;
+    diameters[i] = 2 * set.radii[i];
+  }
+  series.write(f.step, f.time, f.j_over_jtilde, position, velocity, n ? set.radii[0] : 0.5, &diameters);
 }
 
 inline void write_fixture_run(const std::filesystem::path& dir, const std::vector<ParticleFrame>& frames,
                               bool with_wall = true) {
-  std::filesystem::create_directories(dir / "frames");
-  std::vector<CollectionEntry> particles, walls;
+  FrameSeriesWriter particles(dir.string(), frame_layout::kParticles), walls(dir.string(), frame_layout::kWall);
   for (const ParticleFrame& f : frames) {
-    const std::string p = frame_file_name("particles", f.step), w = frame_file_name("wall", f.step);
-    write_sphere_file(dir / p, f.transported, f.time, f.step, f.j_over_jtilde);
-    particles.push_back({f.time, p});
-    if (with_wall) {
-      write_sphere_file(dir / w, f.wall, f.time, f.step, f.j_over_jtilde);
-      walls.push_back({f.time, w});
-    }
+    write_spheres(particles, f.transported, f);
+    if (with_wall) write_spheres(walls, f.wall, f);
   }
-  write_collection(dir / "particles.pvd", particles);
-  if (with_wall) write_collection(dir / "wall.pvd", walls);
+  particles.write_collection();
+  if (with_wall) walls.write_collection();
 }
 
 // A short tube (L = 12, 40 rings of 24 wall spheres) with a few transported spheres: small

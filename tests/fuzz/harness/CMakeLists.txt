@@ -26,7 +26,7 @@ target_link_libraries(fuzz_scene PRIVATE fuzz_scene_sources)
 target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer ${sanitizers})
 target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer,address,undefined)
 
-add_library(fuzz_frame_sources STATIC ${PERIGRAN_SOURCE_DIR}/render/frame_series.cpp)
+add_library(fuzz_frame_sources STATIC ${PERIGRAN_SOURCE_DIR}/render/frame_reader.cpp)
 target_include_directories(fuzz_frame_sources PUBLIC ${PERIGRAN_SOURCE_DIR})
 target_link_libraries(fuzz_frame_sources PUBLIC VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_options(fuzz_frame_sources PRIVATE -fsanitize=fuzzer-no-link ${sanitizers})

@@ -1,4 +1,4 @@
-// libFuzzer harness for the frame reader the renderer uses (render/frame_series.h). The contract:
+// libFuzzer harness for the frame reader the renderer uses (render/frame_reader.h). The contract:
 // a bad file is reported as render::InputError; a file that reads is consistent. Anything else
 // (another exception, a crash, a sanitizer report) is a bug.
 //
@@ -17,7 +17,7 @@
 
 #include <vtkObject.h>
 
-#include "render/frame_series.h"
+#include "render/frame_reader.h"
 #include "render/input_error.h"
 
 namespace fs = std::filesystem;

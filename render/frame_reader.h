@@ -1,6 +1,7 @@
-// The frames saved by `perigran run`: the ParaView collections DIR/particles.pvd and
-// DIR/wall.pvd, each listing one .vtp file per saved step. Reading is per frame, so a sequence
-// is streamed and memory does not grow with its length.
+// The reading side of the frames `perigran run` saves (layout: sim/io/frame_layout.h, written by
+// sim/io/frame_writer.h): the ParaView collections DIR/particles.pvd and DIR/wall.pvd, each listing
+// one .vtp file per saved step. Reading is per frame, so a sequence is streamed and memory does not
+// grow with its length. Every reader refuses what it cannot read safely with an InputError.
 #pragma once
 #include "render/particle_frame.h"
 
@@ -38,14 +39,5 @@ ParticleFrame read_frame(const FrameFiles& files);
 // spheres; without it, such a file is an InputError.
 SphereSet read_sphere_file(const std::filesystem::path& vtp, ParticleFrame* labels_out = nullptr,
                            bool* surface_out = nullptr);
-
-// Writes spheres as the run does (vtkXMLPolyDataWriter, appended raw binary, verts cells, the
-// id/radius/velocity point arrays, TIME/step/J_over_Jtilde field data). Tests and the
-// benchmark make their fixtures with it.
-void write_sphere_file(const std::filesystem::path& vtp, const SphereSet& spheres, double time,
-                       std::int64_t step, double j_over_jtilde);
-
-// Writes a ParaView collection listing (time, file) pairs, file names relative to the .pvd.
-void write_collection(const std::filesystem::path& pvd, const std::vector<CollectionEntry>& entries);
 
 } // namespace perigran::render

@@ -10,7 +10,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-TEST(FrameSeries, RunFolderRoundTripKeepsPositionsArraysAndLabels) {
+TEST(FrameReader, RunFolderRoundTripKeepsPositionsArraysAndLabels) {
   const fs::path dir = fixtures::fresh_folder("series_round_trip");
   std::vector<ParticleFrame> frames{fixtures::make_small_frame(2.0, 200), fixtures::make_small_frame(1.0, 100)};
   fixtures::write_fixture_run(dir, frames);
@@ -27,11 +27,11 @@ TEST(FrameSeries, RunFolderRoundTripKeepsPositionsArraysAndLabels) {
   ASSERT_EQ(back.wall.size(), frames[0].wall.size());
   EXPECT_EQ(back.transported.centres[3].z, frames[0].transported.centres[3].z);
   EXPECT_EQ(back.transported.velocities[3].z, frames[0].transported.velocities[3].z);
-  EXPECT_EQ(back.wall.ids[5], frames[0].wall.ids[5]);
+  EXPECT_EQ(back.wall.ids[5], 5); // the run's writer numbers the spheres of a series 0, 1, ...
   EXPECT_EQ(back.wall.radii[5], 0.5);
 }
 
-TEST(FrameSeries, CollectionParserReadsTheRunsFormatAndRejectsOthers) {
+TEST(FrameReader, CollectionParserReadsTheRunsFormatAndRejectsOthers) {
   const fs::path dir = fixtures::fresh_folder("series_pvd");
   std::ofstream(dir / "a.pvd") << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
                                   "header_type=\"UInt64\">\n<Collection>\n"
@@ -55,7 +55,7 @@ TEST(FrameSeries, CollectionParserReadsTheRunsFormatAndRejectsOthers) {
   EXPECT_THROW(list_run_frames(dir), InputError);  // a folder without particles.pvd
 }
 
-TEST(FrameSeries, MissingOrTruncatedFrameFilesAreBadInput) {
+TEST(FrameReader, MissingOrTruncatedFrameFilesAreBadInput) {
   const fs::path dir = fixtures::fresh_folder("series_bad_frames");
   fixtures::write_fixture_run(dir, {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(1.0, 100)});
   const auto listed = list_run_frames(dir);
@@ -68,10 +68,12 @@ TEST(FrameSeries, MissingOrTruncatedFrameFilesAreBadInput) {
   EXPECT_THROW(read_frame(listed[1]), InputError);
 }
 
-TEST(FrameSeries, AWallCollectionMissingAFrameTimeIsBadInput) {
+TEST(FrameReader, AWallCollectionMissingAFrameTimeIsBadInput) {
   const fs::path dir = fixtures::fresh_folder("series_wall_mismatch");
   fixtures::write_fixture_run(dir, {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(1.0, 100)});
-  write_collection(dir / "wall.pvd", {{0.0, fixtures::frame_file_name("wall", 0)}});
+  perigran::FrameSeriesWriter walls(dir.string(), perigran::frame_layout::kWall);
+  walls.restore({{0.0, fixtures::frame_file_name("wall", 0)}});
+  walls.write_collection();
   EXPECT_THROW(list_run_frames(dir), InputError);
   fs::remove(dir / "wall.pvd");  // no wall collection at all: transported spheres only
   const auto listed = list_run_frames(dir);

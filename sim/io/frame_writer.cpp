@@ -1,4 +1,4 @@
-#include "sim/io/vtk_frames.h"
+#include "sim/io/frame_writer.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +20,7 @@
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataWriter.h>
 
+#include "sim/io/frame_layout.h"
 #include "sim/observe/diagnostics.h"
 
 namespace perigran {
@@ -41,7 +42,7 @@ void write_file_atomically(const fs::path& path, const char* data, std::size_t s
 } // namespace
 
 // Arrays that do not change between frames of one series (ids, radii, Verts), built once.
-struct FrameSeries::Cache {
+struct FrameSeriesWriter::Cache {
   vtkNew<vtkXMLPolyDataWriter> writer;
   vtkSmartPointer<vtkTypeInt64Array> ids;
   vtkSmartPointer<vtkDataArray> radii;
@@ -50,9 +51,9 @@ struct FrameSeries::Cache {
   double radius = -1;
 };
 
-FrameSeries::FrameSeries(const std::string& directory, const std::string& name, bool lz4)
+FrameSeriesWriter::FrameSeriesWriter(const std::string& directory, const std::string& name, bool lz4)
     : directory_(directory), name_(name), cache_(std::make_unique<Cache>()) {
-  fs::create_directories(fs::path(directory_) / "frames");
+  fs::create_directories(fs::path(directory_) / frame_layout::kFolder);
   // The run is one core's work: VTK's threaded (TBB) backend would spin helper threads
   // alongside it for arrays this small.
   // (vtkSMPTools.h of VTK 9.1 does not compile as C++20, so the backend is chosen by the
@@ -69,10 +70,10 @@ FrameSeries::FrameSeries(const std::string& directory, const std::string& name, 
     w->SetCompressorTypeToNone();
 }
 
-FrameSeries::~FrameSeries() = default;
+FrameSeriesWriter::~FrameSeriesWriter() = default;
 
 template <class Scalar>
-void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
+void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtilde,
                         const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
                         const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius,
                         const Eigen::VectorXd* diameters) {
@@ -83,10 +84,10 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
     c.size = n;
     c.radius = radius;
     c.ids = vtkSmartPointer<vtkTypeInt64Array>::New();
-    c.ids->SetName("id");
+    c.ids->SetName(frame_layout::kId);
     c.ids->SetNumberOfTuples(n);
     auto radii = vtkSmartPointer<Array>::New();
-    radii->SetName("radius");
+    radii->SetName(frame_layout::kRadius);
     radii->SetNumberOfTuples(n);
     for (std::int64_t i = 0; i < n; ++i)
       radii->SetValue(i, static_cast<Scalar>(diameters ? 0.5 * (*diameters)[i] : radius));
@@ -110,7 +111,7 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
   vtkNew<vtkPoints> points;
   points->SetData(xyz);
   vtkNew<Array> vel;
-  vel->SetName("velocity");
+  vel->SetName(frame_layout::kVelocity);
   vel->SetNumberOfComponents(3);
   vel->SetArray(const_cast<Scalar*>(velocity.data()), 3 * n, 1);
 
@@ -120,12 +121,12 @@ void FrameSeries::write(std::int64_t step, double time, double J_over_Jtilde,
   poly->GetPointData()->AddArray(c.ids);
   poly->GetPointData()->AddArray(c.radii);
   poly->GetPointData()->AddArray(vel);
-  poly->GetPointData()->SetActiveScalars("radius");
+  poly->GetPointData()->SetActiveScalars(frame_layout::kRadius);
   write_polydata(poly, step, time, J_over_Jtilde);
 }
 
 // Field data (TIME, J_over_Jtilde, step) and the file frames/NAME_<step>.vtp, listed in the series.
-void FrameSeries::write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde) {
+void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde) {
   auto field = [&](const char* name, double value) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
@@ -133,17 +134,15 @@ void FrameSeries::write_polydata(vtkPolyData* poly, std::int64_t step, double ti
     a->SetValue(0, value);
     poly->GetFieldData()->AddArray(a);
   };
-  field("TIME", time);
-  field("J_over_Jtilde", J_over_Jtilde);
+  field(frame_layout::kTime, time);
+  field(frame_layout::kJOverJTilde, J_over_Jtilde);
   vtkNew<vtkTypeInt64Array> step_array;
-  step_array->SetName("step");
+  step_array->SetName(frame_layout::kStep);
   step_array->SetNumberOfTuples(1);
   step_array->SetValue(0, step);
   poly->GetFieldData()->AddArray(step_array);
 
-  char file[64];
-  std::snprintf(file, sizeof file, "frames/%s_%010lld.vtp", name_.c_str(),
-                static_cast<long long>(step));
+  const std::string file = frame_layout::file_name(name_, step);
   const fs::path final_path = fs::path(directory_) / file;
   // VTK's writer emits many small writes and seeks back to patch offsets; writing into its
   // output string and then the file in one call makes a frame several times cheaper.
@@ -156,12 +155,12 @@ void FrameSeries::write_polydata(vtkPolyData* poly, std::int64_t step, double ti
   entries_.emplace_back(time, file);
 }
 
-template void FrameSeries::write<double>(std::int64_t, double, double, const Eigen::Matrix3Xd&,
+template void FrameSeriesWriter::write<double>(std::int64_t, double, double, const Eigen::Matrix3Xd&,
                                          const Eigen::Matrix3Xd&, double, const Eigen::VectorXd*);
-template void FrameSeries::write<float>(std::int64_t, double, double, const Eigen::Matrix3Xf&,
+template void FrameSeriesWriter::write<float>(std::int64_t, double, double, const Eigen::Matrix3Xf&,
                                         const Eigen::Matrix3Xf&, double, const Eigen::VectorXd*);
 
-void FrameSeries::write_surface(std::int64_t step, double time, double J_over_Jtilde, const Eigen::Matrix3Xf& points,
+void FrameSeriesWriter::write_surface(std::int64_t step, double time, double J_over_Jtilde, const Eigen::Matrix3Xf& points,
                                 const Eigen::Matrix3Xf& velocity, const std::vector<std::int64_t>& triangles) {
   using Array = vtkAOSDataArrayTemplate<float>;
   const std::int64_t n = points.cols();
@@ -172,7 +171,7 @@ void FrameSeries::write_surface(std::int64_t step, double time, double J_over_Jt
   vtkNew<vtkPoints> vtk_points;
   vtk_points->SetData(xyz);
   vtkNew<Array> vel;
-  vel->SetName("velocity");
+  vel->SetName(frame_layout::kVelocity);
   vel->SetNumberOfComponents(3);
   vel->SetArray(const_cast<float*>(velocity.data()), 3 * n, 1);
   vtkNew<vtkIdTypeArray> offsets, connectivity;
@@ -189,7 +188,7 @@ void FrameSeries::write_surface(std::int64_t step, double time, double J_over_Jt
   write_polydata(poly, step, time, J_over_Jtilde);
 }
 
-void FrameSeries::write_collection() const {
+void FrameSeriesWriter::write_collection() const {
   std::ostringstream out;
   {
     out << "<?xml version=\"1.0\"?>\n"
@@ -202,13 +201,13 @@ void FrameSeries::write_collection() const {
     out << "  </Collection>\n</VTKFile>\n";
   }
   const std::string text = out.str();
-  write_file_atomically(fs::path(directory_) / (name_ + ".pvd"), text.data(), text.size());
+  write_file_atomically(fs::path(directory_) / frame_layout::collection_name(name_), text.data(), text.size());
 }
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
-    : radius_(0.5 * scene.particles.diameter), particles_(directory, "particles"), wall_model_(make_wall(scene)),
+    : radius_(0.5 * scene.particles.diameter), particles_(directory, frame_layout::kParticles), wall_model_(make_wall(scene)),
       threaded_(scene.output.frame_thread) {
-  if (scene.output.wall_frames) wall_ = std::make_unique<FrameSeries>(directory, "wall");
+  if (scene.output.wall_frames) wall_ = std::make_unique<FrameSeriesWriter>(directory, frame_layout::kWall);
   if (threaded_) worker_ = std::thread([this] { work(); });
 }
 
@@ -290,17 +289,17 @@ void FrameWriter::flush() {
 }
 
 namespace {
-void save_entries(CheckpointGroup& g, const char* times, const char* files, const FrameSeries::Entries& entries) {
+void save_entries(CheckpointGroup& g, const char* times, const char* files, const FrameSeriesWriter::Entries& entries) {
   std::vector<double> t;
   std::vector<std::string> names;
   for (const auto& [time, file] : entries) t.push_back(time), names.push_back(file);
   g.put(times, t.data(), t.size());
   g.put_strings(files, names);
 }
-FrameSeries::Entries restore_entries(const CheckpointGroup& g, const char* times, const char* files) {
+FrameSeriesWriter::Entries restore_entries(const CheckpointGroup& g, const char* times, const char* files) {
   const std::vector<double> t = g.get_doubles(times);
   const std::vector<std::string> names = g.get_strings(files, static_cast<std::int64_t>(t.size()));
-  FrameSeries::Entries entries;
+  FrameSeriesWriter::Entries entries;
   for (std::size_t i = 0; i < t.size(); ++i) entries.emplace_back(t[i], names[i]);
   return entries;
 }
@@ -308,7 +307,7 @@ FrameSeries::Entries restore_entries(const CheckpointGroup& g, const char* times
 
 void FrameWriter::save_checkpoint(CheckpointGroup& group) const {
   save_entries(group, "particle_times", "particle_files", particles_.entries());
-  save_entries(group, "wall_times", "wall_files", wall_ ? wall_->entries() : FrameSeries::Entries{});
+  save_entries(group, "wall_times", "wall_files", wall_ ? wall_->entries() : FrameSeriesWriter::Entries{});
 }
 
 void FrameWriter::restore_checkpoint(const CheckpointGroup& group) {

@@ -1,9 +1,9 @@
-// VTK frame series for ParaView: NAME.pvd (a Collection with one DataSet per frame and its time)
-// and frames/NAME_<step>.vtp written by vtkXMLPolyDataWriter in appended raw binary with UInt64
-// headers (no compression by default, LZ4 optional). Each frame is written to a temporary name
-// and renamed, so a reader never sees half a frame; the .pvd is rewritten the same way.
-// Point arrays: id (Int64), radius (Float64), velocity (Float64 × 3); one Verts cell per point;
-// field data TIME, step, J_over_Jtilde. Mobile spheres are Float64; the wall is Float32.
+// The writing side of the VTK frames (layout: sim/io/frame_layout.h, read by render/frame_reader.h):
+// a FrameSeriesWriter writes one series, NAME.pvd and frames/NAME_<step>.vtp, with
+// vtkXMLPolyDataWriter (appended raw binary, UInt64 headers; LZ4 optional). Each frame is written to
+// a temporary name and renamed, so a reader never sees half a frame; the .pvd is rewritten the same
+// way. Mobile spheres are Float64; the wall is Float32. FrameWriter is the observer that writes the
+// particles and the wall model's frame (sim/wall/wall_frame.h) on its schedule.
 #pragma once
 #include <Eigen/Core>
 #include <condition_variable>
@@ -24,10 +24,10 @@ class vtkPolyData;
 
 namespace perigran {
 
-class FrameSeries {
+class FrameSeriesWriter {
 public:
-  FrameSeries(const std::string& directory, const std::string& name, bool lz4 = false);
-  ~FrameSeries();
+  FrameSeriesWriter(const std::string& directory, const std::string& name, bool lz4 = false);
+  ~FrameSeriesWriter();
   // Scalar double (mobile spheres: the exact state) or float (the wall: 10^4 prescribed spheres,
   // where half the bytes matter more than digits beyond the 7th).
   template <class Scalar>
@@ -65,8 +65,8 @@ public:
   void observe(const Snapshot& snapshot) override;
   void flush() override;
   bool reads_wall() const override { return false; } // the writer rebuilds the wall from t
-  FrameSeries& particles() { return particles_; }
-  FrameSeries* wall() { return wall_.get(); }
+  FrameSeriesWriter& particles() { return particles_; }
+  FrameSeriesWriter* wall() { return wall_.get(); }
   // Its slice of a checkpoint: the frames listed so far in particles.pvd and wall.pvd (after a
   // flush, so that every file named is complete).
   void save_checkpoint(CheckpointGroup& group) const override;
@@ -84,8 +84,8 @@ private:
   void work();
 
   double radius_;
-  FrameSeries particles_;
-  std::unique_ptr<FrameSeries> wall_;
+  FrameSeriesWriter particles_;
+  std::unique_ptr<FrameSeriesWriter> wall_;
   Wall wall_model_; // the writer's own copy: the wall at any t follows from the scene
   WallFrame wall_frame_;
   bool threaded_;

@@ -1,20 +1,16 @@
-#include "render/frame_series.h"
+#include "render/frame_reader.h"
 
 #include "render/input_error.h"
+#include "sim/io/frame_layout.h"
 
 #include <vtkCallbackCommand.h>
-#include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
-#include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
-#include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataReader.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cmath>
@@ -345,12 +341,13 @@ std::vector<CollectionEntry> read_collection(const fs::path& pvd) {
 
 std::vector<FrameFiles> list_run_frames(const fs::path& run_dir) {
   if (!fs::is_directory(run_dir)) throw InputError("run folder " + run_dir.string() + " does not exist");
-  const fs::path particles_pvd = run_dir / "particles.pvd";
+  const fs::path particles_pvd = run_dir / frame_layout::collection_name(frame_layout::kParticles);
   if (!fs::exists(particles_pvd))
     throw InputError(run_dir.string() + " holds no particles.pvd (is it the --out folder of perigran run?)");
   const std::vector<CollectionEntry> particles = read_collection(particles_pvd);
   std::vector<CollectionEntry> walls;
-  if (fs::exists(run_dir / "wall.pvd")) walls = read_collection(run_dir / "wall.pvd");
+  if (fs::exists(run_dir / frame_layout::collection_name(frame_layout::kWall)))
+    walls = read_collection(run_dir / frame_layout::collection_name(frame_layout::kWall));
   std::vector<FrameFiles> frames;
   std::size_t w = 0;
   for (const CollectionEntry& p : particles) {
@@ -382,9 +379,9 @@ SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out, bool*
   SphereSet set;
   const vtkIdType n = data->GetNumberOfPoints();
   vtkPointData* point_data = data->GetPointData();
-  vtkDataArray* radius = point_data->GetArray("radius");
-  vtkDataArray* id = point_data->GetArray("id");
-  vtkDataArray* velocity = point_data->GetArray("velocity");
+  vtkDataArray* radius = point_data->GetArray(frame_layout::kRadius);
+  vtkDataArray* id = point_data->GetArray(frame_layout::kId);
+  vtkDataArray* velocity = point_data->GetArray(frame_layout::kVelocity);
   if (!radius && surface_out && data->GetNumberOfPolys() > 0) { // a surface: no spheres to read
     *surface_out = true;
     return {};
@@ -413,9 +410,9 @@ SphereSet read_sphere_file(const fs::path& vtp, ParticleFrame* labels_out, bool*
   }
   if (labels_out) {
     vtkFieldData* fields = data->GetFieldData();
-    labels_out->time = field_scalar(fields, "TIME");
-    labels_out->step = static_cast<std::int64_t>(field_scalar(fields, "step"));
-    labels_out->j_over_jtilde = field_scalar(fields, "J_over_Jtilde", &labels_out->has_j_over_jtilde);
+    labels_out->time = field_scalar(fields, frame_layout::kTime);
+    labels_out->step = static_cast<std::int64_t>(field_scalar(fields, frame_layout::kStep));
+    labels_out->j_over_jtilde = field_scalar(fields, frame_layout::kJOverJTilde, &labels_out->has_j_over_jtilde);
   }
   return set;
 }
@@ -425,66 +422,6 @@ ParticleFrame read_frame(const FrameFiles& files) {
   frame.transported = read_sphere_file(files.particles, &frame);
   if (files.wall) frame.wall = read_sphere_file(*files.wall, nullptr, &frame.wall_is_surface);
   return frame;
-}
-
-void write_sphere_file(const fs::path& vtp, const SphereSet& spheres, double time, std::int64_t step,
-                       double j_over_jtilde) {
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  vtkNew<vtkCellArray> verts;
-  vtkNew<vtkDoubleArray> radius, velocity;
-  vtkNew<vtkTypeInt64Array> id;
-  radius->SetName("radius");
-  velocity->SetName("velocity");
-  velocity->SetNumberOfComponents(3);
-  id->SetName("id");
-  for (std::size_t i = 0; i < spheres.size(); ++i) {
-    const Vec3 c = spheres.centres[i];
-    points->InsertNextPoint(c.x, c.y, c.z);
-    verts->InsertNextCell(1);
-    verts->InsertCellPoint(vtkIdType(i));
-    radius->InsertNextValue(spheres.radii[i]);
-    id->InsertNextValue(spheres.ids.empty() ? std::int64_t(i) : spheres.ids[i]);
-    const Vec3 v = spheres.velocities.empty() ? Vec3{} : spheres.velocities[i];
-    velocity->InsertNextTuple3(v.x, v.y, v.z);
-  }
-  vtkNew<vtkPolyData> data;
-  data->SetPoints(points);
-  data->SetVerts(verts);
-  data->GetPointData()->AddArray(id);
-  data->GetPointData()->AddArray(radius);
-  data->GetPointData()->AddArray(velocity);
-  vtkNew<vtkDoubleArray> time_array, j_array;
-  vtkNew<vtkTypeInt64Array> step_array;
-  time_array->SetName("TIME");
-  time_array->InsertNextValue(time);
-  step_array->SetName("step");
-  step_array->InsertNextValue(step);
-  j_array->SetName("J_over_Jtilde");
-  j_array->InsertNextValue(j_over_jtilde);
-  data->GetFieldData()->AddArray(time_array);
-  data->GetFieldData()->AddArray(step_array);
-  data->GetFieldData()->AddArray(j_array);
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(vtp.c_str());
-  writer->SetInputData(data);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();
-  writer->SetHeaderTypeToUInt64();
-  writer->SetCompressorTypeToNone();
-  if (writer->Write() != 1) throw std::runtime_error("cannot write " + vtp.string());
-}
-
-void write_collection(const fs::path& pvd, const std::vector<CollectionEntry>& entries) {
-  std::ofstream out(pvd);
-  if (!out) throw std::runtime_error("cannot write " + pvd.string());
-  out.precision(17);
-  out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-         "  <Collection>\n";
-  for (const CollectionEntry& e : entries)
-    out << "    <DataSet timestep=\"" << e.time << "\" group=\"\" part=\"0\" file=\"" << e.file.generic_string()
-        << "\"/>\n";
-  out << "  </Collection>\n</VTKFile>\n";
 }
 
 } // namespace perigran::render
