@@ -53,165 +53,12 @@ std::vector<std::size_t> spread(const std::vector<std::size_t>& points, std::siz
 
 } // namespace
 
-Analysis analyze_results(const SweepResults& results) {
-  Analysis a;
-  std::map<std::tuple<long long, long long, std::string>, std::size_t> index;
-  for (std::size_t p = 0; p < results.points.size(); ++p) {
-    const auto& par = results.points[p].parameters;
-    const auto key = std::make_tuple(std::llround(par.strain_rate * 1e9),
-                                     std::llround(par.density * 1e9), par.initial);
-    auto it = index.find(key);
-    if (it == index.end()) {
-      it = index.emplace(key, a.series.size()).first;
-      Series s;
-      s.strain_rate = par.strain_rate, s.density = par.density, s.initial = par.initial;
-      a.series.push_back(s);
-    }
-    a.series[it->second].points.push_back(p);
-  }
-  for (auto& s : a.series) {
-    std::sort(s.points.begin(), s.points.end(), [&](std::size_t x, std::size_t y) {
-      return results.points[x].parameters.w < results.points[y].parameters.w;
-    });
-    std::vector<double> w, J;
-    for (std::size_t p : s.points)
-      w.push_back(results.points[p].parameters.w), J.push_back(results.points[p].J_st_mean);
-    s.jump = jump_critical_width(w, J);
-    for (std::size_t p : s.points)
-      if (!results.points[p].t.empty()) s.t_max = std::max(s.t_max, results.points[p].t.back());
-    if (s.initial != "rest") continue;
-    // τ divergence: every run of a width must have had its transition.
-    std::vector<double> dw;
-    std::vector<std::vector<double>> taus;
-    for (std::size_t p : s.points) {
-      const auto& e = results.points[p];
-      int counts[5] = {0, 0, 0, 0, 0};
-      std::vector<double> found;
-      for (const auto& r : e.runs) {
-        ++counts[std::clamp(static_cast<int>(r.transition.status), 0, 4)];
-        if (r.transition.found) found.push_back(r.transition.tau);
-      }
-      const int M = static_cast<int>(e.runs.size());
-      const std::string at = "w = " + format("%g", e.parameters.w) + ": ";
-      if (M == 0) continue;
-      const int found_runs = counts[static_cast<int>(TransitionStatus::found)];
-      const int startup_runs = counts[static_cast<int>(TransitionStatus::startup)];
-      // A width enters the fit when every run had its transition, or when at least 3/4 did and
-      // the others jammed during the start-up (their τ is below a bound and left out: ⟨τ⟩ is then
-      // a slight overestimate, said in the report). A run with no transition within the run has
-      // τ beyond it, which no mean can hold.
-      if (found_runs == M || (4 * found_runs >= 3 * M && found_runs + startup_runs == M)) {
-        s.divergence_points.push_back(p);
-        dw.push_back(e.parameters.w), taus.push_back(found);
-        s.largest_tau = std::max(s.largest_tau, e.tau.tau_mean);
-        if (startup_runs)
-          s.included_with_startup.push_back(
-              at + std::to_string(startup_runs) + " of " + std::to_string(M) +
-              " runs jammed during the start-up; ⟨τ⟩ is over the other " +
-              std::to_string(found_runs));
-      } else if (startup_runs > 0 && found_runs + startup_runs == M) {
-        s.excluded.push_back(at + std::to_string(startup_runs) + " of " + std::to_string(M) +
-                             " runs jammed during the start-up (no gentle stretch to time τ from)");
-      } else if (found_runs > 0) {
-        s.excluded.push_back(at + std::to_string(M - found_runs - startup_runs) + " of " +
-                             std::to_string(M) +
-                             " runs had no transition by t = " + format("%g", s.t_max) +
-                             " (their τ lies beyond the run; ⟨τ⟩ would be biased low)");
-      }
-    }
-    const double two_a = s.points.empty() ? 0 : 2 * results.points[s.points.front()].parameters.a;
-    s.divergence = fit_tau_divergence(dw, taus, 200, 1, two_a);
-    if (s.divergence.ok && !s.divergence.w_c_at_bound)
-      s.w_c = s.divergence.w_c, s.w_c_error = s.divergence.w_c_error, s.w_c_source = "free α";
-    else if (s.divergence.ok_alpha1)
-      s.w_c = s.divergence.w_c_alpha1, s.w_c_error = s.divergence.w_c_alpha1_error,
-      s.w_c_source = "α = 1";
-  }
-  // Primary: rest start, most widths, then nearest ε̇ = 0.183 and ρ̄ = 0.296 (the paper's).
-  for (std::size_t k = 0; k < a.series.size(); ++k) {
-    const Series& s = a.series[k];
-    if (s.initial != "rest") continue;
-    if (a.primary < 0) {
-      a.primary = static_cast<int>(k);
-      continue;
-    }
-    const Series& best = a.series[a.primary];
-    auto distance = [](const Series& x) {
-      return std::abs(x.strain_rate - 0.183) + std::abs(x.density - 0.296);
-    };
-    if (s.points.size() > best.points.size() ||
-        (s.points.size() == best.points.size() && distance(s) < distance(best)))
-      a.primary = static_cast<int>(k);
-  }
-  if (a.primary >= 0) {
-    const Series& primary = a.series[a.primary];
-    for (std::size_t k = 0; k < a.series.size(); ++k) {
-      const Series& s = a.series[k];
-      if (s.initial == "comoving" && std::abs(s.strain_rate - primary.strain_rate) < 1e-9 &&
-          std::abs(s.density - primary.density) < 1e-9)
-        a.primary_comoving = static_cast<int>(k);
-    }
-  }
-  // w_c against ε̇ (rest starts at the primary's density) and against ρ̄ (at the primary's ε̇).
-  if (a.primary >= 0) {
-    const Series& primary = a.series[a.primary];
-    std::vector<double> x, y;
-    for (const auto& s : a.series) {
-      if (s.initial != "rest" || !s.jump.found) continue;
-      if (std::abs(s.density - primary.density) < 1e-9) {
-        a.w_c_by_strain_rate.emplace_back(s.strain_rate, s.jump.w_c());
-        x.push_back(s.strain_rate), y.push_back(s.jump.w_c());
-      }
-      if (std::abs(s.strain_rate - primary.strain_rate) < 1e-9)
-        a.w_c_by_density.emplace_back(s.density, s.jump.w_c());
-    }
-    std::sort(a.w_c_by_strain_rate.begin(), a.w_c_by_strain_rate.end());
-    std::sort(a.w_c_by_density.begin(), a.w_c_by_density.end());
-    if (x.size() >= 2) a.w_c_vs_strain_rate = fit_linear(x, y);
-  }
+namespace {
 
-  // w_c(ε̇) from the τ divergence, and the data collapses, at the primary's density.
-  if (a.primary >= 0) {
-    const Series& primary = a.series[a.primary];
-    std::vector<double> x, y, sigma;
-    std::vector<CollapsePoint> tau_points, chi_tau_points, chi_J_points;
-    for (const auto& s : a.series) {
-      if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 ||
-          s.w_c_source.empty())
-        continue;
-      const double wc = s.w_c;
-      const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
-      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error, s.w_c_source});
-      x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
-      for (std::size_t p : s.divergence_points) {
-        const auto& e = results.points[p];
-        if (!(wc > e.parameters.w)) continue;
-        tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.tau_mean});
-        if (e.tau.chi_tau > 0)
-          chi_tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.chi_tau});
-      }
-      for (std::size_t p : s.points) { // χ_J^max is defined at every width below w_c
-        const auto& e = results.points[p];
-        if (wc > e.parameters.w && e.chi_J_max > 0)
-          chi_J_points.push_back({s.strain_rate, wc - e.parameters.w, e.chi_J_max});
-      }
-    }
-    std::sort(a.w_c_divergence_by_strain_rate.begin(), a.w_c_divergence_by_strain_rate.end());
-    if (x.size() >= 2) a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
-    if (!x.empty()) {
-      // The paper's slope, −3.75: w_max is the weighted mean of w_c + 3.75 ε̇.
-      double S = 0, Sy = 0;
-      for (std::size_t i = 0; i < x.size(); ++i)
-        S += 1 / (sigma[i] * sigma[i]), Sy += (y[i] + 3.75 * x[i]) / (sigma[i] * sigma[i]);
-      a.w_max_paper_slope = Sy / S, a.w_max_paper_slope_error = std::sqrt(1 / S);
-    }
-    a.tau_collapse = fit_collapse(tau_points);
-    const double nu = a.tau_collapse.ok ? a.tau_collapse.nu : PaperExponents::nu;
-    a.chi_tau_collapse = fit_collapse(chi_tau_points, nu);
-    a.chi_J_collapse = fit_collapse(chi_J_points, nu);
-  }
-
-  // Summary lines.
+// The summary a user quotes, one line per result: w_c from the τ divergence (the fit the report
+// stands by, then each fit), from the J_st jump, w_c' and the hysteresis, w_c(ε̇) and the
+// collapses, with warnings where the runs are too short.
+void write_summary_lines(Analysis& a) {
   if (a.primary < 0) {
     a.summary_lines.push_back("w_c: not estimated (the sweep has no series started from rest)");
   } else {
@@ -317,28 +164,220 @@ Analysis analyze_results(const SweepResults& results) {
           with_error(a.w_c_vs_strain_rate.intercept, a.w_c_vs_strain_rate.intercept_error) +
           ")  over " + std::to_string(a.w_c_vs_strain_rate.points) + " strain rates");
   }
+}
+
+// The sweep's points grouped into series: one per (strain rate, density, initial condition).
+void group_into_series(const SweepResults& results, Analysis& a) {
+  std::map<std::tuple<long long, long long, std::string>, std::size_t> index;
+  for (std::size_t p = 0; p < results.points.size(); ++p) {
+    const auto& par = results.points[p].parameters;
+    const auto key = std::make_tuple(std::llround(par.strain_rate * 1e9),
+                                     std::llround(par.density * 1e9), par.initial);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, a.series.size()).first;
+      Series s;
+      s.strain_rate = par.strain_rate, s.density = par.density, s.initial = par.initial;
+      a.series.push_back(s);
+    }
+    a.series[it->second].points.push_back(p);
+  }
+}
+
+// One series: its points in order of w, the J_st jump, and for a rest start the τ divergence
+// over the widths where every run (or at least 3/4, the others jammed in the start-up) had its
+// transition.
+void fit_series(const SweepResults& results, Series& s) {
+  std::sort(s.points.begin(), s.points.end(), [&](std::size_t x, std::size_t y) {
+    return results.points[x].parameters.w < results.points[y].parameters.w;
+  });
+  std::vector<double> w, J;
+  for (std::size_t p : s.points)
+    w.push_back(results.points[p].parameters.w), J.push_back(results.points[p].J_st_mean);
+  s.jump = jump_critical_width(w, J);
+  for (std::size_t p : s.points)
+    if (!results.points[p].t.empty()) s.t_max = std::max(s.t_max, results.points[p].t.back());
+  if (s.initial != "rest") return;
+  // τ divergence: every run of a width must have had its transition.
+  std::vector<double> dw;
+  std::vector<std::vector<double>> taus;
+  for (std::size_t p : s.points) {
+    const auto& e = results.points[p];
+    int counts[5] = {0, 0, 0, 0, 0};
+    std::vector<double> found;
+    for (const auto& r : e.runs) {
+      ++counts[std::clamp(static_cast<int>(r.transition.status), 0, 4)];
+      if (r.transition.found) found.push_back(r.transition.tau);
+    }
+    const int M = static_cast<int>(e.runs.size());
+    const std::string at = "w = " + format("%g", e.parameters.w) + ": ";
+    if (M == 0) continue;
+    const int found_runs = counts[static_cast<int>(TransitionStatus::found)];
+    const int startup_runs = counts[static_cast<int>(TransitionStatus::startup)];
+    // A width enters the fit when every run had its transition, or when at least 3/4 did and
+    // the others jammed during the start-up (their τ is below a bound and left out: ⟨τ⟩ is then
+    // a slight overestimate, said in the report). A run with no transition within the run has
+    // τ beyond it, which no mean can hold.
+    if (found_runs == M || (4 * found_runs >= 3 * M && found_runs + startup_runs == M)) {
+      s.divergence_points.push_back(p);
+      dw.push_back(e.parameters.w), taus.push_back(found);
+      s.largest_tau = std::max(s.largest_tau, e.tau.tau_mean);
+      if (startup_runs)
+        s.included_with_startup.push_back(
+            at + std::to_string(startup_runs) + " of " + std::to_string(M) +
+            " runs jammed during the start-up; ⟨τ⟩ is over the other " +
+            std::to_string(found_runs));
+    } else if (startup_runs > 0 && found_runs + startup_runs == M) {
+      s.excluded.push_back(at + std::to_string(startup_runs) + " of " + std::to_string(M) +
+                           " runs jammed during the start-up (no gentle stretch to time τ from)");
+    } else if (found_runs > 0) {
+      s.excluded.push_back(at + std::to_string(M - found_runs - startup_runs) + " of " +
+                           std::to_string(M) +
+                           " runs had no transition by t = " + format("%g", s.t_max) +
+                           " (their τ lies beyond the run; ⟨τ⟩ would be biased low)");
+    }
+  }
+  const double two_a = s.points.empty() ? 0 : 2 * results.points[s.points.front()].parameters.a;
+  s.divergence = fit_tau_divergence(dw, taus, 200, 1, two_a);
+  if (s.divergence.ok && !s.divergence.w_c_at_bound)
+    s.w_c = s.divergence.w_c, s.w_c_error = s.divergence.w_c_error, s.w_c_source = "free α";
+  else if (s.divergence.ok_alpha1)
+    s.w_c = s.divergence.w_c_alpha1, s.w_c_error = s.divergence.w_c_alpha1_error,
+    s.w_c_source = "α = 1";
+}
+
+// The primary series: rest start, most widths, then nearest ε̇ = 0.183 and ρ̄ = 0.296 (the
+// paper's); and the comoving series at its strain rate and density, if any.
+void choose_primary(Analysis& a) {
+  for (std::size_t k = 0; k < a.series.size(); ++k) {
+    const Series& s = a.series[k];
+    if (s.initial != "rest") continue;
+    if (a.primary < 0) {
+      a.primary = static_cast<int>(k);
+      continue;
+    }
+    const Series& best = a.series[a.primary];
+    auto distance = [](const Series& x) {
+      return std::abs(x.strain_rate - 0.183) + std::abs(x.density - 0.296);
+    };
+    if (s.points.size() > best.points.size() ||
+        (s.points.size() == best.points.size() && distance(s) < distance(best)))
+      a.primary = static_cast<int>(k);
+  }
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    for (std::size_t k = 0; k < a.series.size(); ++k) {
+      const Series& s = a.series[k];
+      if (s.initial == "comoving" && std::abs(s.strain_rate - primary.strain_rate) < 1e-9 &&
+          std::abs(s.density - primary.density) < 1e-9)
+        a.primary_comoving = static_cast<int>(k);
+    }
+  }
+}
+
+// w_c from the J_st jump against ε̇ (rest starts at the primary's density) and against ρ̄ (at the
+// primary's ε̇).
+void fit_jump_widths(Analysis& a) {
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    std::vector<double> x, y;
+    for (const auto& s : a.series) {
+      if (s.initial != "rest" || !s.jump.found) continue;
+      if (std::abs(s.density - primary.density) < 1e-9) {
+        a.w_c_by_strain_rate.emplace_back(s.strain_rate, s.jump.w_c());
+        x.push_back(s.strain_rate), y.push_back(s.jump.w_c());
+      }
+      if (std::abs(s.strain_rate - primary.strain_rate) < 1e-9)
+        a.w_c_by_density.emplace_back(s.density, s.jump.w_c());
+    }
+    std::sort(a.w_c_by_strain_rate.begin(), a.w_c_by_strain_rate.end());
+    std::sort(a.w_c_by_density.begin(), a.w_c_by_density.end());
+    if (x.size() >= 2) a.w_c_vs_strain_rate = fit_linear(x, y);
+  }
+
+}
+
+// w_c(ε̇) from the τ divergence, and the data collapses of τ, χ_τ and χ_J^max, at the primary's
+// density.
+void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& a) {
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    std::vector<double> x, y, sigma;
+    std::vector<CollapsePoint> tau_points, chi_tau_points, chi_J_points;
+    for (const auto& s : a.series) {
+      if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 ||
+          s.w_c_source.empty())
+        continue;
+      const double wc = s.w_c;
+      const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
+      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error, s.w_c_source});
+      x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
+      for (std::size_t p : s.divergence_points) {
+        const auto& e = results.points[p];
+        if (!(wc > e.parameters.w)) continue;
+        tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.tau_mean});
+        if (e.tau.chi_tau > 0)
+          chi_tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.chi_tau});
+      }
+      for (std::size_t p : s.points) { // χ_J^max is defined at every width below w_c
+        const auto& e = results.points[p];
+        if (wc > e.parameters.w && e.chi_J_max > 0)
+          chi_J_points.push_back({s.strain_rate, wc - e.parameters.w, e.chi_J_max});
+      }
+    }
+    std::sort(a.w_c_divergence_by_strain_rate.begin(), a.w_c_divergence_by_strain_rate.end());
+    if (x.size() >= 2) a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
+    if (!x.empty()) {
+      // The paper's slope, −3.75: w_max is the weighted mean of w_c + 3.75 ε̇.
+      double S = 0, Sy = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        S += 1 / (sigma[i] * sigma[i]), Sy += (y[i] + 3.75 * x[i]) / (sigma[i] * sigma[i]);
+      a.w_max_paper_slope = Sy / S, a.w_max_paper_slope_error = std::sqrt(1 / S);
+    }
+    a.tau_collapse = fit_collapse(tau_points);
+    const double nu = a.tau_collapse.ok ? a.tau_collapse.nu : PaperExponents::nu;
+    a.chi_tau_collapse = fit_collapse(chi_tau_points, nu);
+    a.chi_J_collapse = fit_collapse(chi_J_points, nu);
+  }
+}
+
+} // namespace
+
+Analysis analyze_results(const SweepResults& results) {
+  Analysis a;
+  group_into_series(results, a);
+  for (auto& s : a.series) fit_series(results, s);
+  choose_primary(a);
+  fit_jump_widths(a);
+  fit_divergence_widths_and_collapses(results, a);
+  write_summary_lines(a);
   return a;
 }
 
 namespace {
 
-void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
-              std::vector<std::string>& written, std::vector<std::string>& notes) {
-  fs::create_directories(plots);
-  auto save = [&](const Figure& f, const std::string& name) {
+// What the report's figures share: the sweep, its analysis, where the figures go and what was
+// written or noted; one method per figure (or family of figures), each named after what it draws.
+struct ReportPlots {
+  const SweepResults& r;
+  const Analysis& a;
+  fs::path plots;
+  std::vector<std::string>& written;
+  std::vector<std::string>& notes;
+  const Series* primary = nullptr;   // the series the single-series figures show
+  std::vector<std::size_t> shown;    // its points, at most six, spread over w
+
+  void save(const Figure& f, const std::string& name) {
     try {
       save_png(f, (plots / name).string());
       written.push_back(name);
     } catch (const std::runtime_error& e) {
       notes.push_back(std::string(e.what()));
     }
-  };
-  const Series* primary =
-      a.primary >= 0 ? &a.series[a.primary] : (a.series.empty() ? nullptr : &a.series[0]);
-  if (!primary) return;
-  const auto shown = spread(primary->points, 6);
+  }
 
-  { // Fig. 3c: J/J̃(t) of the first run at several w, with its τ lines
+  // Fig. 3c: J/J̃(t) of the first run at several w, with its τ lines
+  void flux_vs_time() {
     Figure f;
     f.title = "Flow rate, first run per width (" + series_plot_name(*primary) + ")";
     f.x_label = "t  [(m/k)#u1/2#d]";
@@ -366,7 +405,9 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
     f.legend_top_left = true;
     save(f, "flux_vs_time.png");
   }
-  { // Figs. 5a, 6a: J_st/J̃ against w for every series, with the Stokes curve
+
+  // Figs. 5a, 6a: J_st/J̃ against w for every series, with the Stokes curve
+  void stationary_flux() {
     Figure f;
     f.title = "Stationary flow rate";
     f.x_label = "w";
@@ -396,122 +437,127 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
     f.y_min = -0.1, f.y_max = 1.35;
     save(f, "J_st_vs_w.png");
   }
+
   // Figs. 3 (a)–(d) and 7 (b): τ, χ_τ and χ_J^max against w_c − w per strain rate, and their
   // collapses against x = (w_c − w)/ε̇^ν with the exponents fitted and at the paper's values.
-  struct Quantity {
-    const char* file;
-    const char* label;  // axis label of Q
-    const char* scaled; // axis label of Q ε̇^κ
-    double paper_kappa; // ζ, 2ζ, −ξ
-    double paper_slope; // the paper's power law of the scaling function: −α, −β, −γ
-    const CollapseFit* fitted;
-  };
-  const Quantity quantities[] = {
-      {"tau", "⟨τ⟩", "⟨τ⟩ ε̇#uζ#d", PaperExponents::zeta, -PaperExponents::alpha, &a.tau_collapse},
-      {"chi_tau", "χ#dτ#u", "χ#dτ#u ε̇#u2ζ#d", 2 * PaperExponents::zeta, -PaperExponents::beta,
-       &a.chi_tau_collapse},
-      {"chi_J_max", "χ#dJ#u#umax#d", "χ#dJ#u#umax#d ε̇#u−ξ#d", -PaperExponents::xi,
-       -PaperExponents::gamma, &a.chi_J_collapse},
-  };
-  auto value_of = [&](const EnsembleSummary& e, int q) {
-    return q == 0 ? e.tau.tau_mean : q == 1 ? e.tau.chi_tau : e.chi_J_max;
-  };
-  for (int q = 0; q < 3; ++q) {
-    const Quantity& Q = quantities[q];
-    Figure raw;
-    raw.log_x = raw.log_y = true;
-    raw.x_label = "w#dc#u − w  (w#dc#u from the τ divergence of each strain rate)";
-    raw.y_label = Q.label;
-    raw.title = std::string(Q.label) + " against the distance from w#dc#u";
-    Figure collapse[2];
-    for (int variant = 0; variant < 2; ++variant) {
-      const bool paper = variant == 0;
-      const double nu = paper ? PaperExponents::nu : Q.fitted->nu;
-      const double kappa = paper ? Q.paper_kappa : Q.fitted->kappa;
-      Figure& f = collapse[variant];
-      f.log_x = f.log_y = true;
-      f.x_label = "x = (w#dc#u − w) / ε̇#uν#d";
-      f.y_label = Q.scaled;
-      f.title = std::string(paper ? "Paper's exponents: " : "Fitted exponents: ") +
-                "ν = " + format("%.2f", nu) + ", κ = " + format("%.2f", kappa);
-    }
-    int k = 0;
-    double x_lo = 1e300, x_hi = 0, y_at_lo = 0;
-    for (const auto& s : a.series) {
-      if (s.initial != "rest" || s.w_c_source.empty()) continue;
-      const double wc = s.w_c;
-      Curve c, scaled[2];
-      const auto& members = q == 2 ? s.points : s.divergence_points;
-      for (std::size_t p : members) {
-        const auto& e = r.points[p];
-        const double value = value_of(e, q);
-        if (!(wc > e.parameters.w) || !(value > 0)) continue;
-        c.x.push_back(wc - e.parameters.w), c.y.push_back(value);
-        for (int variant = 0; variant < 2; ++variant) {
-          const double nu = variant == 0 ? PaperExponents::nu : quantities[q].fitted->nu;
-          const double kappa = variant == 0 ? Q.paper_kappa : quantities[q].fitted->kappa;
-          const double x = (wc - e.parameters.w) / std::pow(s.strain_rate, nu);
-          scaled[variant].x.push_back(x),
-              scaled[variant].y.push_back(value * std::pow(s.strain_rate, kappa));
-          if (variant == 0 && x < x_lo) x_lo = x, y_at_lo = scaled[0].y.back();
-          if (variant == 0) x_hi = std::max(x_hi, x);
-        }
-      }
-      if (c.x.empty()) continue;
-      c.points = true, c.line = false, c.color = palette_color(k), c.symbol = 1 + k % 4;
-      c.label = "ε̇ = " + format("%g", s.strain_rate) + ", ρ̄ = " + format("%.3g", s.density);
-      raw.curves.push_back(c);
+  void transition_scaling() {
+    struct Quantity {
+      const char* file;
+      const char* label;  // axis label of Q
+      const char* scaled; // axis label of Q ε̇^κ
+      double paper_kappa; // ζ, 2ζ, −ξ
+      double paper_slope; // the paper's power law of the scaling function: −α, −β, −γ
+      const CollapseFit* fitted;
+    };
+    const Quantity quantities[] = {
+        {"tau", "⟨τ⟩", "⟨τ⟩ ε̇#uζ#d", PaperExponents::zeta, -PaperExponents::alpha, &a.tau_collapse},
+        {"chi_tau", "χ#dτ#u", "χ#dτ#u ε̇#u2ζ#d", 2 * PaperExponents::zeta, -PaperExponents::beta,
+         &a.chi_tau_collapse},
+        {"chi_J_max", "χ#dJ#u#umax#d", "χ#dJ#u#umax#d ε̇#u−ξ#d", -PaperExponents::xi,
+         -PaperExponents::gamma, &a.chi_J_collapse},
+    };
+    auto value_of = [&](const EnsembleSummary& e, int q) {
+      return q == 0 ? e.tau.tau_mean : q == 1 ? e.tau.chi_tau : e.chi_J_max;
+    };
+    for (int q = 0; q < 3; ++q) {
+      const Quantity& Q = quantities[q];
+      Figure raw;
+      raw.log_x = raw.log_y = true;
+      raw.x_label = "w#dc#u − w  (w#dc#u from the τ divergence of each strain rate)";
+      raw.y_label = Q.label;
+      raw.title = std::string(Q.label) + " against the distance from w#dc#u";
+      Figure collapse[2];
       for (int variant = 0; variant < 2; ++variant) {
-        scaled[variant].points = true, scaled[variant].line = false;
-        scaled[variant].color = c.color, scaled[variant].symbol = c.symbol,
-        scaled[variant].label = c.label;
-        if (variant == 1 && !Q.fitted->ok) continue;
-        collapse[variant].curves.push_back(scaled[variant]);
+        const bool paper = variant == 0;
+        const double nu = paper ? PaperExponents::nu : Q.fitted->nu;
+        const double kappa = paper ? Q.paper_kappa : Q.fitted->kappa;
+        Figure& f = collapse[variant];
+        f.log_x = f.log_y = true;
+        f.x_label = "x = (w#dc#u − w) / ε̇#uν#d";
+        f.y_label = Q.scaled;
+        f.title = std::string(paper ? "Paper's exponents: " : "Fitted exponents: ") +
+                  "ν = " + format("%.2f", nu) + ", κ = " + format("%.2f", kappa);
       }
-      if (q == 0) { // the fitted power law of each strain rate
-        Curve fit;
-        const double lo = *std::min_element(c.x.begin(), c.x.end()),
-                     hi = *std::max_element(c.x.begin(), c.x.end());
-        for (int i = 0; i <= 20; ++i) {
-          const double d = lo * std::pow(hi / lo, i / 20.0);
-          const bool free = s.w_c_source == "free α";
-          fit.x.push_back(d);
-          fit.y.push_back(free ? s.divergence.amplitude * std::pow(d, -s.divergence.alpha)
-                               : s.divergence.amplitude_alpha1 / d);
+      int k = 0;
+      double x_lo = 1e300, x_hi = 0, y_at_lo = 0;
+      for (const auto& s : a.series) {
+        if (s.initial != "rest" || s.w_c_source.empty()) continue;
+        const double wc = s.w_c;
+        Curve c, scaled[2];
+        const auto& members = q == 2 ? s.points : s.divergence_points;
+        for (std::size_t p : members) {
+          const auto& e = r.points[p];
+          const double value = value_of(e, q);
+          if (!(wc > e.parameters.w) || !(value > 0)) continue;
+          c.x.push_back(wc - e.parameters.w), c.y.push_back(value);
+          for (int variant = 0; variant < 2; ++variant) {
+            const double nu = variant == 0 ? PaperExponents::nu : quantities[q].fitted->nu;
+            const double kappa = variant == 0 ? Q.paper_kappa : quantities[q].fitted->kappa;
+            const double x = (wc - e.parameters.w) / std::pow(s.strain_rate, nu);
+            scaled[variant].x.push_back(x),
+                scaled[variant].y.push_back(value * std::pow(s.strain_rate, kappa));
+            if (variant == 0 && x < x_lo) x_lo = x, y_at_lo = scaled[0].y.back();
+            if (variant == 0) x_hi = std::max(x_hi, x);
+          }
         }
-        fit.color = c.color, fit.line_style = 2;
-        fit.label = s.w_c_source == "free α"
-                        ? "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha)
-                        : std::string("A / (w#dc#u − w)  (α = 1)");
-        raw.curves.push_back(fit);
+        if (c.x.empty()) continue;
+        c.points = true, c.line = false, c.color = palette_color(k), c.symbol = 1 + k % 4;
+        c.label = "ε̇ = " + format("%g", s.strain_rate) + ", ρ̄ = " + format("%.3g", s.density);
+        raw.curves.push_back(c);
+        for (int variant = 0; variant < 2; ++variant) {
+          scaled[variant].points = true, scaled[variant].line = false;
+          scaled[variant].color = c.color, scaled[variant].symbol = c.symbol,
+          scaled[variant].label = c.label;
+          if (variant == 1 && !Q.fitted->ok) continue;
+          collapse[variant].curves.push_back(scaled[variant]);
+        }
+        if (q == 0) { // the fitted power law of each strain rate
+          Curve fit;
+          const double lo = *std::min_element(c.x.begin(), c.x.end()),
+                       hi = *std::max_element(c.x.begin(), c.x.end());
+          for (int i = 0; i <= 20; ++i) {
+            const double d = lo * std::pow(hi / lo, i / 20.0);
+            const bool free = s.w_c_source == "free α";
+            fit.x.push_back(d);
+            fit.y.push_back(free ? s.divergence.amplitude * std::pow(d, -s.divergence.alpha)
+                                 : s.divergence.amplitude_alpha1 / d);
+          }
+          fit.color = c.color, fit.line_style = 2;
+          fit.label = s.w_c_source == "free α"
+                          ? "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha)
+                          : std::string("A / (w#dc#u − w)  (α = 1)");
+          raw.curves.push_back(fit);
+        }
+        ++k;
       }
-      ++k;
-    }
-    if (raw.curves.empty()) {
-      notes.push_back(
-          std::string(Q.file) +
-          "_vs_distance.png and the scaling plots: no rest series with a τ-divergence fit");
-      continue;
-    }
-    save(raw, std::string(Q.file) + "_vs_distance.png");
-    // A guide with the paper's power law of the scaling function, through the leftmost point.
-    if (x_hi > x_lo && x_lo > 0) {
-      Curve guide;
-      for (int i = 0; i <= 10; ++i) {
-        const double x = x_lo * std::pow(x_hi / x_lo, i / 10.0);
-        guide.x.push_back(x), guide.y.push_back(y_at_lo * std::pow(x / x_lo, Q.paper_slope));
+      if (raw.curves.empty()) {
+        notes.push_back(
+            std::string(Q.file) +
+            "_vs_distance.png and the scaling plots: no rest series with a τ-divergence fit");
+        continue;
       }
-      guide.color = 1, guide.line_style = 2,
-      guide.label = "x#u" + format("%g", Q.paper_slope) + "#d (paper)";
-      collapse[0].curves.push_back(guide);
+      save(raw, std::string(Q.file) + "_vs_distance.png");
+      // A guide with the paper's power law of the scaling function, through the leftmost point.
+      if (x_hi > x_lo && x_lo > 0) {
+        Curve guide;
+        for (int i = 0; i <= 10; ++i) {
+          const double x = x_lo * std::pow(x_hi / x_lo, i / 10.0);
+          guide.x.push_back(x), guide.y.push_back(y_at_lo * std::pow(x / x_lo, Q.paper_slope));
+        }
+        guide.color = 1, guide.line_style = 2,
+        guide.label = "x#u" + format("%g", Q.paper_slope) + "#d (paper)";
+        collapse[0].curves.push_back(guide);
+      }
+      save(collapse[0], std::string(Q.file) + "_scaling_paper.png");
+      if (Q.fitted->ok && !collapse[1].curves.empty())
+        save(collapse[1], std::string(Q.file) + "_scaling_fitted.png");
+      else
+        notes.push_back(std::string(Q.file) + "_scaling_fitted.png: " + Q.fitted->note);
     }
-    save(collapse[0], std::string(Q.file) + "_scaling_paper.png");
-    if (Q.fitted->ok && !collapse[1].curves.empty())
-      save(collapse[1], std::string(Q.file) + "_scaling_fitted.png");
-    else
-      notes.push_back(std::string(Q.file) + "_scaling_fitted.png: " + Q.fitted->note);
   }
-  { // Fig. 4 (b): w_c against ε̇ from the τ divergence, a fitted line and the paper's line
+
+  // Fig. 4 (b): w_c against ε̇ from the τ divergence, a fitted line and the paper's line
+  void critical_width_vs_strain_rate() {
     Figure f;
     f.title = "Critical width against the strain rate (τ divergence)";
     f.x_label = "ε̇";
@@ -541,7 +587,9 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
       notes.push_back("w_c_vs_strain_rate.png: no rest series with a τ-divergence fit");
     }
   }
-  { // Fig. 8a: χ_J(t) for several w
+
+  // Fig. 8a: χ_J(t) for several w
+  void chi_J_vs_time() {
     Figure f;
     f.title = "Second moment of the flow rate (" + series_plot_name(*primary) + ")";
     f.x_label = "t  [(m/k)#u1/2#d]";
@@ -556,7 +604,9 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
     }
     save(f, "chi_J_vs_time.png");
   }
-  { // Fig. 5c: hysteresis loop
+
+  // Fig. 5c: hysteresis loop
+  void hysteresis() {
     Figure f;
     f.title = "Hysteresis (" + format("strain rate %g", primary->strain_rate) +
               format(", density %.3g)", primary->density);
@@ -582,6 +632,22 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
     f.y_min = -0.1, f.y_max = 1.3;
     if (!f.curves.empty()) save(f, "hysteresis.png");
   }
+
+};
+
+void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
+              std::vector<std::string>& written, std::vector<std::string>& notes) {
+  fs::create_directories(plots);
+  ReportPlots p{r, a, plots, written, notes};
+  p.primary = a.primary >= 0 ? &a.series[a.primary] : (a.series.empty() ? nullptr : &a.series[0]);
+  if (!p.primary) return;
+  p.shown = spread(p.primary->points, 6);
+  p.flux_vs_time();
+  p.stationary_flux();
+  p.transition_scaling();
+  p.critical_width_vs_strain_rate();
+  p.chi_J_vs_time();
+  p.hysteresis();
 }
 
 // The runs a guard stopped and that were left out (guard_stops = "exclude"), point by point.

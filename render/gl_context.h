@@ -15,7 +15,6 @@ public:
   virtual void* proc_address(const char* name) const = 0;
   // Largest framebuffer side the backend can render (the smaller of its own and GL's limits).
   virtual int max_framebuffer_size() const = 0;
-  virtual std::string backend_name() const = 0;
 };
 
 // Creates a current GL 3.3 core context. Throws std::runtime_error with the reason if none can

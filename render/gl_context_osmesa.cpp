@@ -76,7 +76,6 @@ public:
     return reinterpret_cast<void*>(osmesa().get_proc_address(name));
   }
   int max_framebuffer_size() const override { return max_size_; }
-  std::string backend_name() const override { return "OSMesa"; }
 
 private:
   OSMesaContext context_ = nullptr;

@@ -448,8 +448,10 @@ Scene load_scene_file(const std::string& path, const std::vector<std::string>& o
   return load_scene_string(buffer.str(), overrides, path);
 }
 
-void validate_and_derive(Scene& s) {
-  const double inf = std::numeric_limits<double>::infinity();
+namespace {
+
+// Each parameter on its own: finite, in range, in the units the model fixes.
+void validate_parameters(Scene& s) {
   auto finite_positive = [&](const char* key, double v) {
     require(std::isfinite(v) && v > 0, key, v, "a finite number > 0");
   };
@@ -500,6 +502,11 @@ void validate_and_derive(Scene& s) {
           "guards.max_overlap", s.guards.max_overlap, "0 < share <= 1 of d");
   require(s.guards.escape_check_every >= 1, "guards.escape_check_every",
           static_cast<double>(s.guards.escape_check_every), ">= 1 step");
+}
+
+// The parameters against each other: a tube that holds a sphere, a lattice that holds the spheres
+// in and resolves the wave, a bottleneck inside the tube.
+void validate_geometry(const Scene& s) {
   const double a = s.tube.a, d = s.particles.diameter;
   require(a > d / 2, "tube.a", a, "a > d/2 = 0.5 (the tube must hold a sphere)");
   require(s.tube.length >= 4 * d, "tube.length", s.tube.length, ">= 4 (several diameters)");
@@ -519,7 +526,12 @@ void validate_and_derive(Scene& s) {
   require(std::isfinite(s.control.strain_rate) && s.control.strain_rate >= 0 &&
               s.control.strain_rate <= 10,
           "control.strain_rate", s.control.strain_rate, "0 <= strain_rate <= 10");
+}
 
+// b, c, N, ρ̄, the mean mass, J̃, φ and the period.
+void derive_flow(Scene& s) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double a = s.tube.a;
   auto& D = s.derived;
   D.b = a - s.control.w / 2;
   D.c = s.control.strain_rate * s.tube.wavelength;
@@ -560,7 +572,12 @@ void validate_and_derive(Scene& s) {
   D.J_tilde = static_cast<double>(D.N) * D.mean_mass * D.c / s.tube.length;
   D.phi = D.b / a;
   D.period = D.c > 0 ? s.tube.wavelength / D.c : inf;
+}
 
+// The wall lattice's numbers, the restitution and the stability bound.
+void derive_lattice_and_stability(Scene& s) {
+  const double a = s.tube.a, d = s.particles.diameter;
+  auto& D = s.derived;
   // Appendix, Eqs. (nw), (nl): N'_w = floor(2π R_lat / l), N_l = 2 floor(L / (√3 l)).
   D.per_layer =
       static_cast<int>(std::floor(2 * M_PI * s.tube.lattice_radius / s.tube.lattice_constant));
@@ -592,7 +609,11 @@ void validate_and_derive(Scene& s) {
                               ? s.particles.mass * std::pow(s.particles.diameter_min, 3)
                               : s.particles.mass;
   D.dt_stable = 2.0 / std::sqrt(stiffness / lightest);
+}
 
+// The run, setup and output keys, and the combinations of effects that cannot run.
+void validate_run_and_output(Scene& s) {
+  const auto& D = s.derived;
   require(std::isfinite(s.run.stop_hold_periods) && s.run.stop_hold_periods > 0 &&
               s.run.stop_hold_periods <= 1e6,
           "run.stop_hold_periods", s.run.stop_hold_periods, "0 < periods <= 1e6");
@@ -628,6 +649,16 @@ void validate_and_derive(Scene& s) {
   require(std::isfinite(s.output.section_z), "output.section_z", s.output.section_z, "a finite z");
   require(s.output.checkpoint_every >= 0, "output.checkpoint_every",
           static_cast<double>(s.output.checkpoint_every), ">= 0 (0: only on SIGINT/SIGTERM)");
+}
+
+} // namespace
+
+void validate_and_derive(Scene& s) {
+  validate_parameters(s);
+  validate_geometry(s);
+  derive_flow(s);
+  derive_lattice_and_stability(s);
+  validate_run_and_output(s);
 }
 
 std::string Scene::to_toml() const {

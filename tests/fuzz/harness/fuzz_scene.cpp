@@ -34,37 +34,10 @@ void check_invariants(const perigran::Scene& s) {
   if (!(std::isfinite(D.b) && D.b < s.tube.a)) violated("b < a");
 }
 
-// toml++ 3.3.0 (Debian 12's) reaches TOML_UNREACHABLE (__builtin_unreachable: undefined
-// behaviour) in impl::is_non_ascii_horizontal_whitespace() when asked about a code point c in
-// [U+00A0, U+FEFF] whose block index (c − 0xA0)/0x3FA is 0, 11 or 63 and which is none of
-// U+00A0, U+3000, U+FEFF: its bitmask lets these blocks through to a switch without their case
-// (upstream issues #190 and #295, fixed by PR #305). Such code points outside strings and
-// comments reach it; Debian's release library happens to report a parse error for them, but no
-// build can be relied on. The fuzzer skips those inputs so that it can look for anything else;
-// docs/accuracy.md and the report to the scene loader's owner say what a guard would be.
-bool has_code_point_of_toml_bug_190(const std::string& text) {
-  for (std::size_t i = 0; i < text.size();) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    int length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 1;
-    if (i + length > text.size()) length = 1;
-    char32_t c = lead;
-    if (length > 1) {
-      c = lead & (0x7F >> length);
-      for (int k = 1; k < length; ++k) c = (c << 6) | (static_cast<unsigned char>(text[i + k]) & 0x3F);
-    }
-    i += length;
-    if (c < 0xA0 || c > 0xFEFF || c == 0xA0 || c == 0x3000 || c == 0xFEFF) continue;
-    const auto block = (static_cast<std::uint64_t>(c) - 0xA0) / 0x3FA;
-    if (block == 0 || block == 11 || block == 63) return true;
-  }
-  return false;
-}
-
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string input(reinterpret_cast<const char*>(data), size);
-  if (has_code_point_of_toml_bug_190(input)) return -1; // known upstream bug: not kept in the corpus
   std::string text = input;
   std::vector<std::string> overrides;
   const auto split = input.find("\n%%\n");
