@@ -18,7 +18,8 @@ namespace perigran::accuracy {
 const char* const kCsvHeader =
     "integrator,wall,dt,restitution,energy_drift,jst_deviation,penetrations,seconds_per_time_unit,"
     "dt_factor,restitution_exact,restitution_mean_error,restitution_worst_error,energy_change,"
-    "energy_time,energy_collisions,energy_escapes,jst_over_jtilde,jst_standard_error,jst_deviation_error,flow_time,flow_runs,"
+    "energy_time,energy_collisions,energy_escapes,jst_over_jtilde,jst_standard_error,jst_deviation_"
+    "error,flow_time,flow_runs,"
     "escapes,notes";
 
 namespace {
@@ -34,7 +35,8 @@ std::string number(double value, int digits = 6) {
 
 std::string csv_quoted(const std::string& text) {
   std::string out = "\"";
-  for (char c : text) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  for (char c : text)
+    out += (c == '"') ? std::string("\"\"") : std::string(1, c);
   return out + "\"";
 }
 
@@ -80,19 +82,23 @@ void write_csv(const std::filesystem::path& file, const StudyResult& study) {
   out << kCsvHeader << "\n";
   for (const AccuracyRow& r : study.rows) {
     const double e_exact = r.restitution.mean_e - r.restitution.mean_error;
-    out << to_string(r.integrator) << ',' << r.wall << ',' << number(r.dt, 17) << ',' << number(r.restitution.mean_e, 10)
-        << ',' << number(r.energy.drift_per_time) << ',' << number(r.jst_deviation) << ',' << r.flow.penetrations << ','
+    out << to_string(r.integrator) << ',' << r.wall << ',' << number(r.dt, 17) << ','
+        << number(r.restitution.mean_e, 10) << ',' << number(r.energy.drift_per_time) << ','
+        << number(r.jst_deviation) << ',' << r.flow.penetrations << ','
         << number(r.flow.seconds_per_time_unit) << ',' << number(r.dt_factor) << ','
-        << number(std::isfinite(e_exact) ? e_exact : kNaN, 10) << ',' << number(r.restitution.mean_error) << ','
-        << number(r.restitution.worst_error) << ',' << number(r.energy.relative_change) << ','
-        << number(r.energy.simulated_time) << ',' << r.energy.collisions << ',' << r.energy.escapes << ',' << number(r.flow.jst_over_jtilde, 8)
-        << ',' << number(r.flow.jst_standard_error) << ',' << number(r.jst_deviation_error) << ','
-        << number(r.flow.simulated_time) << ',' << r.flow.runs << ',' << r.flow.escapes << ',' << csv_quoted(row_notes(r)) << "\n";
+        << number(std::isfinite(e_exact) ? e_exact : kNaN, 10) << ','
+        << number(r.restitution.mean_error) << ',' << number(r.restitution.worst_error) << ','
+        << number(r.energy.relative_change) << ',' << number(r.energy.simulated_time) << ','
+        << r.energy.collisions << ',' << r.energy.escapes << ','
+        << number(r.flow.jst_over_jtilde, 8) << ',' << number(r.flow.jst_standard_error) << ','
+        << number(r.jst_deviation_error) << ',' << number(r.flow.simulated_time) << ','
+        << r.flow.runs << ',' << r.flow.escapes << ',' << csv_quoted(row_notes(r)) << "\n";
   }
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-void write_markdown(const std::filesystem::path& file, const StudyResult& study, const std::string& command) {
+void write_markdown(const std::filesystem::path& file, const StudyResult& study,
+                    const std::string& command) {
   std::ofstream out(file);
   if (!out) throw std::runtime_error("cannot write " + file.string());
   const StudyPlan& p = study.plan;
@@ -103,39 +109,48 @@ void write_markdown(const std::filesystem::path& file, const StudyResult& study,
       << " contact phases (exact: e = exp(−πη/√(2 − η²)) = " << number(exact_restitution(study), 6)
       << "); **Δe** its mean error, **|Δe|max** the worst phase.\n"
       << "- **drift**: slope of (E(t) − E(0))/E(0) per unit time for " << p.energy_spheres
-      << " elastic (η = 0) spheres in the paper's tube with the wall held still, over " << number(p.energy_time)
+      << " elastic (η = 0) spheres in the paper's tube with the wall held still, over "
+      << number(p.energy_time)
       << " time units; **ΔE/E** the change over the run; **collisions** the contacts that began.\n"
       << "- **J_st/J̃**: mean J/J̃ over the last half of a " << number(p.flow_time)
       << "-time-unit run of the paper's scene from rest, averaged over " << p.flow_seeds
       << " placements (± the standard error over them); **ΔJ_st** its deviation from the reference "
          "(velocity Verlet at the smallest step, same wall), ± the combined standard error.\n"
       << "- **pen.**: samples (every " << p.penetration_check_every
-      << " steps) × spheres whose centre is beyond the wall spheres' centres (more than d/2 beyond the "
+      << " steps) × spheres whose centre is beyond the wall spheres' centres (more than d/2 beyond "
+         "the "
          "wall's inner surface); **esc.**: spheres a further diameter out.\n"
-      << "- **s/T**: wall-clock seconds of stepping per unit of simulated time (one core, no outputs); "
-         "load average " << number(study.load_at_start, 2) << " at the start, " << number(study.load_at_end, 2)
+      << "- **s/T**: wall-clock seconds of stepping per unit of simulated time (one core, no "
+         "outputs); "
+         "load average "
+      << number(study.load_at_start, 2) << " at the start, " << number(study.load_at_end, 2)
       << " at the end, on " << study.cores << " cores.\n\n";
-  out << "| integrator | wall | dt | e | Δe | \\|Δe\\|max | drift (1/time) | ΔE/E | collisions | J_st/J̃ | ΔJ_st | pen. | "
+  out << "| integrator | wall | dt | e | Δe | \\|Δe\\|max | drift (1/time) | ΔE/E | collisions | "
+         "J_st/J̃ | ΔJ_st | pen. | "
          "esc. | s/T |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const AccuracyRow& r : study.rows) {
-    out << "| " << to_string(r.integrator) << " | " << r.wall << " | " << dt_label(r.dt_factor) << " = "
-        << number(r.dt, 4) << " | " << number(r.restitution.mean_e, 6) << " | " << number(r.restitution.mean_error, 3)
-        << " | " << number(r.restitution.worst_error, 3) << " | " << number(r.energy.drift_per_time, 3) << " | "
+    out << "| " << to_string(r.integrator) << " | " << r.wall << " | " << dt_label(r.dt_factor)
+        << " = " << number(r.dt, 4) << " | " << number(r.restitution.mean_e, 6) << " | "
+        << number(r.restitution.mean_error, 3) << " | " << number(r.restitution.worst_error, 3)
+        << " | " << number(r.energy.drift_per_time, 3) << " | "
         << number(r.energy.relative_change, 3) << " | " << r.energy.collisions << " | "
         << number(r.flow.jst_over_jtilde, 5) << with_error(r.flow.jst_standard_error) << " | "
-        << number(r.jst_deviation, 2) << with_error(r.jst_deviation_error) << " | " << r.flow.penetrations
-        << " | " << r.flow.escapes << " | " << number(r.flow.seconds_per_time_unit, 3) << " |\n";
+        << number(r.jst_deviation, 2) << with_error(r.jst_deviation_error) << " | "
+        << r.flow.penetrations << " | " << r.flow.escapes << " | "
+        << number(r.flow.seconds_per_time_unit, 3) << " |\n";
   }
   std::vector<std::string> notes = study.notes;
   for (const AccuracyRow& r : study.rows) {
     const std::string n = row_notes(r);
     if (!n.empty())
-      notes.push_back(std::string(to_string(r.integrator)) + ", " + r.wall + ", " + dt_label(r.dt_factor) + ": " + n);
+      notes.push_back(std::string(to_string(r.integrator)) + ", " + r.wall + ", " +
+                      dt_label(r.dt_factor) + ": " + n);
   }
   if (!notes.empty()) {
     out << "\nNotes:\n";
-    for (const auto& n : notes) out << "- " << n << "\n";
+    for (const auto& n : notes)
+      out << "- " << n << "\n";
   }
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
@@ -145,7 +160,8 @@ namespace {
 
 // Labels a log10 x axis from lo to hi (log10 of seconds) at 1, 2, 5 × 10^k, printed in ms.
 void label_log_axis_in_ms(double lo, double hi) {
-  for (int decade = static_cast<int>(std::floor(lo)) - 1; decade <= static_cast<int>(std::ceil(hi)); ++decade) {
+  for (int decade = static_cast<int>(std::floor(lo)) - 1; decade <= static_cast<int>(std::ceil(hi));
+       ++decade) {
     for (const double mantissa : {1.0, 2.0, 5.0}) {
       const double value = mantissa * std::pow(10.0, decade), position = std::log10(value);
       if (position < lo || position > hi) continue;
@@ -187,7 +203,8 @@ PLINT open_stream(const std::filesystem::path& file) {
 
 // The log10 data window of one panel over every row (cost on x, the panel's error on y).
 struct Window {
-  double x_min = HUGE_VAL, x_max = -HUGE_VAL, y_min = HUGE_VAL, y_max = -HUGE_VAL, x_pad = 0, y_pad = 0;
+  double x_min = HUGE_VAL, x_max = -HUGE_VAL, y_min = HUGE_VAL, y_max = -HUGE_VAL, x_pad = 0,
+         y_pad = 0;
 };
 Window panel_window(const StudyResult& study, const Panel& panel) {
   Window w;
@@ -199,13 +216,15 @@ Window panel_window(const StudyResult& study, const Panel& panel) {
   }
   if (w.x_min > w.x_max) w.x_min = -3, w.x_max = 0;
   if (w.y_min > w.y_max) w.y_min = -6, w.y_max = 0;
-  w.x_pad = std::max(0.15, 0.08 * (w.x_max - w.x_min)), w.y_pad = std::max(0.3, 0.08 * (w.y_max - w.y_min));
+  w.x_pad = std::max(0.15, 0.08 * (w.x_max - w.x_min)),
+  w.y_pad = std::max(0.3, 0.08 * (w.y_max - w.y_min));
   return w;
 }
 
 // The statistical resolution of ΔJ_st, per wall model: twice the median combined standard error.
 // Below its line a deviation is noise of the chaotic flow, not an integrator's error.
-void draw_noise_levels(const StudyResult& study, const std::vector<std::string>& walls, const Window& win) {
+void draw_noise_levels(const StudyResult& study, const std::vector<std::string>& walls,
+                       const Window& win) {
   for (std::size_t w = 0; w < walls.size(); ++w) {
     std::vector<double> errors;
     for (const AccuracyRow& r : study.rows)
@@ -220,16 +239,16 @@ void draw_noise_levels(const StudyResult& study, const std::vector<std::string>&
     plline(2, xs, ys);
     const std::string label = "2σ noise, " + walls[w];
     plschr(0, 0.6);
-    plptex(win.x_min - 0.9 * win.x_pad, level + 0.015 * (win.y_max - win.y_min + 2 * win.y_pad), 0, 0, 0.0,
-           label.c_str());
+    plptex(win.x_min - 0.9 * win.x_pad, level + 0.015 * (win.y_max - win.y_min + 2 * win.y_pad), 0,
+           0, 0.0, label.c_str());
     plschr(0, 0.75);
     pllsty(1);
   }
 }
 
 // One curve per integrator and wall model: error against cost over the step sizes.
-void draw_curves(const StudyResult& study, const std::vector<std::string>& walls, const Panel& panel,
-                 const Window& win) {
+void draw_curves(const StudyResult& study, const std::vector<std::string>& walls,
+                 const Panel& panel, const Window& win) {
   for (int g = 0; g < 3; ++g) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
       std::vector<double> xs, ys, factors;
@@ -263,7 +282,8 @@ void draw_legend(const std::vector<std::string>& walls) {
   std::vector<const char*> symbols;
   for (int g = 0; g < 3; ++g) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      static const char* const names[] = {"explicit Euler", "semi-implicit Euler", "velocity Verlet"};
+      static const char* const names[] = {"explicit Euler", "semi-implicit Euler",
+                                          "velocity Verlet"};
       texts.push_back(std::string(names[g]) + ", " + walls[w] + " wall");
       opts.push_back(PL_LEGEND_LINE | PL_LEGEND_SYMBOL);
       text_colours.push_back(1);
@@ -277,16 +297,18 @@ void draw_legend(const std::vector<std::string>& walls) {
     }
   }
   std::vector<const char*> text_pointers;
-  for (const auto& t : texts) text_pointers.push_back(t.c_str());
+  for (const auto& t : texts)
+    text_pointers.push_back(t.c_str());
   plvpor(0.065, 0.9, 0.30, 0.92);
   plwind(0, 1, 0, 1);
   PLFLT legend_width = 0, legend_height = 0;
   pllsty(1);
-  pllegend(&legend_width, &legend_height, PL_LEGEND_BOUNDING_BOX, PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE,
-           0.0, 0.30, 0.05, 0, 1, 1, static_cast<PLINT>(walls.size()), 3, static_cast<PLINT>(texts.size()),
-           opts.data(), 0.8, 0.7, 2.0, 0.0, text_colours.data(), text_pointers.data(), nullptr, nullptr, nullptr,
-           nullptr, line_colours.data(), line_styles.data(), line_widths.data(), symbol_colours.data(),
-           symbol_scales.data(), symbol_numbers.data(), symbols.data());
+  pllegend(&legend_width, &legend_height, PL_LEGEND_BOUNDING_BOX,
+           PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0, 0.30, 0.05, 0, 1, 1,
+           static_cast<PLINT>(walls.size()), 3, static_cast<PLINT>(texts.size()), opts.data(), 0.8,
+           0.7, 2.0, 0.0, text_colours.data(), text_pointers.data(), nullptr, nullptr, nullptr,
+           nullptr, line_colours.data(), line_styles.data(), line_widths.data(),
+           symbol_colours.data(), symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
 } // namespace
@@ -297,7 +319,8 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
        [](const AccuracyRow& r) { return r.restitution.worst_error; }},
       {"|energy drift| (per unit time)", "Elastic energy drift (η = 0)",
        [](const AccuracyRow& r) { return std::fabs(r.energy.drift_per_time); }},
-      {"|J#dst#u/J̃ − reference|", "Flow-rate deviation", [](const AccuracyRow& r) { return std::fabs(r.jst_deviation); }},
+      {"|J#dst#u/J̃ − reference|", "Flow-rate deviation",
+       [](const AccuracyRow& r) { return std::fabs(r.jst_deviation); }},
   };
   std::vector<std::string> walls;
   for (const AccuracyRow& r : study.rows)
@@ -306,7 +329,8 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
   for (int k = 0; k < 3; ++k) {
     const Window win = panel_window(study, panels[k]);
     plvpor(0.065 + k * 0.333, 0.065 + k * 0.333 + 0.25, 0.30, 0.92);
-    plwind(win.x_min - win.x_pad, win.x_max + win.x_pad, win.y_min - win.y_pad, win.y_max + win.y_pad);
+    plwind(win.x_min - win.x_pad, win.x_max + win.x_pad, win.y_min - win.y_pad,
+           win.y_max + win.y_pad);
     plcol0(1);
     pllsty(1);
     // x: log axis without PLplot's decade-only labels (the costs span about one decade);
@@ -325,7 +349,8 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
 }
 #else
 void write_plot(const std::filesystem::path& file, const StudyResult&) {
-  throw std::runtime_error(std::string(analysis::kPlotsMissing) + ": " + file.string() + " was not drawn");
+  throw std::runtime_error(std::string(analysis::kPlotsMissing) + ": " + file.string() +
+                           " was not drawn");
 }
 #endif
 

@@ -13,7 +13,8 @@ namespace perigran::accuracy {
 extern const char* const kCsvHeader;
 
 void write_csv(const std::filesystem::path& file, const StudyResult& study);
-void write_markdown(const std::filesystem::path& file, const StudyResult& study, const std::string& command);
+void write_markdown(const std::filesystem::path& file, const StudyResult& study,
+                    const std::string& command);
 // Three panels against seconds per unit of simulated time: worst restitution error, |energy drift|
 // and |J_st deviation|, log–log. Points that are NaN or exactly zero (the reference) are left out.
 void write_plot(const std::filesystem::path& file, const StudyResult& study);

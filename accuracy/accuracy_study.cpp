@@ -5,11 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 #include <map>
 #include <memory>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "sim/observe/diagnostics.h"
 #include "sim/run/simulation.h"
@@ -27,7 +27,9 @@ std::string format(const char* fmt, double value) {
 }
 
 // Prints a double with all its digits, so that the overrides set exactly the step asked for.
-std::string exact(double value) { return format("%.17g", value); }
+std::string exact(double value) {
+  return format("%.17g", value);
+}
 
 // A run whose state is no longer a solution: NaN/Inf, or a sphere that moves more than a
 // diameter in one step (contacts are then stepped over, and far beyond that the neighbour
@@ -45,7 +47,9 @@ std::string blow_up_reason(const ParticleState& s, double dt, double diameter) {
 
 // Radius of the wall spheres' centres at height z and time t, Eq. (sinusoidal motion):
 // r_w = a + d/2 + b sin(2π(ct + z)/λ). The inner surface of the wall is r_w − d/2.
-double wall_centre_radius(const Scene& scene, double z, double t) { return scene.wall_centre_radius(t, z); }
+double wall_centre_radius(const Scene& scene, double z, double t) {
+  return scene.wall_centre_radius(t, z);
+}
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -65,11 +69,12 @@ template <class Model>
 void add_wall_energy(const Model& wall, const ParticleState& s, double k, ElasticEnergy& out) {
   for (std::int64_t i = 0; i < s.size(); ++i) {
     const double x = s.position(0, i), y = s.position(1, i), z = s.position(2, i);
-    wall.for_each_contact(x, y, z, s.diameter[i],
-                          [&](std::int64_t key, const double*, double r2, double sigma, const double*) {
-                            const double xi = sigma - std::sqrt(r2);
-                            if (xi > 0) out.energy += 0.5 * k * xi * xi, out.contacts.emplace(i, -1 - key);
-                          });
+    wall.for_each_contact(
+        x, y, z, s.diameter[i],
+        [&](std::int64_t key, const double*, double r2, double sigma, const double*) {
+          const double xi = sigma - std::sqrt(r2);
+          if (xi > 0) out.energy += 0.5 * k * xi * xi, out.contacts.emplace(i, -1 - key);
+        });
   }
 }
 
@@ -97,7 +102,8 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
   const double n = static_cast<double>(x.size());
   if (x.size() < 2) return kNaN;
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < x.size(); ++i) sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
+  for (std::size_t i = 0; i < x.size(); ++i)
+    sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
@@ -107,8 +113,9 @@ StudyPlan StudyPlan::full() {
   StudyPlan p;
   p.name = "full";
   p.dt_factors = {0.25, 0.5, 1, 2, 4};
-  p.integrators = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler, Integrator::VelocityVerlet};
-  p.walls = {"lattice", "smooth"};
+  p.integrators = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler,
+                   Integrator::VelocityVerlet};
+  p.walls.assign(std::begin(kWallModelNames), std::end(kWallModelNames)); // every wall model
   p.restitution_phases = 16;
   p.energy_spheres = 40;
   p.energy_time = 2000;
@@ -146,8 +153,9 @@ Scene BaseScene::load(const std::vector<std::string>& extra) const {
 }
 
 std::vector<std::string> case_overrides(Integrator integrator, double dt, const std::string& wall) {
-  std::vector<std::string> o = {std::string("run.integrator=") + to_string(integrator), "run.dt=" + exact(dt),
-                                "output.timeseries_every=0", "output.frame_every=0", "effects.wall=" + wall};
+  std::vector<std::string> o = {std::string("run.integrator=") + to_string(integrator),
+                                "run.dt=" + exact(dt), "output.timeseries_every=0",
+                                "output.frame_every=0", "effects.wall=" + wall};
   return o;
 }
 
@@ -175,7 +183,9 @@ RestitutionResult measure_restitution(const BaseScene& base, Integrator integrat
     Simulation sim(scene, s);
     sim.run(static_cast<std::int64_t>(std::ceil((gap / (2 * v) + contact_time + 1.0) / dt)));
     // A slow integrator may still be in contact: continue, one contact time at most.
-    for (std::int64_t extra = 0; sim.contact_stats().contacts > 0 && extra * dt < contact_time; ++extra) sim.step();
+    for (std::int64_t extra = 0; sim.contact_stats().contacts > 0 && extra * dt < contact_time;
+         ++extra)
+      sim.step();
     const auto& vel = sim.state().velocity;
     const double e = (vel(2, 1) - vel(2, 0)) / (2 * v);
     if (!std::isfinite(e) || sim.contact_stats().contacts > 0) {
@@ -198,8 +208,8 @@ EnergyResult measure_energy_drift(const BaseScene& base, Integrator integrator, 
   // The paper's corrugated tube with the wall held still (strain rate 0: c = 0, so the wall
   // does no work) and elastic contacts (η = 0): a closed conservative system.
   std::vector<std::string> o = case_overrides(integrator, dt, wall);
-  o.insert(o.end(), {"control.strain_rate=0", "contact.eta=0", "control.N=" + std::to_string(spheres),
-                     "run.initial=rest"});
+  o.insert(o.end(), {"control.strain_rate=0", "contact.eta=0",
+                     "control.N=" + std::to_string(spheres), "run.initial=rest"});
   const Scene scene = base.load(o);
   ParticleState start = Simulation(scene).state();
   // Random velocities, each component uniform in [−√3 σ, √3 σ] (RMS σ = 0.2 d/(m/k)^½): pair
@@ -207,7 +217,8 @@ EnergyResult measure_energy_drift(const BaseScene& base, Integrator integrator, 
   SplitMix64 random(20240611);
   const double sigma = 0.2, half_width = std::sqrt(3.0) * sigma;
   for (std::int64_t i = 0; i < start.size(); ++i)
-    for (int c = 0; c < 3; ++c) start.velocity(c, i) = half_width * (2 * random.uniform() - 1);
+    for (int c = 0; c < 3; ++c)
+      start.velocity(c, i) = half_width * (2 * random.uniform() - 1);
   Simulation sim(scene, start);
 
   auto kinetic = [&] {
@@ -240,12 +251,14 @@ EnergyResult measure_energy_drift(const BaseScene& base, Integrator integrator, 
     }
     if (n % sample_every != 0 && n != steps) continue;
     elastic = elastic_energy(scene, sim.state(), wall_copy);
-    for (const auto& c : elastic.contacts) result.collisions += previous_contacts.count(c) == 0;
+    for (const auto& c : elastic.contacts)
+      result.collisions += previous_contacts.count(c) == 0;
     previous_contacts = std::move(elastic.contacts);
     const double e = kinetic() + elastic.energy;
     for (std::int64_t i = 0; i < sim.state().size(); ++i) {
       const auto& x = sim.state().position;
-      if (!escaped[i] && std::hypot(x(0, i), x(1, i)) > wall_centre_radius(scene, x(2, i), 0.0) + scene.particles.diameter)
+      if (!escaped[i] && std::hypot(x(0, i), x(1, i)) >
+                             wall_centre_radius(scene, x(2, i), 0.0) + scene.particles.diameter)
         escaped[i] = 1, ++result.escapes;
     }
     t_samples.push_back(sim.state().time);
@@ -282,7 +295,8 @@ struct OneFlow {
   std::string note;
 };
 
-OneFlow one_flow(const Scene& scene, const ParticleState& start, double time, std::int64_t check_every) {
+OneFlow one_flow(const Scene& scene, const ParticleState& start, double time,
+                 std::int64_t check_every) {
   OneFlow result;
   const double dt = scene.run.dt;
   Simulation sim(scene, start);
@@ -341,7 +355,8 @@ FlowResult measure_flow(const BaseScene& base, Integrator integrator, double dt,
     ++result.runs;
     if (!one.note.empty()) {
       // One run that failed makes the mean meaningless: report the first failure.
-      result.note = "run " + std::to_string(result.runs) + " of " + std::to_string(starts.size()) + ": " + one.note;
+      result.note = "run " + std::to_string(result.runs) + " of " + std::to_string(starts.size()) +
+                    ": " + one.note;
       break;
     }
     jst.push_back(one.jst_over_jtilde);
@@ -349,12 +364,14 @@ FlowResult measure_flow(const BaseScene& base, Integrator integrator, double dt,
   if (simulated > 0) result.seconds_per_time_unit = seconds / simulated;
   if (!result.note.empty() || jst.empty()) return result;
   double mean = 0;
-  for (double v : jst) mean += v;
+  for (double v : jst)
+    mean += v;
   mean /= static_cast<double>(jst.size());
   result.jst_over_jtilde = mean;
   if (jst.size() > 1) {
     double ss = 0;
-    for (double v : jst) ss += (v - mean) * (v - mean);
+    for (double v : jst)
+      ss += (v - mean) * (v - mean);
     const double variance = ss / static_cast<double>(jst.size() - 1);
     result.jst_standard_error = std::sqrt(variance / static_cast<double>(jst.size()));
   }
@@ -375,7 +392,8 @@ StudyResult run_study(const BaseScene& base, const StudyPlan& plan,
     try {
       base.load(case_overrides(Integrator::SemiImplicitEuler, kPaperDt, wall));
     } catch (const SceneError& e) {
-      study.notes.push_back("wall model '" + wall + "' skipped: the scene loader rejects it (" + e.what() + ")");
+      study.notes.push_back("wall model '" + wall + "' skipped: the scene loader rejects it (" +
+                            e.what() + ")");
       log(study.notes.back());
       continue;
     }
@@ -390,15 +408,20 @@ StudyResult run_study(const BaseScene& base, const StudyPlan& plan,
         row.dt_factor = factor;
         row.dt = factor * kPaperDt;
         const auto t0 = std::chrono::steady_clock::now();
-        row.restitution = measure_restitution(base, integrator, row.dt, wall, plan.restitution_phases);
-        row.energy = measure_energy_drift(base, integrator, row.dt, wall, plan.energy_spheres, plan.energy_time);
-        row.flow = measure_flow(base, integrator, row.dt, wall, starts, plan.flow_time, plan.penetration_check_every);
+        row.restitution =
+            measure_restitution(base, integrator, row.dt, wall, plan.restitution_phases);
+        row.energy = measure_energy_drift(base, integrator, row.dt, wall, plan.energy_spheres,
+                                          plan.energy_time);
+        row.flow = measure_flow(base, integrator, row.dt, wall, starts, plan.flow_time,
+                                plan.penetration_check_every);
         std::ostringstream line;
-        line << "  " << wall << " " << to_string(integrator) << " dt = " << format("%.4g", row.dt) << ": e = "
-             << format("%.5f", row.restitution.mean_e) << ", drift = " << format("%.3g", row.energy.drift_per_time)
+        line << "  " << wall << " " << to_string(integrator) << " dt = " << format("%.4g", row.dt)
+             << ": e = " << format("%.5f", row.restitution.mean_e)
+             << ", drift = " << format("%.3g", row.energy.drift_per_time)
              << "/time, J_st/J~ = " << format("%.4f", row.flow.jst_over_jtilde) << ", "
-             << row.flow.penetrations << " penetrations, " << format("%.3g", row.flow.seconds_per_time_unit)
-             << " s per time unit (" << format("%.1f", seconds_since(t0)) << " s)";
+             << row.flow.penetrations << " penetrations, "
+             << format("%.3g", row.flow.seconds_per_time_unit) << " s per time unit ("
+             << format("%.1f", seconds_since(t0)) << " s)";
         log(line.str());
         for (const std::string* note : {&row.restitution.note, &row.energy.note, &row.flow.note})
           if (!note->empty()) log("    note: " + *note);
@@ -418,18 +441,20 @@ StudyResult run_study(const BaseScene& base, const StudyPlan& plan,
       study.notes.push_back("wall " + wall + ": no finite reference run, J_st deviations are NaN");
       continue;
     }
-    const std::string label = std::string(to_string(reference->integrator)) + " at dt = " + format("%.4g", reference->dt);
-    study.notes.push_back("wall " + wall + ": J_st reference " + label + ", J_st/J~ = " +
-                          format("%.5f", reference->flow.jst_over_jtilde) + " ± " +
-                          format("%.1e", reference->flow.jst_standard_error) + " (standard error over " +
-                          std::to_string(reference->flow.runs) + " runs)");
+    const std::string label =
+        std::string(to_string(reference->integrator)) + " at dt = " + format("%.4g", reference->dt);
+    study.notes.push_back("wall " + wall + ": J_st reference " + label +
+                          ", J_st/J~ = " + format("%.5f", reference->flow.jst_over_jtilde) + " ± " +
+                          format("%.1e", reference->flow.jst_standard_error) +
+                          " (standard error over " + std::to_string(reference->flow.runs) +
+                          " runs)");
     const double reference_value = reference->flow.jst_over_jtilde;
     const double reference_error = reference->flow.jst_standard_error;
     for (std::size_t r = first_row; r < study.rows.size(); ++r) {
       AccuracyRow& row = study.rows[r];
       row.jst_deviation = row.flow.jst_over_jtilde - reference_value;
-      row.jst_deviation_error = &row == reference ? 0.0
-          : std::hypot(row.flow.jst_standard_error, reference_error);
+      row.jst_deviation_error =
+          &row == reference ? 0.0 : std::hypot(row.flow.jst_standard_error, reference_error);
       row.reference = label;
     }
   }

@@ -49,15 +49,15 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // the same three steps with runs short enough for a unit test.
 struct StudyPlan {
   std::string name;
-  std::vector<double> dt_factors;           // time steps as multiples of kPaperDt
+  std::vector<double> dt_factors; // time steps as multiples of kPaperDt
   std::vector<Integrator> integrators;
-  std::vector<std::string> walls;           // values of the scene key effects.wall
-  int restitution_phases = 16;              // contact phases per head-on collision
-  std::int64_t energy_spheres = 40;         // N_E of the elastic gas
-  double energy_time = 1000;                // simulated time of the elastic gas
-  double flow_time = 1096;                  // T_flow of the paper's scene (20000 steps at dt)
+  std::vector<std::string> walls;            // values of the scene key effects.wall
+  int restitution_phases = 16;               // contact phases per head-on collision
+  std::int64_t energy_spheres = 40;          // N_E of the elastic gas
+  double energy_time = 1000;                 // simulated time of the elastic gas
+  double flow_time = 1096;                   // T_flow of the paper's scene (20000 steps at dt)
   std::int64_t penetration_check_every = 10; // steps between penetration samples
-  int flow_seeds = 3;                       // R placements of the paper's scene
+  int flow_seeds = 3;                        // R placements of the paper's scene
 
   static StudyPlan full();
   static StudyPlan quick();
@@ -76,17 +76,17 @@ struct EnergyResult {
   double relative_change = kNaN; // (E(T) − E0)/E0
   double simulated_time = 0;     // T actually reached
   std::int64_t collisions = 0;   // contacts that began (pairs and wall), summed over samples
-  std::int64_t escapes = 0;      // spheres that got out through the wall (the gas is then not closed)
+  std::int64_t escapes = 0; // spheres that got out through the wall (the gas is then not closed)
   std::string note;
 };
 
 struct FlowResult {
-  double jst_over_jtilde = kNaN;     // mean over the runs of the mean J/J̃ over each run's last half
-  double jst_standard_error = kNaN;  // s/√R over the R runs (NaN for R = 1)
+  double jst_over_jtilde = kNaN; // mean over the runs of the mean J/J̃ over each run's last half
+  double jst_standard_error = kNaN;    // s/√R over the R runs (NaN for R = 1)
   double seconds_per_time_unit = kNaN; // stepping seconds / simulated time, all runs together
-  std::int64_t penetrations = 0;     // (sample, sphere) pairs beyond the wall sphere centres, all runs
-  std::int64_t escapes = 0;          // spheres a diameter beyond them, all runs
-  double simulated_time = 0;         // T of one run (less than planned if a run stopped)
+  std::int64_t penetrations = 0; // (sample, sphere) pairs beyond the wall sphere centres, all runs
+  std::int64_t escapes = 0;      // spheres a diameter beyond them, all runs
+  double simulated_time = 0;     // T of one run (less than planned if a run stopped)
   int runs = 0;
   std::string note;
 };
@@ -99,9 +99,9 @@ struct AccuracyRow {
   RestitutionResult restitution;
   EnergyResult energy;
   FlowResult flow;
-  double jst_deviation = kNaN; // flow.jst_over_jtilde − reference (same wall)
+  double jst_deviation = kNaN;       // flow.jst_over_jtilde − reference (same wall)
   double jst_deviation_error = kNaN; // √(SE² + SE_ref²)
-  std::string reference;       // which run the deviation is taken against
+  std::string reference;             // which run the deviation is taken against
 };
 
 // The scene every measurement starts from: TOML text (empty: the built-in defaults, which are

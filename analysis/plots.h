@@ -27,13 +27,14 @@ struct Figure {
   bool legend_top_left = false; // otherwise top right
 };
 
-int palette_color(std::size_t k);
+int palette_color(std::size_t k); // the k-th curve colour (cycles through 2..8)
 
 // Whether this build draws figures (PLplot found at configure time, PERIGRAN_PLOTS). Without it,
 // save_png throws a std::runtime_error that starts with kPlotsMissing.
 bool plots_available();
 inline constexpr const char* kPlotsMissing =
-    "this perigran was built without PLplot (Debian: libplplot-dev; cmake -DPERIGRAN_PLOTS=ON)"; // the k-th curve colour (cycles through 2..8)
+    "this perigran was built without PLplot (Debian: libplplot-dev; cmake "
+    "-DPERIGRAN_PLOTS=ON)";
 
 // Writes the figure to path (PNG, 960 × 680). Throws std::runtime_error naming the path if the
 // figure has no data to plot.

@@ -294,7 +294,6 @@ void fit_jump_widths(Analysis& a) {
     std::sort(a.w_c_by_density.begin(), a.w_c_by_density.end());
     if (x.size() >= 2) a.w_c_vs_strain_rate = fit_linear(x, y);
   }
-
 }
 
 // w_c(ε̇) from the τ divergence, and the data collapses of τ, χ_τ and χ_J^max, at the primary's
@@ -346,7 +345,8 @@ void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& 
 Analysis analyze_results(const SweepResults& results) {
   Analysis a;
   group_into_series(results, a);
-  for (auto& s : a.series) fit_series(results, s);
+  for (auto& s : a.series)
+    fit_series(results, s);
   choose_primary(a);
   fit_jump_widths(a);
   fit_divergence_widths_and_collapses(results, a);
@@ -364,8 +364,8 @@ struct ReportPlots {
   fs::path plots;
   std::vector<std::string>& written;
   std::vector<std::string>& notes;
-  const Series* primary = nullptr;   // the series the single-series figures show
-  std::vector<std::size_t> shown;    // its points, at most six, spread over w
+  const Series* primary = nullptr; // the series the single-series figures show
+  std::vector<std::size_t> shown;  // its points, at most six, spread over w
 
   void save(const Figure& f, const std::string& name) {
     try {
@@ -632,7 +632,6 @@ struct ReportPlots {
     f.y_min = -0.1, f.y_max = 1.3;
     if (!f.curves.empty()) save(f, "hysteresis.png");
   }
-
 };
 
 void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,

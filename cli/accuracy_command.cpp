@@ -100,12 +100,14 @@ int accuracy(const AccuracyArgs& args) {
     try {
       write_plot(dir / "accuracy.png", study);
       plotted = true;
-    } catch (const std::exception& e) { // the tables are written: a missing figure is said, not fatal
+    } catch (
+        const std::exception& e) { // the tables are written: a missing figure is said, not fatal
       std::cerr << "perigran: " << e.what() << "\n";
     }
   }
-  std::printf("wrote %s, %s%s%s (%.0f s)\n", (dir / "accuracy.md").c_str(), (dir / "accuracy.csv").c_str(),
-              plotted ? " and " : "", plotted ? (dir / "accuracy.png").c_str() : "", study.total_seconds);
+  std::printf("wrote %s, %s%s%s (%.0f s)\n", (dir / "accuracy.md").c_str(),
+              (dir / "accuracy.csv").c_str(), plotted ? " and " : "",
+              plotted ? (dir / "accuracy.png").c_str() : "", study.total_seconds);
   return study.rows.empty() ? 1 : 0;
 }
 

@@ -27,7 +27,8 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
       }
       std::cerr << "perigran: " << report << "\n";
       if (!analysis::plots_available())
-        std::cerr << "perigran: " << analysis::kPlotsMissing << ": the report has its tables but no figures\n";
+        std::cerr << "perigran: " << analysis::kPlotsMissing
+                  << ": the report has its tables but no figures\n";
       exit_status = 0;
     } catch (const analysis::SweepError& e) {
       std::cerr << "perigran: " << e.what() << "\n";

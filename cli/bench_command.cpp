@@ -76,7 +76,8 @@ int bench(const BenchArgs& args) {
       auto session = RunSession::from_state(measured, dir, start);
       const auto t0 = std::chrono::steady_clock::now();
       if (const GuardTrip trip = session->simulation().run(args.steps))
-        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " + trip.what);
+        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " +
+                                 trip.what);
       session->finish();
       session->close();
       rate = args.steps / seconds_since(t0);

@@ -25,8 +25,8 @@
 
 #include "cli/commands.h"
 #include "cli/output_folder.h"
-#include "sim/run/simulation.h"
 #include "cli/run_options.h"
+#include "sim/run/simulation.h"
 #include "sim/scene/scene.h"
 #include "sim/wall/wall_lattice.h"
 

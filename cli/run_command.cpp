@@ -54,8 +54,8 @@ struct RunArgs {
 };
 
 // The terminal's progress line: steps, rate, t, J/J̃ and the time left.
-void print_progress(const Scene& scene, const ParticleState& s, std::int64_t first, std::int64_t total,
-                    double elapsed) {
+void print_progress(const Scene& scene, const ParticleState& s, std::int64_t first,
+                    std::int64_t total, double elapsed) {
   const double rate = (s.step - first) / std::max(elapsed, 1e-9);
   std::fprintf(stderr, "\r  step %lld/%lld  %8.0f steps/s  t = %-9.1f  J/J~ = %+.3f  ETA %s ",
                static_cast<long long>(s.step), static_cast<long long>(total), rate, s.time,
@@ -63,29 +63,33 @@ void print_progress(const Scene& scene, const ParticleState& s, std::int64_t fir
 }
 
 // How the step loop ended, logged in run.h5 and said on stderr; returns the exit status.
-int report_end(RunSession& session, const Scene& scene, const fs::path& dir, const GuardTrip& trip, bool halted,
-               bool terminal, double elapsed, std::int64_t first) {
+int report_end(RunSession& session, const Scene& scene, const fs::path& dir, const GuardTrip& trip,
+               bool halted, bool terminal, double elapsed, std::int64_t first) {
   Simulation& sim = session.simulation();
   RunFile& file = session.file();
   const auto& s = sim.state();
   const std::int64_t total = scene.run.steps;
   if (trip) {
-    file.log(s.time, s.step, "error", "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
+    file.log(s.time, s.step, "error",
+             "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
     session.close();
     if (terminal) std::fprintf(stderr, "\n");
-    std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
-              << "\n  outputs in " << dir.string() << " hold everything up to that step\n";
+    std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time
+              << "): " << trip.what << "\n  outputs in " << dir.string()
+              << " hold everything up to that step\n";
     return analysis::kGuardStopStatus;
   }
   if (g_signal || halted) {
-    const std::string why = halted ? std::string("--halt-after") : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
+    const std::string why =
+        halted ? std::string("--halt-after") : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
     file.log(s.time, s.step, "end",
              "interrupted by " + why + " at step " + std::to_string(s.step) +
                  "; checkpoint written, continue with --resume");
     session.write_checkpoint();
     session.close();
     if (terminal) std::fprintf(stderr, "\n");
-    std::cerr << "perigran: interrupted at step " << s.step << "; checkpoint written. Continue with: "
+    std::cerr << "perigran: interrupted at step " << s.step
+              << "; checkpoint written. Continue with: "
               << "perigran run --resume " << dir.string() << "\n";
     return halted ? 0 : 128 + static_cast<int>(g_signal);
   }
@@ -93,12 +97,15 @@ int report_end(RunSession& session, const Scene& scene, const fs::path& dir, con
     // The run's question is answered: recorded for the analysis, which treats the rest of the
     // planned run as jammed.
     file.log(s.time, s.step, "stop",
-             "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " + sim.stop_reason());
+             "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " +
+                 sim.stop_reason());
     if (terminal) std::fprintf(stderr, "\r%100s\r", "");
-    std::cerr << "perigran: stopped at step " << s.step << " (t = " << s.time << ") of " << total << ": "
-              << sim.stop_reason() << "\n";
+    std::cerr << "perigran: stopped at step " << s.step << " (t = " << s.time << ") of " << total
+              << ": " << sim.stop_reason() << "\n";
   }
-  file.log(s.time, s.step, "end", "finished " + std::to_string(s.step) + " steps"); // no wall-clock time: same run, same bytes
+  file.log(s.time, s.step, "end",
+           "finished " + std::to_string(s.step) +
+               " steps"); // no wall-clock time: same run, same bytes
   // A final checkpoint: `--resume DIR --set run.steps=M` then continues from the end, not from
   // the last periodic checkpoint (step 0 for a run shorter than output.checkpoint_every).
   session.write_checkpoint();
@@ -110,8 +117,8 @@ int report_end(RunSession& session, const Scene& scene, const fs::path& dir, con
               << " steps/s); J/J~ = " << flux(scene, s) / scene.derived.J_tilde << "\n"
               << "  " << (dir / "run.h5").string() << "\n";
     if (session.writes_frames())
-      std::cerr << "  " << (dir / "particles.pvd").string() << (scene.output.wall_frames ? " and wall.pvd" : "")
-                << " (open in ParaView)\n";
+      std::cerr << "  " << (dir / "particles.pvd").string()
+                << (scene.output.wall_frames ? " and wall.pvd" : "") << " (open in ParaView)\n";
   }
   return 0;
 }
@@ -119,7 +126,8 @@ int report_end(RunSession& session, const Scene& scene, const fs::path& dir, con
 int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t halt_after) {
   const bool terminal = isatty(STDERR_FILENO);
   try {
-    std::unique_ptr<RunSession> session = resume ? RunSession::resume(scene, dir) : RunSession::start(scene, dir);
+    std::unique_ptr<RunSession> session =
+        resume ? RunSession::resume(scene, dir) : RunSession::start(scene, dir);
     for (const auto& warning : session->warnings())
       std::cerr << "perigran: warning: " << warning << "\n"; // batch logs too, not only a terminal
     Simulation& sim = session->simulation();
@@ -144,7 +152,8 @@ int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t h
     const std::int64_t every = halt_after > 0 ? std::min<std::int64_t>(500, halt_after) : 500;
     const GuardTrip trip = sim.run(std::max<std::int64_t>(0, total - first), progress, every);
     session->finish();
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return report_end(*session, scene, dir, trip, halted, terminal, elapsed, first);
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";

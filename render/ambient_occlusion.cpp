@@ -28,7 +28,9 @@ public:
       upper_ = {std::max(upper_.x, p.x), std::max(upper_.y, p.y), std::max(upper_.z, p.z)};
     }
     for (int a = 0; a < 3; ++a) {
-      const double extent = a == 0 ? upper_.x - lower_.x : a == 1 ? upper_.y - lower_.y : upper_.z - lower_.z;
+      const double extent = a == 0   ? upper_.x - lower_.x
+                            : a == 1 ? upper_.y - lower_.y
+                                     : upper_.z - lower_.z;
       counts_[a] = std::max(1, int(extent / cell_size_) + 1);
     }
     start_.assign(std::size_t(counts_[0]) * counts_[1] * counts_[2] + 1, 0);
@@ -37,10 +39,12 @@ public:
       cell_of[i] = cell_index(cell_coordinates(points[i]));
       ++start_[cell_of[i] + 1];
     }
-    for (std::size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    for (std::size_t c = 1; c < start_.size(); ++c)
+      start_[c] += start_[c - 1];
     order_.resize(points.size());
     std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (std::size_t i = 0; i < points.size(); ++i) order_[fill[cell_of[i]]++] = int(i);
+    for (std::size_t i = 0; i < points.size(); ++i)
+      order_[fill[cell_of[i]]++] = int(i);
   }
 
   // Calls visit(index) for every point in the cells overlapping the cube of half-size
@@ -51,15 +55,18 @@ public:
     for (int i = c[0] - 1; i <= c[0] + 1; ++i)
       for (int j = c[1] - 1; j <= c[1] + 1; ++j)
         for (int k = c[2] - 1; k <= c[2] + 1; ++k) {
-          if (i < 0 || j < 0 || k < 0 || i >= counts_[0] || j >= counts_[1] || k >= counts_[2]) continue;
+          if (i < 0 || j < 0 || k < 0 || i >= counts_[0] || j >= counts_[1] || k >= counts_[2])
+            continue;
           const int cell = cell_index({i, j, k});
-          for (int n = start_[cell]; n < start_[cell + 1]; ++n) visit(order_[n]);
+          for (int n = start_[cell]; n < start_[cell + 1]; ++n)
+            visit(order_[n]);
         }
   }
 
 private:
   std::array<int, 3> cell_coordinates(Vec3 p) const {
-    return {int(std::floor((p.x - lower_.x) / cell_size_)), int(std::floor((p.y - lower_.y) / cell_size_)),
+    return {int(std::floor((p.x - lower_.x) / cell_size_)),
+            int(std::floor((p.y - lower_.y) / cell_size_)),
             int(std::floor((p.z - lower_.z) / cell_size_))};
   }
   int cell_index(std::array<int, 3> c) const {
@@ -76,7 +83,8 @@ private:
 
 double largest_radius(const SphereSet& set) {
   double r = 0;
-  for (double v : set.radii) r = std::max(r, v);
+  for (double v : set.radii)
+    r = std::max(r, v);
   return r;
 }
 
@@ -99,9 +107,11 @@ OcclusionVectors estimate_occlusion(const ParticleFrame& frame) {
     const double distance = length(d);
     if (distance <= 1e-12 || distance > reach) return;
     const Vec3 unit = (1.0 / distance) * d;
-    out.transported[i] = out.transported[i] + occlusion_share(moving.radii[i], others.radii[j], distance) * unit;
+    out.transported[i] =
+        out.transported[i] + occlusion_share(moving.radii[i], others.radii[j], distance) * unit;
     if (symmetric)
-      others_out[j] = others_out[j] - occlusion_share(others.radii[j], moving.radii[i], distance) * unit;
+      others_out[j] =
+          others_out[j] - occlusion_share(others.radii[j], moving.radii[i], distance) * unit;
   };
 
   const CellGrid moving_grid(moving.centres, reach);
@@ -111,7 +121,8 @@ OcclusionVectors estimate_occlusion(const ParticleFrame& frame) {
     });
   const CellGrid wall_grid(wall.centres, reach);
   for (std::size_t i = 0; i < moving.size(); ++i)
-    wall_grid.for_each_near(moving.centres[i], [&](int j) { accumulate(i, wall, out.wall, std::size_t(j), true); });
+    wall_grid.for_each_near(moving.centres[i],
+                            [&](int j) { accumulate(i, wall, out.wall, std::size_t(j), true); });
   return out;
 }
 

@@ -16,7 +16,7 @@ constexpr Rgb8 kLabelBox{255, 255, 255};
 
 std::string format_number(double v, int digits) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v + 0.0);  // + 0.0 turns -0 into 0
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v + 0.0); // + 0.0 turns -0 into 0
   return buffer;
 }
 
@@ -26,7 +26,9 @@ std::string frame_label(double time, bool has_j_over_jtilde, double j_over_jtild
   return label;
 }
 
-int label_scale(const Image& image) { return std::max(1, (image.height + 399) / 400); }
+int label_scale(const Image& image) {
+  return std::max(1, (image.height + 399) / 400);
+}
 
 void draw_corner_label(Image& image, const std::string& text) {
   const int scale = label_scale(image);
@@ -43,10 +45,13 @@ void draw_corner_label(Image& image, const std::string& text) {
     lines.push_back(text.substr(start));
   }
   int box_w = 0;
-  for (const std::string& line : lines) box_w = std::max(box_w, text_width(line, scale));
+  for (const std::string& line : lines)
+    box_w = std::max(box_w, text_width(line, scale));
   const int line_h = text_height(scale) + 2 * scale;
-  fill_rect(image, 0, 0, box_w + 2 * pad, int(lines.size()) * line_h + 2 * pad - 2 * scale, kLabelBox);
-  for (std::size_t i = 0; i < lines.size(); ++i) draw_text(image, pad, pad + int(i) * line_h, lines[i], kInk, scale);
+  fill_rect(image, 0, 0, box_w + 2 * pad, int(lines.size()) * line_h + 2 * pad - 2 * scale,
+            kLabelBox);
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    draw_text(image, pad, pad + int(i) * line_h, lines[i], kInk, scale);
 }
 
 Image with_colour_bar_strip(const Image& image, const ValueRange& range, const std::string& title) {

@@ -10,7 +10,7 @@ namespace perigran::render {
 
 inline constexpr int kGlyphWidth = 5;
 inline constexpr int kGlyphHeight = 7;
-inline constexpr int kGlyphAdvance = 6;  // one column of spacing
+inline constexpr int kGlyphAdvance = 6; // one column of spacing
 
 // True where glyph c has ink at (column, row); characters outside printable ASCII draw as '?'.
 bool glyph_pixel(char c, int column, int row);
@@ -19,7 +19,9 @@ bool glyph_pixel(char c, int column, int row);
 inline int text_width(std::string_view text, int scale = 1) {
   return text.empty() ? 0 : (int(text.size()) * kGlyphAdvance - 1) * scale;
 }
-inline int text_height(int scale = 1) { return kGlyphHeight * scale; }
+inline int text_height(int scale = 1) {
+  return kGlyphHeight * scale;
+}
 
 // Draws text with its top-left corner at (x, y), clipped to the image.
 void draw_text(Image& image, int x, int y, std::string_view text, Rgb8 colour, int scale = 1);

@@ -24,8 +24,8 @@ struct Camera {
   Vec3 target{0, 0, 0};
   Vec3 up{0, 0, 1};
   Projection projection = Projection::orthographic;
-  double ortho_height = 1.0;    // world units spanned by the image height (orthographic)
-  double fov_y_degrees = 30.0;  // vertical field of view (perspective)
+  double ortho_height = 1.0;   // world units spanned by the image height (orthographic)
+  double fov_y_degrees = 30.0; // vertical field of view (perspective)
   double near_plane = 0.1;
   double far_plane = 100.0;
 };
@@ -66,7 +66,8 @@ struct CameraBasis {
 inline CameraBasis camera_basis(const Camera& camera) {
   const Vec3 forward = forward_direction(camera);
   Vec3 right = cross(forward, camera.up);
-  if (length(right) < 1e-12) throw std::invalid_argument("camera up vector is parallel to the view");
+  if (length(right) < 1e-12)
+    throw std::invalid_argument("camera up vector is parallel to the view");
   right = normalized(right);
   return {right, cross(right, forward), -forward};
 }
@@ -132,7 +133,7 @@ inline Vec3 toward_viewer(const Camera& camera, Vec3 world) {
 inline void frame_bounds(Camera& camera, const SceneBounds& bounds, double aspect,
                          double zoom = 1.0, double margin = 1.04) {
   const Vec3 forward = forward_direction(camera);
-  camera.eye = camera.target - forward;  // unit distance while measuring extents
+  camera.eye = camera.target - forward; // unit distance while measuring extents
   const CameraBasis b = camera_basis(camera);
   double half_w = 0, half_h = 0, half_d = 0;
   for (int corner = 0; corner < 8; ++corner) {
@@ -145,7 +146,8 @@ inline void frame_bounds(Camera& camera, const SceneBounds& bounds, double aspec
     half_d = std::max(half_d, std::abs(dot(d, b.back)));
   }
   const double visible_h = 2.0 * std::max(half_h, half_w / aspect) * margin / zoom;
-  const double radius = std::max(bounds.bounding_radius(), length(bounds.centre() - camera.target) + bounds.bounding_radius());
+  const double radius = std::max(bounds.bounding_radius(), length(bounds.centre() - camera.target) +
+                                                               bounds.bounding_radius());
   if (camera.projection == Projection::orthographic) {
     camera.ortho_height = visible_h;
     const double distance = radius + 1.0;
@@ -199,8 +201,9 @@ namespace perigran::render {
 
 // A camera from explicit eye, target and up. Orthographic views are scaled to show the whole
 // box (divided by zoom); perspective views keep the eye where it is.
-inline Camera explicit_camera(Vec3 eye, Vec3 target, Vec3 up, Projection projection, const SceneBounds& bounds,
-                              double aspect, double zoom = 1.0, double fov_y_degrees = 30.0) {
+inline Camera explicit_camera(Vec3 eye, Vec3 target, Vec3 up, Projection projection,
+                              const SceneBounds& bounds, double aspect, double zoom = 1.0,
+                              double fov_y_degrees = 30.0) {
   if (length(eye - target) < 1e-12) throw std::invalid_argument("camera eye and target coincide");
   Camera camera;
   camera.eye = eye;
@@ -208,14 +211,15 @@ inline Camera explicit_camera(Vec3 eye, Vec3 target, Vec3 up, Projection project
   camera.up = up;
   camera.projection = projection;
   camera.fov_y_degrees = fov_y_degrees;
-  (void)camera_basis(camera);  // rejects an up vector parallel to the view
+  (void)camera_basis(camera); // rejects an up vector parallel to the view
   Camera fitted = camera;
   frame_bounds(fitted, bounds, aspect, zoom);
   camera.ortho_height = fitted.ortho_height;
   const double distance = length(eye - target);
   const double reach = length(bounds.centre() - eye) + bounds.bounding_radius();
   if (projection == Projection::orthographic) {
-    camera.eye = fitted.eye;  // same line of sight; moved back only so the box lies past the near plane
+    camera.eye =
+        fitted.eye; // same line of sight; moved back only so the box lies past the near plane
     camera.near_plane = fitted.near_plane;
     camera.far_plane = fitted.far_plane;
   } else {

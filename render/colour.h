@@ -20,7 +20,9 @@ struct Rgb8 {
 inline std::uint8_t to_byte(float v) {
   return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
 }
-inline Rgb8 to_rgb8(Rgb c) { return {to_byte(c.r), to_byte(c.g), to_byte(c.b)}; }
+inline Rgb8 to_rgb8(Rgb c) {
+  return {to_byte(c.r), to_byte(c.g), to_byte(c.b)};
+}
 
 // Fig. 1 of the paper: transported spheres dark red, wall spheres light green.
 inline constexpr Rgb kTransportedRed{0.62f, 0.07f, 0.07f};
@@ -41,7 +43,8 @@ inline Rgb viridis(double t) {
   double out[3];
   for (int k = 0; k < 3; ++k) {
     double v = c[6][k];
-    for (int i = 5; i >= 0; --i) v = c[i][k] + t * v;
+    for (int i = 5; i >= 0; --i)
+      v = c[i][k] + t * v;
     out[k] = std::clamp(v, 0.0, 1.0);
   }
   return {float(out[0]), float(out[1]), float(out[2])};

@@ -16,7 +16,7 @@ struct PairOutcome {
   std::string name;
   CompareResult result;
   bool within = false;
-  std::string problem;  // e.g. "missing in B"; empty when both images were read
+  std::string problem; // e.g. "missing in B"; empty when both images were read
 };
 
 struct CompareReport {
@@ -27,7 +27,7 @@ struct CompareReport {
 // Throws InputError if A or B is missing or unreadable, if one is a folder and the other not,
 // or if two folders share no PNG name. With out_dir, writes NAME_diff.png and NAME_panel.png.
 CompareReport compare_paths(const std::filesystem::path& a, const std::filesystem::path& b,
-                            const std::optional<std::filesystem::path>& out_dir, const CompareTolerance& tolerance,
-                            std::ostream& log);
+                            const std::optional<std::filesystem::path>& out_dir,
+                            const CompareTolerance& tolerance, std::ostream& log);
 
 } // namespace perigran::render

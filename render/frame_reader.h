@@ -13,7 +13,7 @@ namespace perigran::render {
 
 struct CollectionEntry {
   double time = 0.0;
-  std::filesystem::path file;  // resolved against the collection's folder
+  std::filesystem::path file; // resolved against the collection's folder
 };
 
 // Parses the <DataSet timestep=".." file=".."/> entries of a .pvd file, sorted by time.

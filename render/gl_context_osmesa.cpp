@@ -31,8 +31,8 @@ const OsmesaApi& osmesa() {
     for (const char* name : {"libOSMesa.so.8", "libOSMesa.so"})
       if ((library = dlopen(name, RTLD_NOW | RTLD_LOCAL))) break;
     if (!library)
-      throw std::runtime_error(std::string("cannot load libOSMesa.so.8 (Debian package libosmesa6): ") +
-                               dlerror());
+      throw std::runtime_error(
+          std::string("cannot load libOSMesa.so.8 (Debian package libosmesa6): ") + dlerror());
     auto symbol = [library](const char* name) {
       void* address = dlsym(library, name);
       if (!address) throw std::runtime_error(std::string("libOSMesa lacks ") + name);
@@ -42,9 +42,11 @@ const OsmesaApi& osmesa() {
     a.create_context_attribs =
         reinterpret_cast<decltype(a.create_context_attribs)>(symbol("OSMesaCreateContextAttribs"));
     a.make_current = reinterpret_cast<decltype(a.make_current)>(symbol("OSMesaMakeCurrent"));
-    a.destroy_context = reinterpret_cast<decltype(a.destroy_context)>(symbol("OSMesaDestroyContext"));
+    a.destroy_context =
+        reinterpret_cast<decltype(a.destroy_context)>(symbol("OSMesaDestroyContext"));
     a.get_integerv = reinterpret_cast<decltype(a.get_integerv)>(symbol("OSMesaGetIntegerv"));
-    a.get_proc_address = reinterpret_cast<decltype(a.get_proc_address)>(symbol("OSMesaGetProcAddress"));
+    a.get_proc_address =
+        reinterpret_cast<decltype(a.get_proc_address)>(symbol("OSMesaGetProcAddress"));
     return a;
   }();
   return api;
@@ -53,9 +55,18 @@ const OsmesaApi& osmesa() {
 class OsmesaContext final : public GlContext {
 public:
   OsmesaContext() {
-    const int attributes[] = {OSMESA_FORMAT,      OSMESA_RGBA, OSMESA_DEPTH_BITS, 0,
-                              OSMESA_STENCIL_BITS, 0,           OSMESA_PROFILE,    OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 3,
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              0,
+                              OSMESA_STENCIL_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              3,
                               0};
     context_ = osmesa().create_context_attribs(attributes, nullptr);
     if (!context_) throw std::runtime_error("OSMesa could not create an OpenGL 3.3 core context");
@@ -85,6 +96,8 @@ private:
 
 } // namespace
 
-std::unique_ptr<GlContext> create_offscreen_context() { return std::make_unique<OsmesaContext>(); }
+std::unique_ptr<GlContext> create_offscreen_context() {
+  return std::make_unique<OsmesaContext>();
+}
 
 } // namespace perigran::render

@@ -12,7 +12,7 @@ namespace perigran::render {
 struct Image {
   int width = 0;
   int height = 0;
-  std::vector<std::uint8_t> pixels;  // width * height * 3, row-major, top row first
+  std::vector<std::uint8_t> pixels; // width * height * 3, row-major, top row first
 
   Image() = default;
   Image(int w, int h, Rgb8 fill = {255, 255, 255}) : width(w), height(h) {
@@ -42,12 +42,14 @@ struct Image {
 // Copies src into dst with src's top-left corner at (x, y), clipped to dst.
 inline void blit(Image& dst, const Image& src, int x, int y) {
   for (int row = 0; row < src.height; ++row)
-    for (int column = 0; column < src.width; ++column) dst.set(x + column, y + row, src.at(column, row));
+    for (int column = 0; column < src.width; ++column)
+      dst.set(x + column, y + row, src.at(column, row));
 }
 
 inline void fill_rect(Image& image, int x, int y, int w, int h, Rgb8 c) {
   for (int row = y; row < y + h; ++row)
-    for (int column = x; column < x + w; ++column) image.set(column, row, c);
+    for (int column = x; column < x + w; ++column)
+      image.set(column, row, c);
 }
 
 } // namespace perigran::render

@@ -40,7 +40,8 @@ CompareResult compare_images(const Image& a, const Image& b, int pixel_threshold
 }
 
 Image difference_image(const Image& a, const Image& b) {
-  if (a.width != b.width || a.height != b.height) throw std::invalid_argument("difference of images of different sizes");
+  if (a.width != b.width || a.height != b.height)
+    throw std::invalid_argument("difference of images of different sizes");
   Image diff(a.width, a.height);
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
@@ -52,7 +53,8 @@ Image difference_image(const Image& a, const Image& b) {
   return diff;
 }
 
-Image comparison_panel(const Image& a, const Image& b, const std::string& a_caption, const std::string& b_caption) {
+Image comparison_panel(const Image& a, const Image& b, const std::string& a_caption,
+                       const std::string& b_caption) {
   std::vector<Image> tiles{a, b};
   std::vector<std::string> captions{a_caption, b_caption};
   if (a.width == b.width && a.height == b.height) {

@@ -10,17 +10,19 @@
 namespace perigran::render {
 
 struct CompareTolerance {
-  double max_rms = 2.0;          // on the 0–255 scale
-  double max_share = 0.002;      // of pixels beyond pixel_threshold
-  int pixel_threshold = 32;      // largest channel difference that still counts as equal
+  double max_rms = 2.0;     // on the 0–255 scale
+  double max_share = 0.002; // of pixels beyond pixel_threshold
+  int pixel_threshold = 32; // largest channel difference that still counts as equal
 };
 
 struct CompareResult {
   bool same_size = false;
   double rms = 0.0;
-  double share = 0.0;  // of pixels differing by more than the threshold
-  bool within(const CompareTolerance& t) const { return same_size && rms <= t.max_rms && share <= t.max_share; }
-  std::string summary() const;  // "rms 0.41, share 0.00012" or "sizes differ"
+  double share = 0.0; // of pixels differing by more than the threshold
+  bool within(const CompareTolerance& t) const {
+    return same_size && rms <= t.max_rms && share <= t.max_share;
+  }
+  std::string summary() const; // "rms 0.41, share 0.00012" or "sizes differ"
 };
 
 CompareResult compare_images(const Image& a, const Image& b, int pixel_threshold);

@@ -15,11 +15,13 @@ RowLayout row_layout(int n, int tile_width, int tile_height, int gap, int captio
   layout.width = n * tile_width + (n + 1) * gap;
   layout.height = tile_height + caption_height + 2 * gap;
   for (int i = 0; i < n; ++i)
-    layout.tiles.push_back({gap + i * (tile_width + gap), gap + caption_height, tile_width, tile_height});
+    layout.tiles.push_back(
+        {gap + i * (tile_width + gap), gap + caption_height, tile_width, tile_height});
   return layout;
 }
 
-Image compose_row(const std::vector<Image>& tiles, int gap, Rgb8 background, const std::vector<std::string>& captions) {
+Image compose_row(const std::vector<Image>& tiles, int gap, Rgb8 background,
+                  const std::vector<std::string>& captions) {
   int tile_w = 0, tile_h = 0;
   for (const Image& t : tiles) {
     tile_w = std::max(tile_w, t.width);
@@ -31,7 +33,8 @@ Image compose_row(const std::vector<Image>& tiles, int gap, Rgb8 background, con
   Image out(layout.width, layout.height, background);
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     const TileRect& r = layout.tiles[i];
-    blit(out, tiles[i], r.x + (r.width - tiles[i].width) / 2, r.y + (r.height - tiles[i].height) / 2);
+    blit(out, tiles[i], r.x + (r.width - tiles[i].width) / 2,
+         r.y + (r.height - tiles[i].height) / 2);
     if (i < captions.size()) draw_text(out, r.x, r.y - caption_h, captions[i], {20, 20, 20}, scale);
   }
   return out;

@@ -11,12 +11,14 @@
 
 namespace perigran::render {
 
-inline std::vector<double> parse_number_list(const std::string& text, char separator, const std::string& option) {
+inline std::vector<double> parse_number_list(const std::string& text, char separator,
+                                             const std::string& option) {
   std::vector<double> values;
   std::size_t start = 0;
   while (true) {
     const std::size_t end = text.find(separator, start);
-    const std::string part = text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string part =
+        text.substr(start, end == std::string::npos ? std::string::npos : end - start);
     std::size_t used = 0;
     double v = 0;
     try {
@@ -24,7 +26,8 @@ inline std::vector<double> parse_number_list(const std::string& text, char separ
     } catch (const std::exception&) {
       used = 0;
     }
-    if (part.empty() || used != part.size()) throw InputError(option + " \"" + text + "\": \"" + part + "\" is not a number");
+    if (part.empty() || used != part.size())
+      throw InputError(option + " \"" + text + "\": \"" + part + "\" is not a number");
     values.push_back(v);
     if (end == std::string::npos) break;
     start = end + 1;
@@ -41,16 +44,19 @@ inline std::pair<int, int> parse_image_size(const std::string& text) {
     const auto [end, error] = std::from_chars(part.data(), part.data() + part.size(), v);
     if (part.empty() || error != std::errc() || end != part.data() + part.size())
       throw InputError("--size \"" + text + "\" is not WIDTHxHEIGHT in pixels");
-    if (v < 1) throw InputError("--size \"" + text + "\": width and height must be at least 1 pixel");
+    if (v < 1)
+      throw InputError("--size \"" + text + "\": width and height must be at least 1 pixel");
     return v;
   };
-  if (x == std::string::npos) throw InputError("--size \"" + text + "\" is not WIDTHxHEIGHT in pixels");
+  if (x == std::string::npos)
+    throw InputError("--size \"" + text + "\" is not WIDTHxHEIGHT in pixels");
   return {side(text.substr(0, x)), side(text.substr(x + 1))};
 }
 
 inline Vec3 parse_vector(const std::string& text, const std::string& option) {
   const std::vector<double> v = parse_number_list(text, ',', option);
-  if (v.size() != 3) throw InputError(option + " \"" + text + "\" needs three comma-separated numbers x,y,z");
+  if (v.size() != 3)
+    throw InputError(option + " \"" + text + "\" needs three comma-separated numbers x,y,z");
   return {v[0], v[1], v[2]};
 }
 

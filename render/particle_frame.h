@@ -12,7 +12,7 @@ struct SphereSet {
   std::vector<Vec3> centres;
   std::vector<double> radii;
   std::vector<std::int64_t> ids;
-  std::vector<Vec3> velocities;  // empty if the file carries none
+  std::vector<Vec3> velocities; // empty if the file carries none
 
   std::size_t size() const { return centres.size(); }
 };

@@ -32,11 +32,13 @@ void on_png_warning(png_structp, png_const_charp) {}
 } // namespace
 
 void write_png(const std::filesystem::path& path, const Image& image, int compression_level) {
-  if (image.width <= 0 || image.height <= 0) throw std::runtime_error("cannot write an empty image to " + path.string());
+  if (image.width <= 0 || image.height <= 0)
+    throw std::runtime_error("cannot write an empty image to " + path.string());
   FilePtr file(std::fopen(path.c_str(), "wb"));
   if (!file) throw std::runtime_error("cannot open " + path.string() + " for writing");
   ErrorState state;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
+  png_structp png =
+      png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, &info);
@@ -59,7 +61,8 @@ void write_png(const std::filesystem::path& path, const Image& image, int compre
   png_set_rows(png, info, rows.data());
   png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
   png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0) throw std::runtime_error("writing " + path.string() + " failed");
+  if (std::fflush(file.get()) != 0)
+    throw std::runtime_error("writing " + path.string() + " failed");
 }
 
 Image read_png(const std::filesystem::path& path) {
@@ -69,7 +72,8 @@ Image read_png(const std::filesystem::path& path) {
   if (std::fread(signature, 1, 8, file.get()) != 8 || png_sig_cmp(signature, 0, 8) != 0)
     throw std::runtime_error(path.string() + " is not a PNG file");
   ErrorState state;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
@@ -95,14 +99,16 @@ Image read_png(const std::filesystem::path& path) {
   png_set_background(png, &white, PNG_BACKGROUND_GAMMA_SCREEN, 0, 1.0);
   png_set_strip_alpha(png);
   png_read_update_info(png, info);
-  const int width = int(png_get_image_width(png, info)), height = int(png_get_image_height(png, info));
+  const int width = int(png_get_image_width(png, info)),
+            height = int(png_get_image_height(png, info));
   if (png_get_rowbytes(png, info) != std::size_t(width) * 3) {
     png_destroy_read_struct(&png, &info, nullptr);
     throw std::runtime_error(path.string() + ": unsupported PNG layout");
   }
   image = Image(width, height);
   rows.resize(height);
-  for (int y = 0; y < height; ++y) rows[y] = image.pixels.data() + std::size_t(y) * width * 3;
+  for (int y = 0; y < height; ++y)
+    rows[y] = image.pixels.data() + std::size_t(y) * width * 3;
   png_read_image(png, rows.data());
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);

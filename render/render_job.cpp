@@ -168,8 +168,10 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   // One camera and one colour range for the whole sequence, so frames are comparable.
   const ParticleFrame first = read_frame(all[chosen.front()]);
   if (first.wall_is_surface)
-    std::cerr << "perigran render: note: wall.pvd holds the smooth wall's surface (effects.wall = \"smooth\"), "
-                 "and the renderer draws spheres only: the wall is left out (ParaView shows the surface)\n";
+    std::cerr << "perigran render: note: wall.pvd holds the smooth wall's surface (effects.wall = "
+                 "\"smooth\"), "
+                 "and the renderer draws spheres only: the wall is left out (ParaView shows the "
+                 "surface)\n";
   const SceneBounds bounds = frame_bounds_of(first);
   const double aspect = double(request.width) / double(request.height);
   const Camera camera = make_camera(request.camera, bounds, aspect);

@@ -21,18 +21,18 @@ struct CameraRequest {
   Projection projection = Projection::orthographic;
   double zoom = 1.0;
   double fov_y_degrees = 30.0;
-  std::optional<Vec3> eye, target, up;  // an eye makes the camera explicit
+  std::optional<Vec3> eye, target, up; // an eye makes the camera explicit
 };
 
 struct RenderRequest {
   std::filesystem::path run_dir;
-  std::optional<std::filesystem::path> beside_run_dir;  // second run drawn to the right
-  std::filesystem::path out;  // folder for frames; folder or .png file for a montage
+  std::optional<std::filesystem::path> beside_run_dir; // second run drawn to the right
+  std::filesystem::path out; // folder for frames; folder or .png file for a montage
   CameraRequest camera;
   int width = 800, height = 800;
   FrameSelection selection;
   ColourBy colour_by = ColourBy::none;
-  std::optional<ValueRange> colour_range;  // default: the range over the selected frames
+  std::optional<ValueRange> colour_range; // default: the range over the selected frames
   double cutaway_degrees = 90.0;
   bool draw_wall = true;
   bool labels = true;
@@ -41,7 +41,7 @@ struct RenderRequest {
 struct RenderSummary {
   std::vector<std::filesystem::path> images;
   int frames_drawn = 0;
-  double seconds = 0.0;  // reading, drawing and writing, wall clock
+  double seconds = 0.0; // reading, drawing and writing, wall clock
 };
 
 // The camera a request implies for a scene box and image aspect ratio.
@@ -54,7 +54,8 @@ SceneBounds frame_bounds_of(const ParticleFrame& frame);
 RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer, std::ostream& log);
 
 // Draws one frame with its label and colour bar as the request asks (used by run_render).
-Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame, const Camera& camera,
-                           const RenderRequest& request, const ValueRange& range, bool with_colour_bar = true);
+Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame,
+                           const Camera& camera, const RenderRequest& request,
+                           const ValueRange& range, bool with_colour_bar = true);
 
 } // namespace perigran::render

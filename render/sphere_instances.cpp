@@ -6,16 +6,20 @@ namespace perigran::render {
 
 double colour_value(ColourBy colour_by, Vec3 velocity) {
   switch (colour_by) {
-  case ColourBy::speed: return length(velocity);
-  case ColourBy::vz: return velocity.z;
-  case ColourBy::none: break;
+  case ColourBy::speed:
+    return length(velocity);
+  case ColourBy::vz:
+    return velocity.z;
+  case ColourBy::none:
+    break;
   }
   return 0.0;
 }
 
 namespace {
 
-SphereInstance make_instance(Vec3 centre, double radius, Rgb colour, Vec3 occlusion, std::uint32_t code) {
+SphereInstance make_instance(Vec3 centre, double radius, Rgb colour, Vec3 occlusion,
+                             std::uint32_t code) {
   const Rgb8 c = to_rgb8(colour);
   return {{float(centre.x), float(centre.y), float(centre.z)},
           float(radius),
@@ -42,19 +46,22 @@ std::vector<SphereInstance> build_instances(const ParticleFrame& frame, const Ca
   const SphereSet& wall = frame.wall;
   std::vector<SphereInstance> instances;
   instances.reserve(moving.size() + (style.draw_wall ? wall.size() : 0));
-  const bool colour_mapped = style.colour_by != ColourBy::none && moving.velocities.size() == moving.size();
+  const bool colour_mapped =
+      style.colour_by != ColourBy::none && moving.velocities.size() == moving.size();
   for (std::size_t i = 0; i < moving.size(); ++i) {
-    const Rgb colour = colour_mapped
-                           ? viridis(style.colour_range.normalise(colour_value(style.colour_by, moving.velocities[i])))
-                           : style.transported_colour;
+    const Rgb colour = colour_mapped ? viridis(style.colour_range.normalise(
+                                           colour_value(style.colour_by, moving.velocities[i])))
+                                     : style.transported_colour;
     const Vec3 occ = occlusion.transported.empty() ? Vec3{} : occlusion.transported[i];
-    instances.push_back(make_instance(moving.centres[i], moving.radii[i], colour, occ, SphereCode::transported(i)));
+    instances.push_back(
+        make_instance(moving.centres[i], moving.radii[i], colour, occ, SphereCode::transported(i)));
   }
   if (style.draw_wall)
     for (std::size_t j = 0; j < wall.size(); ++j) {
       if (is_cut_away(style.cutaway, camera, wall.centres[j])) continue;
       const Vec3 occ = occlusion.wall.empty() ? Vec3{} : occlusion.wall[j];
-      instances.push_back(make_instance(wall.centres[j], wall.radii[j], style.wall_colour, occ, SphereCode::wall(j)));
+      instances.push_back(make_instance(wall.centres[j], wall.radii[j], style.wall_colour, occ,
+                                        SphereCode::wall(j)));
     }
   return instances;
 }

@@ -24,7 +24,7 @@ struct SphereInstance {
   float centre[3];
   float radius;
   std::uint8_t colour[4];
-  float occlusion[3];  // world-space occlusion vector, see ambient_occlusion.h
+  float occlusion[3]; // world-space occlusion vector, see ambient_occlusion.h
   std::uint32_t code;
 };
 static_assert(sizeof(SphereInstance) == 36, "instance layout is uploaded as is");

@@ -17,7 +17,8 @@ VisibleSpheres visible_spheres(const IdImage& ids) {
   VisibleSpheres visible;
   for (std::uint32_t code : ids.codes) {
     if (code == 0) continue;
-    (SphereCode::is_wall(code) ? visible.wall : visible.transported).insert(SphereCode::index(code));
+    (SphereCode::is_wall(code) ? visible.wall : visible.transported)
+        .insert(SphereCode::index(code));
   }
   return visible;
 }
@@ -25,7 +26,7 @@ VisibleSpheres visible_spheres(const IdImage& ids) {
 struct SphereRenderer::Impl {
   std::unique_ptr<GlContext> context;
   GlFunctions gl;
-  GLuint programs[2][2] = {{0, 0}, {0, 0}};  // [perspective][id pass]
+  GLuint programs[2][2] = {{0, 0}, {0, 0}}; // [perspective][id pass]
   GLuint vertex_array = 0, instance_buffer = 0;
   GLuint colour_framebuffer = 0, id_framebuffer = 0;
   GLuint colour_buffer = 0, id_buffer = 0, depth_buffer = 0;
@@ -78,12 +79,14 @@ struct SphereRenderer::Impl {
     gl.GenBuffers(1, &instance_buffer);
     gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
     const GLsizei stride = sizeof(SphereInstance);
-    gl.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(SphereInstance, centre)));
+    gl.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, stride,
+                           reinterpret_cast<void*>(offsetof(SphereInstance, centre)));
     gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride,
                            reinterpret_cast<void*>(offsetof(SphereInstance, colour)));
     gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
                            reinterpret_cast<void*>(offsetof(SphereInstance, occlusion)));
-    gl.VertexAttribIPointer(3, 1, GL_UNSIGNED_INT, stride, reinterpret_cast<void*>(offsetof(SphereInstance, code)));
+    gl.VertexAttribIPointer(3, 1, GL_UNSIGNED_INT, stride,
+                            reinterpret_cast<void*>(offsetof(SphereInstance, code)));
     for (GLuint a = 0; a < 4; ++a) {
       gl.EnableVertexAttribArray(a);
       gl.VertexAttribDivisor(a, 1);
@@ -135,7 +138,8 @@ struct SphereRenderer::Impl {
     const int limit = max_size();
     if (width < 1 || height < 1 || width > limit || height > limit)
       throw InputError("image size " + std::to_string(width) + "x" + std::to_string(height) +
-                       " is outside what the renderer can draw (1 to " + std::to_string(limit) + " per side)");
+                       " is outside what the renderer can draw (1 to " + std::to_string(limit) +
+                       " per side)");
   }
 
   int max_size() const {
@@ -143,12 +147,13 @@ struct SphereRenderer::Impl {
     gl.GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer_limit);
     gl.GetIntegerv(GL_MAX_VIEWPORT_DIMS, viewport_limits);
     int limit = std::min({renderbuffer_limit, viewport_limits[0], viewport_limits[1]});
-    if (context->max_framebuffer_size() > 0) limit = std::min(limit, context->max_framebuffer_size());
+    if (context->max_framebuffer_size() > 0)
+      limit = std::min(limit, context->max_framebuffer_size());
     return limit;
   }
 
-  void draw(const ParticleFrame& frame, const Camera& camera, int width, int height, const SceneStyle& style,
-            bool id_pass) {
+  void draw(const ParticleFrame& frame, const Camera& camera, int width, int height,
+            const SceneStyle& style, bool id_pass) {
     check_size(width, height);
     ensure_framebuffers(width, height);
     // Kept in file order (rings along the axis): sorting by depth was measured to be slower on
@@ -178,12 +183,13 @@ struct SphereRenderer::Impl {
       if (!id_pass) gl.Uniform1f(gl.GetUniformLocation(p, "u_occlusion_strength"), 1.5f);
       gl.BindVertexArray(vertex_array);
       gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
-      gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(SphereInstance)), instances.data(),
-                    GL_STREAM_DRAW);
+      gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(SphereInstance)),
+                    instances.data(), GL_STREAM_DRAW);
       gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(instances.size()));
     }
     const GLenum error = gl.GetError();
-    if (error != GL_NO_ERROR) throw std::runtime_error("GL error " + std::to_string(error) + " while drawing spheres");
+    if (error != GL_NO_ERROR)
+      throw std::runtime_error("GL error " + std::to_string(error) + " while drawing spheres");
   }
 };
 
@@ -204,7 +210,9 @@ SphereRenderer::~SphereRenderer() {
   d.gl.DeleteVertexArrays(1, &d.vertex_array);
 }
 
-int SphereRenderer::max_image_size() const { return impl_->max_size(); }
+int SphereRenderer::max_image_size() const {
+  return impl_->max_size();
+}
 
 std::string SphereRenderer::gl_renderer() const {
   return reinterpret_cast<const char*>(impl_->gl.GetString(GL_RENDERER));
@@ -213,8 +221,8 @@ std::string SphereRenderer::gl_version() const {
   return reinterpret_cast<const char*>(impl_->gl.GetString(GL_VERSION));
 }
 
-Image SphereRenderer::render(const ParticleFrame& frame, const Camera& camera, int width, int height,
-                             const SceneStyle& style) {
+Image SphereRenderer::render(const ParticleFrame& frame, const Camera& camera, int width,
+                             int height, const SceneStyle& style) {
   Impl& d = *impl_;
   d.draw(frame, camera, width, height, style, false);
   d.readback.resize(std::size_t(width) * height * 4);
@@ -234,8 +242,8 @@ Image SphereRenderer::render(const ParticleFrame& frame, const Camera& camera, i
   return image;
 }
 
-IdImage SphereRenderer::render_ids(const ParticleFrame& frame, const Camera& camera, int width, int height,
-                                   const SceneStyle& style) {
+IdImage SphereRenderer::render_ids(const ParticleFrame& frame, const Camera& camera, int width,
+                                   int height, const SceneStyle& style) {
   Impl& d = *impl_;
   d.draw(frame, camera, width, height, style, true);
   std::vector<std::uint32_t> bottom_up(std::size_t(width) * height);
@@ -243,7 +251,8 @@ IdImage SphereRenderer::render_ids(const ParticleFrame& frame, const Camera& cam
   d.gl.ReadPixels(0, 0, width, height, GL_RED_INTEGER, GL_UNSIGNED_INT, bottom_up.data());
   IdImage ids{width, height, std::vector<std::uint32_t>(bottom_up.size())};
   for (int y = 0; y < height; ++y)
-    std::copy_n(bottom_up.data() + std::size_t(height - 1 - y) * width, width, ids.codes.data() + std::size_t(y) * width);
+    std::copy_n(bottom_up.data() + std::size_t(height - 1 - y) * width, width,
+                ids.codes.data() + std::size_t(y) * width);
   return ids;
 }
 

@@ -22,8 +22,8 @@ struct IdImage {
 };
 
 struct VisibleSpheres {
-  std::set<std::size_t> transported;  // indices into frame.transported
-  std::set<std::size_t> wall;         // indices into frame.wall
+  std::set<std::size_t> transported; // indices into frame.transported
+  std::set<std::size_t> wall;        // indices into frame.wall
 };
 VisibleSpheres visible_spheres(const IdImage& ids);
 

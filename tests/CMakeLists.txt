@@ -27,3 +27,7 @@ endif()
 add_subdirectory(analysis)
 add_subdirectory(accuracy)
 add_subdirectory(fuzz)
+
+# The include rules of ARCHITECTURE.md's layer table, checked against every source file.
+add_test(NAME Architecture.IncludeLayers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py
+         ${PROJECT_SOURCE_DIR})

@@ -34,35 +34,43 @@ struct PerSphereSizes {
 // The geometry of a touching pair (r2 < σ²); dv is v_i − v_j. For tangential laws also the
 // contact-point velocity, with ω from the state (null when the spheres do not rotate).
 template <class Law>
-inline void pair_geometry(PairGeometry& g, const double dx[3], double r2, double sigma, const double dv[3],
-                          double arm_i, double arm_j, const double* omega_i, const double* omega_j) {
+inline void pair_geometry(PairGeometry& g, const double dx[3], double r2, double sigma,
+                          const double dv[3], double arm_i, double arm_j, const double* omega_i,
+                          const double* omega_j) {
   g.r = std::sqrt(r2);
   g.inv_r = 1.0 / g.r;
   g.xi = sigma - g.r;
   g.sigma = sigma;
-  for (int c = 0; c < 3; ++c) g.dx[c] = dx[c];
+  for (int c = 0; c < 3; ++c)
+    g.dx[c] = dx[c];
   g.v_n = (dv[0] * dx[0] + dv[1] * dx[1] + dv[2] * dx[2]) * g.inv_r;
   if constexpr (Law::kTangential) {
-    for (int c = 0; c < 3; ++c) g.dv[c] = dv[c];
+    for (int c = 0; c < 3; ++c)
+      g.dv[c] = dv[c];
     const double* n = g.n;
-    for (int c = 0; c < 3; ++c) g.n[c] = dx[c] * g.inv_r;
+    for (int c = 0; c < 3; ++c)
+      g.n[c] = dx[c] * g.inv_r;
     g.arm_i = arm_i, g.arm_j = arm_j;
     // Rolling part: (a_i ω_i + a_j ω_j) × n.
     double w[3] = {0, 0, 0};
     if (omega_i)
-      for (int c = 0; c < 3; ++c) w[c] = arm_i * omega_i[c];
+      for (int c = 0; c < 3; ++c)
+        w[c] = arm_i * omega_i[c];
     if (omega_j)
-      for (int c = 0; c < 3; ++c) w[c] += arm_j * omega_j[c];
+      for (int c = 0; c < 3; ++c)
+        w[c] += arm_j * omega_j[c];
     const double vc[3] = {dv[0] - (w[1] * n[2] - w[2] * n[1]), dv[1] - (w[2] * n[0] - w[0] * n[2]),
                           dv[2] - (w[0] * n[1] - w[1] * n[0])};
     const double vcn = vc[0] * n[0] + vc[1] * n[1] + vc[2] * n[2];
-    for (int c = 0; c < 3; ++c) g.v_t[c] = vc[c] - vcn * n[c];
+    for (int c = 0; c < 3; ++c)
+      g.v_t[c] = vc[c] - vcn * n[c];
   }
 }
 
 // Evaluates the law for one contact, with its spring when the law keeps one (key() names it).
 template <class Law, class Key>
-inline ContactResult evaluate_contact(const Law& law, const PairGeometry& g, ContactHistory* history, Key&& key) {
+inline ContactResult evaluate_contact(const Law& law, const PairGeometry& g,
+                                      ContactHistory* history, Key&& key) {
   if constexpr (Law::kHistory)
     return law.evaluate(g, history->touch(key()));
   else
@@ -79,8 +87,9 @@ template <class Law> inline double wall_velocity_share(const Law& law) {
 // Forces (and, for tangential laws, torques) on every sphere from every contact; `history` holds
 // the springs of laws that keep them (may be null otherwise).
 template <class Law, class Sizes, class Wall>
-void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList& cells, const Law& law,
-                            Sizes sizes, double length, ContactStats& stats, ContactHistory* history = nullptr) {
+void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList& cells,
+                            const Law& law, Sizes sizes, double length, ContactStats& stats,
+                            ContactHistory* history = nullptr) {
   const std::int64_t n = state.size();
   double* __restrict F = state.force.data();
   const double* __restrict X = state.position.data();
@@ -105,21 +114,26 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
   cells.build(state.position);
   cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
     double dx[3] = {X[3 * i] - X[3 * j], X[3 * i + 1] - X[3 * j + 1], X[3 * i + 2] - X[3 * j + 2]};
-    if (dx[2] > half_length) dx[2] -= length; // minimum image along the periodic axis
-    else if (dx[2] < -half_length) dx[2] += length;
+    if (dx[2] > half_length)
+      dx[2] -= length; // minimum image along the periodic axis
+    else if (dx[2] < -half_length)
+      dx[2] += length;
     const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
     const double sigma = sizes.pair(i, j);
     if (r2 >= sigma * sigma) return;
-    const double dv[3] = {V[3 * i] - V[3 * j], V[3 * i + 1] - V[3 * j + 1], V[3 * i + 2] - V[3 * j + 2]};
+    const double dv[3] = {V[3 * i] - V[3 * j], V[3 * i + 1] - V[3 * j + 1],
+                          V[3 * i + 2] - V[3 * j + 2]};
     PairGeometry g;
-    pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.5 * sizes.of(j), W ? W + 3 * i : nullptr,
-                       W ? W + 3 * j : nullptr);
-    const ContactResult c = evaluate_contact(law, g, history, [&] { return history->mobile_key(i, j); });
+    pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.5 * sizes.of(j),
+                       W ? W + 3 * i : nullptr, W ? W + 3 * j : nullptr);
+    const ContactResult c =
+        evaluate_contact(law, g, history, [&] { return history->mobile_key(i, j); });
     F[3 * i] += c.force[0], F[3 * i + 1] += c.force[1], F[3 * i + 2] += c.force[2];
     F[3 * j] -= c.force[0], F[3 * j + 1] -= c.force[1], F[3 * j + 2] -= c.force[2];
     if constexpr (Law::kTangential)
       if (T)
-        for (int k = 0; k < 3; ++k) T[3 * i + k] += c.torque_i[k], T[3 * j + k] += c.torque_j[k];
+        for (int k = 0; k < 3; ++k)
+          T[3 * i + k] += c.torque_i[k], T[3 * j + k] += c.torque_j[k];
     ++contacts;
     max_overlap = std::max(max_overlap, g.xi);
     max_share = std::max(max_share, g.xi / sigma);
@@ -129,24 +143,26 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
     const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
     const double* vi = V + 3 * i;
     double fx = 0, fy = 0, fz = 0;
-    wall.for_each_contact(x, y, z, sizes.of(i),
-                          [&](std::int64_t key, const double dx[3], double r2, double sigma, const double v_wall[3]) {
-                            const double dv[3] = {vi[0] - share * v_wall[0], vi[1] - share * v_wall[1],
-                                                  vi[2] - share * v_wall[2]};
-                            PairGeometry g;
-                            // Wall elements do not rotate: lever arm 0 on their side.
-                            pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.0, W ? W + 3 * i : nullptr,
-                                               nullptr);
-                            const ContactResult c =
-                                evaluate_contact(law, g, history, [&] { return history->wall_key(i, key); });
-                            fx += c.force[0], fy += c.force[1], fz += c.force[2];
-                            if constexpr (Law::kTangential)
-                              if (T)
-                                for (int k = 0; k < 3; ++k) T[3 * i + k] += c.torque_i[k];
-                            ++contacts;
-                            max_overlap = std::max(max_overlap, g.xi);
-                            max_share = std::max(max_share, g.xi / sigma);
-                          });
+    wall.for_each_contact(
+        x, y, z, sizes.of(i),
+        [&](std::int64_t key, const double dx[3], double r2, double sigma, const double v_wall[3]) {
+          const double dv[3] = {vi[0] - share * v_wall[0], vi[1] - share * v_wall[1],
+                                vi[2] - share * v_wall[2]};
+          PairGeometry g;
+          // Wall elements do not rotate: lever arm 0 on their side.
+          pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.0, W ? W + 3 * i : nullptr,
+                             nullptr);
+          const ContactResult c =
+              evaluate_contact(law, g, history, [&] { return history->wall_key(i, key); });
+          fx += c.force[0], fy += c.force[1], fz += c.force[2];
+          if constexpr (Law::kTangential)
+            if (T)
+              for (int k = 0; k < 3; ++k)
+                T[3 * i + k] += c.torque_i[k];
+          ++contacts;
+          max_overlap = std::max(max_overlap, g.xi);
+          max_share = std::max(max_share, g.xi / sigma);
+        });
     F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
   }
   if constexpr (Law::kHistory) history->end_evaluation();

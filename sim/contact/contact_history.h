@@ -43,12 +43,15 @@ public:
   // The springs in key order (checkpoints), and their restoration.
   std::vector<std::pair<std::int64_t, TangentialSpring>> sorted() const {
     std::vector<std::pair<std::int64_t, TangentialSpring>> out(springs_.begin(), springs_.end());
-    std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(out.begin(), out.end(),
+              [](const auto& a, const auto& b) { return a.first < b.first; });
     return out;
   }
-  void restore(const std::vector<std::pair<std::int64_t, TangentialSpring>>& springs, std::int64_t evaluation) {
+  void restore(const std::vector<std::pair<std::int64_t, TangentialSpring>>& springs,
+               std::int64_t evaluation) {
     springs_.clear();
-    for (const auto& [key, spring] : springs) springs_[key] = spring;
+    for (const auto& [key, spring] : springs)
+      springs_[key] = spring;
     evaluation_ = evaluation;
   }
 

@@ -19,9 +19,9 @@ struct PairGeometry {
   double dx[3];
   double r, inv_r, xi, sigma;
   double n[3];
-  double dv[3];      // only for laws with kTangential
+  double dv[3]; // only for laws with kTangential
   double v_n;
-  double v_t[3];      // only for laws with kTangential
+  double v_t[3];       // only for laws with kTangential
   double arm_i, arm_j; // lever arms d/2 (arm_j = 0 for a wall element)
 };
 

@@ -25,11 +25,13 @@ void write_attribute(hid_t where, const char* name, hid_t type, const void* valu
   if (status < 0) throw std::runtime_error(std::string("cannot write attribute ") + name);
 }
 
-void write_dataset(hid_t where, const char* name, hid_t type, const void* data, std::size_t rows, std::size_t cols) {
+void write_dataset(hid_t where, const char* name, hid_t type, const void* data, std::size_t rows,
+                   std::size_t cols) {
   const hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr);
   const hid_t ds = H5Dcreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-  const herr_t status = ds < 0 ? -1 : (rows == 0 ? 0 : H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
+  const herr_t status =
+      ds < 0 ? -1 : (rows == 0 ? 0 : H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
   if (ds >= 0) H5Dclose(ds);
   H5Sclose(space);
   if (status < 0) throw std::runtime_error(std::string("cannot write dataset ") + name);
@@ -54,7 +56,8 @@ CheckpointGroup CheckpointGroup::open(hid_t parent, const std::string& name) {
   return CheckpointGroup(id, name);
 }
 
-CheckpointGroup::CheckpointGroup(CheckpointGroup&& other) noexcept : id_(other.id_), name_(std::move(other.name_)) {
+CheckpointGroup::CheckpointGroup(CheckpointGroup&& other) noexcept
+    : id_(other.id_), name_(std::move(other.name_)) {
   other.id_ = -1;
 }
 
@@ -66,23 +69,30 @@ void CheckpointGroup::fail(const char* name, const std::string& what) const {
   throw std::runtime_error(name_ + "/" + name + ": " + what);
 }
 
-void CheckpointGroup::put(const char* name, double value) { write_attribute(id_, name, H5T_NATIVE_DOUBLE, &value); }
-void CheckpointGroup::put(const char* name, std::int64_t value) { write_attribute(id_, name, H5T_NATIVE_INT64, &value); }
+void CheckpointGroup::put(const char* name, double value) {
+  write_attribute(id_, name, H5T_NATIVE_DOUBLE, &value);
+}
+void CheckpointGroup::put(const char* name, std::int64_t value) {
+  write_attribute(id_, name, H5T_NATIVE_INT64, &value);
+}
 void CheckpointGroup::put(const char* name, const std::string& text) {
   const hid_t type = fixed_string(text.size() + 1);
   write_attribute(id_, name, type, text.c_str());
   H5Tclose(type);
 }
-void CheckpointGroup::put(const char* name, const double* data, std::size_t rows, std::size_t cols) {
+void CheckpointGroup::put(const char* name, const double* data, std::size_t rows,
+                          std::size_t cols) {
   write_dataset(id_, name, H5T_NATIVE_DOUBLE, data, rows, cols);
 }
-void CheckpointGroup::put(const char* name, const std::int64_t* data, std::size_t rows, std::size_t cols) {
+void CheckpointGroup::put(const char* name, const std::int64_t* data, std::size_t rows,
+                          std::size_t cols) {
   write_dataset(id_, name, H5T_NATIVE_INT64, data, rows, cols);
 }
 void CheckpointGroup::put_strings(const char* name, const std::vector<std::string>& texts) {
   std::vector<char> packed(texts.size() * kStringLength, '\0');
   for (std::size_t i = 0; i < texts.size(); ++i) {
-    if (texts[i].size() >= kStringLength) fail(name, "\"" + texts[i] + "\" is too long for a checkpoint");
+    if (texts[i].size() >= kStringLength)
+      fail(name, "\"" + texts[i] + "\" is too long for a checkpoint");
     std::memcpy(&packed[i * kStringLength], texts[i].data(), texts[i].size());
   }
   const hid_t type = fixed_string(kStringLength);
@@ -124,7 +134,8 @@ std::string CheckpointGroup::get_text(const char* name) const {
   const bool text = H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type);
   const std::size_t size = text ? H5Tget_size(type) : 0;
   std::string buffer(size + 1, '\0');
-  const herr_t status = text && size < (std::size_t{1} << 26) ? H5Aread(attr, type, buffer.data()) : -1;
+  const herr_t status =
+      text && size < (std::size_t{1} << 26) ? H5Aread(attr, type, buffer.data()) : -1;
   H5Tclose(type);
   H5Aclose(attr);
   if (status < 0) fail(name, "not a fixed-length text");
@@ -143,14 +154,17 @@ std::int64_t CheckpointGroup::extent(const char* name) const {
   return n;
 }
 
-void CheckpointGroup::read_into(const char* name, hid_t type, void* data, std::int64_t count) const {
+void CheckpointGroup::read_into(const char* name, hid_t type, void* data,
+                                std::int64_t count) const {
   const hid_t ds = H5Dopen2(id_, name, H5P_DEFAULT);
   if (ds < 0) fail(name, "not a dataset");
   const hid_t stored = H5Dget_type(ds);
   const H5T_class_t stored_class = H5Tget_class(stored), wanted_class = H5Tget_class(type);
   H5Tclose(stored);
   const herr_t status =
-      stored_class != wanted_class ? -1 : (count == 0 ? 0 : H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
+      stored_class != wanted_class
+          ? -1
+          : (count == 0 ? 0 : H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
   H5Dclose(ds);
   if (status < 0) fail(name, "unreadable or of the wrong type");
 }
@@ -158,29 +172,33 @@ void CheckpointGroup::read_into(const char* name, hid_t type, void* data, std::i
 namespace {
 // The number of elements to read: the expected count, which the dataset must hold, or the
 // dataset's own, which must fit in the file (a damaged extent must not become a huge allocation).
-std::int64_t checked_count(const CheckpointGroup& g, const char* name, std::int64_t expected, std::size_t width) {
+std::int64_t checked_count(const CheckpointGroup& g, const char* name, std::int64_t expected,
+                           std::size_t width) {
   const std::int64_t n = g.extent(name);
   if (expected >= 0 && n != expected)
-    throw std::runtime_error(g.name() + "/" + name + ": holds " + std::to_string(n) + " values, expected " +
-                             std::to_string(expected));
+    throw std::runtime_error(g.name() + "/" + name + ": holds " + std::to_string(n) +
+                             " values, expected " + std::to_string(expected));
   hsize_t file_size = 0;
   const hid_t file = H5Iget_file_id(g.id());
   if (file >= 0) H5Fget_filesize(file, &file_size), H5Fclose(file);
   if (static_cast<std::uint64_t>(n) * width > file_size + 4096)
     throw std::runtime_error(g.name() + "/" + name + ": claims " + std::to_string(n) +
-                             " values, more than the file's " + std::to_string(file_size) + " bytes hold");
+                             " values, more than the file's " + std::to_string(file_size) +
+                             " bytes hold");
   return n;
 }
 } // namespace
 
 std::vector<double> CheckpointGroup::get_doubles(const char* name, std::int64_t count) const {
-  std::vector<double> out(static_cast<std::size_t>(checked_count(*this, name, count, sizeof(double))));
+  std::vector<double> out(
+      static_cast<std::size_t>(checked_count(*this, name, count, sizeof(double))));
   read_into(name, H5T_NATIVE_DOUBLE, out.data(), static_cast<std::int64_t>(out.size()));
   return out;
 }
 
 std::vector<std::int64_t> CheckpointGroup::get_ints(const char* name, std::int64_t count) const {
-  std::vector<std::int64_t> out(static_cast<std::size_t>(checked_count(*this, name, count, sizeof(std::int64_t))));
+  std::vector<std::int64_t> out(
+      static_cast<std::size_t>(checked_count(*this, name, count, sizeof(std::int64_t))));
   read_into(name, H5T_NATIVE_INT64, out.data(), static_cast<std::int64_t>(out.size()));
   return out;
 }
@@ -195,13 +213,15 @@ std::vector<std::string> CheckpointGroup::get_strings(const char* name, std::int
   H5Tclose(stored);
   std::vector<char> packed(static_cast<std::size_t>(n) * kStringLength + 1, '\0');
   const hid_t type = fixed_string(kStringLength);
-  const herr_t status = !ok ? -1 : (n == 0 ? 0 : H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()));
+  const herr_t status =
+      !ok ? -1 : (n == 0 ? 0 : H5Dread(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()));
   H5Tclose(type);
   H5Dclose(ds);
   if (status < 0) fail(name, "not a list of names");
   std::vector<std::string> out;
   for (std::int64_t i = 0; i < n; ++i)
-    out.emplace_back(&packed[i * kStringLength], strnlen(&packed[i * kStringLength], kStringLength));
+    out.emplace_back(&packed[i * kStringLength],
+                     strnlen(&packed[i * kStringLength], kStringLength));
   return out;
 }
 

@@ -1,8 +1,9 @@
 // The layout of the VTK frames `perigran run` writes and `perigran render` reads, in one place for
 // both sides (sim/io/frame_writer.h writes it, render/frame_reader.h reads it):
 //
-//   DIR/particles.pvd, DIR/wall.pvd      ParaView collections: one <DataSet timestep file> per frame
-//   DIR/frames/<series>_<step>.vtp       vtkXMLPolyDataWriter, appended raw binary, UInt64 headers,
+//   DIR/particles.pvd, DIR/wall.pvd      ParaView collections: one <DataSet timestep file> per
+//   frame DIR/frames/<series>_<step>.vtp       vtkXMLPolyDataWriter, appended raw binary, UInt64
+//   headers,
 //                                        uncompressed (readers refuse other layouts)
 //   point arrays   id (Int64), radius (Float64, or Float32 for the wall), velocity (3 components)
 //   cells          one Verts cell per sphere; a continuous wall's surface is Polys (triangles)
@@ -30,10 +31,13 @@ inline constexpr const char* kJOverJTilde = "J_over_Jtilde";
 // frames/<series>_<step, 10 digits>.vtp, relative to the run folder.
 inline std::string file_name(const std::string& series, std::int64_t step) {
   char name[96];
-  std::snprintf(name, sizeof name, "%s/%s_%010lld.vtp", kFolder, series.c_str(), static_cast<long long>(step));
+  std::snprintf(name, sizeof name, "%s/%s_%010lld.vtp", kFolder, series.c_str(),
+                static_cast<long long>(step));
   return name;
 }
 
-inline std::string collection_name(const std::string& series) { return series + ".pvd"; }
+inline std::string collection_name(const std::string& series) {
+  return series + ".pvd";
+}
 
 } // namespace perigran::frame_layout

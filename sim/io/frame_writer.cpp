@@ -51,7 +51,8 @@ struct FrameSeriesWriter::Cache {
   double radius = -1;
 };
 
-FrameSeriesWriter::FrameSeriesWriter(const std::string& directory, const std::string& name, bool lz4)
+FrameSeriesWriter::FrameSeriesWriter(const std::string& directory, const std::string& name,
+                                     bool lz4)
     : directory_(directory), name_(name), cache_(std::make_unique<Cache>()) {
   fs::create_directories(fs::path(directory_) / frame_layout::kFolder);
   // The run is one core's work: VTK's threaded (TBB) backend would spin helper threads
@@ -74,9 +75,9 @@ FrameSeriesWriter::~FrameSeriesWriter() = default;
 
 template <class Scalar>
 void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtilde,
-                        const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
-                        const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius,
-                        const Eigen::VectorXd* diameters) {
+                              const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& position,
+                              const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity,
+                              double radius, const Eigen::VectorXd* diameters) {
   using Array = vtkAOSDataArrayTemplate<Scalar>;
   const std::int64_t n = position.cols();
   Cache& c = *cache_;
@@ -126,7 +127,8 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
 }
 
 // Field data (TIME, J_over_Jtilde, step) and the file frames/NAME_<step>.vtp, listed in the series.
-void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde) {
+void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, double time,
+                                       double J_over_Jtilde) {
   auto field = [&](const char* name, double value) {
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
@@ -155,13 +157,17 @@ void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, dou
   entries_.emplace_back(time, file);
 }
 
-template void FrameSeriesWriter::write<double>(std::int64_t, double, double, const Eigen::Matrix3Xd&,
-                                         const Eigen::Matrix3Xd&, double, const Eigen::VectorXd*);
+template void FrameSeriesWriter::write<double>(std::int64_t, double, double,
+                                               const Eigen::Matrix3Xd&, const Eigen::Matrix3Xd&,
+                                               double, const Eigen::VectorXd*);
 template void FrameSeriesWriter::write<float>(std::int64_t, double, double, const Eigen::Matrix3Xf&,
-                                        const Eigen::Matrix3Xf&, double, const Eigen::VectorXd*);
+                                              const Eigen::Matrix3Xf&, double,
+                                              const Eigen::VectorXd*);
 
-void FrameSeriesWriter::write_surface(std::int64_t step, double time, double J_over_Jtilde, const Eigen::Matrix3Xf& points,
-                                const Eigen::Matrix3Xf& velocity, const std::vector<std::int64_t>& triangles) {
+void FrameSeriesWriter::write_surface(std::int64_t step, double time, double J_over_Jtilde,
+                                      const Eigen::Matrix3Xf& points,
+                                      const Eigen::Matrix3Xf& velocity,
+                                      const std::vector<std::int64_t>& triangles) {
   using Array = vtkAOSDataArrayTemplate<float>;
   const std::int64_t n = points.cols();
   const std::int64_t cells = static_cast<std::int64_t>(triangles.size() / 3);
@@ -177,8 +183,10 @@ void FrameSeriesWriter::write_surface(std::int64_t step, double time, double J_o
   vtkNew<vtkIdTypeArray> offsets, connectivity;
   offsets->SetNumberOfTuples(cells + 1);
   connectivity->SetNumberOfTuples(3 * cells);
-  for (std::int64_t c = 0; c <= cells; ++c) offsets->SetValue(c, 3 * c);
-  for (std::int64_t k = 0; k < 3 * cells; ++k) connectivity->SetValue(k, triangles[k]);
+  for (std::int64_t c = 0; c <= cells; ++c)
+    offsets->SetValue(c, 3 * c);
+  for (std::int64_t k = 0; k < 3 * cells; ++k)
+    connectivity->SetValue(k, triangles[k]);
   vtkNew<vtkCellArray> polys;
   polys->SetData(offsets, connectivity);
   vtkNew<vtkPolyData> poly;
@@ -201,13 +209,15 @@ void FrameSeriesWriter::write_collection() const {
     out << "  </Collection>\n</VTKFile>\n";
   }
   const std::string text = out.str();
-  write_file_atomically(fs::path(directory_) / frame_layout::collection_name(name_), text.data(), text.size());
+  write_file_atomically(fs::path(directory_) / frame_layout::collection_name(name_), text.data(),
+                        text.size());
 }
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
-    : radius_(0.5 * scene.particles.diameter), particles_(directory, frame_layout::kParticles), wall_model_(make_wall(scene)),
-      threaded_(scene.output.frame_thread) {
-  if (scene.output.wall_frames) wall_ = std::make_unique<FrameSeriesWriter>(directory, frame_layout::kWall);
+    : radius_(0.5 * scene.particles.diameter), particles_(directory, frame_layout::kParticles),
+      wall_model_(make_wall(scene)), threaded_(scene.output.frame_thread) {
+  if (scene.output.wall_frames)
+    wall_ = std::make_unique<FrameSeriesWriter>(directory, frame_layout::kWall);
   if (threaded_) worker_ = std::thread([this] { work(); });
 }
 
@@ -231,7 +241,8 @@ void FrameWriter::write(const Frame& f) {
     });
     const WallFrame& w = wall_frame_;
     if (w.sphere_diameter > 0)
-      wall_->write(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, 0.5 * w.sphere_diameter);
+      wall_->write(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities,
+                   0.5 * w.sphere_diameter);
     else
       wall_->write_surface(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, w.triangles);
   }
@@ -289,25 +300,30 @@ void FrameWriter::flush() {
 }
 
 namespace {
-void save_entries(CheckpointGroup& g, const char* times, const char* files, const FrameSeriesWriter::Entries& entries) {
+void save_entries(CheckpointGroup& g, const char* times, const char* files,
+                  const FrameSeriesWriter::Entries& entries) {
   std::vector<double> t;
   std::vector<std::string> names;
-  for (const auto& [time, file] : entries) t.push_back(time), names.push_back(file);
+  for (const auto& [time, file] : entries)
+    t.push_back(time), names.push_back(file);
   g.put(times, t.data(), t.size());
   g.put_strings(files, names);
 }
-FrameSeriesWriter::Entries restore_entries(const CheckpointGroup& g, const char* times, const char* files) {
+FrameSeriesWriter::Entries restore_entries(const CheckpointGroup& g, const char* times,
+                                           const char* files) {
   const std::vector<double> t = g.get_doubles(times);
   const std::vector<std::string> names = g.get_strings(files, static_cast<std::int64_t>(t.size()));
   FrameSeriesWriter::Entries entries;
-  for (std::size_t i = 0; i < t.size(); ++i) entries.emplace_back(t[i], names[i]);
+  for (std::size_t i = 0; i < t.size(); ++i)
+    entries.emplace_back(t[i], names[i]);
   return entries;
 }
 } // namespace
 
 void FrameWriter::save_checkpoint(CheckpointGroup& group) const {
   save_entries(group, "particle_times", "particle_files", particles_.entries());
-  save_entries(group, "wall_times", "wall_files", wall_ ? wall_->entries() : FrameSeriesWriter::Entries{});
+  save_entries(group, "wall_times", "wall_files",
+               wall_ ? wall_->entries() : FrameSeriesWriter::Entries{});
 }
 
 void FrameWriter::restore_checkpoint(const CheckpointGroup& group) {
@@ -316,4 +332,3 @@ void FrameWriter::restore_checkpoint(const CheckpointGroup& group) {
 }
 
 } // namespace perigran
-

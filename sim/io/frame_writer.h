@@ -1,19 +1,20 @@
-// The writing side of the VTK frames (layout: sim/io/frame_layout.h, read by render/frame_reader.h):
-// a FrameSeriesWriter writes one series, NAME.pvd and frames/NAME_<step>.vtp, with
-// vtkXMLPolyDataWriter (appended raw binary, UInt64 headers; LZ4 optional). Each frame is written to
-// a temporary name and renamed, so a reader never sees half a frame; the .pvd is rewritten the same
-// way. Mobile spheres are Float64; the wall is Float32. FrameWriter is the observer that writes the
-// particles and the wall model's frame (sim/wall/wall_frame.h) on its schedule.
+// The writing side of the VTK frames (layout: sim/io/frame_layout.h, read by
+// render/frame_reader.h): a FrameSeriesWriter writes one series, NAME.pvd and
+// frames/NAME_<step>.vtp, with vtkXMLPolyDataWriter (appended raw binary, UInt64 headers; LZ4
+// optional). Each frame is written to a temporary name and renamed, so a reader never sees half a
+// frame; the .pvd is rewritten the same way. Mobile spheres are Float64; the wall is Float32.
+// FrameWriter is the observer that writes the particles and the wall model's frame
+// (sim/wall/wall_frame.h) on its schedule.
 #pragma once
 #include <Eigen/Core>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
 #include <exception>
-#include <mutex>
-#include <thread>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sim/hdf5/checkpoint_group.h"
@@ -36,8 +37,9 @@ public:
              const Eigen::Matrix<Scalar, 3, Eigen::Dynamic>& velocity, double radius,
              const Eigen::VectorXd* diameters = nullptr); // per-sphere sizes, if polydisperse
   // A surface (a continuous wall): vertices, their velocities and triangles (3 indices each).
-  void write_surface(std::int64_t step, double time, double J_over_Jtilde, const Eigen::Matrix3Xf& points,
-                     const Eigen::Matrix3Xf& velocity, const std::vector<std::int64_t>& triangles);
+  void write_surface(std::int64_t step, double time, double J_over_Jtilde,
+                     const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& velocity,
+                     const std::vector<std::int64_t>& triangles);
   void write_collection() const; // NAME.pvd
   std::size_t frames() const { return entries_.size(); }
   using Entries = std::vector<std::pair<double, std::string>>; // time, relative file name

@@ -23,10 +23,12 @@ void SlabCellList::build(const Eigen::Matrix3Xd& position) {
     cell_of_[i] = c;
     ++start_[c + 1];
   }
-  for (int c = 0; c < cells_; ++c) start_[c + 1] += start_[c];
+  for (int c = 0; c < cells_; ++c)
+    start_[c + 1] += start_[c];
   // Stable placement keeps the pair order, hence the summation order, deterministic.
   fill_.assign(start_.begin(), start_.end() - 1);
-  for (std::int32_t i = 0; i < n; ++i) order_[fill_[cell_of_[i]]++] = i;
+  for (std::int32_t i = 0; i < n; ++i)
+    order_[fill_[cell_of_[i]]++] = i;
 }
 
 } // namespace perigran

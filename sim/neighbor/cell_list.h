@@ -26,8 +26,10 @@ public:
       const std::int32_t b = start_[c], e = start_[c + 1];
       for (std::int32_t p = b; p < e; ++p) {
         const std::int32_t i = order_[p];
-        for (std::int32_t q = p + 1; q < e; ++q) visit(i, order_[q]);
-        for (std::int32_t q = start_[next]; q < start_[next + 1]; ++q) visit(i, order_[q]);
+        for (std::int32_t q = p + 1; q < e; ++q)
+          visit(i, order_[q]);
+        for (std::int32_t q = start_[next]; q < start_[next + 1]; ++q)
+          visit(i, order_[q]);
       }
     }
   }

@@ -20,11 +20,12 @@ inline double kinetic_energy(const Scene& scene, const ParticleState& s) {
   (void)scene;
   double energy = 0.5 * s.velocity.colwise().squaredNorm().dot(s.mass.transpose());
   if (s.rotates())
-    energy += 0.5 * s.angular_velocity.colwise()
-                        .squaredNorm()
-                        .cwiseProduct(s.mass.transpose())
-                        .cwiseProduct(s.diameter.cwiseAbs2().transpose())
-                        .sum() *
+    energy += 0.5 *
+              s.angular_velocity.colwise()
+                  .squaredNorm()
+                  .cwiseProduct(s.mass.transpose())
+                  .cwiseProduct(s.diameter.cwiseAbs2().transpose())
+                  .sum() *
               0.1;
   return energy;
 }

@@ -35,7 +35,8 @@ Simulation::Simulation(const Scene& scene, ParticleState initial)
 template <class Law, class Sizes, class Model>
 void Simulation::bind_kernel(const Law* law, Sizes sizes, Model* wall) {
   const double L = scene_.tube.length;
-  const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1], scene_.effects.gravity[2]);
+  const Eigen::Vector3d g(scene_.effects.gravity[0], scene_.effects.gravity[1],
+                          scene_.effects.gravity[2]);
   const bool gravity = scene_.effects.has_gravity();
   const bool masses = scene_.particles.distribution == SizeDistribution::Uniform; // m_i ≠ m
   evaluate_ = [this, law, sizes, wall, L, g, gravity, masses](ParticleState& s) {
@@ -60,7 +61,8 @@ void Simulation::prepare() {
   normal_ = SpringDashpot{sc.contact.k, sc.contact.eta,
                           sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0};
   if (friction) {
-    friction_ = Friction<SpringDashpot>{normal_, sc.contact.k_t, sc.contact.eta_t, sc.contact.mu, sc.run.dt};
+    friction_ = Friction<SpringDashpot>{normal_, sc.contact.k_t, sc.contact.eta_t, sc.contact.mu,
+                                        sc.run.dt};
     history_ = std::make_unique<ContactHistory>(state_.size() + sc.derived.N_wall + 1);
   }
   // One instantiation of the neighbour loop per law × sizes × wall model, chosen here once.
@@ -175,7 +177,9 @@ ParticleState Simulation::checkpointed_state(const CheckpointGroup& g) {
   const std::vector<double> position = g.get_doubles("position", values);
   const std::int64_t n = values / 3;
   ParticleState s(n);
-  auto copy = [](const std::vector<double>& from, double* to) { std::copy(from.begin(), from.end(), to); };
+  auto copy = [](const std::vector<double>& from, double* to) {
+    std::copy(from.begin(), from.end(), to);
+  };
   copy(position, s.position.data());
   copy(g.get_doubles("velocity", 3 * n), s.velocity.data());
   copy(g.get_doubles("force", 3 * n), s.force.data());
@@ -198,7 +202,8 @@ ParticleState Simulation::checkpointed_state(const CheckpointGroup& g) {
 
 void Simulation::restore_checkpoint(const CheckpointGroup& g) {
   const ParticleState saved = checkpointed_state(g);
-  if (saved.size() != state_.size()) throw std::runtime_error(g.name() + ": another number of spheres");
+  if (saved.size() != state_.size())
+    throw std::runtime_error(g.name() + ": another number of spheres");
   state_.force = saved.force;
   if (state_.rotates() && saved.rotates()) state_.torque = saved.torque;
   stats_.contacts = g.get_int("contacts");
@@ -271,7 +276,8 @@ GuardTrip Simulation::run(std::int64_t steps,
   for (std::int64_t n = 0; n < steps; ++n) {
     advance();
     const bool escape_due = state_.step % scene_.guards.escape_check_every == 0;
-    if (escape_due) visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); }); // for the guard
+    if (escape_due)
+      visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); }); // for the guard
     if (GuardTrip trip = check_guards(escape_due)) {
       notify(true); // observers record the state that tripped the guard
       return trip;

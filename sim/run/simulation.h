@@ -73,7 +73,8 @@ public:
 
 private:
   void prepare();
-  template <class Law, class Sizes, class Model> void bind_kernel(const Law* law, Sizes sizes, Model* wall);
+  template <class Law, class Sizes, class Model>
+  void bind_kernel(const Law* law, Sizes sizes, Model* wall);
   void advance(); // one step of the scene's integrator
   void notify(bool initial);
   bool stop_requested(); // asks the stoppers; keeps the first one's reason

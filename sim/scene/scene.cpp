@@ -37,7 +37,9 @@ const char* to_string(StopWhen w) {
   return w == StopWhen::Never ? "never" : "jammed";
 }
 
-const char* to_string(WallModel w) { return kWallModelNames[static_cast<int>(w)]; }
+const char* to_string(WallModel w) {
+  return kWallModelNames[static_cast<int>(w)];
+}
 
 const char* to_string(SizeDistribution d) {
   return d == SizeDistribution::Monodisperse ? "monodisperse" : "uniform";

@@ -23,7 +23,8 @@ enum class SizeDistribution { Monodisperse, Uniform };
 // names in effects.wall (a new model adds one entry to each).
 enum class WallModel { Lattice, Smooth };
 inline constexpr const char* kWallModelNames[] = {"lattice", "smooth"};
-inline constexpr const char* kWallModelHint = "\"lattice\" (the paper's wall of spheres) or \"smooth\"";
+inline constexpr const char* kWallModelHint =
+    "\"lattice\" (the paper's wall of spheres) or \"smooth\"";
 
 const char* to_string(Integrator);
 const char* to_string(InitialCondition);

@@ -55,7 +55,9 @@ std::int64_t checked_version(hid_t file, const std::string& path) {
   if (version != kCheckpointVersion)
     throw std::runtime_error("checkpoint_version " + std::to_string(version) + ", expected " +
                              std::to_string(kCheckpointVersion) +
-                             (version < kCheckpointVersion ? " (written by an earlier perigran: rerun it with this one)" : "") +
+                             (version < kCheckpointVersion
+                                  ? " (written by an earlier perigran: rerun it with this one)"
+                                  : "") +
                              " in " + path);
   return version;
 }
@@ -70,7 +72,8 @@ Checkpoint read_checkpoint(const std::string& path) {
     c.scene_toml = CheckpointGroup::open(f.id, "/").get_text("scene_toml");
     c.state = Simulation::checkpointed_state(CheckpointGroup::open(f.id, "simulation"));
     if (CheckpointGroup::exists(f.id, "jam_watch"))
-      c.stopped_jammed = std::isfinite(CheckpointGroup::open(f.id, "jam_watch").get_double("stopped_time"));
+      c.stopped_jammed =
+          std::isfinite(CheckpointGroup::open(f.id, "jam_watch").get_double("stopped_time"));
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": damaged checkpoint: " + e.what());
   }
@@ -87,10 +90,12 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
   session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
   RunFile& file = *session->file_;
   file.log(0, 0, "start",
-           "perigran " + std::string(kVersion) + " run of " + scene.source + " (N = " + std::to_string(scene.derived.N) +
-               ", N_wall = " + std::to_string(scene.derived.N_wall) + ", " + to_string(scene.run.integrator) + ")");
+           "perigran " + std::string(kVersion) + " run of " + scene.source +
+               " (N = " + std::to_string(scene.derived.N) + ", N_wall = " +
+               std::to_string(scene.derived.N_wall) + ", " + to_string(scene.run.integrator) + ")");
   session->simulation_ = std::make_unique<Simulation>(scene);
-  for (const auto& note : session->simulation_->setup_notes()) file.log(0, 0, "setup", note);
+  for (const auto& note : session->simulation_->setup_notes())
+    file.log(0, 0, "setup", note);
   for (const auto& warning : preflight(scene).warnings) {
     file.log(0, 0, "warning", warning);
     session->warnings_.push_back(warning);
@@ -99,7 +104,8 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
   return session;
 }
 
-std::unique_ptr<RunSession> RunSession::from_state(const Scene& scene, const fs::path& dir, const ParticleState& state) {
+std::unique_ptr<RunSession> RunSession::from_state(const Scene& scene, const fs::path& dir,
+                                                   const ParticleState& state) {
   std::unique_ptr<RunSession> session(new RunSession(scene, dir));
   session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
   session->simulation_ = std::make_unique<Simulation>(scene, state);
@@ -118,8 +124,9 @@ void RunSession::restore(const fs::path& path) {
   try {
     checked_version(f.id, path.string());
     const CheckpointGroup simulation = CheckpointGroup::open(f.id, "simulation");
-    file_ = std::make_unique<RunFile>((dir_ / "run.h5").string(),
-                                      RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")));
+    file_ = std::make_unique<RunFile>(
+        (dir_ / "run.h5").string(),
+        RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")));
     simulation_ = std::make_unique<Simulation>(scene_, Simulation::checkpointed_state(simulation));
     file_->log(simulation_->state().time, simulation_->state().step, "resume",
                "resumed from checkpoint.h5 at step " + std::to_string(simulation_->state().step));
@@ -142,8 +149,9 @@ void RunSession::attach_observers() {
     sim.attach(jam_watch_, {JamWatch::stride(scene_)});
   }
   sim.attach(std::make_shared<TimeseriesRecorder>(file), {scene_.output.timeseries_every});
-  crossings_ = std::make_shared<SectionCrossings>(scene_.output.section_z, scene_.tube.length,
-                                                  [&file](const CrossingEvent& e) { file.append(e); });
+  crossings_ =
+      std::make_shared<SectionCrossings>(scene_.output.section_z, scene_.tube.length,
+                                         [&file](const CrossingEvent& e) { file.append(e); });
   sim.attach(crossings_, {1});
   if (scene_.output.frame_every > 0) {
     frames_ = std::make_shared<FrameWriter>(dir_.string(), scene_);
@@ -174,7 +182,8 @@ void RunSession::write_checkpoint() {
     slice("section_crossings", [&](CheckpointGroup& g) { crossings_->save_checkpoint(g); });
     if (jam_watch_) slice("jam_watch", [&](CheckpointGroup& g) { jam_watch_->save_checkpoint(g); });
     if (frames_) slice("frames", [&](CheckpointGroup& g) { frames_->save_checkpoint(g); });
-    if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) throw std::runtime_error(temporary + ": flush failed");
+    if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0)
+      throw std::runtime_error(temporary + ": flush failed");
   }
   fs::rename(temporary, checkpoint_path_);
 }

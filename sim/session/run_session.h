@@ -8,7 +8,8 @@
 //   /run_file            lengths of run.h5's datasets                           (RunFile)
 //   /section_crossings   each sphere's last unwrapped z and section cell        (SectionCrossings)
 //   /jam_watch           the last period's J/J̃ samples and the hold count       (JamWatch, if any)
-//   /frames              the frames listed so far in particles.pvd and wall.pvd (FrameWriter, if any)
+//   /frames              the frames listed so far in particles.pvd and wall.pvd (FrameWriter, if
+//   any)
 // It is written to checkpoint.h5.tmp and renamed, so a crash while writing leaves the previous one.
 #pragma once
 #include <filesystem>
@@ -17,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/io/run_file.h"
 #include "sim/io/frame_writer.h"
+#include "sim/io/run_file.h"
 #include "sim/observe/jam_watch.h"
 #include "sim/observe/section_crossings.h"
 #include "sim/run/simulation.h"
@@ -40,8 +41,8 @@ public:
   // the preflight warnings logged (warnings() lists the latter, for the terminal).
   static std::unique_ptr<RunSession> start(const Scene& scene, const std::filesystem::path& dir);
   // A new run from a given state (bench: every measurement from the same warmed-up state).
-  static std::unique_ptr<RunSession> from_state(const Scene& scene, const std::filesystem::path& dir,
-                                                const ParticleState& state);
+  static std::unique_ptr<RunSession>
+  from_state(const Scene& scene, const std::filesystem::path& dir, const ParticleState& state);
   // Continues the run in dir from dir/checkpoint.h5 (scene: the checkpoint's, run.steps as given).
   static std::unique_ptr<RunSession> resume(const Scene& scene, const std::filesystem::path& dir);
   ~RunSession();

@@ -68,7 +68,8 @@ Placement place_spheres(const Scene& scene) {
   }
 
   // The envelope of the wall at t = 0, whatever the wall model (Scene::wall_centre_radius).
-  const double r_free_max = (scene.tube.a + scene.tube.wall_diameter / 2) + std::fabs(scene.derived.b) - 0.5 * d;
+  const double r_free_max =
+      (scene.tube.a + scene.tube.wall_diameter / 2) + std::fabs(scene.derived.b) - 0.5 * d;
   for (std::int64_t i = 0; i < s.size(); ++i) {
     // r_free(z) = r(0; z) − (d_i + d)/2: the largest distance from the axis that clears the wall
     // spheres. z is drawn with weight r_free(z)² by rejection; w > 0 keeps part of the tube wider

@@ -20,8 +20,8 @@ namespace perigran {
 
 struct Placement {
   ParticleState state;
-  int iterations = 0;      // relaxation iterations done
-  double max_overlap = 0;  // largest overlap left
+  int iterations = 0;     // relaxation iterations done
+  double max_overlap = 0; // largest overlap left
   bool converged = false;
 };
 

@@ -24,8 +24,9 @@ class SmoothWall {
 public:
   explicit SmoothWall(const Scene& scene)
       : a_(scene.tube.a), b_(scene.derived.b), c_(scene.derived.c), lambda_(scene.tube.wavelength),
-        k_(2 * M_PI / scene.tube.wavelength), length_(scene.tube.length), spacing_(scene.tube.length / kTable),
-        base_sin_(kTable + 1), base_cos_(kTable + 1), sin_(kTable + 1), cos_(kTable + 1) {
+        k_(2 * M_PI / scene.tube.wavelength), length_(scene.tube.length),
+        spacing_(scene.tube.length / kTable), base_sin_(kTable + 1), base_cos_(kTable + 1),
+        sin_(kTable + 1), cos_(kTable + 1) {
     for (int j = 0; j <= kTable; ++j) {
       base_sin_[j] = std::sin(k_ * j * spacing_);
       base_cos_[j] = std::cos(k_ * j * spacing_);
@@ -70,13 +71,14 @@ public:
       for (int j = 0; j < around; ++j) {
         const double theta = 2 * M_PI * j / around;
         const std::int64_t p = static_cast<std::int64_t>(k) * around + j;
-        out.points.col(p) << static_cast<float>(S * std::cos(theta)), static_cast<float>(S * std::sin(theta)),
-            static_cast<float>(z);
+        out.points.col(p) << static_cast<float>(S * std::cos(theta)),
+            static_cast<float>(S * std::sin(theta)), static_cast<float>(z);
         out.velocities.col(p) << static_cast<float>(S_dot * std::cos(theta)),
             static_cast<float>(S_dot * std::sin(theta)), 0.0f;
         if (k + 1 == rings) continue;
         const std::int64_t right = static_cast<std::int64_t>(k) * around + (j + 1) % around;
-        out.triangles.insert(out.triangles.end(), {p, right, p + around, right, right + around, p + around});
+        out.triangles.insert(out.triangles.end(),
+                             {p, right, p + around, right, right + around, p + around});
       }
     }
   }
@@ -111,7 +113,7 @@ public:
     double delta = 0, s = sA, c = cA;
     for (int iteration = 0; iteration < 3; ++iteration) {
       const double S = a_ + b_ * s, dS = b_ * k_ * c, d2S = -b_ * k_ * k_ * s;
-      const double g = -(r - S) * dS + delta;       // −(r − S)S' − (z − z'), z' = z + δ
+      const double g = -(r - S) * dS + delta; // −(r − S)S' − (z − z'), z' = z + δ
       const double dg = 1 + dS * dS - (r - S) * d2S;
       delta -= g / dg;
       s = sA, c = cA;

@@ -9,9 +9,9 @@
 namespace perigran {
 
 struct WallFrame {
-  Eigen::Matrix3Xf points;     // sphere centres, or surface vertices
-  Eigen::Matrix3Xf velocities; // of the same points
-  double sphere_diameter = 0;  // > 0: the points are spheres of this diameter
+  Eigen::Matrix3Xf points;             // sphere centres, or surface vertices
+  Eigen::Matrix3Xf velocities;         // of the same points
+  double sphere_diameter = 0;          // > 0: the points are spheres of this diameter
   std::vector<std::int64_t> triangles; // otherwise: a surface, three point indices per triangle
 };
 

@@ -10,7 +10,8 @@ WallLattice::WallLattice(const Scene& scene)
       amplitude_(scene.derived.b), mean_radius_(scene.tube.a + scene.tube.wall_diameter / 2),
       layer_spacing_(scene.tube.length / scene.derived.layers),
       angle_step_(2 * M_PI / scene.derived.per_layer), wall_diameter_(scene.tube.wall_diameter),
-      arc_spacing_(2 * M_PI * (scene.tube.a + scene.particles.diameter / 2) / scene.derived.per_layer) {
+      arc_spacing_(2 * M_PI * (scene.tube.a + scene.particles.diameter / 2) /
+                   scene.derived.per_layer) {
   phase_cos_.resize(layers_);
   phase_sin_.resize(layers_);
   radius_.resize(layers_);
@@ -48,7 +49,8 @@ void WallLattice::update(double t) {
 }
 
 double WallLattice::radius_formula(double t, double z) const {
-  return mean_radius_ + amplitude_ * std::sin(2 * M_PI * (speed_ * t + z) / wavelength_); // Scene::wall_centre_radius
+  return mean_radius_ + amplitude_ * std::sin(2 * M_PI * (speed_ * t + z) /
+                                              wavelength_); // Scene::wall_centre_radius
 }
 
 Eigen::Vector3d WallLattice::position(std::int64_t index) const {
@@ -72,8 +74,10 @@ void WallLattice::frame(WallFrame& out) const {
     const auto& s = sin_[k & 1];
     const double R = radius_[k], Rdot = radial_velocity_[k], z = layer_z(k);
     for (int j = 0; j < per_layer_; ++j, ++i) {
-      out.points.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]), static_cast<float>(z);
-      out.velocities.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]), 0.0f;
+      out.points.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]),
+          static_cast<float>(z);
+      out.velocities.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]),
+          0.0f;
     }
   }
 }

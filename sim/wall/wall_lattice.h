@@ -64,9 +64,11 @@ public:
   // a window bounded by Δθ < 2 asin(√s2) ≤ 2(u + (π/2 − 1)u³), u = √s2 (no asin per layer).
   // The azimuth window is placed with approximate_atan2 (below); for_each_contact_near takes θ
   // of the centre from the caller (tests pass the exact one).
-  template <class Visit> void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const;
   template <class Visit>
-  void for_each_contact_near(double x, double y, double z, double theta, double d_i, Visit&& visit) const;
+  void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const;
+  template <class Visit>
+  void for_each_contact_near(double x, double y, double z, double theta, double d_i,
+                             Visit&& visit) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
@@ -99,7 +101,6 @@ private:
   std::vector<double> radius_, radial_velocity_;
   std::vector<double> cos_[2], sin_[2];
 };
-
 
 template <class Visit>
 void WallLattice::for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const {

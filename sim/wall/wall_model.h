@@ -3,11 +3,11 @@
 //
 //   void update(double t)                          set the wall to time t
 //   template <class Visit>
-//   void for_each_contact(x, y, z, d_i, visit)     visit(key, dx, r2, σ, v_wall) per touching element
-//   double escape_radius(double z)                 beyond it a centre at height z has left the tube
-//   double escape_free_radius()                    below it no centre can have left
-//   void frame(WallFrame&)                         what wall.pvd shows (spheres or a surface)
-//   double pressed_stiffness(double k, double δ)   the stiffness of a sphere pressed δ into it
+//   void for_each_contact(x, y, z, d_i, visit)     visit(key, dx, r2, σ, v_wall) per touching
+//   element double escape_radius(double z)                 beyond it a centre at height z has left
+//   the tube double escape_free_radius()                    below it no centre can have left void
+//   frame(WallFrame&)                         what wall.pvd shows (spheres or a surface) double
+//   pressed_stiffness(double k, double δ)   the stiffness of a sphere pressed δ into it
 //
 // and a constructor from the Scene. Adding a model: its header, an alternative here, and its name
 // in WallModel and kWallModelNames (sim/scene/scene.h), in the same order.

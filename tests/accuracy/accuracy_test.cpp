@@ -19,7 +19,9 @@ namespace {
 
 const BaseScene kPaper{};
 
-double exact_restitution() { return std::exp(-M_PI * 5.48e-3 / std::sqrt(2 - 5.48e-3 * 5.48e-3)); }
+double exact_restitution() {
+  return std::exp(-M_PI * 5.48e-3 / std::sqrt(2 - 5.48e-3 * 5.48e-3));
+}
 
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> fields;
@@ -28,9 +30,12 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
-      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') field += '"', ++i;
-      else if (c == '"') quoted = false;
-      else field += c;
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+        field += '"', ++i;
+      else if (c == '"')
+        quoted = false;
+      else
+        field += c;
     } else if (c == '"') {
       quoted = true;
     } else if (c == ',') {
@@ -46,7 +51,8 @@ std::vector<std::string> split_csv_line(const std::string& line) {
 } // namespace
 
 TEST(AccuracyStudy, SemiImplicitEulerGivesThePapersRestitutionAtItsStep) {
-  const RestitutionResult r = measure_restitution(kPaper, Integrator::SemiImplicitEuler, kPaperDt, "lattice", 12);
+  const RestitutionResult r =
+      measure_restitution(kPaper, Integrator::SemiImplicitEuler, kPaperDt, "lattice", 12);
   EXPECT_NEAR(r.mean_e, exact_restitution(), 2e-4);
   EXPECT_LT(std::fabs(r.mean_error), 2e-4);
   // The worst contact phase is off by about 1e-3 at this step (docs/paper-notes.md §3).
@@ -56,13 +62,17 @@ TEST(AccuracyStudy, SemiImplicitEulerGivesThePapersRestitutionAtItsStep) {
 }
 
 TEST(AccuracyStudy, RestitutionErrorShrinksWithTheStep) {
-  const RestitutionResult coarse = measure_restitution(kPaper, Integrator::VelocityVerlet, 2 * kPaperDt, "lattice", 8);
-  const RestitutionResult fine = measure_restitution(kPaper, Integrator::VelocityVerlet, kPaperDt / 4, "lattice", 8);
-  EXPECT_GT(coarse.worst_error / fine.worst_error, 4.0); // 8× smaller step: at least linear convergence
+  const RestitutionResult coarse =
+      measure_restitution(kPaper, Integrator::VelocityVerlet, 2 * kPaperDt, "lattice", 8);
+  const RestitutionResult fine =
+      measure_restitution(kPaper, Integrator::VelocityVerlet, kPaperDt / 4, "lattice", 8);
+  EXPECT_GT(coarse.worst_error / fine.worst_error,
+            4.0); // 8× smaller step: at least linear convergence
 }
 
 TEST(AccuracyStudy, ExplicitEulerIsSuperElastic) {
-  const RestitutionResult r = measure_restitution(kPaper, Integrator::ExplicitEuler, kPaperDt, "lattice", 4);
+  const RestitutionResult r =
+      measure_restitution(kPaper, Integrator::ExplicitEuler, kPaperDt, "lattice", 4);
   EXPECT_GT(r.mean_e, 1.05);
 }
 
@@ -81,7 +91,8 @@ TEST(AccuracyStudy, ElasticGasConservesEnergyWithTheSymplecticSchemes) {
 }
 
 TEST(AccuracyStudy, ExplicitEulerCreatesEnergy) {
-  const EnergyResult r = measure_energy_drift(kPaper, Integrator::ExplicitEuler, kPaperDt, "lattice", 20, 100);
+  const EnergyResult r =
+      measure_energy_drift(kPaper, Integrator::ExplicitEuler, kPaperDt, "lattice", 20, 100);
   EXPECT_GT(r.relative_change, 0.5);
   EXPECT_GT(r.drift_per_time, 0);
 }
@@ -89,7 +100,8 @@ TEST(AccuracyStudy, ExplicitEulerCreatesEnergy) {
 TEST(AccuracyStudy, FlowOfThePapersSceneStartsFromRestAndStaysInTheTube) {
   const auto starts = place_starts(kPaper, "lattice", 1);
   ASSERT_EQ(starts.size(), 1u);
-  const FlowResult r = measure_flow(kPaper, Integrator::SemiImplicitEuler, kPaperDt, "lattice", starts, 50, 10);
+  const FlowResult r =
+      measure_flow(kPaper, Integrator::SemiImplicitEuler, kPaperDt, "lattice", starts, 50, 10);
   EXPECT_TRUE(r.note.empty()) << r.note;
   EXPECT_EQ(r.penetrations, 0);
   EXPECT_EQ(r.escapes, 0);
@@ -102,7 +114,8 @@ TEST(AccuracyStudy, FlowOfThePapersSceneStartsFromRestAndStaysInTheTube) {
 TEST(AccuracyStudy, EachCaseSetsItsWallModelWhateverTheBaseSceneSays) {
   BaseScene smooth_base;
   smooth_base.toml = "[effects]\nwall = \"smooth\"\n";
-  EXPECT_EQ(smooth_base.load(case_overrides(Integrator::VelocityVerlet, kPaperDt, "lattice")).effects.wall,
+  EXPECT_EQ(smooth_base.load(case_overrides(Integrator::VelocityVerlet, kPaperDt, "lattice"))
+                .effects.wall,
             WallModel::Lattice);
   const Scene s = kPaper.load(case_overrides(Integrator::ExplicitEuler, 2 * kPaperDt, "smooth"));
   EXPECT_EQ(s.effects.wall, WallModel::Smooth);
@@ -121,10 +134,11 @@ TEST(AccuracyStudy, UnknownWallModelIsSkippedWithANote) {
 
 TEST(AccuracyCommand, TinyRunWritesTheTableTheCsvAndThePlot) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / ("perigran-accuracy-test-" + std::to_string(::getpid()));
+  const fs::path out =
+      fs::temp_directory_path() / ("perigran-accuracy-test-" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " accuracy --tiny --out " + out.string() + " > " +
-                              (out.string() + ".log") + " 2>&1";
+  const std::string command = std::string(PERIGRAN_EXECUTABLE) + " accuracy --tiny --out " +
+                              out.string() + " > " + (out.string() + ".log") + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << command;
   ASSERT_TRUE(fs::exists(out / "accuracy.md"));
   ASSERT_TRUE(fs::exists(out / "accuracy.png"));
@@ -139,9 +153,10 @@ TEST(AccuracyCommand, TinyRunWritesTheTableTheCsvAndThePlot) {
   std::getline(csv, line);
   const std::vector<std::string> header = split_csv_line(line);
   std::map<std::string, std::size_t> column;
-  for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
-  for (const char* name : {"integrator", "wall", "dt", "restitution", "energy_drift", "jst_deviation", "penetrations",
-                           "seconds_per_time_unit"})
+  for (std::size_t i = 0; i < header.size(); ++i)
+    column[header[i]] = i;
+  for (const char* name : {"integrator", "wall", "dt", "restitution", "energy_drift",
+                           "jst_deviation", "penetrations", "seconds_per_time_unit"})
     ASSERT_TRUE(column.count(name)) << "missing column " << name;
 
   std::map<std::string, int> rows_per_wall;

@@ -21,8 +21,8 @@
 #include "analysis/ensemble.h"
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
-#include "sim/io/run_file.h"
 #include "shell.h"
+#include "sim/io/run_file.h"
 
 namespace fs = std::filesystem;
 using namespace perigran::analysis;

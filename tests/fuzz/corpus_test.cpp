@@ -1,7 +1,8 @@
 // Replays the committed fuzz corpus through the ordinary (gcc, Release) build: every valid
 // example must load, every broken_* one must be rejected with the input-error type, and nothing
-// may throw anything else. The regression inputs the fuzzers found stay here (broken_unknown_type.vtp
-// crashed VTK's reader before render/frame_reader.cpp checked the DataArray tags).
+// may throw anything else. The regression inputs the fuzzers found stay here
+// (broken_unknown_type.vtp crashed VTK's reader before render/frame_reader.cpp checked the
+// DataArray tags).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -27,7 +28,9 @@ std::string read_all(const fs::path& file) {
   return buffer.str();
 }
 
-bool is_broken(const fs::path& file) { return file.filename().string().rfind("broken_", 0) == 0; }
+bool is_broken(const fs::path& file) {
+  return file.filename().string().rfind("broken_", 0) == 0;
+}
 
 } // namespace
 
@@ -46,13 +49,16 @@ TEST(FuzzCorpus, ScenesLoadOrAreRejectedWithSceneError) {
     }
     if (is_broken(entry.path())) {
       ++broken;
-      EXPECT_THROW(perigran::load_scene_string(text, overrides, entry.path().string()), perigran::SceneError)
+      EXPECT_THROW(perigran::load_scene_string(text, overrides, entry.path().string()),
+                   perigran::SceneError)
           << entry.path();
     } else {
       ++valid;
       EXPECT_NO_THROW({
-        const perigran::Scene scene = perigran::load_scene_string(text, overrides, entry.path().string());
-        const perigran::Scene again = perigran::load_scene_string(scene.to_toml(), {}, "round trip");
+        const perigran::Scene scene =
+            perigran::load_scene_string(text, overrides, entry.path().string());
+        const perigran::Scene again =
+            perigran::load_scene_string(scene.to_toml(), {}, "round trip");
         EXPECT_EQ(again.resolved(), scene.resolved()) << entry.path();
       }) << entry.path();
     }
@@ -69,7 +75,8 @@ TEST(FuzzCorpus, FramesReadOrAreRejectedWithInputError) {
     const fs::path file = entry.path();
     const bool collection = file.extension() == ".pvd";
     auto read = [&] {
-      if (collection) return static_cast<std::size_t>(perigran::render::read_collection(file).size());
+      if (collection)
+        return static_cast<std::size_t>(perigran::render::read_collection(file).size());
       return perigran::render::read_sphere_file(file).size();
     };
     if (is_broken(file)) {

@@ -21,11 +21,12 @@ TEST(Camera, ViewMatrixIsARigidMotionThatPutsTheEyeAtTheOrigin) {
   const Vec4 target = v * Vec4{0, 1, 2, 1};
   EXPECT_NEAR(target.x, 0, 1e-12);
   EXPECT_NEAR(target.y, 0, 1e-12);
-  EXPECT_NEAR(target.z, -length(Vec3{3, -3, 5}), 1e-12);  // straight ahead is -z in view space
+  EXPECT_NEAR(target.z, -length(Vec3{3, -3, 5}), 1e-12); // straight ahead is -z in view space
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       double d = 0;
-      for (int k = 0; k < 3; ++k) d += v.at(i, k) * v.at(j, k);
+      for (int k = 0; k < 3; ++k)
+        d += v.at(i, k) * v.at(j, k);
       EXPECT_NEAR(d, i == j ? 1.0 : 0.0, 1e-12);
     }
 }
@@ -42,7 +43,8 @@ TEST(Camera, SideViewHasTheAxisVerticalWithSmallZAtTheTop) {
   EXPECT_NEAR(centre.x, 200, 1e-9);
   EXPECT_NEAR(centre.y, 400, 1e-9);
   // The viewer sits on the +x side: +x is nearer (smaller depth) than −x.
-  EXPECT_LT(project_to_pixel(c, {2, 0, 25}, 400, 800).depth, project_to_pixel(c, {-2, 0, 25}, 400, 800).depth);
+  EXPECT_LT(project_to_pixel(c, {2, 0, 25}, 400, 800).depth,
+            project_to_pixel(c, {-2, 0, 25}, 400, 800).depth);
 }
 
 TEST(Camera, PresetsFrameTheWholeTubeInsideTheImage) {
@@ -53,7 +55,8 @@ TEST(Camera, PresetsFrameTheWholeTubeInsideTheImage) {
         const Camera c = preset_camera(preset, kTube, double(w) / h, projection);
         double min_x = 1e9, max_x = -1e9, min_y = 1e9, max_y = -1e9;
         for (int corner = 0; corner < 8; ++corner) {
-          const Vec3 p{(corner & 1) ? kTube.upper.x : kTube.lower.x, (corner & 2) ? kTube.upper.y : kTube.lower.y,
+          const Vec3 p{(corner & 1) ? kTube.upper.x : kTube.lower.x,
+                       (corner & 2) ? kTube.upper.y : kTube.lower.y,
                        (corner & 4) ? kTube.upper.z : kTube.lower.z};
           const auto px = project_to_pixel(c, p, w, h);
           EXPECT_GT(px.depth, 0.0);
@@ -68,7 +71,8 @@ TEST(Camera, PresetsFrameTheWholeTubeInsideTheImage) {
         // ...and fills it along one side: up to the 4 % margin for orthographic views; perspective
         // views frame the box's nearest face, so its far parts appear smaller.
         const double fill = std::max((max_x - min_x) / w, (max_y - min_y) / h);
-        EXPECT_GT(fill, projection == Projection::orthographic ? 0.95 : 0.75) << int(preset) << " " << aspect;
+        EXPECT_GT(fill, projection == Projection::orthographic ? 0.95 : 0.75)
+            << int(preset) << " " << aspect;
       }
 }
 
@@ -76,26 +80,32 @@ TEST(Camera, ZoomMagnifiesAboutTheTarget) {
   const Camera wide = preset_camera(ViewPreset::side, kTube, 1.0);
   const Camera close = preset_camera(ViewPreset::side, kTube, 1.0, Projection::orthographic, 4.0);
   EXPECT_NEAR(close.ortho_height * 4.0, wide.ortho_height, 1e-9);
-  const auto a = project_to_pixel(wide, {0, 0, 30}, 500, 500), b = project_to_pixel(close, {0, 0, 30}, 500, 500);
+  const auto a = project_to_pixel(wide, {0, 0, 30}, 500, 500),
+             b = project_to_pixel(close, {0, 0, 30}, 500, 500);
   EXPECT_NEAR(b.y - 250, 4.0 * (a.y - 250), 1e-6);
 }
 
 TEST(Camera, PerspectiveMakesNearerThingsLarger) {
   const Camera c = preset_camera(ViewPreset::side, kTube, 1.0, Projection::perspective);
-  const double near_span = project_to_pixel(c, {2, 0, 20}, 500, 500).y - project_to_pixel(c, {2, 0, 30}, 500, 500).y;
-  const double far_span = project_to_pixel(c, {-2, 0, 20}, 500, 500).y - project_to_pixel(c, {-2, 0, 30}, 500, 500).y;
+  const double near_span =
+      project_to_pixel(c, {2, 0, 20}, 500, 500).y - project_to_pixel(c, {2, 0, 30}, 500, 500).y;
+  const double far_span =
+      project_to_pixel(c, {-2, 0, 20}, 500, 500).y - project_to_pixel(c, {-2, 0, 30}, 500, 500).y;
   EXPECT_GT(std::abs(near_span), std::abs(far_span) * 1.01);
 }
 
 TEST(Camera, ExplicitCameraKeepsItsDirectionAndRejectsAParallelUp) {
-  const Camera c = explicit_camera({10, 10, 25}, {0, 0, 25}, {0, 0, -1}, Projection::orthographic, kTube, 1.0);
+  const Camera c =
+      explicit_camera({10, 10, 25}, {0, 0, 25}, {0, 0, -1}, Projection::orthographic, kTube, 1.0);
   const Vec3 f = forward_direction(c);
   EXPECT_NEAR(f.x, -std::sqrt(0.5), 1e-12);
   EXPECT_NEAR(f.y, -std::sqrt(0.5), 1e-12);
-  EXPECT_THROW(explicit_camera({0, 0, 60}, {0, 0, 25}, {0, 0, 1}, Projection::orthographic, kTube, 1.0),
-               std::invalid_argument);
-  EXPECT_THROW(explicit_camera({0, 0, 25}, {0, 0, 25}, {0, 0, 1}, Projection::orthographic, kTube, 1.0),
-               std::invalid_argument);
+  EXPECT_THROW(
+      explicit_camera({0, 0, 60}, {0, 0, 25}, {0, 0, 1}, Projection::orthographic, kTube, 1.0),
+      std::invalid_argument);
+  EXPECT_THROW(
+      explicit_camera({0, 0, 25}, {0, 0, 25}, {0, 0, 1}, Projection::orthographic, kTube, 1.0),
+      std::invalid_argument);
 }
 
 TEST(Camera, ViewNamesParse) {

@@ -20,7 +20,7 @@ TEST(Colour, ViridisMatchesMatplotlibsTableAtItsAnchors) {
   expect_near(viridis(128 / 255.0), {0.127568f, 0.566949f, 0.550556f}, 0.015);
   expect_near(viridis(192 / 255.0), {0.369214f, 0.788888f, 0.382914f}, 0.015);
   expect_near(viridis(1.0), {0.993248f, 0.906157f, 0.143936f}, 0.015);
-  expect_near(viridis(-3.0), viridis(0.0), 0.0);  // clamped
+  expect_near(viridis(-3.0), viridis(0.0), 0.0); // clamped
 }
 
 TEST(Colour, ViridisLightnessIncreasesMonotonically) {

@@ -11,7 +11,7 @@ namespace {
 const SceneBounds kTube = tube_bounds(2.5, 50.0, 0.5);
 
 TEST(Cutaway, SideViewRemovesExactlyTheViewersHalfOfTheWall) {
-  const Camera c = preset_camera(ViewPreset::side, kTube, 1.0);  // viewer on +x
+  const Camera c = preset_camera(ViewPreset::side, kTube, 1.0); // viewer on +x
   const Cutaway half{90.0};
   EXPECT_TRUE(is_cut_away(half, c, {2, 0, 10}));
   EXPECT_TRUE(is_cut_away(half, c, {0.1, 2, 10}));
@@ -19,7 +19,7 @@ TEST(Cutaway, SideViewRemovesExactlyTheViewersHalfOfTheWall) {
   EXPECT_FALSE(is_cut_away(half, c, {-2, 0, 10}));
   const Cutaway narrow{30.0};
   EXPECT_TRUE(is_cut_away(narrow, c, {2, 0.5, 10}));
-  EXPECT_FALSE(is_cut_away(narrow, c, {2, 2, 10}));  // 45° off the viewer's direction
+  EXPECT_FALSE(is_cut_away(narrow, c, {2, 2, 10})); // 45° off the viewer's direction
   EXPECT_FALSE(is_cut_away(Cutaway{0.0}, c, {2, 0, 10}));
 }
 
@@ -45,7 +45,7 @@ TEST(Cutaway, InstanceListKeepsTransportedSpheresAndTheFarWall) {
   for (const SphereInstance& s : instances) {
     if (SphereCode::is_wall(s.code)) {
       ++wall;
-      EXPECT_LE(s.centre[0], 1e-9);  // never on the viewer's (+x) side
+      EXPECT_LE(s.centre[0], 1e-9); // never on the viewer's (+x) side
     } else {
       ++transported;
     }

@@ -13,7 +13,9 @@
 
 namespace perigran::render::fixtures {
 
-inline std::string frame_file_name(const char* kind, std::int64_t step) { return frame_layout::file_name(kind, step); }
+inline std::string frame_file_name(const char* kind, std::int64_t step) {
+  return frame_layout::file_name(kind, step);
+}
 
 // Spheres as Eigen columns for the run's own frame writer (sim/io/frame_writer.h).
 inline void write_spheres(FrameSeriesWriter& series, const SphereSet& set, const ParticleFrame& f) {
@@ -22,15 +24,18 @@ inline void write_spheres(FrameSeriesWriter& series, const SphereSet& set, const
   Eigen::VectorXd diameters(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     position.col(i) << set.centres[i].x, set.centres[i].y, set.centres[i].z;
-    if (!set.velocities.empty()) velocity.col(i) << set.velocities[i].x, set.velocities[i].y, set.velocities[i].z;
+    if (!set.velocities.empty())
+      velocity.col(i) << set.velocities[i].x, set.velocities[i].y, set.velocities[i].z;
     diameters[i] = 2 * set.radii[i];
   }
-  series.write(f.step, f.time, f.j_over_jtilde, position, velocity, n ? set.radii[0] : 0.5, &diameters);
+  series.write(f.step, f.time, f.j_over_jtilde, position, velocity, n ? set.radii[0] : 0.5,
+               &diameters);
 }
 
-inline void write_fixture_run(const std::filesystem::path& dir, const std::vector<ParticleFrame>& frames,
-                              bool with_wall = true) {
-  FrameSeriesWriter particles(dir.string(), frame_layout::kParticles), walls(dir.string(), frame_layout::kWall);
+inline void write_fixture_run(const std::filesystem::path& dir,
+                              const std::vector<ParticleFrame>& frames, bool with_wall = true) {
+  FrameSeriesWriter particles(dir.string(), frame_layout::kParticles),
+      walls(dir.string(), frame_layout::kWall);
   for (const ParticleFrame& f : frames) {
     write_spheres(particles, f.transported, f);
     if (with_wall) write_spheres(walls, f.wall, f);

@@ -3,7 +3,8 @@
 // actual, expected and diff images are left in render_test_output/golden_<name>/.
 //
 // Regenerate after an intended change (and commit the PNGs and GL_RENDERER.txt):
-//   PERIGRAN_UPDATE_GOLDENS=1 LP_NUM_THREADS=1 build-render/tests/render/render_gl_tests --gtest_filter='Golden*'
+//   PERIGRAN_UPDATE_GOLDENS=1 LP_NUM_THREADS=1 build-render/tests/render/render_gl_tests
+//   --gtest_filter='Golden*'
 #include "fixture_run.h"
 #include "render/compare_job.h"
 #include "render/png_io.h"
@@ -33,8 +34,9 @@ const CompareTolerance kGoldenTolerance{2.0, 0.002, 32};
 void check_against_golden(const std::string& name, RenderRequest request) {
   const fs::path work = fixtures::fresh_folder("golden_" + name);
   const fs::path run = work / "run";
-  fixtures::write_fixture_run(run, {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(4.0, 400, 5),
-                                   fixtures::make_small_frame(8.0, 800, 9)});
+  fixtures::write_fixture_run(run, {fixtures::make_small_frame(0.0, 0),
+                                    fixtures::make_small_frame(4.0, 400, 5),
+                                    fixtures::make_small_frame(8.0, 800, 9)});
   request.run_dir = run;
   request.out = work / "actual.png";
   std::ostringstream log;
@@ -44,18 +46,21 @@ void check_against_golden(const std::string& name, RenderRequest request) {
   const fs::path expected = kGoldenDir / (name + ".png");
   if (std::getenv("PERIGRAN_UPDATE_GOLDENS")) {
     fs::create_directories(kGoldenDir);
-    write_png(expected, read_png(actual), 9);  // best compression for the files kept in git
+    write_png(expected, read_png(actual), 9); // best compression for the files kept in git
     std::ofstream(kGoldenDir / "GL_RENDERER.txt") << shared_renderer().gl_renderer() << "\n"
                                                   << shared_renderer().gl_version() << "\n";
     GTEST_SKIP() << "regenerated " << expected;
   }
-  ASSERT_TRUE(fs::exists(expected)) << "no golden image " << expected << "; regenerate with PERIGRAN_UPDATE_GOLDENS=1";
+  ASSERT_TRUE(fs::exists(expected))
+      << "no golden image " << expected << "; regenerate with PERIGRAN_UPDATE_GOLDENS=1";
   std::ostringstream report_log;
-  const CompareReport report = compare_paths(expected, actual, std::nullopt, kGoldenTolerance, report_log);
+  const CompareReport report =
+      compare_paths(expected, actual, std::nullopt, kGoldenTolerance, report_log);
   if (!report.all_within()) {
     fs::copy_file(expected, work / "expected.png", fs::copy_options::overwrite_existing);
     compare_paths(work / "expected.png", actual, work, kGoldenTolerance, report_log);
-    ADD_FAILURE() << name << ": " << report_log.str() << "see " << work << " (actual.png, expected.png, *_diff.png)";
+    ADD_FAILURE() << name << ": " << report_log.str() << "see " << work
+                  << " (actual.png, expected.png, *_diff.png)";
   }
 }
 
@@ -82,7 +87,9 @@ TEST(Golden, ObliquePerspectiveColouredBySpeed) {
   check_against_golden("oblique_perspective_speed", r);
 }
 
-TEST(Golden, EndOnView) { check_against_golden("end_on", single_frame(ViewPreset::end_on, Projection::orthographic)); }
+TEST(Golden, EndOnView) {
+  check_against_golden("end_on", single_frame(ViewPreset::end_on, Projection::orthographic));
+}
 
 TEST(Golden, MontageOfThreeFramesColouredByVz) {
   RenderRequest r;

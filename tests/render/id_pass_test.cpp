@@ -34,7 +34,8 @@ TEST(IdPass, NoWallSphereOnTheViewersSideIsVisibleAndTheInnerSphereIs) {
   for (Projection projection : {Projection::orthographic, Projection::perspective})
     for (ViewPreset preset : {ViewPreset::side, ViewPreset::oblique}) {
       const Camera camera = preset_camera(preset, kTube, 240.0 / 480.0, projection);
-      const VisibleSpheres visible = visible_spheres(shared_renderer().render_ids(frame, camera, 240, 480, SceneStyle{}));
+      const VisibleSpheres visible =
+          visible_spheres(shared_renderer().render_ids(frame, camera, 240, 480, SceneStyle{}));
       ASSERT_FALSE(visible.wall.empty());
       for (std::size_t j : visible.wall) {
         const Vec3 c = frame.wall.centres[j];
@@ -51,16 +52,18 @@ TEST(IdPass, WithoutTheCutawayTheWallHidesTheInside) {
   const Camera camera = preset_camera(ViewPreset::side, kTube, 0.5);
   SceneStyle closed;
   closed.cutaway.half_angle_degrees = 0.0;
-  const VisibleSpheres visible = visible_spheres(shared_renderer().render_ids(frame, camera, 240, 480, closed));
+  const VisibleSpheres visible =
+      visible_spheres(shared_renderer().render_ids(frame, camera, 240, 480, closed));
   EXPECT_FALSE(visible.transported.count(marker));
   bool near_side_wall_seen = false;
-  for (std::size_t j : visible.wall) near_side_wall_seen |= frame.wall.centres[j].x > 1.0;
+  for (std::size_t j : visible.wall)
+    near_side_wall_seen |= frame.wall.centres[j].x > 1.0;
   EXPECT_TRUE(near_side_wall_seen);
 }
 
 TEST(IdPass, NearerSphereWinsTheDepthTest) {
   ParticleFrame frame;
-  frame.transported.centres = {{-1, 0, 25}, {1, 0, 25}};  // side view: +x is nearer
+  frame.transported.centres = {{-1, 0, 25}, {1, 0, 25}}; // side view: +x is nearer
   frame.transported.radii = {0.5, 0.5};
   frame.transported.ids = {0, 1};
   const Camera camera = preset_camera(ViewPreset::side, kTube, 1.0);
@@ -79,8 +82,10 @@ TEST(EmptyScene, RendersTheBackgroundOnly) {
   ASSERT_EQ(image.width, 64);
   ASSERT_EQ(image.height, 48);
   for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) ASSERT_EQ(image.at(x, y), (Rgb8{51, 102, 153}));
-  EXPECT_TRUE(visible_spheres(shared_renderer().render_ids(empty, camera, 64, 48, style)).wall.empty());
+    for (int x = 0; x < 64; ++x)
+      ASSERT_EQ(image.at(x, y), (Rgb8{51, 102, 153}));
+  EXPECT_TRUE(
+      visible_spheres(shared_renderer().render_ids(empty, camera, 64, 48, style)).wall.empty());
 }
 
 TEST(ImageSize, ZeroOrBeyondTheLimitIsBadInput) {
@@ -91,7 +96,7 @@ TEST(ImageSize, ZeroOrBeyondTheLimitIsBadInput) {
   EXPECT_THROW(r.render(empty, camera, 0, 10, SceneStyle{}), InputError);
   EXPECT_THROW(r.render(empty, camera, 10, -1, SceneStyle{}), InputError);
   EXPECT_THROW(r.render(empty, camera, r.max_image_size() + 1, 10, SceneStyle{}), InputError);
-  EXPECT_EQ(r.render(empty, camera, 1, 1, SceneStyle{}).width, 1);  // the smallest size works
+  EXPECT_EQ(r.render(empty, camera, 1, 1, SceneStyle{}).width, 1); // the smallest size works
   EXPECT_FALSE(r.gl_renderer().empty());
 }
 

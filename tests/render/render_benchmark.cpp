@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 void frame_read_draw_write(benchmark::State& state, ViewPreset preset, Projection projection) {
-  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "1", 1);  // before the context exists
+  if (!std::getenv("LP_NUM_THREADS")) setenv("LP_NUM_THREADS", "1", 1); // before the context exists
   const fs::path dir = fs::temp_directory_path() / "perigran_render_benchmark";
   fs::remove_all(dir);
   std::vector<ParticleFrame> frames;
@@ -45,7 +45,9 @@ void frame_read_draw_write(benchmark::State& state, ViewPreset preset, Projectio
   fs::remove_all(dir);
 }
 
-void BM_SideOrthographic(benchmark::State& s) { frame_read_draw_write(s, ViewPreset::side, Projection::orthographic); }
+void BM_SideOrthographic(benchmark::State& s) {
+  frame_read_draw_write(s, ViewPreset::side, Projection::orthographic);
+}
 void BM_ObliquePerspective(benchmark::State& s) {
   frame_read_draw_write(s, ViewPreset::oblique, Projection::perspective);
 }

@@ -69,7 +69,8 @@ TEST(RenderCommand, BadInputGivesExitStatusTwo) {
   EXPECT_EQ(perigran("render " + run + out + " --size 100000x100"), 2);
   EXPECT_EQ(perigran("render " + run + out + " --size big"), 2);
   EXPECT_EQ(perigran("render " + run + out + " --color-by pressure"), 2);
-  EXPECT_EQ(perigran("render " + run + out + " --range 0,1"), 2); // a range colours nothing without --color-by
+  EXPECT_EQ(perigran("render " + run + out + " --range 0,1"),
+            2); // a range colours nothing without --color-by
   EXPECT_EQ(perigran("render " + run + out + " --montage 9"), 2);
   EXPECT_EQ(perigran("render " + run + out + " --eye 1,2"), 2);
   EXPECT_EQ(perigran("render " + run + out + " --every x"), 2);

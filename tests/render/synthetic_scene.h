@@ -13,7 +13,7 @@ namespace perigran::render::fixtures {
 class PortableRandom {
 public:
   explicit PortableRandom(std::uint64_t seed) : state_(seed) {}
-  double uniform() {  // in [0, 1)
+  double uniform() { // in [0, 1)
     std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ull);
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
@@ -25,11 +25,11 @@ private:
 };
 
 struct TubeShape {
-  double mean_radius = 2.0;  // R0 + d/2 of the paper
-  double amplitude = 0.5;    // b
-  double wavelength = 10.0;  // λ
-  double length = 50.0;      // L
-  double phase_time = 0.0;   // c t
+  double mean_radius = 2.0; // R0 + d/2 of the paper
+  double amplitude = 0.5;   // b
+  double wavelength = 10.0; // λ
+  double length = 50.0;     // L
+  double phase_time = 0.0;  // c t
   double sphere_radius = 0.5;
 
   double wall_radius(double z) const {
@@ -56,7 +56,8 @@ inline SphereSet make_wall(const TubeShape& tube, int rings, int per_ring) {
 
 // n transported spheres at random inside radius `max_axis_distance` of the axis, with random
 // velocities whose z component grows with z (so colour maps show a gradient).
-inline SphereSet make_transported(const TubeShape& tube, int n, double max_axis_distance, std::uint64_t seed) {
+inline SphereSet make_transported(const TubeShape& tube, int n, double max_axis_distance,
+                                  std::uint64_t seed) {
   PortableRandom random(seed);
   SphereSet s;
   for (int i = 0; i < n; ++i) {
@@ -66,7 +67,8 @@ inline SphereSet make_transported(const TubeShape& tube, int n, double max_axis_
     s.centres.push_back({rho * std::cos(theta), rho * std::sin(theta), z});
     s.radii.push_back(tube.sphere_radius);
     s.ids.push_back(i);
-    s.velocities.push_back({0.1 * (random.uniform() - 0.5), 0.1 * (random.uniform() - 0.5), -0.5 + z / tube.length});
+    s.velocities.push_back(
+        {0.1 * (random.uniform() - 0.5), 0.1 * (random.uniform() - 0.5), -0.5 + z / tube.length});
   }
   return s;
 }

@@ -18,12 +18,15 @@ inline std::filesystem::path fresh_dir(const std::string& prefix, const std::str
   return dir;
 }
 
-// Runs `perigran ARGS` (in folder `cwd` when given); its stdout and stderr go to `output` when given.
-inline int run_cli(const std::string& args, std::string* output = nullptr, const std::string& cwd = {}) {
+// Runs `perigran ARGS` (in folder `cwd` when given); its stdout and stderr go to `output` when
+// given.
+inline int run_cli(const std::string& args, std::string* output = nullptr,
+                   const std::string& cwd = {}) {
   const auto log = std::filesystem::temp_directory_path() /
                    ("perigran-cli-" + std::to_string(::getpid()) + ".txt");
-  const int status = std::system(
-      ((cwd.empty() ? std::string() : "cd '" + cwd + "' && ") + PERIGRAN_EXECUTABLE + " " + args + " >" + log.string() + " 2>&1").c_str());
+  const int status = std::system(((cwd.empty() ? std::string() : "cd '" + cwd + "' && ") +
+                                  PERIGRAN_EXECUTABLE + " " + args + " >" + log.string() + " 2>&1")
+                                     .c_str());
   if (output) {
     std::ifstream in(log);
     output->assign(std::istreambuf_iterator<char>(in), {});

@@ -14,8 +14,8 @@ using namespace perigran;
 namespace {
 
 template <class Law>
-PairGeometry geometry(const double dx[3], const double dv[3], double sigma, const double* omega_i = nullptr,
-                      const double* omega_j = nullptr) {
+PairGeometry geometry(const double dx[3], const double dv[3], double sigma,
+                      const double* omega_i = nullptr, const double* omega_j = nullptr) {
   PairGeometry g;
   const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
   pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5, 0.5, omega_i, omega_j);
@@ -49,7 +49,8 @@ TEST(ContactLaws, SpringDashpotDampsOnlyTheNormalVelocity) {
   const double approaching[3] = {0, 0, -0.5};
   EXPECT_NEAR(law.evaluate(geometry<SpringDashpot>(dx, sliding, 1.0)).force[0], 0.0, 1e-15);
   EXPECT_NEAR(law.evaluate(geometry<SpringDashpot>(dx, sliding, 1.0)).force[2], 0.1, 1e-15);
-  EXPECT_NEAR(law.evaluate(geometry<SpringDashpot>(dx, approaching, 1.0)).force[2], 0.1 + 0.2 * 0.5, 1e-15);
+  EXPECT_NEAR(law.evaluate(geometry<SpringDashpot>(dx, approaching, 1.0)).force[2], 0.1 + 0.2 * 0.5,
+              1e-15);
 }
 
 TEST(ContactLaws, FrictionSpringGrowsWithTheSlipAndIsCappedAtCoulomb) {
@@ -62,10 +63,11 @@ TEST(ContactLaws, FrictionSpringGrowsWithTheSlipAndIsCappedAtCoulomb) {
   EXPECT_NEAR(spring.zeta[0], 0.01, 1e-15);
   EXPECT_NEAR(c.force[0], -0.4 * 0.01, 1e-15);
   EXPECT_NEAR(c.energy, 0.5 * 0.1 * 0.1 + 0.5 * 0.4 * 0.01 * 0.01, 1e-15);
-  for (int k = 0; k < 40; ++k) c = law.evaluate(geometry<Friction<SpringDashpot>>(dx, dv, 1.0), spring);
-  EXPECT_NEAR(c.force[0], -0.05, 1e-15);             // capped: |F_t| = μ F_n
-  EXPECT_NEAR(spring.zeta[0], 0.05 / 0.4, 1e-15);    // and the spring holds exactly that force
-  EXPECT_NEAR(c.force[2], 0.1, 1e-15);               // the normal force is the normal law's
+  for (int k = 0; k < 40; ++k)
+    c = law.evaluate(geometry<Friction<SpringDashpot>>(dx, dv, 1.0), spring);
+  EXPECT_NEAR(c.force[0], -0.05, 1e-15);          // capped: |F_t| = μ F_n
+  EXPECT_NEAR(spring.zeta[0], 0.05 / 0.4, 1e-15); // and the spring holds exactly that force
+  EXPECT_NEAR(c.force[2], 0.1, 1e-15);            // the normal force is the normal law's
   // Torque on i: (−a_i n) × F_t with a_i = 1/2, n = ẑ, F_t = −0.05 x̂  →  (0, 0.025, 0).
   EXPECT_NEAR(c.torque_i[1], 0.025, 1e-15);
   EXPECT_NEAR(c.torque_i[0], 0.0, 1e-15);
@@ -89,7 +91,8 @@ TEST(ContactLaws, RollingWithoutSlipGivesNoTangentialVelocity) {
   // Sphere i rolling on a resting wall element below it (n = ẑ): its contact point, at −a n from
   // its centre, moves with v + ω × (−a n) = (0.5, 0, 0) − 0.5 (ω_y, −ω_x, 0), which is zero for
   // ω = (0, 1, 0). Spinning the other way doubles the slip.
-  const double dx[3] = {0, 0, 0.95}, dv[3] = {0.5, 0, 0}, rolling[3] = {0, 1.0, 0}, skidding[3] = {0, -1.0, 0};
+  const double dx[3] = {0, 0, 0.95}, dv[3] = {0.5, 0, 0}, rolling[3] = {0, 1.0, 0},
+               skidding[3] = {0, -1.0, 0};
   PairGeometry g;
   pair_geometry<Friction<SpringDashpot>>(g, dx, 0.95 * 0.95, 1.0, dv, 0.5, 0.0, rolling, nullptr);
   EXPECT_NEAR(g.v_t[0], 0.0, 1e-15);

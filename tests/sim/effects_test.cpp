@@ -7,8 +7,8 @@
 #include "sim/observe/diagnostics.h"
 #include "sim/run/simulation.h"
 #include "sim/setup/placement.h"
-#include "test_scenes.h"
 #include "sim/wall/smooth_wall.h"
+#include "test_scenes.h"
 
 using namespace perigran;
 using perigran::testing::straight_tube;

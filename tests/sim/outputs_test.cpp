@@ -234,8 +234,9 @@ TEST(WallFrames, ASmoothWallRunShowsTheSurfaceItSimulated) {
     for (vtkIdType p = 0; p < poly->GetNumberOfPoints(); ++p) {
       double x[3];
       poly->GetPoint(p, x);
-      const double S = scene.tube.a + scene.derived.b * std::sin(2 * M_PI * (scene.derived.c * t + x[2]) /
-                                                                   scene.tube.wavelength);
+      const double S =
+          scene.tube.a + scene.derived.b * std::sin(2 * M_PI * (scene.derived.c * t + x[2]) /
+                                                    scene.tube.wavelength);
       worst = std::max(worst, std::fabs(std::hypot(x[0], x[1]) - S));
     }
     EXPECT_LT(worst, 1e-5) << file; // single precision

@@ -13,9 +13,9 @@ namespace fs = std::filesystem;
 using namespace perigran;
 
 TEST(RunSession, AResumedRunIsBitIdenticalToOneMadeInOneGo) {
-  const Scene scene = perigran::testing::paper_scene({"run.steps=600", "output.frame_every=100",
-                                                      "effects.friction=true", "run.stop_when=jammed",
-                                                      "output.checkpoint_every=0"});
+  const Scene scene = perigran::testing::paper_scene(
+      {"run.steps=600", "output.frame_every=100", "effects.friction=true", "run.stop_when=jammed",
+       "output.checkpoint_every=0"});
   const fs::path whole = perigran::testing::fresh_dir("session", "whole");
   const fs::path split = perigran::testing::fresh_dir("session", "split");
   fs::create_directories(whole);
@@ -34,7 +34,8 @@ TEST(RunSession, AResumedRunIsBitIdenticalToOneMadeInOneGo) {
     session->finish();
     session->write_checkpoint();
     session->close();
-    EXPECT_GT(session->simulation().contact_history()->size(), 0u) << "the friction springs are in the checkpoint";
+    EXPECT_GT(session->simulation().contact_history()->size(), 0u)
+        << "the friction springs are in the checkpoint";
   }
   const Checkpoint checkpoint = read_checkpoint((split / "checkpoint.h5").string());
   EXPECT_EQ(checkpoint.state.step, 300);
@@ -50,11 +51,13 @@ TEST(RunSession, AResumedRunIsBitIdenticalToOneMadeInOneGo) {
     EXPECT_EQ(s.velocity, expected.velocity);
     EXPECT_EQ(s.angular_velocity, expected.angular_velocity);
   }
-  const RunFileContents a = read_run_file((whole / "run.h5").string()), b = read_run_file((split / "run.h5").string());
+  const RunFileContents a = read_run_file((whole / "run.h5").string()),
+                        b = read_run_file((split / "run.h5").string());
   EXPECT_EQ(a.J, b.J);
   EXPECT_EQ(a.t, b.t);
   ASSERT_EQ(a.crossings.size(), b.crossings.size());
-  for (std::size_t i = 0; i < a.crossings.size(); ++i) EXPECT_EQ(a.crossings[i].t, b.crossings[i].t);
+  for (std::size_t i = 0; i < a.crossings.size(); ++i)
+    EXPECT_EQ(a.crossings[i].t, b.crossings[i].t);
   fs::remove_all(whole);
   fs::remove_all(split);
 }

@@ -106,7 +106,8 @@ TEST(Simulation, DenseAndNarrowCasesStayFiniteAndInside) {
     sim.run(3000);
     EXPECT_TRUE(sim.state().position.allFinite()) << overrides[0];
     EXPECT_TRUE(sim.state().velocity.allFinite()) << overrides[0];
-    EXPECT_TRUE(inside_tube(scene, std::get<WallLattice>(sim.wall()), sim.state(), 0.5)) << overrides[0];
+    EXPECT_TRUE(inside_tube(scene, std::get<WallLattice>(sim.wall()), sim.state(), 0.5))
+        << overrides[0];
     // Bounded energy: below that of every sphere moving at 3 c.
     EXPECT_LT(kinetic_energy(scene, sim.state()),
               0.5 * scene.derived.N * std::pow(3 * scene.derived.c, 2));

@@ -12,11 +12,11 @@
 #include <unistd.h>
 
 #include "cli_runner.h"
-#include "sim/session/run_session.h"
 #include "sim/io/run_file.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/run/preflight.h"
 #include "sim/run/simulation.h"
+#include "sim/session/run_session.h"
 #include "test_scenes.h"
 
 namespace fs = std::filesystem;

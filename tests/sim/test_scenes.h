@@ -8,7 +8,9 @@
 
 namespace perigran::testing {
 
-inline std::string paper_scene_path() { return std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml"; }
+inline std::string paper_scene_path() {
+  return std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+}
 
 inline Scene paper_scene(const std::vector<std::string>& overrides = {}) {
   return load_scene_file(paper_scene_path(), overrides);

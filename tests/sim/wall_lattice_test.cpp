@@ -3,9 +3,9 @@
 #include <cmath>
 #include <set>
 
-#include "test_scenes.h"
 #include "sim/wall/smooth_wall.h"
 #include "sim/wall/wall_lattice.h"
+#include "test_scenes.h"
 
 using namespace perigran;
 
@@ -103,11 +103,12 @@ TEST(WallLattice, WallSphereDiameterSetsTheContactDistanceNotTheSurface) {
         double dz = std::remainder(z - p.z(), scene.tube.length);
         if (std::hypot(x - p.x(), y - p.y(), dz) < sigma) expected.insert(k);
       }
-      wall.for_each_contact_near(x, y, z, std::atan2(y, x), 1.0,
-                            [&](std::int64_t key, const double*, double, double s, const double*) {
-                              EXPECT_DOUBLE_EQ(s, sigma);
-                              found.insert(key);
-                            });
+      wall.for_each_contact_near(
+          x, y, z, std::atan2(y, x), 1.0,
+          [&](std::int64_t key, const double*, double, double s, const double*) {
+            EXPECT_DOUBLE_EQ(s, sigma);
+            found.insert(key);
+          });
       EXPECT_EQ(found, expected) << "d_w = " << d_w << ", trial " << trial;
     }
   }
@@ -122,7 +123,8 @@ TEST(WallLattice, PressedStiffnessIsWhatTheStabilityBoundAssumes) {
   const WallLattice wall(scene);
   const double k = scene.contact.k;
   const double k_wall = wall.pressed_stiffness(k, 0.2);
-  EXPECT_NEAR(scene.derived.dt_stable, 2.0 / std::sqrt((k_wall + 12 * k) / scene.particles.mass), 1e-12);
+  EXPECT_NEAR(scene.derived.dt_stable, 2.0 / std::sqrt((k_wall + 12 * k) / scene.particles.mass),
+              1e-12);
   EXPECT_GT(k_wall, 17 * k); // about 18 springs at once: π(2δ − δ²) / A with A = 0.0629 d²
   EXPECT_LT(k_wall, 19 * k);
   // The smooth wall presents one spring, so the lattice's bound is the stricter of the two.

@@ -38,8 +38,10 @@ void write_file(const fs::path& path, const std::uint8_t* data, std::size_t size
 }
 
 void check_spheres(const perigran::render::SphereSet& set) {
-  if (set.radii.size() != set.size() || set.ids.size() != set.size()) violated("one radius and id per centre");
-  if (!set.velocities.empty() && set.velocities.size() != set.size()) violated("one velocity per centre or none");
+  if (set.radii.size() != set.size() || set.ids.size() != set.size())
+    violated("one radius and id per centre");
+  if (!set.velocities.empty() && set.velocities.size() != set.size())
+    violated("one velocity per centre or none");
   for (std::size_t i = 0; i < set.size(); ++i)
     if (!std::isfinite(set.radii[i]) || set.radii[i] < 0) violated("finite radii >= 0");
 }

@@ -24,11 +24,13 @@ namespace {
 void check_invariants(const perigran::Scene& s) {
   const auto& D = s.derived;
   if (!(D.N >= 1)) violated("N >= 1");
-  if (!(std::isfinite(s.run.dt) && s.run.dt > 0 && s.run.dt < D.dt_stable)) violated("0 < dt < dt_stable");
+  if (!(std::isfinite(s.run.dt) && s.run.dt > 0 && s.run.dt < D.dt_stable))
+    violated("0 < dt < dt_stable");
   if (!(std::isfinite(D.dt_stable) && D.dt_stable > 0)) violated("finite dt_stable");
   if (!(D.restitution > 0 && D.restitution <= 1)) violated("0 < e <= 1");
   if (!(D.per_layer >= 6 && D.layers >= 2)) violated("a wall lattice");
-  if (!(D.N_wall == static_cast<std::int64_t>(D.per_layer) * D.layers)) violated("N_wall = per_layer * layers");
+  if (!(D.N_wall == static_cast<std::int64_t>(D.per_layer) * D.layers))
+    violated("N_wall = per_layer * layers");
   if (!(std::isfinite(D.J_tilde) && D.J_tilde >= 0)) violated("finite J~");
   if (!(D.rho_bar > 0 && D.rho_bar <= 1)) violated("0 < rho_bar <= 1");
   if (!(std::isfinite(D.b) && D.b < s.tube.a)) violated("b < a");
@@ -46,7 +48,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::size_t start = split + 4;
     while (start <= input.size()) {
       const auto end = input.find('\n', start);
-      const std::string line = input.substr(start, end == std::string::npos ? std::string::npos : end - start);
+      const std::string line =
+          input.substr(start, end == std::string::npos ? std::string::npos : end - start);
       if (!line.empty()) overrides.push_back(line);
       if (end == std::string::npos) break;
       start = end + 1;
