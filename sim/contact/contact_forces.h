@@ -18,8 +18,11 @@ namespace perigran {
 // Every sphere has diameter d (the paper): σ_ij = d, folded into constants by the compiler.
 struct UniformSizes {
   double d = 1.0;
+  double d2 = d * d; // σ², computed once (a register the hot loop need not rebuild per pair)
+  explicit UniformSizes(double diameter = 1.0) : d(diameter), d2(diameter * diameter) {}
   void bind(const ParticleState&) {}
   double pair(std::int64_t, std::int64_t) const { return d; }
+  double pair_squared(std::int64_t, std::int64_t) const { return d2; }
   double of(std::int64_t) const { return d; }
 };
 
@@ -28,6 +31,7 @@ struct PerSphereSizes {
   const double* diameter = nullptr;
   void bind(const ParticleState& s) { diameter = s.diameter.data(); }
   double pair(std::int64_t i, std::int64_t j) const { return 0.5 * (diameter[i] + diameter[j]); }
+  double pair_squared(std::int64_t i, std::int64_t j) const { return pair(i, j) * pair(i, j); }
   double of(std::int64_t i) const { return diameter[i]; }
 };
 
@@ -119,8 +123,8 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
     else if (dx[2] < -half_length)
       dx[2] += length;
     const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+    if (r2 >= sizes.pair_squared(i, j)) return;
     const double sigma = sizes.pair(i, j);
-    if (r2 >= sigma * sigma) return;
     const double dv[3] = {V[3 * i] - V[3 * j], V[3 * i + 1] - V[3 * j + 1],
                           V[3 * i + 2] - V[3 * j + 2]};
     PairGeometry g;
@@ -141,13 +145,16 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
 
   for (std::int64_t i = 0; i < n; ++i) {
     const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
-    const double* vi = V + 3 * i;
+    const double vx = V[3 * i], vy = V[3 * i + 1], vz = V[3 * i + 2];
     double fx = 0, fy = 0, fz = 0;
+    // Captured by value where it can be: the closure is handed to the wall's search, which is not
+    // inlined here, and values in the closure are one load away, references two.
     wall.for_each_contact(
         x, y, z, sizes.of(i),
-        [&](std::int64_t key, const double dx[3], double r2, double sigma, const double v_wall[3]) {
-          const double dv[3] = {vi[0] - share * v_wall[0], vi[1] - share * v_wall[1],
-                                vi[2] - share * v_wall[2]};
+        [=, &fx, &fy, &fz, &contacts, &max_overlap, &max_share, &law](
+            std::int64_t key, const double dx[3], double r2, double sigma, const double v_wall[3]) {
+          const double dv[3] = {vx - share * v_wall[0], vy - share * v_wall[1],
+                                vz - share * v_wall[2]};
           PairGeometry g;
           // Wall elements do not rotate: lever arm 0 on their side.
           pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.0, W ? W + 3 * i : nullptr,

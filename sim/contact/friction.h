@@ -53,8 +53,12 @@ template <class Normal> struct Friction {
       out.torque_i[c] = -g.arm_i * nxf[c];
       out.torque_j[c] = -g.arm_j * nxf[c];
     }
-    out.energy += 0.5 * k_t * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
     return out;
+  }
+  // The normal law's energy plus k_t |ζ|²/2 of the (already updated) spring.
+  double energy(const PairGeometry& g, const TangentialSpring& spring) const {
+    const double* z = spring.zeta;
+    return normal.energy(g) + 0.5 * k_t * (z[0] * z[0] + z[1] * z[1] + z[2] * z[2]);
   }
 };
 

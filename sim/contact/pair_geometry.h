@@ -9,7 +9,8 @@
 //   with the lever arms a = d/2 (0 for a wall element, which does not rotate).
 //
 // A contact law is a pure function of this struct (and, for friction, of its own spring, which
-// the simulation owns and hands over): it returns the force on i, the torques and the energy.
+// the simulation owns and hands over): it returns the force on i and the torques (evaluate), and
+// the elastic energy stored in the contact (energy).
 #pragma once
 #include <cstdint>
 
@@ -25,15 +26,16 @@ struct PairGeometry {
   double arm_i, arm_j; // lever arms d/2 (arm_j = 0 for a wall element)
 };
 
-// What a law returns for one contact. The force acts on i (−force on j); torque_i and torque_j
-// are the torques on i and j (zero for central laws); energy is the elastic energy stored in the
-// contact (the dashpots store none).
+// What a law returns for one contact: the force on i (−force on j) and its signed magnitude along
+// n (friction's Coulomb cap reads it). Tangential laws (kTangential) also set the torques on i and
+// j; central laws leave them unset, and the loop never reads them. The energy stored in a contact
+// is the law's energy(g) (or energy(g, spring)), kept out of evaluate() so that the force loop,
+// which never needs it, does not compute it.
 struct ContactResult {
-  double force[3] = {0, 0, 0};
-  double torque_i[3] = {0, 0, 0};
-  double torque_j[3] = {0, 0, 0};
-  double energy = 0;
-  double normal_force = 0; // the signed magnitude along n (friction's Coulomb cap reads it)
+  double force[3];
+  double normal_force;
+  double torque_i[3];
+  double torque_j[3];
 };
 
 } // namespace perigran

@@ -23,16 +23,17 @@ struct SpringDashpot {
   static constexpr bool kHistory = false;    // keeps nothing between steps
 
   ContactResult evaluate(const PairGeometry& g) const {
-    ContactResult out;
+    ContactResult out; // central: no torques
     const double magnitude = k * g.xi - eta * g.v_n;
     const double scale = magnitude * g.inv_r; // force = magnitude n = (magnitude / r) dx
     out.force[0] = scale * g.dx[0];
     out.force[1] = scale * g.dx[1];
     out.force[2] = scale * g.dx[2];
     out.normal_force = magnitude;
-    out.energy = 0.5 * k * g.xi * g.xi;
     return out;
   }
+  // U = k ξ²/2 (the dashpot stores nothing).
+  double energy(const PairGeometry& g) const { return 0.5 * k * g.xi * g.xi; }
 };
 
 } // namespace perigran

@@ -32,8 +32,8 @@ TEST(ContactLaws, SpringDashpotForceIsMinusTheEnergyGradient) {
     const double h = 1e-6;
     const double dx_plus[3] = {dx[0] * (1 + h / r), dx[1] * (1 + h / r), dx[2] * (1 + h / r)};
     const double dx_minus[3] = {dx[0] * (1 - h / r), dx[1] * (1 - h / r), dx[2] * (1 - h / r)};
-    const double dU_dr = (law.evaluate(geometry<SpringDashpot>(dx_plus, dv, 1.0)).energy -
-                          law.evaluate(geometry<SpringDashpot>(dx_minus, dv, 1.0)).energy) /
+    const double dU_dr = (law.energy(geometry<SpringDashpot>(dx_plus, dv, 1.0)) -
+                          law.energy(geometry<SpringDashpot>(dx_minus, dv, 1.0))) /
                          (2 * h);
     const ContactResult c = law.evaluate(geometry<SpringDashpot>(dx, dv, 1.0));
     const double f_along_n = (c.force[0] * dx[0] + c.force[1] * dx[1] + c.force[2] * dx[2]) / r;
@@ -62,7 +62,8 @@ TEST(ContactLaws, FrictionSpringGrowsWithTheSlipAndIsCappedAtCoulomb) {
   ContactResult c = law.evaluate(geometry<Friction<SpringDashpot>>(dx, dv, 1.0), spring);
   EXPECT_NEAR(spring.zeta[0], 0.01, 1e-15);
   EXPECT_NEAR(c.force[0], -0.4 * 0.01, 1e-15);
-  EXPECT_NEAR(c.energy, 0.5 * 0.1 * 0.1 + 0.5 * 0.4 * 0.01 * 0.01, 1e-15);
+  EXPECT_NEAR(law.energy(geometry<Friction<SpringDashpot>>(dx, dv, 1.0), spring),
+              0.5 * 0.1 * 0.1 + 0.5 * 0.4 * 0.01 * 0.01, 1e-15);
   for (int k = 0; k < 40; ++k)
     c = law.evaluate(geometry<Friction<SpringDashpot>>(dx, dv, 1.0), spring);
   EXPECT_NEAR(c.force[0], -0.05, 1e-15);          // capped: |F_t| = μ F_n
