@@ -2,7 +2,7 @@
 // dt/4 … 4dt (dt = 5.48e-2; --quick: dt/2, dt, 2dt with shorter runs), each integrator and each
 // wall model, measures the restitution error, the elastic energy drift, the deviation of J_st/J̃
 // from a small-step reference, wall penetrations and the wall-clock cost per unit of simulated
-// time (definitions: sim/accuracy/accuracy_study.h, docs/accuracy.md). Writes accuracy.csv,
+// time (definitions: accuracy/accuracy_study.h, docs/accuracy.md). Writes accuracy.csv,
 // accuracy.md and accuracy.png into --out (default: the current folder).
 #include <cstdio>
 #include <cstring>

@@ -7,9 +7,9 @@ namespace perigran::cli {
 void add_run_command(CLI::App& app, int& exit_status);
 void add_info_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);
-// What accuracy costs (sim/accuracy/).
+// What accuracy costs (accuracy/).
 void add_accuracy_command(CLI::App& app, int& exit_status);
-// Ensembles, sweeps and their analysis (sim/analysis/).
+// Ensembles, sweeps and their analysis (analysis/).
 void add_ensemble_command(CLI::App& app, int& exit_status);
 void add_sweep_command(CLI::App& app, int& exit_status);
 void add_collect_command(CLI::App& app, int& exit_status);

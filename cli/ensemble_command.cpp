@@ -1,6 +1,6 @@
 // perigran ensemble SCENE.toml --runs M [--jobs J] --out DIR [--set section.key=value ...]
 // M runs of the scene differing only in the seed (run k: the scene's run.seed + k), J at a time,
-// each in DIR/run-KKK/ (run.h5, run.log); then DIR/ensemble.h5 (sim/analysis/ensemble.h).
+// each in DIR/run-KKK/ (run.h5, run.log); then DIR/ensemble.h5 (analysis/ensemble.h).
 // Running it again in the same DIR finishes what is missing and redoes interrupted runs.
 #include <cmath>
 #include <cstdio>

@@ -1,5 +1,5 @@
 // perigran sweep SWEEP.toml --out DIR [--jobs J] [--shard i/n] [--set section.key=value ...]
-// Runs every (point, run) unit of the sweep (sim/analysis/sweep_plan.h) that is not finished yet,
+// Runs every (point, run) unit of the sweep (analysis/sweep_plan.h) that is not finished yet,
 // J at a time. A whole sweep (no --shard) ends with DIR/sweep.h5; shard i of n ends with
 // DIR/shards/shard-i-of-n.txt, and `perigran collect DIR` merges the shards.
 // Built with MPI and started by mpirun with K >= 2 ranks: rank 0 hands out units one at a time
