@@ -1,5 +1,7 @@
 #include "analysis/ensemble.h"
 
+#include <cstdlib>
+
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -8,6 +10,7 @@
 
 #include "analysis/h5_tables.h"
 #include "analysis/run_pool.h"
+#include "analysis/sweep_plan.h"
 #include "sim/io/run_file.h"
 
 namespace perigran::analysis {
@@ -18,7 +21,21 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double number(const RunFileContents& run, const std::string& file, const std::string& key) {
   const std::string text = run.attribute(key);
   if (text.empty()) throw std::runtime_error(file + ": /scene has no attribute " + key);
-  return std::stod(text);
+  char* end = nullptr;
+  const double value = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0')
+    throw std::runtime_error(file + ": /scene attribute " + key + " = \"" + text +
+                             "\" is not a number");
+  return value;
+}
+
+// A count from /scene (N, steps, timeseries_every): a finite whole number >= 0.
+std::int64_t count(const RunFileContents& run, const std::string& file, const std::string& key) {
+  const double v = number(run, file, key);
+  if (!(v >= 0 && v <= 1e15) || v != std::floor(v))
+    throw std::runtime_error(file + ": /scene attribute " + key + " = " + run.attribute(key) +
+                             " is not a whole number >= 0");
+  return static_cast<std::int64_t>(v);
 }
 
 // Scene attributes that may differ between the members of an ensemble.
@@ -55,19 +72,18 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
       p.w = number(run, file, "control.w");
       p.strain_rate = number(run, file, "control.strain_rate");
       p.density = number(run, file, "rho_bar");
-      p.N = static_cast<std::int64_t>(number(run, file, "N"));
+      p.N = count(run, file, "N");
       p.J_tilde = number(run, file, "J_tilde");
       p.period = number(run, file, "period");
       p.a = number(run, file, "tube.a");
       p.initial = run.attribute("initial");
       // Keys that run files from before run.stop_when lack take their defaults.
-      if (const std::string v = run.attribute("run.stop_hold_periods"); !v.empty())
-        hold_periods = std::stod(v);
-      if (const std::string v = run.attribute("run.jammed_level"); !v.empty())
-        jammed_level = std::stod(v);
-      const auto every = static_cast<std::int64_t>(number(run, file, "output.timeseries_every"));
-      if (every > 0)
-        planned_rows = static_cast<std::int64_t>(number(run, file, "run.steps")) / every + 1;
+      if (!run.attribute("run.stop_hold_periods").empty())
+        hold_periods = number(run, file, "run.stop_hold_periods");
+      if (!run.attribute("run.jammed_level").empty())
+        jammed_level = number(run, file, "run.jammed_level");
+      const auto every = count(run, file, "output.timeseries_every");
+      if (every > 0) planned_rows = count(run, file, "run.steps") / every + 1;
     } else {
       for (const auto& [key, value] : first_scene) {
         if (differs_between_members(key)) continue;
@@ -86,7 +102,7 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
       }
     }
     RunSummary r;
-    r.seed = static_cast<std::int64_t>(number(run, file, "seed"));
+    r.seed = count(run, file, "seed");
     for (const auto& entry : run.log)
       if (entry.kind == "stop") r.t_stop = entry.t;
     s.runs.push_back(r);
@@ -257,6 +273,27 @@ EnsembleSummary read_ensemble(hid_t group) {
   const auto plateau = h5::read_doubles(group, "J_plateau");
   const auto gentle = h5::read_matrix(group, "fit_gentle");
   const auto steep = h5::read_matrix(group, "fit_steep");
+  // One entry per run in every per-run dataset, and whole fit lines: a damaged file says which.
+  auto per_run = [&](const char* name, std::size_t size) {
+    if (size != seeds.size())
+      throw std::runtime_error(std::string(name) + ": " + std::to_string(size) + " entries for " +
+                               std::to_string(seeds.size()) + " runs");
+  };
+  per_run("transition", transition.size()), per_run("tau", tau.size()),
+      per_run("J_st", J_st.size());
+  per_run("t_stop", t_stop.size()), per_run("status", status.size()),
+      per_run("tau_bound", tau_bound.size());
+  per_run("t_startup_end", startup_end.size()), per_run("t_plateau_end", plateau_end.size());
+  per_run("t_reach", reach.size()), per_run("J_plateau", plateau.size());
+  per_run("fit_gentle", gentle.size()), per_run("fit_steep", steep.size());
+  for (const auto* fits : {&gentle, &steep})
+    for (const auto& row : *fits)
+      if (row.size() != line_row(Line{}).size())
+        throw std::runtime_error("fit_gentle/fit_steep: rows of " + std::to_string(row.size()) +
+                                 " values, expected " + std::to_string(line_row(Line{}).size()));
+  for (std::int64_t v : status)
+    if (v < 0 || v > 4)
+      throw std::runtime_error("status: " + std::to_string(v) + ", expected 0 ... 4");
   for (std::size_t k = 0; k < seeds.size(); ++k) {
     RunSummary r;
     r.seed = seeds[k];
@@ -309,7 +346,8 @@ EnsembleSummary summarize_run_folders(const std::vector<std::string>& run_dirs) 
       continue;
     }
     const RunFileContents c = read_run_file(file);
-    ExcludedRun e{std::stoll(c.attribute("seed")), "stopped by a guard"};
+    ExcludedRun e{parse_integer(c.attribute("seed"), file + ": /scene seed", 0, INT64_MAX),
+                  "stopped by a guard"};
     for (const auto& l : c.log)
       if (l.kind == "error") e.reason = l.message;
     excluded.push_back(e);
@@ -340,7 +378,11 @@ void write_ensemble_file(const std::string& path, const EnsembleSummary& summary
 
 EnsembleSummary read_ensemble_file(const std::string& path) {
   h5::Handle file = h5::open_file_read(path);
-  return read_ensemble(file);
+  try {
+    return read_ensemble(file);
+  } catch (const std::logic_error& e) { // an index or length a damaged file made inconsistent
+    throw std::runtime_error(path + ": inconsistent contents (" + e.what() + ")");
+  }
 }
 
 } // namespace perigran::analysis

@@ -1,6 +1,7 @@
 #include "analysis/h5_tables.h"
 
 #include "sim/hdf5/file_diagnosis.h"
+#include "sim/hdf5/h5_checks.h"
 
 #include <stdexcept>
 
@@ -28,13 +29,17 @@ void write_raw(hid_t parent, const std::string& name, hid_t type, int rank, cons
     throw failure("cannot write dataset " + name);
 }
 
-Handle open_dataset(hid_t parent, const std::string& name, std::vector<hsize_t>& dims) {
+// Opens a dataset of the rank and type class the reader expects, no larger than its storage.
+Handle open_dataset(hid_t parent, const std::string& name, std::vector<hsize_t>& dims, int rank,
+                    H5T_class_t type_class, std::size_t element_size) {
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) <= 0) throw failure("missing dataset " + name);
   Handle ds(H5Dopen2(parent, name.c_str(), H5P_DEFAULT));
-  if (ds < 0) throw failure("missing dataset " + name);
-  Handle space(H5Dget_space(ds));
-  const int rank = H5Sget_simple_extent_ndims(space);
-  dims.assign(static_cast<std::size_t>(std::max(rank, 0)), 0);
-  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  if (ds < 0) throw failure(name + " is not a dataset");
+  try {
+    dims = h5check::extent(ds, rank, type_class, element_size, name);
+  } catch (const std::runtime_error& e) {
+    throw failure(e.what());
+  }
   return ds;
 }
 
@@ -46,8 +51,14 @@ Handle string_type(std::size_t size) {
 }
 
 Handle open_attribute(hid_t object, const std::string& name) {
+  if (H5Aexists(object, name.c_str()) <= 0) throw failure("missing attribute " + name);
   Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT));
   if (a < 0) throw failure("missing attribute " + name);
+  try {
+    h5check::single_value(a, name);
+  } catch (const std::runtime_error& e) {
+    throw failure(e.what());
+  }
   return a;
 }
 } // namespace
@@ -151,7 +162,7 @@ void write(hid_t parent, const std::string& name, const std::vector<std::vector<
 
 std::vector<double> read_doubles(hid_t parent, const std::string& name) {
   std::vector<hsize_t> dims;
-  Handle ds = open_dataset(parent, name, dims);
+  Handle ds = open_dataset(parent, name, dims, 1, H5T_FLOAT, sizeof(double));
   std::vector<double> out(dims.empty() ? 0 : dims[0]);
   if (!out.empty() && H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw failure("cannot read " + name);
@@ -160,7 +171,7 @@ std::vector<double> read_doubles(hid_t parent, const std::string& name) {
 
 std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name) {
   std::vector<hsize_t> dims;
-  Handle ds = open_dataset(parent, name, dims);
+  Handle ds = open_dataset(parent, name, dims, 1, H5T_INTEGER, sizeof(std::int64_t));
   std::vector<std::int64_t> out(dims.empty() ? 0 : dims[0]);
   if (!out.empty() && H5Dread(ds, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw failure("cannot read " + name);
@@ -169,9 +180,13 @@ std::vector<std::int64_t> read_int64s(hid_t parent, const std::string& name) {
 
 std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
   std::vector<hsize_t> dims;
-  Handle ds = open_dataset(parent, name, dims);
+  Handle ds = open_dataset(parent, name, dims, 1, H5T_STRING, 1);
   Handle file_type(H5Dget_type(ds));
+  if (H5Tis_variable_str(file_type) > 0)
+    throw failure(name + ": variable-length strings (perigran writes fixed ones)");
   const std::size_t width = H5Tget_size(file_type);
+  if (width == 0 || width > 4096)
+    throw failure(name + ": strings of " + std::to_string(width) + " bytes");
   const std::size_t n = dims.empty() ? 0 : dims[0];
   std::vector<char> buffer(n * width + 1, '\0');
   Handle type = string_type(width);
@@ -185,8 +200,7 @@ std::vector<std::string> read_strings(hid_t parent, const std::string& name) {
 
 std::vector<std::vector<double>> read_matrix(hid_t parent, const std::string& name) {
   std::vector<hsize_t> dims;
-  Handle ds = open_dataset(parent, name, dims);
-  if (dims.size() != 2) throw failure(name + ": expected a 2-D dataset");
+  Handle ds = open_dataset(parent, name, dims, 2, H5T_FLOAT, sizeof(double));
   std::vector<double> flat(dims[0] * dims[1]);
   if (!flat.empty() &&
       H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, flat.data()) < 0)
@@ -236,9 +250,11 @@ std::int64_t int_attribute(hid_t object, const std::string& name) {
 std::string string_attribute(hid_t object, const std::string& name) {
   Handle a = open_attribute(object, name);
   Handle file_type(H5Aget_type(a));
-  if (H5Tget_class(file_type) != H5T_STRING)
-    throw failure("attribute " + name + " is not a string");
+  if (H5Tget_class(file_type) != H5T_STRING || H5Tis_variable_str(file_type) > 0)
+    throw failure("attribute " + name + " is not a fixed-length string");
   const std::size_t width = H5Tget_size(file_type);
+  if (width > (std::size_t{1} << 24))
+    throw failure("attribute " + name + ": a string of " + std::to_string(width) + " bytes");
   std::string buffer(width + 1, '\0');
   Handle type = string_type(width);
   if (H5Aread(a, type, buffer.data()) < 0) throw failure("cannot read attribute " + name);

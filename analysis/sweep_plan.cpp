@@ -127,10 +127,27 @@ std::string SweepPlan::run_directory(const std::string& out_dir, std::size_t poi
   return (fs::path(point_directory(out_dir, point)) / name).string();
 }
 
+std::int64_t parse_integer(const std::string& text, const std::string& what, std::int64_t lo,
+                           std::int64_t hi) {
+  std::int64_t value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() || value < lo ||
+      value > hi)
+    throw SweepError(what + " = \"" + text + "\", expected a whole number in [" +
+                     std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return value;
+}
+
 SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string>& extra) {
   toml::table root;
+  const std::string text = read_text(path, "sweep file");
   try {
-    root = toml::parse(read_text(path, "sweep file"), path);
+    check_toml_text(text, path);
+  } catch (const SceneError& e) {
+    throw SweepError(e.what());
+  }
+  try {
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << path << ":" << e.source().begin.line << ":" << e.source().begin.column
@@ -315,9 +332,10 @@ SweepPlan read_plan_file(const std::string& path) {
     else if (tag == "scene")
       plan.scene_path = value;
     else if (tag == "runs")
-      plan.runs = std::stoi(value);
+      plan.runs = static_cast<int>(parse_integer(value, path + ": runs", 1, 1000000));
     else if (tag == "base_seed")
-      plan.base_seed = std::stoull(value);
+      plan.base_seed =
+          static_cast<std::uint64_t>(parse_integer(value, path + ": base_seed", 0, INT64_MAX));
     else if (tag == "guard_stops" && (value == "exclude" || value == "fail"))
       plan.exclude_guard_stops = value == "exclude";
     else if (tag == "set")

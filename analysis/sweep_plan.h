@@ -33,6 +33,11 @@ struct SweepError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A whole decimal integer in [lo, hi] from a file perigran wrote (plan.txt, shard manifests, run
+// attributes); anything else is a SweepError naming `what` and the text.
+std::int64_t parse_integer(const std::string& text, const std::string& what, std::int64_t lo,
+                           std::int64_t hi);
+
 struct SweepPlan {
   std::string scene_path;         // absolute
   std::vector<std::string> fixed; // overrides for every run: [set], then --set

@@ -33,9 +33,9 @@ Manifest read_manifest(const fs::path& path) {
     if (tag == "fingerprint")
       m.fingerprint = value;
     else if (tag == "shard")
-      m.shard = std::stoi(value);
+      m.shard = static_cast<int>(parse_integer(value, m.path + ": shard", 0, 1000000));
     else if (tag == "shards")
-      m.shards = std::stoi(value);
+      m.shards = static_cast<int>(parse_integer(value, m.path + ": shards", 1, 1000000));
   }
   return m;
 }
@@ -214,7 +214,8 @@ void write_sweep_file(const std::string& path, const SweepPlan& plan,
   }
 }
 
-SweepResults read_sweep_file(const std::string& path) {
+namespace {
+SweepResults read_sweep_contents(const std::string& path) {
   h5::Handle file = h5::open_file_read(path);
   if (!h5::has_attribute(file, "format") ||
       h5::string_attribute(file, "format") != "perigran-sweep 1")
@@ -229,11 +230,20 @@ SweepResults read_sweep_file(const std::string& path) {
         keys.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     start = comma == std::string::npos ? keys.size() : comma + 1;
   }
-  const auto count = static_cast<std::size_t>(h5::int_attribute(file, "points"));
+  const std::int64_t points = h5::int_attribute(file, "points");
+  if (points < 0 || points > 1000000)
+    throw SweepError(path + ": attribute points = " + std::to_string(points) +
+                     ", expected 0 ... 1e6");
+  const auto count = static_cast<std::size_t>(points);
   h5::Handle parameters = h5::open_group(file, "parameters");
   std::vector<std::vector<std::string>> columns;
-  for (const auto& k : r.grid_keys)
+  for (const auto& k : r.grid_keys) {
     columns.push_back(h5::read_strings(parameters, k));
+    if (columns.back().size() != count)
+      throw SweepError(path + ": /parameters/" + k + " holds " +
+                       std::to_string(columns.back().size()) + " values for " +
+                       std::to_string(count) + " points");
+  }
   h5::Handle group = h5::open_group(file, "points");
   for (std::size_t p = 0; p < count; ++p) {
     std::vector<std::string> values;
@@ -244,6 +254,15 @@ SweepResults read_sweep_file(const std::string& path) {
     r.points.push_back(read_ensemble(g));
   }
   return r;
+}
+} // namespace
+
+SweepResults read_sweep_file(const std::string& path) {
+  try {
+    return read_sweep_contents(path);
+  } catch (const std::logic_error& e) { // an index or length a damaged file made inconsistent
+    throw SweepError(path + ": inconsistent contents (" + e.what() + ")");
+  }
 }
 
 } // namespace perigran::analysis

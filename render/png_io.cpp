@@ -1,5 +1,7 @@
 #include "render/png_io.h"
 
+#include "render/input_error.h"
+
 #include <png.h>
 
 #include <cstdio>
@@ -67,27 +69,41 @@ void write_png(const std::filesystem::path& path, const Image& image, int compre
 
 Image read_png(const std::filesystem::path& path) {
   FilePtr file(std::fopen(path.c_str(), "rb"));
-  if (!file) throw std::runtime_error("cannot open " + path.string());
+  if (!file) throw InputError("cannot open " + path.string());
   unsigned char signature[8] = {};
   if (std::fread(signature, 1, 8, file.get()) != 8 || png_sig_cmp(signature, 0, 8) != 0)
-    throw std::runtime_error(path.string() + " is not a PNG file");
+    throw InputError(path.string() + " is not a PNG file");
   ErrorState state;
   png_structp png =
       png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error("libpng could not allocate a reader");
+    throw InputError("libpng could not allocate a reader");
   }
   Image image;
   std::vector<png_bytep> rows;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error("reading " + path.string() + " failed: " + state.message);
+    throw InputError("reading " + path.string() + " failed: " + state.message);
   }
   png_init_io(png, file.get());
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
+  // The header's size is checked against the file's before any pixel is allocated: deflate packs
+  // at most 1032 bytes into one, so a file of S bytes cannot hold more than about 1032 S bytes of
+  // pixels (a crafted IHDR claims 2^31 × 2^31 in a 100-byte file).
+  {
+    std::error_code ec;
+    const auto file_size = static_cast<double>(std::filesystem::file_size(path, ec));
+    const png_uint_32 w = png_get_image_width(png, info), h = png_get_image_height(png, info);
+    if (ec || double(w) * double(h) * 4 > 1100.0 * file_size + 65536) {
+      png_destroy_read_struct(&png, &info, nullptr);
+      throw InputError(path.string() + ": its header claims " + std::to_string(w) + " x " +
+                       std::to_string(h) + " pixels, more than a file of " +
+                       std::to_string(static_cast<long long>(file_size)) + " bytes can hold");
+    }
+  }
   const png_byte colour_type = png_get_color_type(png, info);
   if (png_get_bit_depth(png, info) == 16) png_set_strip_16(png);
   if (colour_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
@@ -103,7 +119,7 @@ Image read_png(const std::filesystem::path& path) {
             height = int(png_get_image_height(png, info));
   if (png_get_rowbytes(png, info) != std::size_t(width) * 3) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path.string() + ": unsupported PNG layout");
+    throw InputError(path.string() + ": unsupported PNG layout");
   }
   image = Image(width, height);
   rows.resize(height);

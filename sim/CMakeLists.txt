@@ -10,6 +10,7 @@ add_library(perigran_sim
   session/run_session.cpp
   hdf5/file_diagnosis.cpp
   hdf5/checkpoint_group.cpp
+  hdf5/h5_checks.cpp
 )
 # One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
 target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})

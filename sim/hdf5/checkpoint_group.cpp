@@ -1,6 +1,8 @@
 #include "sim/hdf5/checkpoint_group.h"
 
 #include <cstring>
+
+#include "sim/hdf5/h5_checks.h"
 #include <stdexcept>
 
 namespace perigran {
@@ -108,7 +110,10 @@ double CheckpointGroup::get_double(const char* name) const {
   double value = 0;
   const hid_t attr = H5Aexists(id_, name) > 0 ? H5Aopen(id_, name, H5P_DEFAULT) : -1;
   if (attr < 0) fail(name, "missing");
-  const herr_t status = H5Aread(attr, H5T_NATIVE_DOUBLE, &value);
+  const hid_t space = H5Aget_space(attr);
+  const bool single = space >= 0 && H5Sget_simple_extent_npoints(space) == 1;
+  if (space >= 0) H5Sclose(space);
+  const herr_t status = single ? H5Aread(attr, H5T_NATIVE_DOUBLE, &value) : -1;
   H5Aclose(attr);
   if (status < 0) fail(name, "not a number");
   return value;
@@ -119,7 +124,10 @@ std::int64_t CheckpointGroup::get_int(const char* name) const {
   const hid_t attr = H5Aexists(id_, name) > 0 ? H5Aopen(id_, name, H5P_DEFAULT) : -1;
   if (attr < 0) fail(name, "missing");
   const hid_t type = H5Aget_type(attr);
-  const bool integer = H5Tget_class(type) == H5T_INTEGER;
+  const hid_t space = H5Aget_space(attr);
+  const bool integer =
+      H5Tget_class(type) == H5T_INTEGER && space >= 0 && H5Sget_simple_extent_npoints(space) == 1;
+  if (space >= 0) H5Sclose(space);
   H5Tclose(type);
   const herr_t status = integer ? H5Aread(attr, H5T_NATIVE_INT64, &value) : -1;
   H5Aclose(attr);
@@ -131,7 +139,10 @@ std::string CheckpointGroup::get_text(const char* name) const {
   const hid_t attr = H5Aexists(id_, name) > 0 ? H5Aopen(id_, name, H5P_DEFAULT) : -1;
   if (attr < 0) fail(name, "missing");
   const hid_t type = H5Aget_type(attr);
-  const bool text = H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type);
+  const hid_t space = H5Aget_space(attr);
+  const bool text = H5Tget_class(type) == H5T_STRING && !H5Tis_variable_str(type) && space >= 0 &&
+                    H5Sget_simple_extent_npoints(space) == 1;
+  if (space >= 0) H5Sclose(space);
   const std::size_t size = text ? H5Tget_size(type) : 0;
   std::string buffer(size + 1, '\0');
   const herr_t status =
@@ -178,13 +189,13 @@ std::int64_t checked_count(const CheckpointGroup& g, const char* name, std::int6
   if (expected >= 0 && n != expected)
     throw std::runtime_error(g.name() + "/" + name + ": holds " + std::to_string(n) +
                              " values, expected " + std::to_string(expected));
-  hsize_t file_size = 0;
-  const hid_t file = H5Iget_file_id(g.id());
-  if (file >= 0) H5Fget_filesize(file, &file_size), H5Fclose(file);
-  if (static_cast<std::uint64_t>(n) * width > file_size + 4096)
-    throw std::runtime_error(g.name() + "/" + name + ": claims " + std::to_string(n) +
-                             " values, more than the file's " + std::to_string(file_size) +
-                             " bytes hold");
+  const hid_t ds = H5Dopen2(g.id(), name, H5P_DEFAULT);
+  const long double stored = ds < 0 ? 0 : static_cast<long double>(H5Dget_storage_size(ds));
+  if (ds >= 0) H5Dclose(ds);
+  if (static_cast<long double>(n) * width > 1100.0L * stored + 4096)
+    throw std::runtime_error(
+        g.name() + "/" + name + ": claims " + std::to_string(n) + " values, more than its " +
+        std::to_string(static_cast<long long>(stored)) + " stored bytes could hold");
   return n;
 }
 } // namespace

@@ -1,5 +1,9 @@
 #include "sim/io/run_file.h"
 
+#include <type_traits>
+
+#include "sim/hdf5/h5_checks.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
@@ -189,10 +193,13 @@ RunFile::RunFile(const std::string& path, const Lengths& keep) {
   auto open = [&](const char* name, std::int64_t length) {
     const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
     if (ds < 0) throw std::runtime_error(path + ": missing dataset " + name);
-    const hid_t space = H5Dget_space(ds);
     hsize_t n = 0;
-    H5Sget_simple_extent_dims(space, &n, nullptr);
-    H5Sclose(space);
+    try {
+      n = h5check::extent(ds, 1, H5T_NO_CLASS, 1, path + ": " + name)[0];
+    } catch (...) {
+      H5Dclose(ds);
+      throw;
+    }
     if (static_cast<std::int64_t>(n) < length)
       throw std::runtime_error(path + ": " + name + " holds " + std::to_string(n) +
                                " rows, fewer than the checkpoint's " + std::to_string(length));
@@ -295,16 +302,19 @@ template <class T> std::vector<T> read_series(hid_t file, const char* path, hid_
   std::vector<T> out;
   const hid_t ds = H5Dopen2(file, path, H5P_DEFAULT);
   if (ds < 0) throw std::runtime_error(std::string("missing dataset ") + path);
-  const hid_t space = H5Dget_space(ds);
-  hsize_t n = 0;
-  H5Sget_simple_extent_dims(space, &n, nullptr);
-  out.resize(n);
-  if (n > 0 && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
-    H5Sclose(space);
+  constexpr H5T_class_t kClass = std::is_same_v<T, double>         ? H5T_FLOAT
+                                 : std::is_same_v<T, std::int64_t> ? H5T_INTEGER
+                                                                   : H5T_COMPOUND;
+  try {
+    out.resize(h5check::extent(ds, 1, kClass, sizeof(T), path)[0]);
+  } catch (...) {
+    H5Dclose(ds);
+    throw;
+  }
+  if (!out.empty() && H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
     H5Dclose(ds);
     throw std::runtime_error(std::string("cannot read ") + path);
   }
-  H5Sclose(space);
   H5Dclose(ds);
   return out;
 }
@@ -314,6 +324,17 @@ herr_t collect_attribute(hid_t object, const char* name, const H5A_info_t*, void
   const hid_t attr = H5Aopen(object, name, H5P_DEFAULT);
   const hid_t type = H5Aget_type(attr);
   std::string value;
+  // One value per attribute, as perigran writes them: an array (a damaged or foreign file) is
+  // shown as such, never read into a single number's room.
+  const hid_t space = H5Aget_space(attr);
+  const hssize_t values = space < 0 ? -1 : H5Sget_simple_extent_npoints(space);
+  if (space >= 0) H5Sclose(space);
+  if (values != 1) {
+    H5Tclose(type);
+    H5Aclose(attr);
+    out->emplace_back(name, "(not a single value: " + std::to_string(values) + " values)");
+    return 0;
+  }
   switch (H5Tget_class(type)) {
   case H5T_INTEGER: {
     std::int64_t v = 0;

@@ -334,8 +334,6 @@ void read_table(Scene& scene, const toml::table& root, const std::string& origin
   scene.density_and_N_in_file = control && control->contains("density") && control->contains("N");
 }
 
-void reject_non_ascii_outside_strings(const std::string& text, const std::string& source);
-
 void apply_override(Scene& scene, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
@@ -348,7 +346,7 @@ void apply_override(Scene& scene, const std::string& assignment) {
   // The value is read as TOML so that numbers and booleans keep their type; a bare word is a
   // string (so --set run.initial=comoving works without quotes).
   toml::table parsed;
-  reject_non_ascii_outside_strings("v = " + value, "--set " + key);
+  check_toml_text("v = " + value, "--set " + key);
   try {
     parsed = toml::parse("v = " + value);
   } catch (const toml::parse_error&) {
@@ -377,13 +375,24 @@ void require(bool ok, const std::string& key, double value, const std::string& e
 
 } // namespace
 
-namespace {
-
 // TOML allows non-ASCII characters only inside strings and comments. Rejecting them elsewhere
 // before toml++ sees the text keeps Debian's toml++ 3.3.0 away from two upstream defects reachable
 // from such input (an assertion in parse_key, and __builtin_unreachable for some code points in
-// is_non_ascii_horizontal_whitespace; toml++ issues #190, #295), found by tests/fuzz.
-void reject_non_ascii_outside_strings(const std::string& text, const std::string& source) {
+// is_non_ascii_horizontal_whitespace; toml++ issues #190, #295), found by tests/fuzz. A quote
+// opens a string only where TOML allows one (at the start of a line, or after = [ , { or .):
+// toml++ reads on past a stray quote such as the one in `2"x`, so its text is not a string.
+namespace {
+bool opens_string(const std::string& text, std::size_t at) {
+  std::size_t k = at;
+  while (k > 0 && (text[k - 1] == ' ' || text[k - 1] == '\t'))
+    --k;
+  if (k == 0 || text[k - 1] == '\n' || text[k - 1] == '\r') return true;
+  const char before = text[k - 1];
+  return before == '=' || before == '[' || before == ',' || before == '{' || before == '.';
+}
+} // namespace
+
+void check_toml_text(const std::string& text, const std::string& source) {
   std::size_t line = 1;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
@@ -392,13 +401,23 @@ void reject_non_ascii_outside_strings(const std::string& text, const std::string
     } else if (c == '#') {
       while (i + 1 < text.size() && text[i + 1] != '\n')
         ++i;
-    } else if (c == '"' || c == '\'') {
+    } else if ((c == '"' || c == '\'') && opens_string(text, i)) {
       const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
       const std::string close = multi ? std::string(3, c) : std::string(1, c);
       i += close.size();
       for (; i < text.size(); ++i) {
         if (text[i] == '\n') ++line;
         if (c == '"' && text[i] == '\\') {
+          // Escapes are ASCII (and a multi-line string's line-ending backslash is followed by
+          // white space, which toml++ tests for non-ASCII white space with the defect above).
+          std::size_t next = i + 1;
+          while (next < text.size() && (text[next] == ' ' || text[next] == '\t' ||
+                                        text[next] == '\n' || text[next] == '\r'))
+            ++next;
+          if (next < text.size() && static_cast<unsigned char>(text[next]) >= 0x80)
+            throw SceneError(
+                source + ":" + std::to_string(line) +
+                ": not valid TOML: a non-ASCII character after a backslash in a string");
           ++i; // an escaped character never closes the string
           continue;
         }
@@ -413,11 +432,9 @@ void reject_non_ascii_outside_strings(const std::string& text, const std::string
   }
 }
 
-} // namespace
-
 Scene load_scene_string(const std::string& text, const std::vector<std::string>& overrides,
                         const std::string& source_name) {
-  reject_non_ascii_outside_strings(text, source_name);
+  check_toml_text(text, source_name);
   toml::table root;
   try {
     root = toml::parse(text, source_name);

@@ -2,6 +2,7 @@
 
 #include <hdf5.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "sim/hdf5/file_diagnosis.h"
@@ -60,6 +61,31 @@ std::int64_t checked_version(hid_t file, const std::string& path) {
                                   : "") +
                              " in " + path);
   return version;
+}
+
+// A checkpoint's state must be one the scene could have produced before the engine indexes
+// cells and lattice layers with it: N spheres, z in [0, L), centres within the lattice, sizes and
+// masses as the scene allows, finite velocities.
+void check_state_fits_scene(const ParticleState& s, const Scene& scene) {
+  if (s.size() != scene.derived.N)
+    throw std::runtime_error("simulation: " + std::to_string(s.size()) +
+                             " spheres, the scene has " + std::to_string(scene.derived.N));
+  const double reach =
+      scene.tube.lattice_radius + 2 * scene.derived.max_diameter + std::fabs(scene.derived.b);
+  for (std::int64_t i = 0; i < s.size(); ++i) {
+    const double z = s.position(2, i), r = std::hypot(s.position(0, i), s.position(1, i));
+    const double d = s.diameter[i];
+    if (!(z >= 0 && z < scene.tube.length) || !(r <= reach) || !(d >= 0.2 && d <= 2) ||
+        !(s.mass[i] > 0 && std::isfinite(s.mass[i])) || !s.velocity.col(i).allFinite())
+      throw std::runtime_error(
+          "simulation: sphere " + std::to_string(i) +
+          " is not where, or what, the scene allows (z = " + std::to_string(z) +
+          ", r = " + std::to_string(r) + ", d = " + std::to_string(d) + ")");
+  }
+  if (s.rotates() && !(s.angular_velocity.allFinite() && s.torque.allFinite()))
+    throw std::runtime_error("simulation: non-finite rotation");
+  if (!s.force.allFinite() || !std::isfinite(s.time) || s.step < 0)
+    throw std::runtime_error("simulation: non-finite force or time, or a negative step");
 }
 
 } // namespace
@@ -127,7 +153,9 @@ void RunSession::restore(const fs::path& path) {
     file_ = std::make_unique<RunFile>(
         (dir_ / "run.h5").string(),
         RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")));
-    simulation_ = std::make_unique<Simulation>(scene_, Simulation::checkpointed_state(simulation));
+    ParticleState state = Simulation::checkpointed_state(simulation);
+    check_state_fits_scene(state, scene_);
+    simulation_ = std::make_unique<Simulation>(scene_, std::move(state));
     file_->log(simulation_->state().time, simulation_->state().step, "resume",
                "resumed from checkpoint.h5 at step " + std::to_string(simulation_->state().step));
     simulation_->restore_checkpoint(simulation);

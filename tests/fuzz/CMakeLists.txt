@@ -1,6 +1,7 @@
 # The committed corpus replayed through the ordinary build (no clang needed).
 add_executable(fuzz_corpus_tests corpus_test.cpp)
-target_link_libraries(fuzz_corpus_tests PRIVATE perigran_sim GTest::gtest_main)
+target_link_libraries(fuzz_corpus_tests PRIVATE perigran_sim perigran_analysis GTest::gtest_main)
+target_include_directories(fuzz_corpus_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/harness)
 target_compile_definitions(fuzz_corpus_tests PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(PERIGRAN_RENDER)
   target_link_libraries(fuzz_corpus_tests PRIVATE perigran_render)
@@ -19,6 +20,9 @@ set(PERIGRAN_FUZZ_BUILD ${CMAKE_BINARY_DIR}-fuzz)
 add_test(NAME fuzz.build COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --build-only)
 add_test(NAME fuzz.scene_parser COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only scene --runs 40000)
 add_test(NAME fuzz.frame_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only frame --runs 4000)
-set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP perigran_fuzzers TIMEOUT 900 LABELS fuzz)
-set_tests_properties(fuzz.scene_parser fuzz.frame_reader PROPERTIES
+add_test(NAME fuzz.sweep_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only sweep --runs 10000)
+add_test(NAME fuzz.png_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only png --runs 20000)
+add_test(NAME fuzz.h5_readers COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only h5 --runs 1500)
+set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP perigran_fuzzers TIMEOUT 1500 LABELS fuzz)
+set_tests_properties(fuzz.scene_parser fuzz.frame_reader fuzz.sweep_reader fuzz.png_reader fuzz.h5_readers PROPERTIES
   FIXTURES_REQUIRED perigran_fuzzers TIMEOUT 300 LABELS fuzz)

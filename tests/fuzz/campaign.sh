@@ -30,9 +30,11 @@ mkdir -p "$store/$harness/corpus" "$store/$harness/findings"
 log=$store/$harness/leg-$(date -u +%Y%m%dT%H%M%SZ).log
 env_options=(ASAN_OPTIONS=detect_leaks=0)
 # -fork keeps going after a finding (each crash is saved and the campaign continues); one job, so
-# that one core stays free. -seed=0: a new seed each leg.
+# that one core stays free. -seed=0: a new seed each leg. libFuzzer's -timeout counts wall-clock
+# seconds, and a leg at nice 19 beside a build can wait that long for the CPU: 60 s keeps such
+# starved inputs from reading as hangs (re-run any timeout input alone before calling it one).
 options=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -seed=0 -max_total_time="$seconds"
-  -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048 -detect_leaks=0 -print_final_stats=1
+  -timeout=60 -rss_limit_mb=2048 -malloc_limit_mb=2048 -detect_leaks=0 -print_final_stats=1
   -artifact_prefix="$store/$harness/findings/")
 start=$(date -u +%FT%TZ)
 status=0

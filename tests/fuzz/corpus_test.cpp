@@ -9,10 +9,17 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
+#include <typeinfo>
+
+#include "analysis/sweep_plan.h"
+#include "h5_readers.h"
 #include "sim/scene/scene.h"
 #ifdef PERIGRAN_HAVE_RENDER
 #include "render/frame_reader.h"
 #include "render/input_error.h"
+#include "render/png_io.h"
 #endif
 
 namespace fs = std::filesystem;
@@ -91,5 +98,84 @@ TEST(FuzzCorpus, FramesReadOrAreRejectedWithInputError) {
   }
   EXPECT_GE(valid, 3);
   EXPECT_GE(broken, 6);
+}
+#endif
+
+TEST(FuzzCorpus, SweepsLoadOrAreRejectedWithSweepOrSceneError) {
+  // Each input is a sweep file beside a valid scene.toml, as the harness (fuzz_sweep) lays it out.
+  const fs::path dir =
+      fs::temp_directory_path() / ("perigran-corpus-sweep-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::copy_file(fs::path(PERIGRAN_SOURCE_DIR) / "examples/scenes/paper.toml", dir / "scene.toml",
+                fs::copy_options::overwrite_existing);
+  int valid = 0, broken = 0;
+  for (const auto& entry : fs::directory_iterator(kCorpus / "sweep")) {
+    fs::copy_file(entry.path(), dir / "sweep.toml", fs::copy_options::overwrite_existing);
+    auto load = [&] { return perigran::analysis::load_sweep_file((dir / "sweep.toml").string()); };
+    if (is_broken(entry.path())) {
+      ++broken;
+      try {
+        load();
+        ADD_FAILURE() << entry.path() << " loaded";
+      } catch (const perigran::analysis::SweepError&) {
+      } catch (const perigran::SceneError&) {
+      }
+    } else {
+      ++valid;
+      EXPECT_NO_THROW(EXPECT_FALSE(load().points.empty())) << entry.path();
+    }
+  }
+  EXPECT_GE(valid, 2);
+  EXPECT_GE(broken, 6);
+  fs::remove_all(dir);
+}
+
+TEST(FuzzCorpus, HdfFilesReadOrAreRejectedWithAReason) {
+  // Each input is a program of edits to a real file (harness/h5_mutations.h); the readers the
+  // commands use must read the result or throw std::runtime_error, never anything else.
+  const fs::path templates = fs::path(PERIGRAN_SOURCE_DIR) / "tests/fuzz/templates";
+  const fs::path dir =
+      fs::temp_directory_path() / ("perigran-corpus-h5-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  int valid = 0, damaged = 0;
+  for (const auto& entry : fs::directory_iterator(kCorpus / "h5")) {
+    const std::string program = read_all(entry.path());
+    const auto* data = reinterpret_cast<const std::uint8_t*>(program.data());
+    const auto kind = perigran::fuzz::apply_program(
+        templates, dir / perigran::fuzz::kH5Templates[program.empty() ? 0 : data[0] % 4], data,
+        program.size());
+    const bool expect_valid = entry.path().filename().string().rfind("valid_", 0) == 0;
+    (expect_valid ? valid : damaged)++;
+    try {
+      perigran::fuzz::read_with_perigran(kind, templates, dir);
+      EXPECT_FALSE(expect_valid && false);
+    } catch (const std::runtime_error& e) {
+      EXPECT_FALSE(expect_valid) << entry.path() << ": " << e.what();
+      EXPECT_GT(std::string(e.what()).size(), 10u)
+          << entry.path() << ": a message that says what is wrong";
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << entry.path() << ": " << typeid(e).name() << ": " << e.what();
+    }
+  }
+  EXPECT_EQ(valid, 4); // one untouched file of each kind reads
+  EXPECT_GE(damaged, 6);
+  fs::remove_all(dir);
+}
+
+#ifdef PERIGRAN_HAVE_RENDER
+TEST(FuzzCorpus, PngsReadOrAreRejectedWithInputError) {
+  int valid = 0, broken = 0;
+  for (const auto& entry : fs::directory_iterator(kCorpus / "png")) {
+    if (is_broken(entry.path())) {
+      ++broken;
+      EXPECT_THROW(perigran::render::read_png(entry.path()), perigran::render::InputError)
+          << entry.path();
+    } else {
+      ++valid;
+      EXPECT_NO_THROW(EXPECT_GT(perigran::render::read_png(entry.path()).width, 0)) << entry.path();
+    }
+  }
+  EXPECT_GE(valid, 2);
+  EXPECT_GE(broken, 5);
 }
 #endif

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses (tests/fuzz/harness) with clang and runs each for a short time
-# over the committed corpus (tests/fuzz/corpus/{scene,frame}). Any crash, sanitizer report,
+# over the committed corpus (tests/fuzz/corpus/{scene,sweep,frame,png,h5}). Any crash, sanitizer report,
 # exception other than the input-error type, or broken invariant fails the run, and the input
 # that caused it is kept under BUILD/artifacts-NAME/.
 #
-#   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N | --runs N] [--only scene|frame] [--build-only]
+#   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N | --runs N] [--only scene|sweep|frame|png|h5] [--build-only]
 #
 # --runs N bounds each fuzzer by a number of inputs from a fixed seed: the same commit explores the
 # same inputs on any machine under any load, so ctest uses it. --seconds N (default 25) bounds it
@@ -20,7 +20,7 @@ source_dir=$(cd "$here/../.." && pwd)
 build_dir=$source_dir/build-fuzz
 seconds=25
 runs_limit=""
-targets=(scene frame)
+targets=(scene sweep frame png h5)
 build_only=0
 while (($#)); do
   case $1 in
@@ -56,11 +56,11 @@ if ((build_only)); then
     exit 1
   fi
   jobs=$(nproc 2>/dev/null || echo 2)
-  cmake -S "$here/harness" -B "$build_dir" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE= >"$probe_dir/configure.log" 2>&1 ||
+  cmake -S "$here/harness" -B "$build_dir" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE= >"$probe_dir/configure.log" 2>&1 ||
     { cat "$probe_dir/configure.log" >&2; banner "configuring the fuzzers failed" "see above"; exit 1; }
   cmake --build "$build_dir" -j"$jobs" >"$probe_dir/build.log" 2>&1 ||
     { tail -50 "$probe_dir/build.log" >&2; banner "building the fuzzers failed" "see above"; exit 1; }
-  echo "fuzz: built $build_dir/fuzz_scene and $build_dir/fuzz_frame with $(clang++ --version | head -1)"
+  echo "fuzz: built fuzz_scene, fuzz_sweep, fuzz_frame, fuzz_png and fuzz_h5 in $build_dir with $(clang++ --version | head -1)"
   exit 0
 fi
 
@@ -84,7 +84,7 @@ for target in "${targets[@]}"; do
   else bound=(-max_total_time="$seconds"); bound_text="${seconds} s"; fi
   options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048)
   env_options=()
-  if [[ $target == frame ]]; then
+  if [[ $target == frame || $target == h5 ]]; then
     if [[ ${FUZZ_FRAME_LEAKS:-0} == 1 ]]; then
       env_options=(ASAN_OPTIONS=fast_unwind_on_malloc=0 "LSAN_OPTIONS=suppressions=$here/harness/lsan_suppressions.txt")
     else
