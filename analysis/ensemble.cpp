@@ -84,6 +84,12 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
         jammed_level = number(run, file, "run.jammed_level");
       const auto every = count(run, file, "output.timeseries_every");
       if (every > 0) planned_rows = count(run, file, "run.steps") / every + 1;
+      // The grid of runs that stopped jammed is extended to the planned end (below); a planned
+      // length beyond 5e7 rows (400 MB per series) is a damaged file, not a run.
+      if (planned_rows > 50000000)
+        throw std::runtime_error(file + ": /scene run.steps / output.timeseries_every = " +
+                                 std::to_string(planned_rows) +
+                                 " rows, more than an ensemble holds (5e7)");
     } else {
       for (const auto& [key, value] : first_scene) {
         if (differs_between_members(key)) continue;

@@ -140,9 +140,9 @@ std::int64_t parse_integer(const std::string& text, const std::string& what, std
 
 SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string>& extra) {
   toml::table root;
-  const std::string text = read_text(path, "sweep file");
+  std::string text;
   try {
-    check_toml_text(text, path);
+    text = check_toml_text(read_text(path, "sweep file"), path);
   } catch (const SceneError& e) {
     throw SweepError(e.what());
   }

@@ -2,7 +2,8 @@
 // the rank and type class the reader expects, and no more elements than its stored bytes could
 // hold (deflate packs at most 1032 bytes into one); an attribute read as one value holds one.
 // A damaged or foreign file then gives a std::runtime_error naming the dataset, never an
-// allocation of what a corrupt extent claims (2^36 values in a 300 kB file) or a read past a buffer.
+// allocation of what a corrupt extent claims (2^36 values in a 300 kB file) or a read past a
+// buffer.
 #pragma once
 #include <hdf5.h>
 
@@ -13,8 +14,8 @@ namespace perigran::h5check {
 
 // The dataset's dimensions, checked: rank `rank`, type class `type_class` (H5T_NO_CLASS: any),
 // and at most what its storage could hold at `element_size` bytes per element.
-std::vector<hsize_t> extent(hid_t dataset, int rank, H5T_class_t type_class, std::size_t element_size,
-                            const std::string& name);
+std::vector<hsize_t> extent(hid_t dataset, int rank, H5T_class_t type_class,
+                            std::size_t element_size, const std::string& name);
 // Throws unless the attribute holds exactly one value.
 void single_value(hid_t attribute, const std::string& name);
 

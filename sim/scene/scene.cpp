@@ -346,9 +346,9 @@ void apply_override(Scene& scene, const std::string& assignment) {
   // The value is read as TOML so that numbers and booleans keep their type; a bare word is a
   // string (so --set run.initial=comoving works without quotes).
   toml::table parsed;
-  check_toml_text("v = " + value, "--set " + key);
+  const std::string ascii = check_toml_text("v = " + value, "--set " + key);
   try {
-    parsed = toml::parse("v = " + value);
+    parsed = toml::parse(ascii);
   } catch (const toml::parse_error&) {
     parsed = toml::table{{"v", value}};
   }
@@ -375,12 +375,12 @@ void require(bool ok, const std::string& key, double value, const std::string& e
 
 } // namespace
 
-// TOML allows non-ASCII characters only inside strings and comments. Rejecting them elsewhere
-// before toml++ sees the text keeps Debian's toml++ 3.3.0 away from two upstream defects reachable
-// from such input (an assertion in parse_key, and __builtin_unreachable for some code points in
-// is_non_ascii_horizontal_whitespace; toml++ issues #190, #295), found by tests/fuzz. A quote
-// opens a string only where TOML allows one (at the start of a line, or after = [ , { or .):
-// toml++ reads on past a stray quote such as the one in `2"x`, so its text is not a string.
+// toml++ 3.3.0 (Debian 12's) has two upstream defects reachable from non-ASCII input (an
+// assertion in parse_key, and __builtin_unreachable for some code points in
+// is_non_ascii_horizontal_whitespace; toml++ issues #190, #295), found by tests/fuzz in scenes and
+// sweep files, inside and outside strings, after escapes and stray quotes. So toml++ is only ever
+// handed ASCII: non-ASCII characters are kept in comments (replaced by spaces in the text parsed;
+// a comment is what follows a # outside a string) and refused everywhere else.
 namespace {
 bool opens_string(const std::string& text, std::size_t at) {
   std::size_t k = at;
@@ -392,33 +392,30 @@ bool opens_string(const std::string& text, std::size_t at) {
 }
 } // namespace
 
-void check_toml_text(const std::string& text, const std::string& source) {
+std::string check_toml_text(const std::string& text, const std::string& source) {
+  std::string ascii = text;
   std::size_t line = 1;
+  auto refuse = [&](const char* where) {
+    throw SceneError(source + ":" + std::to_string(line) + ": a non-ASCII character " + where +
+                     " (perigran reads non-ASCII text in comments only)");
+  };
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (c == '\n') {
       ++line;
     } else if (c == '#') {
-      while (i + 1 < text.size() && text[i + 1] != '\n')
-        ++i;
+      for (; i + 1 < text.size() && text[i + 1] != '\n'; ++i)
+        if (static_cast<unsigned char>(text[i + 1]) >= 0x80) ascii[i + 1] = ' ';
     } else if ((c == '"' || c == '\'') && opens_string(text, i)) {
       const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
       const std::string close = multi ? std::string(3, c) : std::string(1, c);
       i += close.size();
       for (; i < text.size(); ++i) {
         if (text[i] == '\n') ++line;
+        if (static_cast<unsigned char>(text[i]) >= 0x80) refuse("in a string");
         if (c == '"' && text[i] == '\\') {
-          // Escapes are ASCII (and a multi-line string's line-ending backslash is followed by
-          // white space, which toml++ tests for non-ASCII white space with the defect above).
-          std::size_t next = i + 1;
-          while (next < text.size() && (text[next] == ' ' || text[next] == '\t' ||
-                                        text[next] == '\n' || text[next] == '\r'))
-            ++next;
-          if (next < text.size() && static_cast<unsigned char>(text[next]) >= 0x80)
-            throw SceneError(
-                source + ":" + std::to_string(line) +
-                ": not valid TOML: a non-ASCII character after a backslash in a string");
           ++i; // an escaped character never closes the string
+          if (i < text.size() && static_cast<unsigned char>(text[i]) >= 0x80) refuse("in a string");
           continue;
         }
         if (text.compare(i, close.size(), close) == 0) break;
@@ -426,18 +423,18 @@ void check_toml_text(const std::string& text, const std::string& source) {
       }
       i += close.size() - 1;
     } else if (static_cast<unsigned char>(c) >= 0x80) {
-      throw SceneError(source + ":" + std::to_string(line) +
-                       ": not valid TOML: a non-ASCII character outside a string or comment");
+      refuse("outside a comment");
     }
   }
+  return ascii;
 }
 
 Scene load_scene_string(const std::string& text, const std::vector<std::string>& overrides,
                         const std::string& source_name) {
-  check_toml_text(text, source_name);
+  const std::string ascii = check_toml_text(text, source_name);
   toml::table root;
   try {
-    root = toml::parse(text, source_name);
+    root = toml::parse(ascii, source_name);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column

@@ -179,10 +179,10 @@ Scene load_scene_file(const std::string& path, const std::vector<std::string>& o
 Scene load_scene_string(const std::string& toml_text,
                         const std::vector<std::string>& overrides = {},
                         const std::string& source_name = "<string>");
-// Refuses (SceneError naming source and line) TOML text that Debian's toml++ 3.3.0 cannot be
-// trusted with: a non-ASCII character outside a string or comment. Every TOML reader calls it
-// before toml::parse (the scene, --set values, sweep files).
-void check_toml_text(const std::string& text, const std::string& source);
+// TOML text as perigran hands it to toml++ (Debian 12's 3.3.0 has defects reachable from
+// non-ASCII input): non-ASCII characters in comments become spaces, anywhere else they are refused
+// (SceneError naming source and line). Every TOML reader calls it (scenes, --set, sweep files).
+std::string check_toml_text(const std::string& text, const std::string& source);
 // Validates the parameters and fills scene.derived; throws SceneError.
 void validate_and_derive(Scene& scene);
 

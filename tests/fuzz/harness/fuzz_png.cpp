@@ -32,7 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const perigran::render::Image image = perigran::render::read_png(png);
     if (image.width <= 0 || image.height <= 0 ||
-        image.pixels.size() != 3u * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
+        image.pixels.size() !=
+            3u * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height)) {
       std::fprintf(stderr, "fuzz_png: invariant violated: the pixels do not match the size\n");
       std::abort();
     }

@@ -35,7 +35,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const perigran::analysis::SweepPlan plan = perigran::analysis::load_sweep_file(sweep.string());
     // What a plan promises: at least one point and a fingerprint that identifies it.
     if (plan.points.empty() || plan.fingerprint.empty() || plan.runs < 1) {
-      std::fprintf(stderr, "fuzz_sweep: invariant violated: a plan without points, runs or fingerprint\n");
+      std::fprintf(stderr,
+                   "fuzz_sweep: invariant violated: a plan without points, runs or fingerprint\n");
       std::abort();
     }
   } catch (const perigran::analysis::SweepError&) {

@@ -28,7 +28,8 @@
 namespace perigran::fuzz {
 
 enum class H5Kind { Run, Ensemble, Sweep, Checkpoint };
-inline constexpr const char* kH5Templates[] = {"run.h5", "ensemble.h5", "sweep.h5", "checkpoint.h5"};
+inline constexpr const char* kH5Templates[] = {"run.h5", "ensemble.h5", "sweep.h5",
+                                               "checkpoint.h5"};
 
 struct H5Object {
   std::string path;   // of the dataset, or of the object an attribute is attached to
@@ -60,11 +61,16 @@ inline hid_t text_type(std::size_t size) {
 
 // Recreates a dataset `path` with the given type class (0 double, 1 int64, 2 text), shape and a
 // fill pattern; huge extents are chunked and left unallocated, so the file stays small.
-inline void write_dataset(hid_t file, const std::string& path, int type_class, const std::vector<hsize_t>& dims) {
+inline void write_dataset(hid_t file, const std::string& path, int type_class,
+                          const std::vector<hsize_t>& dims) {
   hsize_t total = 1;
-  for (hsize_t d : dims) total *= d;
-  const hid_t space = dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(int(dims.size()), dims.data(), nullptr);
-  const hid_t type = type_class == 0 ? H5Tcopy(H5T_NATIVE_DOUBLE) : type_class == 1 ? H5Tcopy(H5T_NATIVE_INT64) : text_type(16);
+  for (hsize_t d : dims)
+    total *= d;
+  const hid_t space = dims.empty() ? H5Screate(H5S_SCALAR)
+                                   : H5Screate_simple(int(dims.size()), dims.data(), nullptr);
+  const hid_t type = type_class == 0   ? H5Tcopy(H5T_NATIVE_DOUBLE)
+                     : type_class == 1 ? H5Tcopy(H5T_NATIVE_INT64)
+                                       : text_type(16);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   const bool huge = total > (1u << 22);
   if (huge && !dims.empty()) {
@@ -77,7 +83,8 @@ inline void write_dataset(hid_t file, const std::string& path, int type_class, c
   const hid_t ds = H5Dcreate2(file, path.c_str(), type, space, lcpl, dcpl, H5P_DEFAULT);
   if (ds >= 0 && !huge && total > 0) {
     std::vector<unsigned char> bytes(total * H5Tget_size(type));
-    for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<unsigned char>(i * 37 + 11);
+    for (std::size_t i = 0; i < bytes.size(); ++i)
+      bytes[i] = static_cast<unsigned char>(i * 37 + 11);
     if (type_class == 0)
       for (hsize_t i = 0; i < total; ++i) {
         const double v = 0.5 * double(i) - 1.0;
@@ -122,15 +129,23 @@ inline void poison_dataset(hid_t file, const std::string& path, std::uint8_t p) 
     std::vector<hsize_t> dims(rank), coord(rank);
     H5Sget_simple_extent_dims(space, dims.data(), nullptr);
     hsize_t rest = at;
-    for (int r = rank - 1; r >= 0; --r) coord[r] = rest % dims[r], rest /= dims[r];
+    for (int r = rank - 1; r >= 0; --r)
+      coord[r] = rest % dims[r], rest /= dims[r];
     const hid_t point = H5Screate_simple(1, std::vector<hsize_t>{1}.data(), nullptr);
     if (rank > 0) H5Sselect_elements(space, H5S_SELECT_SET, 1, coord.data());
-    static const double doubles[] = {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e308, -1e308, -1.0, 1099511627776.0, -0.0};
-    static const std::int64_t ints[] = {-1, std::numeric_limits<std::int64_t>::min(),
-                                        std::numeric_limits<std::int64_t>::max(), std::int64_t(1) << 40,
-                                        0, -(std::int64_t(1) << 40), 1 << 30, 7};
+    static const double doubles[] = {std::nan(""), HUGE_VAL, -HUGE_VAL,       1e308,
+                                     -1e308,       -1.0,     1099511627776.0, -0.0};
+    static const std::int64_t ints[] = {-1,
+                                        std::numeric_limits<std::int64_t>::min(),
+                                        std::numeric_limits<std::int64_t>::max(),
+                                        std::int64_t(1) << 40,
+                                        0,
+                                        -(std::int64_t(1) << 40),
+                                        1 << 30,
+                                        7};
     if (cls == H5T_FLOAT)
-      H5Dwrite(ds, H5T_NATIVE_DOUBLE, point, rank > 0 ? space : H5S_ALL, H5P_DEFAULT, &doubles[p % 8]);
+      H5Dwrite(ds, H5T_NATIVE_DOUBLE, point, rank > 0 ? space : H5S_ALL, H5P_DEFAULT,
+               &doubles[p % 8]);
     else
       H5Dwrite(ds, H5T_NATIVE_INT64, point, rank > 0 ? space : H5S_ALL, H5P_DEFAULT, &ints[p % 8]);
     H5Sclose(point);
@@ -152,20 +167,25 @@ inline void rewrite_attribute(hid_t file, const H5Object& o, int op, std::uint8_
       space = H5Screate_simple(1, &n, nullptr);
     }
     const int cls = op == 1 ? p % 3 : (op == 4 ? 0 : 2);
-    const hid_t type = cls == 0 ? H5Tcopy(H5T_NATIVE_DOUBLE) : cls == 1 ? H5Tcopy(H5T_NATIVE_INT64) : text_type(p % 2 ? 1 : 4096);
+    const hid_t type = cls == 0   ? H5Tcopy(H5T_NATIVE_DOUBLE)
+                       : cls == 1 ? H5Tcopy(H5T_NATIVE_INT64)
+                                  : text_type(p % 2 ? 1 : 4096);
     const hid_t attr = H5Acreate2(owner, o.name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT);
     if (attr >= 0) {
       std::vector<unsigned char> bytes(std::max<std::size_t>(1, H5Tget_size(type)) * 1000, 0);
-      static const double doubles[] = {std::nan(""), HUGE_VAL, -1e308, -1.0, 1e15, -0.0, 1e-300, 3.0};
+      static const double doubles[] = {std::nan(""), HUGE_VAL, -1e308, -1.0,
+                                       1e15,         -0.0,     1e-300, 3.0};
       if (cls == 0)
-        for (std::size_t i = 0; i + 8 <= bytes.size(); i += 8) std::memcpy(&bytes[i], &doubles[p % 8], 8);
+        for (std::size_t i = 0; i + 8 <= bytes.size(); i += 8)
+          std::memcpy(&bytes[i], &doubles[p % 8], 8);
       if (cls == 1)
         for (std::size_t i = 0; i + 8 <= bytes.size(); i += 8) {
           const std::int64_t v = p % 2 ? -1 : (std::int64_t(1) << 40);
           std::memcpy(&bytes[i], &v, 8);
         }
       if (cls == 2)
-        for (std::size_t i = 0; i + 1 < bytes.size(); ++i) bytes[i] = static_cast<unsigned char>(p % 2 ? 0xff : 'x');
+        for (std::size_t i = 0; i + 1 < bytes.size(); ++i)
+          bytes[i] = static_cast<unsigned char>(p % 2 ? 0xff : 'x');
       H5Awrite(attr, type, bytes.data());
       H5Aclose(attr);
     }
@@ -180,10 +200,12 @@ inline void rewrite_attribute(hid_t file, const H5Object& o, int op, std::uint8_
 // Every dataset, group and attribute of an open file, in path order.
 inline std::vector<H5Object> list_objects(hid_t file) {
   std::vector<H5Object> objects;
-  H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, detail::collect, &objects, H5O_INFO_BASIC); // HDF5 1.10 (Debian 12)
+  H5Ovisit2(file, H5_INDEX_NAME, H5_ITER_INC, detail::collect, &objects,
+            H5O_INFO_BASIC); // HDF5 1.10 (Debian 12)
   std::vector<H5Object> with_attributes;
   std::vector<std::string> owners{"/"};
-  for (const auto& o : objects) owners.push_back(o.path);
+  for (const auto& o : objects)
+    owners.push_back(o.path);
   for (const auto& owner : owners) {
     const hid_t id = H5Oopen(file, owner.c_str(), H5P_DEFAULT);
     if (id < 0) continue;
@@ -200,8 +222,9 @@ inline std::vector<H5Object> list_objects(hid_t file) {
 
 // Copies the template the program names into `target` and applies the program's edits to it.
 // Returns the kind of file made.
-inline H5Kind apply_program(const std::filesystem::path& templates, const std::filesystem::path& target,
-                            const std::uint8_t* data, std::size_t size) {
+inline H5Kind apply_program(const std::filesystem::path& templates,
+                            const std::filesystem::path& target, const std::uint8_t* data,
+                            std::size_t size) {
   const auto kind = static_cast<H5Kind>(size ? data[0] % 4 : 0);
   std::filesystem::copy_file(templates / kH5Templates[static_cast<int>(kind)], target,
                              std::filesystem::copy_options::overwrite_existing);

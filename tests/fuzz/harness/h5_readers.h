@@ -19,19 +19,21 @@
 namespace perigran::fuzz {
 
 // The edited file is dir/<template name>; a checkpoint gets the template run.h5 beside it.
-inline void read_with_perigran(H5Kind kind, const std::filesystem::path& templates, const std::filesystem::path& dir) {
+inline void read_with_perigran(H5Kind kind, const std::filesystem::path& templates,
+                               const std::filesystem::path& dir) {
   switch (kind) {
   case H5Kind::Run: {
     const std::string path = (dir / "run.h5").string();
-    (void)read_run_file(path);                       // info
-    (void)analysis::summarize_runs({path});          // collect, ensemble
+    (void)read_run_file(path);              // info
+    (void)analysis::summarize_runs({path}); // collect, ensemble
     break;
   }
   case H5Kind::Ensemble:
     (void)analysis::read_ensemble_file((dir / "ensemble.h5").string()); // info, analyze
     break;
   case H5Kind::Sweep: {
-    const analysis::SweepResults results = analysis::read_sweep_file((dir / "sweep.h5").string()); // analyze
+    const analysis::SweepResults results =
+        analysis::read_sweep_file((dir / "sweep.h5").string()); // analyze
     (void)analysis::analyze_results(results);
     break;
   }
