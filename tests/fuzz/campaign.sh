@@ -37,6 +37,7 @@ options=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1 -seed=0 -ma
   -timeout=60 -rss_limit_mb=2048 -malloc_limit_mb=2048 -detect_leaks=0 -print_final_stats=1
   -artifact_prefix="$store/$harness/findings/")
 start=$(date -u +%FT%TZ)
+commit=$(git -C "$source_dir" rev-parse --short HEAD) # the sources the harness was built from, at best
 status=0
 /usr/bin/time -f "cpu_seconds %U %S" -o "$log.time" \
   nice -n 19 env "${env_options[@]}" "$binary" "${options[@]}" "$store/$harness/corpus" "$here/corpus/$harness" \
@@ -46,5 +47,5 @@ execs=$(grep -o 'exec/s: [0-9]*\|execs: [0-9]*' "$log" | tail -1 | grep -o '[0-9
 total_execs=$(grep -oE '#[0-9]+' "$log" | tail -1 | tr -d '#' || echo 0)
 findings=$(find "$store/$harness/findings" -type f | wc -l)
 printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$start" "$harness" "$seconds" "$cpu" "${total_execs:-0}" \
-  "$findings" "$(git -C "$source_dir" rev-parse --short HEAD)" >>"$store/campaign.tsv"
+  "$findings" "$commit" >>"$store/campaign.tsv"
 echo "campaign: $harness for ${seconds} s wall: ${cpu} CPU s, ${total_execs:-?} executions, $findings findings so far (exit $status, log $log)"
