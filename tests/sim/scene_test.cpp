@@ -106,17 +106,22 @@ TEST(Scene, ResolvedListsEveryKeyInStableOrder) {
   EXPECT_TRUE(has_w);
 }
 
-TEST(Scene, NonAsciiOnlyInsideStringsAndComments) {
-  // Allowed where TOML allows it...
+TEST(Scene, NonAsciiOnlyInComments) {
+  // Allowed in comments (toml++ is handed spaces in their place)...
   EXPECT_NO_THROW(load_scene_string("# Ωmega comment\n[run]\ninitial = \"rest\" # é\n"));
-  // ...and a clear error elsewhere (never undefined behaviour inside the TOML library).
+  // ...and a clear error anywhere else, strings included (never undefined behaviour inside
+  // Debian's toml++ 3.3.0, which the fuzzers reached through strings, escapes and stray quotes).
   EXPECT_NE(error_of("[run]\nsteps\u00a0= 5\n")
-                .find("test.toml:2: not valid TOML: a non-ASCII character"),
+                .find("test.toml:2: a non-ASCII character outside a comment"),
             std::string::npos)
       << error_of("[run]\nsteps\u00a0= 5\n");
   EXPECT_NE(error_of("[r\u0400un]\n").find("non-ASCII"), std::string::npos);
-  EXPECT_NE(error_of("[run]\ninitial = \"rest\\\" \u00e9\"\n").find("run.initial"),
-            std::string::npos);
+  EXPECT_NE(error_of("[run]\ninitial = \"rest\\\" \u00e9\"\n")
+                .find("test.toml:2: a non-ASCII character in a string"),
+            std::string::npos)
+      << error_of("[run]\ninitial = \"rest\\\" \u00e9\"\n");
+  EXPECT_NE(error_of("[run]\ninitial = 2\"x\u00e9\"\n").find("non-ASCII"),
+            std::string::npos); // a stray quote
 }
 
 TEST(Scene, ASceneMustBeANonEmptyRegularFile) {
