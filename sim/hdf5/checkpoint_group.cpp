@@ -190,12 +190,13 @@ std::int64_t checked_count(const CheckpointGroup& g, const char* name, std::int6
     throw std::runtime_error(g.name() + "/" + name + ": holds " + std::to_string(n) +
                              " values, expected " + std::to_string(expected));
   const hid_t ds = H5Dopen2(g.id(), name, H5P_DEFAULT);
-  const long double stored = ds < 0 ? 0 : static_cast<long double>(H5Dget_storage_size(ds));
-  if (ds >= 0) H5Dclose(ds);
-  if (static_cast<long double>(n) * width > 1100.0L * stored + 4096)
-    throw std::runtime_error(
-        g.name() + "/" + name + ": claims " + std::to_string(n) + " values, more than its " +
-        std::to_string(static_cast<long long>(stored)) + " stored bytes could hold");
+  try {
+    h5check::fits_storage(ds, static_cast<long double>(n), width, g.name() + "/" + name);
+  } catch (...) {
+    H5Dclose(ds);
+    throw;
+  }
+  H5Dclose(ds);
   return n;
 }
 } // namespace

@@ -26,13 +26,18 @@ std::vector<hsize_t> extent(hid_t dataset, int rank, H5T_class_t type_class,
   long double elements = 1;
   for (hsize_t d : dims)
     elements *= static_cast<long double>(d);
+  fits_storage(dataset, elements, element_size, name);
+  return dims;
+}
+
+void fits_storage(hid_t dataset, long double elements, std::size_t element_size,
+                  const std::string& name) {
   const long double stored_bytes = static_cast<long double>(H5Dget_storage_size(dataset));
   if (elements * element_size > 1100.0L * stored_bytes + 4096)
     throw std::runtime_error(name + ": claims " + std::to_string(static_cast<double>(elements)) +
                              " values, more than its " +
                              std::to_string(static_cast<long long>(stored_bytes)) +
                              " stored bytes could hold");
-  return dims;
 }
 
 void single_value(hid_t attribute, const std::string& name) {

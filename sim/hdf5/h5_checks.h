@@ -16,6 +16,10 @@ namespace perigran::h5check {
 // and at most what its storage could hold at `element_size` bytes per element.
 std::vector<hsize_t> extent(hid_t dataset, int rank, H5T_class_t type_class,
                             std::size_t element_size, const std::string& name);
+// Throws unless `elements` values of `element_size` bytes fit in what the dataset's storage could
+// hold (1100 × its stored bytes, the most deflate can pack, plus a little for tiny datasets).
+void fits_storage(hid_t dataset, long double elements, std::size_t element_size,
+                  const std::string& name);
 // Throws unless the attribute holds exactly one value.
 void single_value(hid_t attribute, const std::string& name);
 

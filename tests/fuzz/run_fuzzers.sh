@@ -80,9 +80,13 @@ for target in "${targets[@]}"; do
   log=$build_dir/fuzz_$target.log
   # A fixed seed: with --runs the CI run explores the same inputs in the same order every time;
   # FUZZ_SEED=0 lets libFuzzer pick one for longer explorations.
-  if [[ -n $runs_limit ]]; then bound=(-runs="$runs_limit"); bound_text="$runs_limit runs"
-  else bound=(-max_total_time="$seconds"); bound_text="${seconds} s"; fi
-  options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -timeout=10 -rss_limit_mb=2048)
+  # With --runs nothing in the verdict counts time: libFuzzer's per-input timeout (wall-clock
+  # seconds, so a loaded machine could fail an input another passes) is off, and an input that
+  # never ends is left to ctest's TIMEOUT, which it exceeds on every machine. --seconds keeps a
+  # 10 s per-input timeout for explorations.
+  if [[ -n $runs_limit ]]; then bound=(-runs="$runs_limit" -timeout=0); bound_text="$runs_limit runs"
+  else bound=(-max_total_time="$seconds" -timeout=10); bound_text="${seconds} s"; fi
+  options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -rss_limit_mb=2048)
   env_options=()
   if [[ $target == frame || $target == h5 ]]; then
     if [[ ${FUZZ_FRAME_LEAKS:-0} == 1 ]]; then
