@@ -84,8 +84,15 @@ void check_state_fits_scene(const ParticleState& s, const Scene& scene) {
   }
   if (s.rotates() && !(s.angular_velocity.allFinite() && s.torque.allFinite()))
     throw std::runtime_error("simulation: non-finite rotation");
-  if (!s.force.allFinite() || !std::isfinite(s.time) || s.step < 0)
-    throw std::runtime_error("simulation: non-finite force or time, or a negative step");
+  if (!s.force.allFinite() || s.step < 0)
+    throw std::runtime_error("simulation: non-finite force, or a negative step");
+  // t = step·dt, summed step by step (relative rounding far below 1e-6). A time the steps cannot
+  // have reached would put the wave's phase k·c·t beyond double range (NaN wall radii).
+  const double reached = static_cast<double>(s.step) * scene.run.dt;
+  if (!(s.time >= 0 && s.time <= reached * (1 + 1e-6) + scene.run.dt))
+    throw std::runtime_error(
+        "simulation: time " + std::to_string(s.time) + " after " + std::to_string(s.step) +
+        " steps of dt = " + std::to_string(scene.run.dt) + " (expected about step·dt)");
 }
 
 } // namespace
