@@ -154,8 +154,11 @@ Scene BaseScene::load(const std::vector<std::string>& extra) const {
 
 std::vector<std::string> case_overrides(Integrator integrator, double dt, const std::string& wall) {
   std::vector<std::string> o = {std::string("run.integrator=") + to_string(integrator),
-                                "run.dt=" + exact(dt), "output.timeseries_every=0",
-                                "output.frame_every=0", "effects.wall=" + wall};
+                                "run.dt=" + exact(dt),
+                                "output.timeseries_every=0",
+                                "output.frame_every=0",
+                                "output.frames_per_period=0",
+                                "effects.wall=" + wall};
   return o;
 }
 

@@ -95,7 +95,7 @@ void check_and_seed(SweepPlan& plan, const std::string& source) {
 
 std::vector<std::string> SweepPlan::overrides(std::size_t point, int run) const {
   // Frames are off unless the sweep asks for them: a sweep's runs are for statistics.
-  std::vector<std::string> o = {"output.frame_every=0"};
+  std::vector<std::string> o = {"output.frame_every=0", "output.frames_per_period=0"};
   o.insert(o.end(), fixed.begin(), fixed.end());
   for (std::size_t j = 0; j < grid_keys.size(); ++j)
     o.push_back(grid_keys[j] + "=" + points.at(point)[j]);
@@ -105,8 +105,12 @@ std::vector<std::string> SweepPlan::overrides(std::size_t point, int run) const 
 
 bool SweepPlan::frames_requested() const {
   // The last assignment wins, as when the overrides are applied.
-  for (auto o = fixed.rbegin(); o != fixed.rend(); ++o)
-    if (o->rfind("output.frame_every=", 0) == 0) return *o != "output.frame_every=0";
+  for (const char* key : {"output.frame_every=", "output.frames_per_period="})
+    for (auto o = fixed.rbegin(); o != fixed.rend(); ++o)
+      if (o->rfind(key, 0) == 0) {
+        if (*o != std::string(key) + "0") return true;
+        break;
+      }
   return false;
 }
 

@@ -51,10 +51,12 @@ struct SweepPlan {
   std::size_t units() const { return points.size() * static_cast<std::size_t>(runs); }
   std::size_t point_of(std::size_t unit) const { return unit / runs; }
   int run_of(std::size_t unit) const { return static_cast<int>(unit % runs); }
-  // Overrides of one run, in order: output.frame_every=0, fixed, the point's grid values, seed.
+  // Overrides of one run, in order: output.frame_every=0, output.frames_per_period=0, fixed, the
+  // point's grid values, seed.
   std::vector<std::string> overrides(std::size_t point, int run) const;
   RunJob job(const std::string& out_dir, std::size_t unit) const;
-  // The runs write VTK frames only when [set] or --set asks for them (output.frame_every).
+  // The runs write VTK frames only when [set] or --set asks for them (output.frame_every or
+  // output.frames_per_period).
   bool frames_requested() const;
   // out/points/p0003, out/points/p0003/run-001
   static std::string point_directory(const std::string& out_dir, std::size_t point);

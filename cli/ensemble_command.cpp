@@ -52,7 +52,7 @@ int run_ensemble(const EnsembleArgs& args) {
   if (!adopt_study_folder(args.out_dir, plan, args.force, "ensemble")) return 2;
   if (!plan.frames_requested())
     std::cerr << "perigran: note: the runs of an ensemble write no VTK frames (they are for "
-                 "statistics); --set output.frame_every=N to have them\n";
+                 "statistics); --set output.frames_per_period=N (or frame_every) to have them\n";
   std::vector<RunJob> jobs;
   for (int k = 0; k < plan.runs; ++k) {
     RunJob job = plan.job(args.out_dir, static_cast<std::size_t>(k));

@@ -28,8 +28,7 @@ enum class FileKind { run, ensemble, sweep, foreign };
 // What perigran wrote `path`, from what its root holds; throws naming the path if it cannot be
 // opened.
 FileKind kind_of(const std::string& path) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t file = open_run_file_for_reading(path); // any perigran file, even one being written
   if (file < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
   FileKind kind = FileKind::foreign;
   if (H5Lexists(file, "scene", H5P_DEFAULT) > 0)

@@ -3,10 +3,14 @@
 #include "cli/commands.h"
 #include "cli/output_folder.h"
 
+#include "render/frame_reader.h"
 #include "render/input_error.h"
 #include "render/option_values.h"
 #include "render/render_job.h"
+#include "sim/io/frame_layout.h"
+#include "sim/io/run_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -105,11 +109,36 @@ std::optional<std::vector<std::string>> check_out(const RenderOptions& o) {
   return folder.own;
 }
 
+// Frames that sample the wave at one phase (frame_every · dt near a whole number of periods)
+// make a frozen-looking montage or movie: say so, with the period from run.h5 when it is there.
+void warn_if_aliased(const RenderOptions& options) {
+  namespace fs = std::filesystem;
+  const fs::path run_file = fs::path(options.run_dir) / "run.h5";
+  std::error_code ec;
+  if (!fs::exists(run_file, ec)) return;
+  double period = 0;
+  try {
+    period = std::stod(read_run_file(run_file.string()).attribute("period"));
+  } catch (const std::exception&) {
+    return; // no readable period: nothing to compare with (the render itself reports bad files)
+  }
+  const auto frames = render::list_run_frames(options.run_dir);
+  std::vector<double> gaps;
+  const std::size_t every = static_cast<std::size_t>(std::max(1, options.every));
+  for (std::size_t i = every; i < frames.size(); i += every)
+    gaps.push_back(frames[i].time - frames[i - every].time);
+  if (gaps.empty()) return;
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  const std::string warning = frame_layout::aliasing_warning(gaps[gaps.size() / 2], period);
+  if (!warning.empty()) std::cerr << "perigran render: warning: " << warning << "\n";
+}
+
 int render_run(const RenderOptions& options) {
   try {
     const render::RenderRequest request = to_request(options);
     const auto earlier = check_out(options);
     if (!earlier) return 2;
+    warn_if_aliased(options);
     render::SphereRenderer renderer;
     const render::RenderSummary summary = render::run_render(request, renderer, std::cout);
     std::vector<std::string> written;

@@ -55,7 +55,7 @@ int prepare(const SweepArgs& args, Prepared& p, bool adopt) {
   if (adopt && !adopt_study_folder(args.out_dir, p.plan, args.force, "sweep")) return 2;
   if (adopt && !p.plan.frames_requested())
     std::cerr << "perigran: note: the runs of a sweep write no VTK frames (they are for "
-                 "statistics); --set output.frame_every=N to have them\n";
+                 "statistics); --set output.frames_per_period=N (or frame_every) to have them\n";
   for (std::size_t u = 0; u < p.plan.units(); ++u)
     if (u % static_cast<std::size_t>(p.shards) == static_cast<std::size_t>(p.shard))
       p.units.push_back(u);

@@ -10,6 +10,7 @@
 //                  with velocity but no id or radius
 //   field data     TIME (Float64), step (Int64), J_over_Jtilde (Float64)
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -38,6 +39,23 @@ inline std::string file_name(const std::string& series, std::int64_t step) {
 
 inline std::string collection_name(const std::string& series) {
   return series + ".pvd";
+}
+
+// Frames `spacing` apart (time units) show the wave, period T, at a phase that moves by
+// spacing / T mod 1 periods a frame: within 3 % of a whole number of periods the wave looks frozen
+// in montages and movies. Returns a warning saying so, or "" (also when T is not finite).
+inline std::string aliasing_warning(double spacing, double period) {
+  if (!(spacing > 0) || !(period > 0) || !std::isfinite(period)) return "";
+  const double periods = spacing / period, whole = std::nearbyint(periods);
+  if (whole < 1 || std::fabs(periods - whole) >= 0.03) return "";
+  char text[320];
+  std::snprintf(
+      text, sizeof text,
+      "frames %.4g time units apart are %.4f wave periods (T = %.4g): each shows the wave "
+      "at almost the same phase, so montages and movies look frozen; set "
+      "output.frames_per_period (12, say) for frames that follow the wave",
+      spacing, periods, period);
+  return text;
 }
 
 } // namespace perigran::frame_layout

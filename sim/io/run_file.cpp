@@ -59,6 +59,45 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
   check(status, "writing rows");
 }
 
+// rows × columns, extendible in rows, chunked and deflated (the fields: B values a row, mostly
+// small integers and repeated NaNs).
+hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns) {
+  const hsize_t dims[2] = {0, columns}, max_dims[2] = {H5S_UNLIMITED, columns};
+  const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(256, 65536 / columns));
+  const hsize_t chunk_dims[2] = {chunk_rows, columns};
+  const hid_t space = H5Screate_simple(2, dims, max_dims);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, 2, chunk_dims);
+  H5Pset_deflate(dcpl, 1);
+  H5Pset_obj_track_times(dcpl, 0);
+  const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  return checked(ds, std::string("creating dataset ") + name);
+}
+
+void append_table_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t rows, hsize_t columns,
+                       hsize_t already) {
+  if (rows == 0) return;
+  const hsize_t new_size[2] = {already + rows, columns}, start[2] = {already, 0},
+                n[2] = {rows, columns};
+  check(H5Dset_extent(ds, new_size), "extending a dataset");
+  const hid_t file_space = H5Dget_space(ds);
+  H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, n, nullptr);
+  const hid_t mem_space = H5Screate_simple(2, n, nullptr);
+  const herr_t status = H5Dwrite(ds, mem_type, mem_space, file_space, H5P_DEFAULT, data);
+  H5Sclose(mem_space);
+  H5Sclose(file_space);
+  check(status, "writing rows");
+}
+
+// The newest file format, which SWMR needs (HDF5 ≥ 1.10 reads it; h5py does).
+hid_t swmr_access() {
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_libver_bounds(fapl, H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  return fapl;
+}
+
 // Groups without time stamps, so that the same run writes the same bytes.
 hid_t create_group(hid_t parent, const char* name) {
   const hid_t gcpl = H5Pcreate(H5P_GROUP_CREATE);
@@ -111,7 +150,13 @@ std::string fmt(double v) {
 
 RunFile::RunFile(const std::string& path, const Scene& scene) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by exceptions
-  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t fapl = swmr_access();
+  // The newest format gives the root group a header with time stamps unless told not to.
+  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_obj_track_times(fcpl, 0);
+  file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  H5Pclose(fcpl);
+  H5Pclose(fapl);
   if (file_ < 0)
     throw std::runtime_error(path + ": cannot create the HDF5 file (" + std::strerror(errno) + ")");
 
@@ -167,7 +212,44 @@ RunFile::RunFile(const std::string& path, const Scene& scene) {
   H5Tclose(packed);
   log_ds_ = create_series(events, "log", log_type_, 64);
   H5Gclose(events);
+  if (scene.output.fields_every > 0) create_fields(scene);
+  start_swmr(path);
+}
+
+void RunFile::create_fields(const Scene& scene) {
+  field_bins_ = scene.output.field_bins;
+  const hid_t fields = create_group(file_, "fields");
+  fields_t_ = create_series(fields, "t", H5T_NATIVE_DOUBLE);
+  fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_);
+  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_DOUBLE, field_bins_);
+  std::vector<double> edges(static_cast<std::size_t>(field_bins_) + 1);
+  for (std::size_t k = 0; k < edges.size(); ++k)
+    edges[k] = scene.tube.length * static_cast<double>(k) / static_cast<double>(field_bins_);
+  const hsize_t n[1] = {edges.size()};
+  const hid_t space = H5Screate_simple(1, n, nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(dcpl, 0);
+  const hid_t ds =
+      H5Dcreate2(fields, "z_edges", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  check(ds < 0 ? -1 : H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges.data()),
+        "writing /fields/z_edges");
+  H5Dclose(ds);
+  H5Gclose(fields);
+}
+
+// Everything the file will hold is created by now (SWMR allows no new objects after this).
+void RunFile::start_swmr(const std::string& path) {
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);
+  check(H5Fstart_swmr_write(file_), "starting SWMR writing of " + path);
+}
+
+void RunFile::append(const TubeFields& row) {
+  if (fields_count_ < 0) return;
+  field_t_.push_back(row.t);
+  field_count_.insert(field_count_.end(), row.count.begin(), row.count.end());
+  field_vz_.insert(field_vz_.end(), row.mean_vz.begin(), row.mean_vz.end());
 }
 
 void RunFile::make_types() {
@@ -186,9 +268,11 @@ void RunFile::make_types() {
   H5Tclose(message_type);
 }
 
-RunFile::RunFile(const std::string& path, const Lengths& keep) {
+RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scene) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  const hid_t fapl = swmr_access();
+  file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
+  H5Pclose(fapl);
   if (file_ < 0) throw std::runtime_error(path + ": cannot open the run file to continue it");
   auto open = [&](const char* name, std::int64_t length) {
     const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
@@ -220,7 +304,41 @@ RunFile::RunFile(const std::string& path, const Lengths& keep) {
   crossings_total_ = keep.crossings;
   logs_total_ = keep.logs;
   make_types();
+  if (scene.output.fields_every > 0) {
+    if (H5Lexists(file_, "fields", H5P_DEFAULT) > 0) {
+      field_bins_ = scene.output.field_bins;
+      fields_t_ = open("/fields/t", keep.fields);
+      auto open_table = [&](const char* name) {
+        const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
+        if (ds < 0) throw std::runtime_error(path + ": missing dataset " + name);
+        std::vector<hsize_t> dims;
+        try {
+          dims = h5check::extent(ds, 2, H5T_NO_CLASS, 1, path + ": " + name);
+        } catch (...) {
+          H5Dclose(ds);
+          throw;
+        }
+        if (dims[1] != static_cast<hsize_t>(field_bins_) ||
+            dims[0] < static_cast<hsize_t>(keep.fields)) {
+          H5Dclose(ds);
+          throw std::runtime_error(path + ": " + name + " is not " + std::to_string(keep.fields) +
+                                   "+ rows of " + std::to_string(field_bins_) + " bins");
+        }
+        const hsize_t cut[2] = {static_cast<hsize_t>(keep.fields), dims[1]};
+        check(H5Dset_extent(ds, cut), std::string("cutting back ") + name);
+        return ds;
+      };
+      fields_count_ = open_table("/fields/count");
+      fields_vz_ = open_table("/fields/mean_vz");
+      fields_total_ = keep.fields;
+    } else {
+      create_fields(scene); // a run begun before /fields existed: its fields start here
+    }
+  }
+  // A file begun by a perigran before SWMR has the older format, in which SWMR cannot start: it
+  // is continued as before, and the session says that readers cannot follow it.
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);
+  swmr_ = H5Fstart_swmr_write(file_) >= 0;
 }
 
 RunFile::~RunFile() {
@@ -281,6 +399,17 @@ void RunFile::flush() {
     logs_total_ += logs_.size();
     logs_.clear();
   }
+  if (!field_t_.empty()) {
+    const hsize_t rows = field_t_.size(), bins = static_cast<hsize_t>(field_bins_);
+    append_table_rows(fields_count_, H5T_NATIVE_INT32, field_count_.data(), rows, bins,
+                      fields_total_);
+    append_table_rows(fields_vz_, H5T_NATIVE_DOUBLE, field_vz_.data(), rows, bins, fields_total_);
+    append_rows(fields_t_, H5T_NATIVE_DOUBLE, field_t_.data(), rows, fields_total_);
+    fields_total_ += static_cast<std::int64_t>(rows);
+    field_t_.clear();
+    field_count_.clear();
+    field_vz_.clear();
+  }
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing run.h5");
 }
 
@@ -289,6 +418,8 @@ void RunFile::close() {
   flush();
   for (hid_t ds : {t_, step_, J_, Jn_, ke_, overlap_, contacts_, crossings_ds_, log_ds_})
     H5Dclose(ds);
+  for (hid_t ds : {fields_t_, fields_count_, fields_vz_})
+    if (ds >= 0) H5Dclose(ds);
   H5Tclose(crossing_type_);
   H5Tclose(log_type_);
   H5Fclose(file_);
@@ -372,9 +503,76 @@ std::string RunFileContents::attribute(const std::string& name) const {
   return "";
 }
 
-RunFileContents read_run_file(const std::string& path) {
+hid_t open_run_file_for_reading(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  return file >= 0 ? file : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+}
+
+RunFields read_run_fields(const std::string& path, double t_from, double t_to) {
+  const hid_t file = open_run_file_for_reading(path);
+  if (file < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
+  RunFields f;
+  try {
+    if (H5Lexists(file, "fields", H5P_DEFAULT) <= 0)
+      throw std::runtime_error("no /fields (the run had output.fields_every = 0, or was made by a "
+                               "perigran from before /fields)");
+    f.z_edges = read_series<double>(file, "/fields/z_edges", H5T_NATIVE_DOUBLE);
+    const std::vector<double> t = read_series<double>(file, "/fields/t", H5T_NATIVE_DOUBLE);
+    if (f.z_edges.size() < 2) throw std::runtime_error("/fields/z_edges: fewer than 2 edges");
+    f.bins = static_cast<std::int64_t>(f.z_edges.size()) - 1;
+    // Rows in [first, last): t ascends (a run's clock), so the window is one slab.
+    hsize_t first = 0, last = 0;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t_from && t[i] <= t_to) {
+        if (last == 0) first = i;
+        last = i + 1;
+      }
+    f.t.assign(t.begin() + static_cast<std::ptrdiff_t>(first),
+               t.begin() + static_cast<std::ptrdiff_t>(last));
+    const hsize_t rows = last - first, bins = static_cast<hsize_t>(f.bins);
+    auto read_table = [&](const char* name, hid_t mem_type, H5T_class_t cls, std::size_t size,
+                          void* out) {
+      const hid_t ds = H5Dopen2(file, name, H5P_DEFAULT);
+      if (ds < 0) throw std::runtime_error(std::string("missing dataset ") + name);
+      try {
+        const auto dims = h5check::extent(ds, 2, cls, size, name);
+        // A writer appends count and mean_vz before t: a row in t is in both tables.
+        if (dims[1] != bins || dims[0] < t.size())
+          throw std::runtime_error(std::string(name) + ": " + std::to_string(dims[0]) + " × " +
+                                   std::to_string(dims[1]) + ", expected at least " +
+                                   std::to_string(t.size()) + " × " + std::to_string(bins) +
+                                   " (rows of /fields/t × bins of /fields/z_edges)");
+        if (rows > 0) {
+          const hsize_t start[2] = {first, 0}, n[2] = {rows, bins};
+          const hid_t file_space = H5Dget_space(ds);
+          H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, n, nullptr);
+          const hid_t mem_space = H5Screate_simple(2, n, nullptr);
+          const herr_t status = H5Dread(ds, mem_type, mem_space, file_space, H5P_DEFAULT, out);
+          H5Sclose(mem_space);
+          H5Sclose(file_space);
+          if (status < 0) throw std::runtime_error(std::string("cannot read ") + name);
+        }
+      } catch (...) {
+        H5Dclose(ds);
+        throw;
+      }
+      H5Dclose(ds);
+    };
+    f.count.resize(rows * bins);
+    f.mean_vz.resize(rows * bins);
+    read_table("/fields/count", H5T_NATIVE_INT32, H5T_INTEGER, 4, f.count.data());
+    read_table("/fields/mean_vz", H5T_NATIVE_DOUBLE, H5T_FLOAT, 8, f.mean_vz.data());
+  } catch (const std::exception& e) {
+    H5Fclose(file);
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  H5Fclose(file);
+  return f;
+}
+
+RunFileContents read_run_file(const std::string& path) {
+  const hid_t file = open_run_file_for_reading(path);
   if (file < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
   RunFileContents c;
   try {
@@ -432,11 +630,13 @@ void RunFile::save_checkpoint(CheckpointGroup& group) {
   group.put("rows", rows_total_);
   group.put("crossings", crossings_total_);
   group.put("logs", logs_total_);
+  group.put("fields", fields_total_);
 }
 
 RunFile::Lengths RunFile::checkpointed_lengths(const CheckpointGroup& group) {
-  Lengths keep{group.get_int("rows"), group.get_int("crossings"), group.get_int("logs")};
-  if (keep.rows < 0 || keep.crossings < 0 || keep.logs < 0)
+  Lengths keep{group.get_int("rows"), group.get_int("crossings"), group.get_int("logs"),
+               group.has("fields") ? group.get_int("fields") : 0};
+  if (keep.rows < 0 || keep.crossings < 0 || keep.logs < 0 || keep.fields < 0)
     throw std::runtime_error(group.name() + ": negative dataset lengths");
   return keep;
 }

@@ -1,6 +1,7 @@
 // Observers attach to the step loop with a schedule and only read state (HOOMD's Analyzer +
 // Trigger). Writers are observers too. An observer sees an immutable Snapshot.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -41,10 +42,23 @@ public:
   }
 };
 
-// Every `period` steps (period 0: never).
+// Every `period` steps (period 0: never); or, with steps_apart > 0, at the steps nearest to
+// k · steps_apart for k = 0, 1, 2, … (a schedule in time: output.frames_per_period gives
+// steps_apart = T / (n dt), not a whole number). steps_apart must be at least 1, so that each k
+// has its own step, and then round(step / steps_apart) is the only k that can round to step.
+// Nothing is due before from_step (output.frames_from), not even the initial observation.
 struct Schedule {
   std::int64_t period = 1;
-  bool due(std::int64_t step) const { return period > 0 && step % period == 0; }
+  double steps_apart = 0;
+  std::int64_t from_step = 0;
+  bool due(std::int64_t step) const {
+    if (step < from_step) return false;
+    if (steps_apart > 0) {
+      const double k = std::nearbyint(static_cast<double>(step) / steps_apart);
+      return static_cast<std::int64_t>(std::nearbyint(k * steps_apart)) == step;
+    }
+    return period > 0 && step % period == 0;
+  }
 };
 
 } // namespace perigran

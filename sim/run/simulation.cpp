@@ -244,7 +244,7 @@ bool Simulation::stop_requested() {
 void Simulation::notify(bool initial) {
   bool wall_current = false;
   for (auto& [observer, schedule] : observers_) {
-    if (!initial && !schedule.due(state_.step)) continue;
+    if (initial ? state_.step < schedule.from_step : !schedule.due(state_.step)) continue;
     // The last force evaluation left the wall at its own time (the start of the step for the
     // Euler schemes); observers see it at the state's time. Done only when someone looks.
     if (!wall_current && observer->reads_wall()) {

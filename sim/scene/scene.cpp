@@ -280,6 +280,14 @@ const std::vector<KeyBinding>& bindings() {
                         [](Scene& s) -> std::int64_t& { return s.output.timeseries_every; }));
     b.push_back(integer("output.frame_every",
                         [](Scene& s) -> std::int64_t& { return s.output.frame_every; }));
+    b.push_back(integer("output.frames_per_period",
+                        [](Scene& s) -> std::int64_t& { return s.output.frames_per_period; }));
+    b.push_back(
+        real("output.frames_from", [](Scene& s) -> double& { return s.output.frames_from; }));
+    b.push_back(integer("output.fields_every",
+                        [](Scene& s) -> std::int64_t& { return s.output.fields_every; }));
+    b.push_back(integer("output.field_bins",
+                        [](Scene& s) -> std::int64_t& { return s.output.field_bins; }));
     b.push_back(
         {"output.wall_frames",
          [](Scene& s, const toml::node& n) {
@@ -356,6 +364,13 @@ void apply_override(Scene& scene, const std::string& assignment) {
   // The last word on the number of spheres wins: a density set here replaces the file's N.
   if (key == "control.density") scene.control.N = -1;
   if (key == "control.density" || key == "control.N") scene.density_and_N_in_file = false;
+  // Likewise for the two frame schedules: one set here replaces the file's other one.
+  // (`--set output.frame_every=0` still means no frames at all.)
+  if (key == "output.frame_every") scene.output.frames_per_period = 0, scene.output.frames_from = 0;
+  if (key == "output.frames_per_period") {
+    scene.output.frame_every = 0;
+    if (scene.output.frames_per_period == 0) scene.output.frames_from = 0;
+  }
 }
 
 Scene load(const toml::table& root, const std::vector<std::string>& overrides,
@@ -660,6 +675,32 @@ void validate_run_and_output(Scene& s) {
           static_cast<double>(s.output.timeseries_every), ">= 0 (0: no time series)");
   require(s.output.frame_every >= 0, "output.frame_every",
           static_cast<double>(s.output.frame_every), ">= 0 (0: no frames)");
+  require(s.output.frames_per_period >= 0, "output.frames_per_period",
+          static_cast<double>(s.output.frames_per_period), ">= 0 (0: frames by frame_every)");
+  if (s.output.frames_per_period > 0) {
+    require(s.output.frame_every == 0, "output.frames_per_period",
+            static_cast<double>(s.output.frames_per_period),
+            "0 while output.frame_every is set (" + std::to_string(s.output.frame_every) +
+                "): they are two schedules for the same frames, set one of them");
+    require(std::isfinite(D.period), "output.frames_per_period",
+            static_cast<double>(s.output.frames_per_period),
+            "0 (or use output.frame_every): the wave does not move (control.strain_rate = 0), so "
+            "it has no period");
+    require(D.period / (static_cast<double>(s.output.frames_per_period) * s.run.dt) >= 1,
+            "output.frames_per_period", static_cast<double>(s.output.frames_per_period),
+            "at most " + show(std::floor(D.period / s.run.dt)) +
+                " (one frame per step: T / dt = " + show(D.period / s.run.dt) + ")");
+  }
+  require(std::isfinite(s.output.frames_from) && s.output.frames_from >= 0, "output.frames_from",
+          s.output.frames_from, "a time >= 0");
+  require(s.output.frames_from == 0 || s.output.frames_per_period > 0, "output.frames_from",
+          s.output.frames_from,
+          "0 without output.frames_per_period (it is where that schedule starts; "
+          "output.frame_every counts from step 0)");
+  require(s.output.fields_every >= 0, "output.fields_every",
+          static_cast<double>(s.output.fields_every), ">= 0 (0: no /fields)");
+  require(s.output.field_bins >= 1 && s.output.field_bins <= 100000, "output.field_bins",
+          static_cast<double>(s.output.field_bins), "1 ... 100000");
   require(std::isfinite(s.output.flush_seconds) && s.output.flush_seconds >= 0,
           "output.flush_seconds", s.output.flush_seconds, ">= 0 seconds");
   require(std::isfinite(s.output.section_z), "output.section_z", s.output.section_z, "a finite z");

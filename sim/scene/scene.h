@@ -118,8 +118,14 @@ struct SetupParams {
 struct OutputParams {
   std::int64_t timeseries_every = 10; // steps between time-series rows (0: none)
   std::int64_t frame_every = 0;       // steps between VTK frames (0: no frames)
-  bool wall_frames = true;            // write wall.pvd beside particles.pvd
-  bool frame_thread = true;           // write VTK frames on a writer thread (off: in the step loop)
+  // Frames in time instead: n frames per wave period T, at t = k T / n rounded to steps (0: off;
+  // set at most one of frame_every and frames_per_period).
+  std::int64_t frames_per_period = 0;
+  double frames_from = 0; // frames_per_period's first time (skip the start-up from rest, say)
+  std::int64_t fields_every = 10; // steps between rows of /fields (0: none)
+  std::int64_t field_bins = 200;  // bins of /fields over [0, L)
+  bool wall_frames = true;        // write wall.pvd beside particles.pvd
+  bool frame_thread = true;       // write VTK frames on a writer thread (off: in the step loop)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)
   double flush_seconds = 2.0;            // wall-clock interval between flushes of run.h5
   double section_z = 0.0;                // z' of the section whose crossings are logged

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "sim/hdf5/file_diagnosis.h"
+#include "sim/io/fields_writer.h"
+#include "sim/io/frame_layout.h"
 #include "sim/io/timeseries_writer.h"
 #include "sim/run/preflight.h"
 #include "sim/version.h"
@@ -97,6 +99,16 @@ void check_state_fits_scene(const ParticleState& s, const Scene& scene) {
 
 } // namespace
 
+Schedule frame_schedule(const Scene& scene) {
+  const auto from = static_cast<std::int64_t>(std::ceil(scene.output.frames_from / scene.run.dt));
+  if (scene.output.frames_per_period > 0)
+    return {0,
+            scene.derived.period /
+                (static_cast<double>(scene.output.frames_per_period) * scene.run.dt),
+            from};
+  return {scene.output.frame_every, 0, 0};
+}
+
 Checkpoint read_checkpoint(const std::string& path) {
   H5File f = open_checkpoint(path);
   Checkpoint c;
@@ -129,7 +141,13 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
   session->simulation_ = std::make_unique<Simulation>(scene);
   for (const auto& note : session->simulation_->setup_notes())
     file.log(0, 0, "setup", note);
-  for (const auto& warning : preflight(scene).warnings) {
+  std::vector<std::string> warnings = preflight(scene).warnings;
+  if (scene.output.frame_every > 0) {
+    const std::string aliasing = frame_layout::aliasing_warning(
+        static_cast<double>(scene.output.frame_every) * scene.run.dt, scene.derived.period);
+    if (!aliasing.empty()) warnings.push_back("output.frame_every: " + aliasing);
+  }
+  for (const auto& warning : warnings) {
     file.log(0, 0, "warning", warning);
     session->warnings_.push_back(warning);
   }
@@ -159,12 +177,18 @@ void RunSession::restore(const fs::path& path) {
     const CheckpointGroup simulation = CheckpointGroup::open(f.id, "simulation");
     file_ = std::make_unique<RunFile>(
         (dir_ / "run.h5").string(),
-        RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")));
+        RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")), scene_);
     ParticleState state = Simulation::checkpointed_state(simulation);
     check_state_fits_scene(state, scene_);
     simulation_ = std::make_unique<Simulation>(scene_, std::move(state));
     file_->log(simulation_->state().time, simulation_->state().step, "resume",
                "resumed from checkpoint.h5 at step " + std::to_string(simulation_->state().step));
+    if (!file_->followable()) {
+      const std::string note = "run.h5 was begun by a perigran from before SWMR: it is continued "
+                               "in its older format, and readers cannot follow it while it grows";
+      file_->log(simulation_->state().time, simulation_->state().step, "warning", note);
+      warnings_.push_back(note);
+    }
     simulation_->restore_checkpoint(simulation);
     attach_observers();
     crossings_->restore_checkpoint(CheckpointGroup::open(f.id, "section_crossings"));
@@ -188,10 +212,12 @@ void RunSession::attach_observers() {
       std::make_shared<SectionCrossings>(scene_.output.section_z, scene_.tube.length,
                                          [&file](const CrossingEvent& e) { file.append(e); });
   sim.attach(crossings_, {1});
-  if (scene_.output.frame_every > 0) {
+  if (scene_.output.frame_every > 0 || scene_.output.frames_per_period > 0) {
     frames_ = std::make_shared<FrameWriter>(dir_.string(), scene_);
-    sim.attach(frames_, {scene_.output.frame_every});
+    sim.attach(frames_, frame_schedule(scene_));
   }
+  if (scene_.output.fields_every > 0)
+    sim.attach(std::make_shared<FieldsRecorder>(scene_, file), {scene_.output.fields_every});
   sim.attach(std::make_shared<PeriodicCheckpoints>(*this), {scene_.output.checkpoint_every});
 }
 

@@ -35,6 +35,10 @@ struct Checkpoint {
 // Throws std::runtime_error naming the file and what is wrong with it.
 Checkpoint read_checkpoint(const std::string& path);
 
+// When frames are written: every output.frame_every steps, or output.frames_per_period frames
+// per wave period at the steps nearest to k T / n; from t = output.frames_from on.
+Schedule frame_schedule(const Scene& scene);
+
 class RunSession {
 public:
   // A new run into dir: run.h5 created, the spheres placed as the scene says, the setup notes and

@@ -104,7 +104,8 @@ TEST(ExportLammps, EffectsLammpsWouldNotCarryAreRefused) {
   EXPECT_FALSE(fs::exists(fs::path(dir) / "in.lammps"));
   // Not translatable either: the other wall dashpot, and a wave at rest (J~ = 0).
   EXPECT_EQ(run_cli("export-lammps " + perigran::testing::paper_scene_path() + " --out " + dir +
-                        " --set contact.wall_damping=sphere --set control.strain_rate=0",
+                        " --set contact.wall_damping=sphere --set control.strain_rate=0 --set "
+                        "output.frames_per_period=0",
                     &out),
             2);
   EXPECT_NE(out.find("contact.wall_damping = \"sphere\""), std::string::npos) << out;

@@ -193,7 +193,10 @@ TEST(Outputs, RunKilledWithSigkillLeavesAReadableFile) {
 
 TEST(Outputs, SameSeedSameSceneSameBytes) {
   const fs::path a = fresh_dir("bytes-a"), b = fresh_dir("bytes-b");
-  const std::string common = " --set run.steps=400 --set output.frame_every=200 --set run.seed=5";
+  // flush_seconds = 0: flushes every 256 steps, at the same steps under any load (a wall-clock
+  // interval keeps the data but lets HDF5 lay the file out differently).
+  const std::string common = " --set run.steps=400 --set output.frame_every=200 --set run.seed=5"
+                             " --set output.flush_seconds=0";
   ASSERT_EQ(run_cli("run " + scene_path() + " --out " + a.string() + common), 0);
   ASSERT_EQ(run_cli("run " + scene_path() + " --out " + b.string() + common), 0);
   auto bytes = [](const fs::path& p) {

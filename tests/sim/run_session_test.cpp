@@ -3,6 +3,7 @@
 // watch, frames) ends in exactly the state and run file of the same run made in one go.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 
 #include "cli_runner.h"
@@ -58,6 +59,14 @@ TEST(RunSession, AResumedRunIsBitIdenticalToOneMadeInOneGo) {
   ASSERT_EQ(a.crossings.size(), b.crossings.size());
   for (std::size_t i = 0; i < a.crossings.size(); ++i)
     EXPECT_EQ(a.crossings[i].t, b.crossings[i].t);
+  const RunFields fa = read_run_fields((whole / "run.h5").string()),
+                  fb = read_run_fields((split / "run.h5").string());
+  EXPECT_EQ(fa.t, fb.t);
+  EXPECT_EQ(fa.t.size(), 61u);
+  EXPECT_EQ(fa.count, fb.count);
+  ASSERT_EQ(fa.mean_vz.size(), fb.mean_vz.size());
+  EXPECT_EQ(0, std::memcmp(fa.mean_vz.data(), fb.mean_vz.data(), fa.mean_vz.size() * 8))
+      << "mean_vz bitwise, NaNs included";
   fs::remove_all(whole);
   fs::remove_all(split);
 }

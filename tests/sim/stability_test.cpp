@@ -291,9 +291,10 @@ TEST(Preflight, AStillWallMarksEveryNormalisedFluxUndefined) {
   const fs::path dir = fresh_dir("still");
   std::string output;
   ASSERT_EQ(
-      run_cli("run " + paper() + " --out " + dir.string() +
-                  " --set control.strain_rate=0 --set run.steps=20 --set output.frame_every=0",
-              &output),
+      run_cli(
+          "run " + paper() + " --out " + dir.string() +
+              " --set control.strain_rate=0 --set run.steps=20 --set output.frames_per_period=0",
+          &output),
       0)
       << output;
   EXPECT_NE(output.find("control.strain_rate = 0"), std::string::npos) << output;
@@ -304,7 +305,8 @@ TEST(Preflight, AStillWallMarksEveryNormalisedFluxUndefined) {
   for (double v : r.J)
     EXPECT_TRUE(std::isfinite(v));
   EXPECT_EQ(run_cli("run " + paper() + " --out " + fresh_dir("still2").string() +
-                        " --set control.strain_rate=0 --set run.stop_when=jammed",
+                        " --set control.strain_rate=0 --set run.stop_when=jammed --set "
+                        "output.frames_per_period=0",
                     &output),
             2);
   fs::remove_all(dir);

@@ -25,6 +25,7 @@ inline void read_with_perigran(H5Kind kind, const std::filesystem::path& templat
   case H5Kind::Run: {
     const std::string path = (dir / "run.h5").string();
     (void)read_run_file(path);              // info
+    (void)read_run_fields(path, 0.5, 8.0);  // kymograph (a window of rows)
     (void)analysis::summarize_runs({path}); // collect, ensemble
     break;
   }
