@@ -11,6 +11,7 @@ add_library(perigran_analysis
   sweep_store.cpp
   critical_width.cpp
   plots.cpp
+  kymograph.cpp
   report.cpp
 )
 target_link_libraries(perigran_analysis

@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "analysis/kymograph.h"
 #include "analysis/plots.h"
 
 namespace perigran::analysis {
@@ -649,6 +650,39 @@ void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
   p.hysteresis();
 }
 
+// One space–time diagram per point, of its first run in the wave frame (where a plug is a
+// vertical band); points whose runs are elsewhere (a collected, sharded sweep) or lack /fields
+// get a note instead.
+void kymograph_per_point(const SweepResults& r, const std::string& dir, const fs::path& plots,
+                         std::vector<std::string>& written, std::vector<std::string>& notes) {
+  KymographOptions o;
+  o.frame = KymographFrame::wave;
+  std::size_t missing = 0;
+  for (std::size_t p = 0; p < r.points.size(); ++p) {
+    const fs::path run = fs::path(SweepPlan::run_directory(dir, p, 0)) / "run.h5";
+    if (!fs::exists(run)) {
+      ++missing;
+      continue;
+    }
+    std::string title;
+    for (std::size_t j = 0; j < r.grid_keys.size(); ++j)
+      title += (j ? ", " : "") + r.grid_keys[j] + " = " + r.values[p][j];
+    char name_buffer[40];
+    std::snprintf(name_buffer, sizeof name_buffer, "kymograph_p%04zu.png", p);
+    const std::string name = name_buffer;
+    try {
+      save_kymograph({load_kymograph(run.string(), o, title + " (run-000)")}, o,
+                     (plots / name).string());
+      written.push_back(name);
+    } catch (const std::runtime_error& e) {
+      notes.push_back(name + ": " + e.what());
+    }
+  }
+  if (missing > 0)
+    notes.push_back(std::to_string(missing) + " of " + std::to_string(r.points.size()) +
+                    " points have no run-000/run.h5 here (collected from elsewhere): no kymograph");
+}
+
 // The runs a guard stopped and that were left out (guard_stops = "exclude"), point by point.
 void write_excluded_runs(std::ostream& md, const SweepResults& r) {
   std::size_t total = 0, runs = 0;
@@ -782,6 +816,7 @@ std::string write_report(const std::string& dir) {
   const Analysis a = analyze_results(r);
   std::vector<std::string> plots, notes;
   plot_all(r, a, fs::path(dir) / "plots", plots, notes);
+  kymograph_per_point(r, dir, fs::path(dir) / "plots", plots, notes);
 
   std::ostringstream md;
   md << "# perigran analysis\n\nSource: `" << source << "` (" << r.points.size()

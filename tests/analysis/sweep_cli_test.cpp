@@ -295,8 +295,10 @@ TEST(Analyze, WritesTheReportWithWcAndThePlots) {
   EXPECT_NE(report.str().find("w = 2: 2 of 2 runs jammed during the start-up"), std::string::npos)
       << report.str();
   EXPECT_FALSE(fs::exists(whole_sweep() / "plots" / "tau_vs_distance.png"));
+  EXPECT_NE(report.str().find("plots/kymograph_p0001.png"), std::string::npos) << report.str();
   for (const char* plot :
-       {"flux_vs_time.png", "J_st_vs_w.png", "chi_J_vs_time.png", "hysteresis.png"}) {
+       {"flux_vs_time.png", "J_st_vs_w.png", "chi_J_vs_time.png", "hysteresis.png",
+        "kymograph_p0000.png", "kymograph_p0001.png"}) { // one kymograph per point
     const fs::path p = whole_sweep() / "plots" / plot;
     ASSERT_TRUE(fs::exists(p)) << p;
     std::ifstream png(p, std::ios::binary);

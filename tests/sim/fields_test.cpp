@@ -85,8 +85,7 @@ TEST(Fields, EveryRowCountsNAndCarriesTheFluxOfTheTimeSeries) {
 }
 
 TEST(Fields, OffMeansNoGroupAndAClearMessage) {
-  const Scene scene =
-      perigran::testing::paper_scene({"run.steps=20", "output.fields_every=0"});
+  const Scene scene = perigran::testing::paper_scene({"run.steps=20", "output.fields_every=0"});
   const fs::path dir = perigran::testing::fresh_dir("fields", "off");
   fs::create_directories(dir);
   {
@@ -193,10 +192,10 @@ TEST(FrameSchedule, TwoSchedulesOrMoreFramesThanStepsAreRefusedByName) {
 
 TEST(FrameSchedule, AFrameSpacingNearWholePeriodsIsWarnedAbout) {
   const double T = 5.464;
-  EXPECT_NE(frame_layout::aliasing_warning(100 * 0.0548, T), "");  // 1.003 periods
-  EXPECT_NE(frame_layout::aliasing_warning(500 * 0.0548, T), "");  // 5.014 periods
-  EXPECT_EQ(frame_layout::aliasing_warning(8.3 * 0.0548, T), "");  // 1/12 period
-  EXPECT_EQ(frame_layout::aliasing_warning(150 * 0.0548, T), "");  // 1.5 periods
+  EXPECT_NE(frame_layout::aliasing_warning(100 * 0.0548, T), "");        // 1.003 periods
+  EXPECT_NE(frame_layout::aliasing_warning(500 * 0.0548, T), "");        // 5.014 periods
+  EXPECT_EQ(frame_layout::aliasing_warning(8.3 * 0.0548, T), "");        // 1/12 period
+  EXPECT_EQ(frame_layout::aliasing_warning(150 * 0.0548, T), "");        // 1.5 periods
   EXPECT_EQ(frame_layout::aliasing_warning(100 * 0.0548, HUGE_VAL), ""); // no wave
   // And a run with such a schedule says so on stderr.
   const fs::path dir = perigran::testing::fresh_dir("frames", "aliased");

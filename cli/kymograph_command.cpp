@@ -1,0 +1,127 @@
+// perigran kymograph DIR: the space–time diagram of a run's /fields (analysis/kymograph.h); on an
+// ensemble folder, one tile per run (small multiples on one colour scale).
+#include <algorithm>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include "analysis/kymograph.h"
+#include "analysis/plots.h"
+#include "cli/commands.h"
+
+namespace perigran::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct KymographArgs {
+  std::string dir, field = "count", frame = "lab", out;
+  double from = -HUGE_VAL, to = HUGE_VAL;
+  bool events = false;
+};
+
+// A run folder (run.h5), or an ensemble or sweep point folder of run-NNN/ folders.
+std::vector<fs::path> run_files(const fs::path& dir) {
+  if (fs::exists(dir / "run.h5")) return {dir / "run.h5"};
+  std::vector<fs::path> runs;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec))
+    if (entry.is_directory() && entry.path().filename().string().rfind("run-", 0) == 0 &&
+        fs::exists(entry.path() / "run.h5"))
+      runs.push_back(entry.path() / "run.h5");
+  std::sort(runs.begin(), runs.end());
+  return runs;
+}
+
+std::string folder_name(const fs::path& dir) {
+  fs::path p = fs::absolute(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p.filename().string();
+}
+
+int draw(const KymographArgs& a) {
+  analysis::KymographOptions o;
+  if (a.field == "count")
+    o.field = analysis::KymographField::count;
+  else if (a.field == "vz")
+    o.field = analysis::KymographField::vz;
+  else {
+    std::cerr << "perigran kymograph: --field " << a.field << ": expected count or vz\n";
+    return 2;
+  }
+  if (a.frame == "lab")
+    o.frame = analysis::KymographFrame::lab;
+  else if (a.frame == "wave")
+    o.frame = analysis::KymographFrame::wave;
+  else {
+    std::cerr << "perigran kymograph: --frame " << a.frame << ": expected lab or wave\n";
+    return 2;
+  }
+  if (!(a.from < a.to)) {
+    std::cerr << "perigran kymograph: --from " << a.from << " --to " << a.to
+              << ": expected from < to\n";
+    return 2;
+  }
+  o.t_from = a.from, o.t_to = a.to, o.events = a.events;
+  const fs::path dir(a.dir);
+  if (!fs::is_directory(dir)) {
+    std::cerr << "perigran kymograph: " << a.dir << ": no such folder\n";
+    return 2;
+  }
+  const std::vector<fs::path> runs = run_files(dir);
+  if (runs.empty()) {
+    std::cerr << "perigran kymograph: " << a.dir
+              << ": holds neither run.h5 nor run-NNN/run.h5 folders (a run, an ensemble or a "
+                 "sweep point)\n";
+    return 2;
+  }
+  if (a.events && runs.size() > 1)
+    std::cerr << "perigran kymograph: note: --events draws the crossings of single runs only; the "
+              << runs.size() << " tiles show the diagrams\n";
+  if (a.events && runs.size() > 1) o.events = false;
+  const std::string out = a.out.empty() ? (dir / "kymograph.png").string() : a.out;
+  std::vector<analysis::KymographPanel> panels;
+  try {
+    for (const auto& run : runs)
+      panels.push_back(analysis::load_kymograph(
+          run.string(), o, runs.size() > 1 ? run.parent_path().filename().string()
+                          : folder_name(dir)));
+  } catch (const std::exception& e) {
+    std::cerr << "perigran kymograph: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    analysis::save_kymograph(panels, o, out);
+  } catch (const std::exception& e) {
+    std::cerr << "perigran kymograph: " << e.what() << "\n";
+    return analysis::plots_available() ? 1 : 2;
+  }
+  std::cout << out << "\n";
+  return 0;
+}
+
+} // namespace
+
+void add_kymograph_command(CLI::App& app, int& exit_status) {
+  auto a = std::make_shared<KymographArgs>();
+  auto* cmd = app.add_subcommand(
+      "kymograph", "Space-time diagram of a run's /fields (an ensemble: one tile per run)");
+  cmd->add_option("dir", a->dir, "run folder (run.h5), or an ensemble or sweep point folder")
+      ->required();
+  cmd->add_option("--field", a->field,
+                  "count (spheres per unit length) or vz (mean velocity along the wave / c)")
+      ->capture_default_str();
+  cmd->add_option("--frame", a->frame,
+                  "lab (z) or wave (zeta = z + ct mod L: a jammed plug is a vertical band)")
+      ->capture_default_str();
+  cmd->add_option("--from", a->from, "first time shown");
+  cmd->add_option("--to", a->to, "last time shown");
+  cmd->add_option("--out", a->out, "PNG to write (default DIR/kymograph.png)");
+  cmd->add_flag("--events", a->events,
+                "the section's crossings as ticks on the time axis, and beside the diagram their "
+                "cumulative count against the integral of J dt");
+  cmd->callback([a, &exit_status] { exit_status = draw(*a); });
+}
+
+} // namespace perigran::cli
