@@ -14,6 +14,7 @@
 #include "analysis/h5_tables.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
+#include "cli/run_follower.h"
 #include "sim/hdf5/file_diagnosis.h"
 #include "sim/io/run_file.h"
 
@@ -184,12 +185,48 @@ int info(const std::string& given) {
 } // namespace
 
 void add_info_command(CLI::App& app, int& exit_status) {
-  auto path = std::make_shared<std::string>();
+  struct Args {
+    std::string path;
+    bool follow = false;
+    double idle = 120;
+  };
+  auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
       "info", "Summarise a run, an ensemble or a sweep (its .h5 file or its folder)");
-  cmd->add_option("path", *path, "run.h5, ensemble.h5, sweep.h5, or the folder holding one")
+  cmd->add_option("path", a->path, "run.h5, ensemble.h5, sweep.h5, or the folder holding one")
       ->required();
-  cmd->callback([path, &exit_status] { exit_status = info(*path); });
+  cmd->add_flag("--follow", a->follow,
+                "for a run being written: a line per flush (step, t, J/J~, steps/s, ETA) until "
+                "it ends");
+  cmd->add_option("--idle", a->idle,
+                  "with --follow: give up after this many seconds without a flush")
+      ->capture_default_str();
+  cmd->callback([a, &exit_status] {
+    if (!a->follow) {
+      exit_status = info(a->path);
+      return;
+    }
+    std::string path = a->path;
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) path = (fs::path(path) / "run.h5").string();
+    if (!fs::exists(path, ec)) {
+      std::cerr << "perigran info: --follow " << path
+                << ": no such run file (start perigran run first)\n";
+      exit_status = 2;
+      return;
+    }
+    try {
+      if (kind_of(path) != FileKind::run) {
+        std::cerr << "perigran info: --follow " << path << ": follows runs (run.h5) only\n";
+        exit_status = 2;
+        return;
+      }
+      exit_status = follow_run(path, a->idle);
+    } catch (const std::exception& e) {
+      std::cerr << "perigran info: " << e.what() << "\n";
+      exit_status = 2;
+    }
+  });
 }
 
 } // namespace perigran::cli

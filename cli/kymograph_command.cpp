@@ -85,8 +85,8 @@ int draw(const KymographArgs& a) {
   try {
     for (const auto& run : runs)
       panels.push_back(analysis::load_kymograph(
-          run.string(), o, runs.size() > 1 ? run.parent_path().filename().string()
-                          : folder_name(dir)));
+          run.string(), o,
+          runs.size() > 1 ? run.parent_path().filename().string() : folder_name(dir)));
   } catch (const std::exception& e) {
     std::cerr << "perigran kymograph: " << e.what() << "\n";
     return 2;

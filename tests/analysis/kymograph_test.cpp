@@ -116,8 +116,8 @@ TEST(Kymograph, TheCommandDrawsARunAndTilesAnEnsembleOrSaysWhyNot) {
   EXPECT_EQ(png_size(out / "one.png"), std::make_pair(1300, 800));
   // An ensemble folder: one tile per run.
   const fs::path ensemble = scratch("ensemble");
-  ASSERT_EQ(shell(perigran_cmd() + " ensemble " + paper() + " --runs 3 --out " +
-                      ensemble.string() + " --set run.steps=600",
+  ASSERT_EQ(shell(perigran_cmd() + " ensemble " + paper() + " --runs 3 --out " + ensemble.string() +
+                      " --set run.steps=600",
                   &log),
             0)
       << log;
@@ -129,8 +129,7 @@ TEST(Kymograph, TheCommandDrawsARunAndTilesAnEnsembleOrSaysWhyNot) {
   EXPECT_EQ(shell(perigran_cmd() + " kymograph " + jammed_run().string() + " --field rho", &log),
             2);
   EXPECT_NE(log.find("--field rho: expected count or vz"), std::string::npos) << log;
-  EXPECT_EQ(shell(perigran_cmd() + " kymograph " + jammed_run().string() +
-                      " --from 5000 --to 6000",
+  EXPECT_EQ(shell(perigran_cmd() + " kymograph " + jammed_run().string() + " --from 5000 --to 6000",
                   &log),
             2);
   EXPECT_NE(log.find("no rows of /fields between"), std::string::npos) << log;

@@ -21,6 +21,7 @@
 #include <vtkXMLDataParser.h>
 #include <vtkXMLPolyDataReader.h>
 
+#include "cli_runner.h"
 #include "sim/io/run_file.h"
 #include "test_scenes.h"
 
@@ -188,6 +189,37 @@ TEST(Outputs, RunKilledWithSigkillLeavesAReadableFile) {
     ASSERT_GT(c.t[i], c.t[i - 1]);
   EXPECT_EQ(c.log.front().kind, "start"); // and no "end": it was killed
   EXPECT_NE(c.log.back().kind, "end");
+  // Following it waits for a flush that never comes, then says so (exit 1).
+  std::string out;
+  EXPECT_EQ(perigran::testing::run_cli("info " + dir.string() + " --follow --idle 1", &out), 1);
+  EXPECT_NE(out.find("nothing flushed for 1 s and no end logged"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+// info --follow beside a run being written (SWMR): a line per flush, then the end, exit 0.
+TEST(Outputs, InfoFollowsARunWhileItIsWrittenToItsEnd) {
+  const fs::path dir = fresh_dir("follow");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string out = dir.string();
+    execl(PERIGRAN_EXECUTABLE, PERIGRAN_EXECUTABLE, "run", scene_path().c_str(), "--out",
+          out.c_str(), "--set", "run.steps=60000", "--set", "output.flush_seconds=0.1", "--set",
+          "output.frame_every=0", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 200 && !fs::exists(dir / "run.h5"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::string out;
+  const int follow =
+      perigran::testing::run_cli("info " + dir.string() + " --follow --idle 60", &out);
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_EQ(follow, 0) << out;
+  EXPECT_NE(out.find("(60000 steps planned"), std::string::npos) << out;
+  EXPECT_NE(out.find("the run logged its end at step 60000"), std::string::npos) << out;
+  EXPECT_NE(out.find("step 60000/60000"), std::string::npos) << "the last rows were seen: " << out;
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,12 @@
+// `perigran info DIR --follow`: reads run.h5 while `perigran run` writes it (SWMR), printing one
+// line per flush: step, t, J/J~, steps/s and the time left, until the run logs its end.
+#pragma once
+#include <string>
+
+namespace perigran::cli {
+
+// Returns 0 once the run has ended (an "end" or "error" record in /events/log), 1 when nothing
+// was flushed for idle_seconds (the writer is gone, or stalled), 2 when the file cannot be read.
+int follow_run(const std::string& path, double idle_seconds);
+
+} // namespace perigran::cli
