@@ -16,6 +16,8 @@ void add_collect_command(CLI::App& app, int& exit_status);
 void add_analyze_command(CLI::App& app, int& exit_status);
 // Space-time diagrams of run.h5's /fields.
 void add_kymograph_command(CLI::App& app, int& exit_status);
+// DIR/view.py, a ParaView script for a run's frames.
+void add_paraview_command(CLI::App& app, int& exit_status);
 // The paper's scene as a LAMMPS input (an independent code from the same initial state).
 void add_export_lammps_command(CLI::App& app, int& exit_status);
 #ifdef PERIGRAN_HAVE_RENDER

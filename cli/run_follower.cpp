@@ -126,15 +126,17 @@ int follow_run(const std::string& path, double idle_seconds) {
       logs_seen = logs, last_growth = now;
       const std::string kind(last_log.kind, strnlen(last_log.kind, sizeof last_log.kind));
       if (kind == "end" || kind == "error") {
-        std::printf("the run logged its %s at step %lld\n", kind == "end" ? "end" : "error (a guard)",
+        std::printf("the run logged its %s at step %lld\n",
+                    kind == "end" ? "end" : "error (a guard)",
                     static_cast<long long>(last_log.step));
         status = 0;
         break;
       }
     }
     if (std::chrono::duration<double>(now - last_growth).count() > idle_seconds) {
-      std::cerr << "perigran info: " << path << ": nothing flushed for " << idle_seconds
-                << " s and no end logged: the run was killed or is stalled (--idle sets the wait)\n";
+      std::cerr
+          << "perigran info: " << path << ": nothing flushed for " << idle_seconds
+          << " s and no end logged: the run was killed or is stalled (--idle sets the wait)\n";
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(250));

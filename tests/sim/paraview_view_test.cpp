@@ -1,0 +1,76 @@
+// perigran paraview DIR writes DIR/view.py. Without ParaView (on Debian 12 python3-paraview and
+// libvtk9-dev exclude each other) the test checks that the script is valid Python holding the
+// settings the README used to list by hand; where pvbatch exists (PATH, or PERIGRAN_PVBATCH, run
+// under xvfb-run when there is one) it renders a screenshot and checks that it shows something.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "cli_runner.h"
+#include "test_scenes.h"
+
+namespace fs = std::filesystem;
+using perigran::testing::run_cli;
+
+namespace {
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+std::string pvbatch() {
+  if (const char* e = std::getenv("PERIGRAN_PVBATCH")) return e;
+  return std::system("command -v pvbatch >/dev/null 2>&1") == 0 ? "pvbatch" : "";
+}
+} // namespace
+
+TEST(ParaviewView, WritesAScriptThatOpensTheFramesAsRenderShowsThem) {
+  const fs::path dir = perigran::testing::fresh_dir("paraview", "run");
+  ASSERT_EQ(run_cli("run " + perigran::testing::paper_scene_path() + " --out " + dir.string() +
+                    " --set run.steps=100 --set output.frames_per_period=12"),
+            0);
+  std::string out;
+  ASSERT_EQ(run_cli("paraview " + dir.string(), &out), 0) << out;
+  const fs::path script = dir / "view.py";
+  ASSERT_TRUE(fs::exists(script));
+  EXPECT_EQ(std::system(("/usr/bin/python3 -m py_compile " + script.string()).c_str()), 0);
+  const std::string text = read_text(script);
+  for (const char* setting :
+       {"\"particles.pvd\"", "\"wall.pvd\"", "SetRepresentationType(\"Point Gaussian\")",
+        "ShaderPreset = \"Sphere\"", "ScaleByArray = 1", "ScaleArray = [\"POINTS\", \"radius\"]",
+        "UseScaleFunction = 0", "Function = \"-velocity_Z\"", "ClipType = \"Plane\"",
+        "CameraViewUp = [0.0, 0.0, -1.0]", "TUBE_LENGTH = 50", "WAVE_SPEED = 1.83",
+        "WALL = \"lattice\"", "--screenshot", "--time"})
+    EXPECT_NE(text.find(setting), std::string::npos) << setting;
+
+  const std::string pv = pvbatch();
+  if (pv.empty())
+    GTEST_SKIP() << "pvbatch is not installed (Debian 12: python3-paraview cannot be installed "
+                    "beside libvtk9-dev); the script was checked as text only. Set "
+                    "PERIGRAN_PVBATCH to a pvbatch to render it.";
+  const bool xvfb = std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
+  const fs::path png = dir / "view.png";
+  const std::string command = std::string(xvfb ? "xvfb-run -a " : "") + pv + " " +
+                              script.string() + " --screenshot " + png.string() +
+                              " --size 400x400 >" + (dir / "pvbatch.log").string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "pvbatch.log");
+  ASSERT_TRUE(fs::exists(png));
+  EXPECT_GT(fs::file_size(png), 5000u) << "more than a blank picture";
+  fs::remove_all(dir);
+}
+
+TEST(ParaviewView, ARunWithoutFramesIsRefusedWithWhatToSet) {
+  const fs::path dir = perigran::testing::fresh_dir("paraview", "no-frames");
+  ASSERT_EQ(run_cli("run " + perigran::testing::paper_scene_path() + " --out " + dir.string() +
+                    " --set run.steps=10 --set output.frame_every=0"),
+            0);
+  std::string out;
+  EXPECT_EQ(run_cli("paraview " + dir.string(), &out), 2);
+  EXPECT_NE(out.find("no particles.pvd"), std::string::npos) << out;
+  EXPECT_NE(out.find("output.frames_per_period"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
