@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 // The script; its settings are those of README's "Opening the outputs in ParaView" and of
 // perigran render's side view (eye on +x, up = −z so the wave travels upward, the half of the
 // wall with x > 0 removed).
-const char* kScript = R"PY(# Written by `perigran paraview`: this run's frames, set up as `perigran render` shows them.
+const char* kScript =
+    R"PY(# Written by `perigran paraview`: this run's frames, set up as `perigran render` shows them.
 #   paraview --script=view.py                                   (interactive)
 #   pvbatch view.py --screenshot OUT.png [--time T] [--size WxH]  (headless: xvfb-run -a pvbatch ...)
 import os

@@ -21,7 +21,10 @@ namespace perigran::cli {
 namespace {
 
 struct RenderOptions {
-  std::string run_dir, beside, out, view = "side", size = "800x800", colour_by = "none", range;
+  std::string run_dir, beside, out, movie, view = "side", size = "800x800", colour_by = "none",
+                                           range;
+  int fps = 12;
+  CLI::Option* fps_option = nullptr;
   std::string eye, target, up;
   int every = 1, montage = 0;
   double from = 0, to = 0, zoom = 1.0, fov = 30.0, cutaway = 90.0;
@@ -65,6 +68,7 @@ render::RenderRequest to_request(const RenderOptions& o) {
       throw InputError("--range \"" + o.range + "\" must be LOW,HIGH with LOW < HIGH");
     r.colour_range = ValueRange{v[0], v[1]};
   }
+  if (!o.movie.empty()) r.movie = o.movie, r.fps = o.fps;
   r.cutaway_degrees = o.cutaway;
   r.draw_wall = !o.no_wall;
   r.labels = !o.no_labels;
@@ -76,6 +80,29 @@ render::RenderRequest to_request(const RenderOptions& o) {
 // once the new ones are written), or nullopt after printing why --out is refused.
 std::optional<std::vector<std::string>> check_out(const RenderOptions& o) {
   namespace fs = std::filesystem;
+  if (o.movie.empty() && o.fps_option->count()) {
+    std::cerr << "perigran render: --fps " << o.fps << " sets a movie's frame rate: add --movie "
+              << "OUT.mp4\n";
+    return std::nullopt;
+  }
+  if (!o.movie.empty()) {
+    if (!o.out.empty()) {
+      std::cerr << "perigran render: --out " << o.out << " and --movie " << o.movie
+                << ": a movie is one file; give one of them\n";
+      return std::nullopt;
+    }
+    std::error_code ec;
+    if (fs::is_directory(o.movie, ec)) {
+      std::cerr << "perigran render: --movie " << o.movie << ": is a folder, expected a file\n";
+      return std::nullopt;
+    }
+    return std::vector<std::string>{};
+  }
+  if (o.out.empty()) {
+    std::cerr << "perigran render: --out FOLDER (PNGs), --out FILE.png --montage N, or --movie "
+                 "FILE.mp4: say where the pictures go\n";
+    return std::nullopt;
+  }
   if (o.montage_option->count() && o.montage < 1) {
     std::cerr << "perigran render: --montage " << o.montage
               << ": expected the number of frames in the montage (>= 1)\n";
@@ -144,6 +171,7 @@ int render_run(const RenderOptions& options) {
     std::vector<std::string> written;
     for (const auto& image : summary.images)
       written.push_back(image.filename().string());
+    if (!options.movie.empty()) return 0;
     return remove_stale(options.out, *earlier, written, "render") ? 0 : 1;
   } catch (const render::InputError& e) {
     std::cerr << "perigran render: " << e.what() << "\n";
@@ -164,8 +192,12 @@ void add_render_command(CLI::App& app, int& exit_status) {
                   "run folder (the --out of perigran run, holding particles.pvd)")
       ->required();
   cmd->add_option("--out", o->out,
-                  "output folder for frame_NNNNNN.png; with --montage a folder or a .png file")
-      ->required();
+                  "output folder for frame_NNNNNN.png; with --montage a folder or a .png file");
+  cmd->add_option("--movie", o->movie,
+                  "a video (.mp4: H.264, or MPEG-4 Part 2 without libx264) of the selected frames "
+                  "instead of PNGs");
+  o->fps_option =
+      cmd->add_option("--fps", o->fps, "the movie's frames per second")->capture_default_str();
   cmd->add_option("--view", o->view,
                   "camera preset: side (axis vertical, wave upward), end, oblique")
       ->capture_default_str();

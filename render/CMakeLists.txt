@@ -27,9 +27,21 @@ add_library(perigran_render STATIC
   montage.cpp
   image_compare.cpp
   render_job.cpp
+  movie_writer.cpp
   compare_job.cpp)
 target_include_directories(perigran_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(perigran_render PUBLIC cxx_std_20)
 target_link_libraries(perigran_render
   PUBLIC VTK::CommonCore VTK::CommonDataModel VTK::IOXML
   PRIVATE ${PERIGRAN_OSMESA_TARGET} PNG::PNG)
+
+# Movies (render --movie) through FFmpeg's libraries, when their development files are there.
+if(PkgConfig_FOUND)
+  pkg_check_modules(LIBAV QUIET IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
+endif()
+if(LIBAV_FOUND)
+  target_link_libraries(perigran_render PRIVATE PkgConfig::LIBAV)
+  target_compile_definitions(perigran_render PRIVATE PERIGRAN_HAVE_MOVIES)
+else()
+  message(STATUS "perigran: FFmpeg's libav* not found: render --movie is off (Debian: libavcodec-dev libavformat-dev libswscale-dev)")
+endif()

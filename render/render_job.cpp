@@ -4,6 +4,7 @@
 #include "render/frame_reader.h"
 #include "render/input_error.h"
 #include "render/montage.h"
+#include "render/movie_writer.h"
 #include "render/png_io.h"
 #include "render/sphere_instances.h"
 
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <ostream>
 
 namespace fs = std::filesystem;
@@ -127,6 +129,15 @@ Image draw_annotated_frame(SphereRenderer& renderer, const ParticleFrame& frame,
   return image;
 }
 
+Image padded_to_even(const Image& image) {
+  if (image.width % 2 == 0 && image.height % 2 == 0) return image;
+  Image out(image.width + image.width % 2, image.height + image.height % 2);
+  for (int y = 0; y < image.height; ++y)
+    std::copy_n(image.pixels.begin() + std::size_t(y) * image.width * 3, image.width * 3,
+                out.pixels.begin() + std::size_t(y) * out.width * 3);
+  return out;
+}
+
 RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
                          std::ostream& log) {
   const auto started = std::chrono::steady_clock::now();
@@ -192,8 +203,12 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   }
 
   const bool montage = request.selection.montage > 0;
+  if (montage && request.movie) throw InputError("--movie and --montage: choose one");
+  std::unique_ptr<MovieWriter> movie;
   fs::path montage_file;
-  if (montage && request.out.extension() == ".png") {
+  if (request.movie) {
+    if (request.movie->has_parent_path()) make_folder(request.movie->parent_path());
+  } else if (montage && request.out.extension() == ".png") {
     montage_file = request.out;
     if (montage_file.has_parent_path()) make_folder(montage_file.parent_path());
   } else {
@@ -229,9 +244,22 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
       tiles.push_back(std::move(image));
       continue;
     }
+    if (request.movie) {
+      // YUV 4:2:0 needs even sides: a white column or row is added where one is odd.
+      image = padded_to_even(image);
+      if (!movie)
+        movie =
+            std::make_unique<MovieWriter>(*request.movie, image.width, image.height, request.fps);
+      movie->write(image);
+      continue;
+    }
     const fs::path file = request.out / numbered("frame", n);
     write_png(file, image);
     summary.images.push_back(file);
+  }
+  if (movie) {
+    movie->close();
+    summary.images.push_back(*request.movie);
   }
   if (montage) {
     Image picture = compose_row(tiles, 6, {255, 255, 255});
@@ -246,7 +274,11 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
       << request.height << " in " << format_number(summary.seconds, 3) << " s ("
       << format_number(summary.frames_drawn / summary.seconds, 3) << " frames/s, "
       << renderer.gl_renderer() << ") into "
-      << (montage ? montage_file.string() : request.out.string()) << "\n";
+      << (movie ? request.movie->string() + " (" + movie->codec() + ", " +
+                      std::to_string(request.fps) + " frames/s)"
+          : montage ? montage_file.string()
+                    : request.out.string())
+      << "\n";
   return summary;
 }
 

@@ -36,6 +36,9 @@ struct RenderRequest {
   double cutaway_degrees = 90.0;
   bool draw_wall = true;
   bool labels = true;
+  // A video instead of PNGs (MovieWriter): every selected frame, at fps frames a second.
+  std::optional<std::filesystem::path> movie;
+  int fps = 12;
 };
 
 struct RenderSummary {

@@ -35,8 +35,8 @@ inline void bin_along_tube(const ParticleState& s, double length, std::int64_t b
     out.mean_vz[static_cast<std::size_t>(k)] += kWaveDirection * s.velocity(2, i);
   }
   for (std::size_t k = 0; k < out.count.size(); ++k)
-    out.mean_vz[k] = out.count[k] > 0 ? out.mean_vz[k] / out.count[k]
-                                      : std::numeric_limits<double>::quiet_NaN();
+    out.mean_vz[k] =
+        out.count[k] > 0 ? out.mean_vz[k] / out.count[k] : std::numeric_limits<double>::quiet_NaN();
 }
 
 } // namespace perigran

@@ -147,6 +147,11 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
         static_cast<double>(scene.output.frame_every) * scene.run.dt, scene.derived.period);
     if (!aliasing.empty()) warnings.push_back("output.frame_every: " + aliasing);
   }
+  const double end_time = static_cast<double>(scene.run.steps) * scene.run.dt;
+  if (scene.output.frames_per_period > 0 && scene.output.frames_from > end_time)
+    warnings.push_back("output.frames_from = " + std::to_string(scene.output.frames_from) +
+                       " is after the run's end (t = " + std::to_string(end_time) +
+                       "): no frames will be written (--set output.frames_from=T to have them)");
   for (const auto& warning : warnings) {
     file.log(0, 0, "warning", warning);
     session->warnings_.push_back(warning);

@@ -150,3 +150,68 @@ TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
 }
 
 } // namespace
+
+namespace {
+std::string command_output(const std::string& command) {
+  std::string out;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (fgets(buffer, sizeof buffer, p))
+      out += buffer;
+    pclose(p);
+  }
+  return out;
+}
+// "codec,width,height,rate,frames" of the first video stream, as ffprobe counts them.
+std::string probe(const fs::path& movie) {
+  return command_output("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                        "stream=codec_name,width,height,r_frame_rate,nb_read_frames -of csv=p=0 " +
+                        movie.string());
+}
+
+TEST(RenderCommand, MovieHasTheFramesSizeAndRateAskedFor) {
+  if (std::system("command -v ffprobe >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffprobe is not installed (Debian: ffmpeg; scripts/install-deps installs it)";
+  const fs::path dir = fixture("movie");
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --movie " +
+                     (dir / "out/run.mp4").string() + " --fps 7 --size 64x48"),
+            0);
+  const std::string info = probe(dir / "out/run.mp4");
+  EXPECT_TRUE(info.rfind("h264,", 0) == 0 || info.rfind("mpeg4,", 0) == 0) << info;
+  EXPECT_NE(info.find(",64,48,7/1,3"), std::string::npos) << info;
+  // The first video frame is the picture render draws as a PNG, label included (up to the
+  // encoder's loss).
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "png").string() +
+                     " --size 64x48"),
+            0);
+  ASSERT_EQ(std::system(("ffmpeg -v error -y -i " + (dir / "out/run.mp4").string() +
+                         " -vframes 1 " + (dir / "first.png").string())
+                            .c_str()),
+            0);
+  const Image png = read_png(dir / "png/frame_000000.png"), decoded = read_png(dir / "first.png");
+  ASSERT_EQ(png.pixels.size(), decoded.pixels.size());
+  double difference = 0;
+  for (std::size_t i = 0; i < png.pixels.size(); ++i)
+    difference += std::abs(int(png.pixels[i]) - int(decoded.pixels[i]));
+  EXPECT_LT(difference / png.pixels.size(), 12.0) << "mean difference per channel, of 255";
+  // Two runs side by side, at an odd size (padded to even for YUV 4:2:0), every second frame.
+  ASSERT_EQ(perigran("render " + (dir / "run").string() + " --beside " + (dir / "run").string() +
+                     " --movie " + (dir / "pair.mp4").string() + " --size 41x31 --every 2"),
+            0);
+  const std::string pair = probe(dir / "pair.mp4");
+  EXPECT_NE(pair.find(",12/1,2"), std::string::npos) << "default 12 frames/s, 2 frames: " << pair;
+  // Refusals: a movie and a montage; --fps without a movie; a movie beside --out.
+  EXPECT_EQ(perigran("render " + (dir / "run").string() + " --movie " + (dir / "x.mp4").string() +
+                     " --montage 2"),
+            2);
+  EXPECT_EQ(
+      perigran("render " + (dir / "run").string() + " --out " + (dir / "y").string() + " --fps 5"),
+      2);
+  EXPECT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "y").string() +
+                     " --movie " + (dir / "z.mp4").string()),
+            2);
+  EXPECT_EQ(
+      perigran("render " + (dir / "run").string() + " --movie " + (dir / "z.unknown").string()), 2);
+}
+
+} // namespace

@@ -54,9 +54,9 @@ TEST(ParaviewView, WritesAScriptThatOpensTheFramesAsRenderShowsThem) {
                     "PERIGRAN_PVBATCH to a pvbatch to render it.";
   const bool xvfb = std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
   const fs::path png = dir / "view.png";
-  const std::string command = std::string(xvfb ? "xvfb-run -a " : "") + pv + " " +
-                              script.string() + " --screenshot " + png.string() +
-                              " --size 400x400 >" + (dir / "pvbatch.log").string() + " 2>&1";
+  const std::string command = std::string(xvfb ? "xvfb-run -a " : "") + pv + " " + script.string() +
+                              " --screenshot " + png.string() + " --size 400x400 >" +
+                              (dir / "pvbatch.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "pvbatch.log");
   ASSERT_TRUE(fs::exists(png));
   EXPECT_GT(fs::file_size(png), 5000u) << "more than a blank picture";
