@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <memory>
 
 #include "cli/commands.h"
@@ -53,7 +54,7 @@ def true_radius_spheres(display):
     display.ShaderPreset = "Sphere"
     display.GaussianRadius = 1.0
     display.ScaleByArray = 1
-    display.ScaleArray = ["POINTS", "radius"]
+    display.SetScaleArray = ["POINTS", "radius"]
     display.UseScaleFunction = 0
 
 particles = PVDReader(registrationName="particles", FileName=os.path.join(HERE, "particles.pvd"))
@@ -82,9 +83,18 @@ if os.path.exists(wall_file):
     cut.ClipType.Origin = [0.0, 0.0, 0.0]
     cut.ClipType.Normal = [1.0, 0.0, 0.0]
     cut.Invert = 1  # keep x < 0
-    wall_shown = Show(cut, view)
     if WALL == "lattice":
-        true_radius_spheres(wall_shown)
+        # Real sphere glyphs (diameter 2 r: VTK's sphere source has radius 0.5): 9984 Point
+        # Gaussian sprites overlap so densely that their dark rims turn the far wall black.
+        balls = Glyph(registrationName="wall spheres", Input=cut, GlyphType="Sphere")
+        balls.ScaleArray = ["POINTS", "radius"]
+        balls.ScaleFactor = 2.0
+        balls.GlyphMode = "All Points"
+        balls.GlyphType.ThetaResolution = 12
+        balls.GlyphType.PhiResolution = 12
+        wall_shown = Show(balls, view)
+    else:
+        wall_shown = Show(cut, view)  # the smooth wall's surface
     ColorBy(wall_shown, None)
     wall_shown.AmbientColor = wall_shown.DiffuseColor = [0.75, 0.75, 0.78]
 
@@ -123,6 +133,16 @@ int write_view(const std::string& dir) {
               << ": no particles.pvd (the run wrote no frames: set output.frames_per_period or "
                  "output.frame_every)\n";
     return 2;
+  }
+  {
+    std::ifstream in(pvd);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (text.find("<DataSet") == std::string::npos) {
+      std::cerr << "perigran paraview: " << pvd.string()
+                << ": lists no frames (the run ended before its first frame: see "
+                   "output.frames_from)\n";
+      return 2;
+    }
   }
   std::string L = "50.0", c = "1.83", wall = "lattice";
   const fs::path run_file = run_dir / "run.h5";

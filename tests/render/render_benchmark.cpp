@@ -52,8 +52,26 @@ void BM_ObliquePerspective(benchmark::State& s) {
   frame_read_draw_write(s, ViewPreset::oblique, Projection::perspective);
 }
 
+void BM_SidePerspective(benchmark::State& s) {
+  frame_read_draw_write(s, ViewPreset::side, Projection::perspective);
+}
+void BM_EndOrthographic(benchmark::State& s) {
+  frame_read_draw_write(s, ViewPreset::end_on, Projection::orthographic);
+}
+void BM_EndPerspective(benchmark::State& s) {
+  frame_read_draw_write(s, ViewPreset::end_on, Projection::perspective);
+}
+void BM_ObliqueOrthographic(benchmark::State& s) {
+  frame_read_draw_write(s, ViewPreset::oblique, Projection::orthographic);
+}
+
 } // namespace
 
+// Every view, both projections.
 BENCHMARK(BM_SideOrthographic)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_SidePerspective)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_EndOrthographic)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_EndPerspective)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
+BENCHMARK(BM_ObliqueOrthographic)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK(BM_ObliquePerspective)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(3.0);
 BENCHMARK_MAIN();

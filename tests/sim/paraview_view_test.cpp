@@ -30,9 +30,10 @@ std::string pvbatch() {
 
 TEST(ParaviewView, WritesAScriptThatOpensTheFramesAsRenderShowsThem) {
   const fs::path dir = perigran::testing::fresh_dir("paraview", "run");
-  ASSERT_EQ(run_cli("run " + perigran::testing::paper_scene_path() + " --out " + dir.string() +
-                    " --set run.steps=100 --set output.frames_per_period=12"),
-            0);
+  ASSERT_EQ(
+      run_cli("run " + perigran::testing::paper_scene_path() + " --out " + dir.string() +
+              " --set run.steps=100 --set output.frames_per_period=12 --set output.frames_from=0"),
+      0);
   std::string out;
   ASSERT_EQ(run_cli("paraview " + dir.string(), &out), 0) << out;
   const fs::path script = dir / "view.py";
@@ -41,7 +42,7 @@ TEST(ParaviewView, WritesAScriptThatOpensTheFramesAsRenderShowsThem) {
   const std::string text = read_text(script);
   for (const char* setting :
        {"\"particles.pvd\"", "\"wall.pvd\"", "SetRepresentationType(\"Point Gaussian\")",
-        "ShaderPreset = \"Sphere\"", "ScaleByArray = 1", "ScaleArray = [\"POINTS\", \"radius\"]",
+        "ShaderPreset = \"Sphere\"", "ScaleByArray = 1", "SetScaleArray = [\"POINTS\", \"radius\"]",
         "UseScaleFunction = 0", "Function = \"-velocity_Z\"", "ClipType = \"Plane\"",
         "CameraViewUp = [0.0, 0.0, -1.0]", "TUBE_LENGTH = 50", "WAVE_SPEED = 1.83",
         "WALL = \"lattice\"", "--screenshot", "--time"})
@@ -72,5 +73,13 @@ TEST(ParaviewView, ARunWithoutFramesIsRefusedWithWhatToSet) {
   EXPECT_EQ(run_cli("paraview " + dir.string(), &out), 2);
   EXPECT_NE(out.find("no particles.pvd"), std::string::npos) << out;
   EXPECT_NE(out.find("output.frames_per_period"), std::string::npos) << out;
+  // Frames scheduled, but none before the run ended.
+  const fs::path late = perigran::testing::fresh_dir("paraview", "frames-too-late");
+  ASSERT_EQ(run_cli("run " + perigran::testing::paper_scene_path() + " --out " + late.string() +
+                    " --set run.steps=10"),
+            0);
+  EXPECT_EQ(run_cli("paraview " + late.string(), &out), 2);
+  EXPECT_NE(out.find("lists no frames"), std::string::npos) << out;
+  fs::remove_all(late);
   fs::remove_all(dir);
 }
