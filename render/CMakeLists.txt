@@ -28,6 +28,7 @@ add_library(perigran_render STATIC
   image_compare.cpp
   render_job.cpp
   movie_writer.cpp
+  occlusion_cull.cpp
   compare_job.cpp)
 target_include_directories(perigran_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(perigran_render PUBLIC cxx_std_20)

@@ -35,7 +35,8 @@ struct MovieWriter::State {
   void fail(const std::string& what, int code = 0) const {
     char text[AV_ERROR_MAX_STRING_SIZE] = {};
     if (code < 0) av_strerror(code, text, sizeof text);
-    throw std::runtime_error(path.string() + ": " + what + (code < 0 ? std::string(": ") + text : ""));
+    throw std::runtime_error(path.string() + ": " + what +
+                             (code < 0 ? std::string(": ") + text : ""));
   }
   // Sends one frame (nullptr: end of stream) and writes every packet the encoder has ready.
   void encode(const AVFrame* f) {
@@ -66,7 +67,8 @@ MovieWriter::MovieWriter(const std::filesystem::path& path, int width, int heigh
   if (width % 2 || height % 2)
     throw InputError("--size " + std::to_string(width) + "x" + std::to_string(height) +
                      ": a movie needs an even width and height (YUV 4:2:0)");
-  if (fps < 1 || fps > 240) throw InputError("--fps " + std::to_string(fps) + ": expected 1 ... 240");
+  if (fps < 1 || fps > 240)
+    throw InputError("--fps " + std::to_string(fps) + ": expected 1 ... 240");
   State& s = *state_;
   s.path = path;
   av_log_set_level(AV_LOG_ERROR);

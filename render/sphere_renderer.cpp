@@ -3,6 +3,7 @@
 #include "render/gl_context.h"
 #include "render/gl_functions.h"
 #include "render/input_error.h"
+#include "render/occlusion_cull.h"
 #include "render/sphere_instances.h"
 #include "render/sphere_shaders.h"
 
@@ -157,8 +158,10 @@ struct SphereRenderer::Impl {
     check_size(width, height);
     ensure_framebuffers(width, height);
     // Kept in file order (rings along the axis): sorting by depth was measured to be slower on
-    // llvmpipe, which tests depth after shading anyway and prefers screen-coherent order.
-    const std::vector<SphereInstance> instances = build_instances(frame, camera, style);
+    // llvmpipe, which tests depth after shading anyway and prefers screen-coherent order. What no
+    // pixel can show is left out first (occlusion_cull.h: the end view's hidden rings).
+    const std::vector<SphereInstance> instances =
+        cull_hidden(build_instances(frame, camera, style), camera, width, height);
     gl.BindFramebuffer(GL_FRAMEBUFFER, id_pass ? id_framebuffer : colour_framebuffer);
     gl.Viewport(0, 0, width, height);
     gl.Enable(GL_DEPTH_TEST);

@@ -10,6 +10,7 @@ add_executable(render_tests
   colour_test.cpp
   cutaway_test.cpp
   ambient_occlusion_test.cpp
+  occlusion_cull_test.cpp
   frame_selection_test.cpp
   image_2d_test.cpp
   frame_reader_test.cpp)
