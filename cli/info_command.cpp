@@ -12,6 +12,7 @@
 
 #include "analysis/ensemble.h"
 #include "analysis/h5_tables.h"
+#include "analysis/plots.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
 #include "cli/run_follower.h"
@@ -92,6 +93,33 @@ int sweep_info(const std::string& path) {
     std::printf("  %-44s ", values.c_str());
     print_ensemble_line(s.points[i]);
   }
+  return 0;
+}
+
+// J/J~(t) of a run as a PNG (perigran info DIR --plot OUT.png), with the jammed level.
+int plot_flux(const std::string& path, const std::string& png) {
+  try {
+    const RunFileContents c = read_run_file(path);
+    analysis::Figure f;
+    f.title = "J / J~ of " + c.attribute("source") + " (w = " + c.attribute("control.w") +
+              ", strain rate " + c.attribute("control.strain_rate") + ")";
+    f.x_label = "t  [(m/k)#u1/2#d]";
+    f.y_label = "J / J̃";
+    analysis::Curve flux;
+    flux.x = c.t, flux.y = c.J_over_Jtilde, flux.color = 3, flux.label = "J / J̃";
+    analysis::Curve level;
+    level.x = {c.t.empty() ? 0.0 : c.t.front(), c.t.empty() ? 1.0 : c.t.back()};
+    const std::string jammed = c.attribute("run.jammed_level");
+    level.y = {std::stod(jammed.empty() ? "0.8" : jammed), 0};
+    level.y[1] = level.y[0];
+    level.color = 8, level.line_style = 2, level.label = "run.jammed_level";
+    f.curves = {flux, level};
+    analysis::save_png(f, png);
+  } catch (const std::exception& e) {
+    std::cerr << "perigran info: --plot " << png << ": " << e.what() << "\n";
+    return analysis::plots_available() ? 1 : 2;
+  }
+  std::printf("%s\n", png.c_str());
   return 0;
 }
 
@@ -186,7 +214,7 @@ int info(const std::string& given) {
 
 void add_info_command(CLI::App& app, int& exit_status) {
   struct Args {
-    std::string path;
+    std::string path, plot;
     bool follow = false;
     double idle = 120;
   };
@@ -201,9 +229,27 @@ void add_info_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--idle", a->idle,
                   "with --follow: give up after this many seconds without a flush")
       ->capture_default_str();
+  cmd->add_option("--plot", a->plot, "for a run: also draw J/J~(t) into this PNG");
   cmd->callback([a, &exit_status] {
     if (!a->follow) {
       exit_status = info(a->path);
+      if (exit_status == 0 && !a->plot.empty()) {
+        std::string path = a->path;
+        std::error_code ec;
+        if (fs::is_directory(path, ec)) path = (fs::path(path) / "run.h5").string();
+        bool is_run = false;
+        try {
+          is_run = fs::exists(path, ec) && kind_of(path) == FileKind::run;
+        } catch (const std::exception&) {
+        }
+        if (!is_run) {
+          std::cerr << "perigran info: --plot draws runs (run.h5) only; analyze draws ensembles "
+                       "and sweeps\n";
+          exit_status = 2;
+          return;
+        }
+        exit_status = plot_flux(path, a->plot);
+      }
       return;
     }
     std::string path = a->path;

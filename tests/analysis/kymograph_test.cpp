@@ -125,6 +125,18 @@ TEST(Kymograph, TheCommandDrawsARunAndTilesAnEnsembleOrSaysWhyNot) {
       << log;
   EXPECT_NE(log.find("--events draws the crossings of single runs only"), std::string::npos);
   EXPECT_EQ(png_size(ensemble / "kymograph.png"), std::make_pair(360 * 2 + 240, 300 * 2 + 120));
+  // J/J~(t) of one run, as the demo draws it.
+  ASSERT_EQ(shell(perigran_cmd() + " info " + jammed_run().string() + " --plot " +
+                      (out / "flux.png").string(),
+                  &log),
+            0)
+      << log;
+  EXPECT_EQ(png_size(out / "flux.png"), std::make_pair(960, 680));
+  EXPECT_EQ(
+      shell(perigran_cmd() + " info " + ensemble.string() + " --plot " + (out / "no.png").string(),
+            &log),
+      2);
+  EXPECT_NE(log.find("--plot draws runs (run.h5) only"), std::string::npos) << log;
   // Refusals, with exit 2 and the input named.
   EXPECT_EQ(shell(perigran_cmd() + " kymograph " + jammed_run().string() + " --field rho", &log),
             2);
