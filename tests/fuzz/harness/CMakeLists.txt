@@ -45,7 +45,8 @@ add_library(fuzz_engine_sources STATIC ${fuzz_engine_files}
   ${PERIGRAN_SOURCE_DIR}/analysis/h5_tables.cpp ${PERIGRAN_SOURCE_DIR}/analysis/ensemble.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/run_pool.cpp ${PERIGRAN_SOURCE_DIR}/analysis/sweep_plan.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/sweep_store.cpp ${PERIGRAN_SOURCE_DIR}/analysis/critical_width.cpp
-  ${PERIGRAN_SOURCE_DIR}/analysis/plots.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report.cpp)
+  ${PERIGRAN_SOURCE_DIR}/analysis/plots.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report.cpp
+  ${PERIGRAN_SOURCE_DIR}/analysis/kymograph.cpp)
 target_include_directories(fuzz_engine_sources PUBLIC ${PERIGRAN_SOURCE_DIR})
 target_link_libraries(fuzz_engine_sources PUBLIC Eigen3::Eigen HDF5::HDF5 VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(fuzz_engine_sources PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=1)
