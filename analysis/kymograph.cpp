@@ -194,8 +194,8 @@ void draw_colour_bar(double lo, double hi, KymographField field) {
   PLFLT range[] = {lo, hi};
   const PLFLT* values[] = {range};
   plcol0(1);
-  plcolorbar(&width, &height, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.02,
-             0.0, 0.03, 0.8, 0, 1, 1, 0.0, 0.0, 0, 0.0, 1, label_opts, labels, 1, axis_opts, ticks,
+  plcolorbar(&width, &height, PL_COLORBAR_IMAGE, PL_POSITION_RIGHT | PL_POSITION_OUTSIDE, 0.02, 0.0,
+             0.03, 0.8, 0, 1, 1, 0.0, 0.0, 0, 0.0, 1, label_opts, labels, 1, axis_opts, ticks,
              sub_ticks, n_values, values);
 }
 
@@ -239,8 +239,8 @@ void draw_crossings(const KymographPanel& p) {
   PLFLT lw = 0, lh = 0;
   plcol0(1);
   pllegend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-           PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.02, 0.02, 0.06, 0, 1, 1, 0,
-           0, 2, opts, 0.8, 0.6, 1.5, 0.0, text_colors, texts, nullptr, nullptr, nullptr, nullptr,
+           PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0.02, 0.02, 0.06, 0, 1, 1, 0, 0,
+           2, opts, 0.8, 0.6, 1.5, 0.0, text_colors, texts, nullptr, nullptr, nullptr, nullptr,
            colors, styles, widths, nullptr, nullptr, nullptr, nullptr);
 }
 
@@ -257,8 +257,8 @@ void save_kymograph(const std::vector<KymographPanel>& panels, const KymographOp
   const PLINT kRed[] = {255, 0, 215, 31}, kGreen[] = {255, 0, 48, 119}, kBlue[] = {255, 0, 39, 180};
   plsdev("pngcairo");
   plsfnam(png.c_str());
-  plspage(0, 0, single ? (o.events ? 1300 : 1000) : 360 * cols + 240, single ? 800 : 300 * rows + 120,
-          0, 0);
+  plspage(0, 0, single ? (o.events ? 1300 : 1000) : 360 * cols + 240,
+          single ? 800 : 300 * rows + 120, 0, 0);
   plscmap0(kRed, kGreen, kBlue, 4);
   viridis();
   plinit();
