@@ -31,9 +31,11 @@ if(TARGET perigran)
   add_dependencies(render_cli_tests perigran)
   gtest_discover_tests(render_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${PERIGRAN_RENDER_TEST_ENV}")
 
-  # libGL must never share the process with libOSMesa.
+  # libGL must never share the process with libOSMesa (nothing perigran loads may bring it), and
+  # perigran itself links no X library. FFmpeg's libavcodec brings libX11 through libva-x11 (a
+  # library only: nothing opens a display), so X11 is checked among perigran's own dependencies.
   add_test(NAME render_links_no_libGL
-    COMMAND sh -c "! ldd '$<TARGET_FILE:perigran>' | grep -E 'libGL\\.so|libGLX|libX11'")
+    COMMAND sh -c "! ldd '$<TARGET_FILE:perigran>' | grep -E 'libGL\\.so|libGLX' && ! readelf -d '$<TARGET_FILE:perigran>' | grep NEEDED | grep -E 'libX11|libGL'")
 endif()
 
 # Benchmark: frames/s at 800×800 for the paper's scene (not a test; run it by hand).
