@@ -71,9 +71,19 @@ void add_wall_energy(const Model& wall, const ParticleState& s, double k, Elasti
     const double x = s.position(0, i), y = s.position(1, i), z = s.position(2, i);
     wall.for_each_contact(
         x, y, z, s.diameter[i],
-        [&](std::int64_t key, const double*, double r2, double sigma, const double*) {
+        [&](std::int64_t key, const double* dx, double r2, double sigma, const double*) {
           const double xi = sigma - std::sqrt(r2);
-          if (xi > 0) out.energy += 0.5 * k * xi * xi, out.contacts.emplace(i, -1 - key);
+          if (!(xi > 0)) return;
+          double weight = 1; // the smooth wall's contact stands for the lattice's springs
+          if constexpr (requires(PairGeometry g) { wall.weigh(g, x, y); }) {
+            PairGeometry g;
+            g.xi = xi, g.sigma = sigma;
+            for (int c = 0; c < 3; ++c)
+              g.dx[c] = dx[c];
+            wall.weigh(g, x, y);
+            weight = g.energy_weight;
+          }
+          out.energy += 0.5 * weight * k * xi * xi, out.contacts.emplace(i, -1 - key);
         });
   }
 }

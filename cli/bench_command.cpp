@@ -69,6 +69,8 @@ int bench(const BenchArgs& args) {
       Scene measured = scene;
       measured.output.timeseries_every = 1;
       measured.output.frame_every = particle_frames ? args.frame_every : 0;
+      measured.output.frames_per_period = 0; // the steps schedule above, from the first step
+      measured.output.frames_from = 0;
       measured.output.wall_frames = wall_frames;
       measured.output.frame_thread = thread;
       measured.output.checkpoint_every = 0;
@@ -87,7 +89,8 @@ int bench(const BenchArgs& args) {
       if (e.is_regular_file()) bytes += e.file_size();
     const std::string what =
         !particle_frames
-            ? "time series every step + crossings"
+            ? "time series every step, fields every " + std::to_string(scene.output.fields_every) +
+                  ", crossings"
             : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
                   (thread ? " (writer thread)" : " (in the step loop)");
     std::printf("%-50s %10.0f steps/s  %5.1f%% slower  %6.1f MB written\n", what.c_str(), rate,

@@ -151,7 +151,7 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
     // inlined here, and values in the closure are one load away, references two.
     wall.for_each_contact(
         x, y, z, sizes.of(i),
-        [=, &fx, &fy, &fz, &contacts, &max_overlap, &max_share, &law](
+        [=, &wall, &fx, &fy, &fz, &contacts, &max_overlap, &max_share, &law](
             std::int64_t key, const double dx[3], double r2, double sigma, const double v_wall[3]) {
           const double dv[3] = {vx - share * v_wall[0], vy - share * v_wall[1],
                                 vz - share * v_wall[2]};
@@ -159,6 +159,8 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
           // Wall elements do not rotate: lever arm 0 on their side.
           pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.0, W ? W + 3 * i : nullptr,
                              nullptr);
+          if constexpr (requires { wall.weigh(g, x, y); })
+            wall.weigh(g, x, y); // a smooth wall stands for the lattice's many springs
           const ContactResult c =
               evaluate_contact(law, g, history, [&] { return history->wall_key(i, key); });
           fx += c.force[0], fy += c.force[1], fz += c.force[2];

@@ -24,6 +24,10 @@ struct PairGeometry {
   double v_n;
   double v_t[3];       // only for laws with kTangential
   double arm_i, arm_j; // lever arms d/2 (arm_j = 0 for a wall element)
+  // How many of the law's springs and dashpots the contact stands for (1, except for a smooth
+  // wall matched to the lattice it replaces: see SmoothWall::weigh), and the matching factor of
+  // the spring's energy ½ k ξ².
+  double spring_weight = 1, dashpot_weight = 1, energy_weight = 1;
 };
 
 // What a law returns for one contact: the force on i (−force on j) and its signed magnitude along

@@ -5,7 +5,8 @@
 //
 // force on i from j; elastic energy U = k ξ²/2, so f · n = −dU/d|r| = k ξ for η = 0. For two free
 // spheres of mass m the overlap obeys ξ'' + (2η/m) ξ' + (2k/m) ξ = 0, whence the restitution
-// e = exp(−πη / √(2mk − η²)) (m = k = 1: e ≈ 0.988 at η = 5.48e-3).
+// e = exp(−πη / √(2mk − η²)) (m = k = 1: e ≈ 0.988 at η = 5.48e-3). A contact that stands for
+// several springs and dashpots (g.spring_weight, g.dashpot_weight: the smooth wall) scales each.
 #pragma once
 #include "sim/contact/pair_geometry.h"
 
@@ -24,7 +25,7 @@ struct SpringDashpot {
 
   ContactResult evaluate(const PairGeometry& g) const {
     ContactResult out; // central: no torques
-    const double magnitude = k * g.xi - eta * g.v_n;
+    const double magnitude = g.spring_weight * k * g.xi - g.dashpot_weight * eta * g.v_n;
     const double scale = magnitude * g.inv_r; // force = magnitude n = (magnitude / r) dx
     out.force[0] = scale * g.dx[0];
     out.force[1] = scale * g.dx[1];
@@ -33,7 +34,7 @@ struct SpringDashpot {
     return out;
   }
   // U = k ξ²/2 (the dashpot stores nothing).
-  double energy(const PairGeometry& g) const { return 0.5 * k * g.xi * g.xi; }
+  double energy(const PairGeometry& g) const { return 0.5 * g.energy_weight * k * g.xi * g.xi; }
 };
 
 } // namespace perigran

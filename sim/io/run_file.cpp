@@ -63,11 +63,12 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
 // small integers and repeated NaNs).
 hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns) {
   const hsize_t dims[2] = {0, columns}, max_dims[2] = {H5S_UNLIMITED, columns};
-  const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(256, 65536 / columns));
+  const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(64, 65536 / columns));
   const hsize_t chunk_dims[2] = {chunk_rows, columns};
   const hid_t space = H5Screate_simple(2, dims, max_dims);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 2, chunk_dims);
+  H5Pset_shuffle(dcpl); // bytes of equal rank together: noisy doubles then deflate well, quickly
   H5Pset_deflate(dcpl, 1);
   H5Pset_obj_track_times(dcpl, 0);
   const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
@@ -221,7 +222,8 @@ void RunFile::create_fields(const Scene& scene) {
   const hid_t fields = create_group(file_, "fields");
   fields_t_ = create_series(fields, "t", H5T_NATIVE_DOUBLE);
   fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_);
-  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_DOUBLE, field_bins_);
+  // Single precision: a kymograph's colours need no more, and it halves what deflate must do.
+  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_FLOAT, field_bins_);
   std::vector<double> edges(static_cast<std::size_t>(field_bins_) + 1);
   for (std::size_t k = 0; k < edges.size(); ++k)
     edges[k] = scene.tube.length * static_cast<double>(k) / static_cast<double>(field_bins_);
@@ -249,7 +251,24 @@ void RunFile::append(const TubeFields& row) {
   if (fields_count_ < 0) return;
   field_t_.push_back(row.t);
   field_count_.insert(field_count_.end(), row.count.begin(), row.count.end());
-  field_vz_.insert(field_vz_.end(), row.mean_vz.begin(), row.mean_vz.end());
+  for (double v : row.mean_vz)
+    field_vz_.push_back(static_cast<float>(v));
+  // A chunk's worth of rows goes out at once: each chunk is compressed once, whole, and the
+  // buffer stays small (a flush interval of rows would be megabytes).
+  if (field_t_.size() >= kFieldRowsPerWrite) write_fields();
+}
+
+void RunFile::write_fields() {
+  if (field_t_.empty()) return;
+  const hsize_t rows = field_t_.size(), bins = static_cast<hsize_t>(field_bins_);
+  append_table_rows(fields_count_, H5T_NATIVE_INT32, field_count_.data(), rows, bins,
+                    fields_total_);
+  append_table_rows(fields_vz_, H5T_NATIVE_FLOAT, field_vz_.data(), rows, bins, fields_total_);
+  append_rows(fields_t_, H5T_NATIVE_DOUBLE, field_t_.data(), rows, fields_total_);
+  fields_total_ += static_cast<std::int64_t>(rows);
+  field_t_.clear();
+  field_count_.clear();
+  field_vz_.clear();
 }
 
 void RunFile::make_types() {
@@ -399,17 +418,7 @@ void RunFile::flush() {
     logs_total_ += logs_.size();
     logs_.clear();
   }
-  if (!field_t_.empty()) {
-    const hsize_t rows = field_t_.size(), bins = static_cast<hsize_t>(field_bins_);
-    append_table_rows(fields_count_, H5T_NATIVE_INT32, field_count_.data(), rows, bins,
-                      fields_total_);
-    append_table_rows(fields_vz_, H5T_NATIVE_DOUBLE, field_vz_.data(), rows, bins, fields_total_);
-    append_rows(fields_t_, H5T_NATIVE_DOUBLE, field_t_.data(), rows, fields_total_);
-    fields_total_ += static_cast<std::int64_t>(rows);
-    field_t_.clear();
-    field_count_.clear();
-    field_vz_.clear();
-  }
+  write_fields();
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing run.h5");
 }
 
@@ -562,7 +571,7 @@ RunFields read_run_fields(const std::string& path, double t_from, double t_to) {
     f.count.resize(rows * bins);
     f.mean_vz.resize(rows * bins);
     read_table("/fields/count", H5T_NATIVE_INT32, H5T_INTEGER, 4, f.count.data());
-    read_table("/fields/mean_vz", H5T_NATIVE_DOUBLE, H5T_FLOAT, 8, f.mean_vz.data());
+    read_table("/fields/mean_vz", H5T_NATIVE_DOUBLE, H5T_FLOAT, 4, f.mean_vz.data());
   } catch (const std::exception& e) {
     H5Fclose(file);
     throw std::runtime_error(path + ": " + e.what());

@@ -8,8 +8,8 @@
 //   /fields/{t}            1-D, one row every output.fields_every steps (absent when 0)
 //   /fields/z_edges        output.field_bins + 1 bin edges over [0, L)
 //   /fields/count          i32, rows × bins: sphere centres per bin (each row sums to N)
-//   /fields/mean_vz        f64, rows × bins: mean velocity along the wave (kWaveDirection · v_z),
-//                          NaN where a bin is empty; /fields/count and mean_vz are compressed
+//   /fields/mean_vz        f32, rows × bins: mean velocity along the wave (kWaveDirection · v_z),
+//                          NaN where a bin is empty; count and mean_vz are shuffled and deflated
 // Every dataset is chunked and extendible. Rows are buffered and written at flush(), which ends
 // with H5Fflush. The file is written in HDF5's single-writer/multiple-reader (SWMR) mode: a reader
 // that opens it with H5F_ACC_SWMR_READ (h5py: swmr=True) follows it while it is written, without
@@ -71,6 +71,8 @@ public:
 private:
   void make_types();
   void create_fields(const Scene& scene);
+  void write_fields(); // the buffered /fields rows, without a flush
+  static constexpr std::size_t kFieldRowsPerWrite = 64; // a chunk's rows (create_table)
   void start_swmr(const std::string& path);
   hid_t file_ = -1;
   hid_t crossing_type_ = -1, log_type_ = -1;
@@ -79,7 +81,8 @@ private:
   hid_t fields_t_ = -1, fields_count_ = -1, fields_vz_ = -1;
   std::int64_t field_bins_ = 0;
   bool swmr_ = true;
-  std::vector<double> field_t_, field_vz_; // buffered rows, row-major
+  std::vector<double> field_t_; // buffered rows, row-major
+  std::vector<float> field_vz_;
   std::vector<std::int32_t> field_count_;
   std::vector<TimeseriesRow> rows_;
   std::vector<CrossingEvent> crossings_;

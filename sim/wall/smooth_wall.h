@@ -10,6 +10,18 @@
 // Inward normal n = (−cos θ, −sin θ, S')/√(1 + S'²); signed distance δ = (centre − P)·n;
 // overlap ξ = d_i/2 − δ. The surface point moves radially with Ṡ (θ and z of the wall's material
 // never change).
+//
+// Contact law, matched to the lattice it replaces (weigh()): a sphere pressed ξ into the lattice
+// meets the wall-sphere centres, areal density ν on the centre surface r = S + d_w/2, that lie
+// within σ = (d_i + d_w)/2 of its centre. Treating them as a continuum on a plane at distance
+// h = σ − ξ, each one at lateral distance ρ pushes with k(σ − √(ρ² + h²)), so
+//   F(ξ) = k ν ∫₀^√(σ²−h²) 2πρ (σ − √(ρ² + h²)) dρ = k π ν (σ ξ² − ⅔ ξ³),
+//   U(ξ) = ∫ F dξ = k π ν (σ ξ³/3 − ξ⁴/6),   n(ξ) = π ν (2σ ξ − ξ²) springs (and dashpots) at once,
+// with ν = N'_w / (2π R Δz) at the contact's radius R = S + d_w/2 (N'_w spheres a layer, layers Δz
+// apart). One spring k ξ would be too soft by a factor π ν σ ξ (≈ 8 at ξ = 0.2 on the paper's
+// lattice), and the spheres it let through left the tube: the weights make the one contact carry
+// the force, damping and energy of the n(ξ) it stands for. The corrugation of the lattice (the
+// force's dependence on where the sphere sits between wall spheres) is what the surface leaves out.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -25,6 +37,10 @@ public:
   explicit SmoothWall(const Scene& scene)
       : a_(scene.tube.a), b_(scene.derived.b), c_(scene.derived.c), lambda_(scene.tube.wavelength),
         k_(2 * M_PI / scene.tube.wavelength), length_(scene.tube.length),
+        wall_diameter_(scene.tube.wall_diameter),
+        // π ν R: the areal density of wall centres times π, times the radius they sit at
+        pi_nu_radius_(M_PI * scene.derived.per_layer /
+                      (2 * M_PI * (scene.tube.length / scene.derived.layers))),
         spacing_(scene.tube.length / kTable), base_sin_(kTable + 1), base_cos_(kTable + 1),
         sin_(kTable + 1), cos_(kTable + 1) {
     for (int j = 0; j <= kTable; ++j) {
@@ -52,8 +68,10 @@ public:
 
   // The escape guard: a centre beyond the surface has left the tube (one sine, only for the few
   // centres farther out than escape_free_radius()).
-  double escape_radius(double z) const { return surface(z); }
-  double escape_free_radius() const { return a_ - std::fabs(b_); }
+  // As for the lattice, a centre has left once it is beyond the wall spheres' centres, the
+  // surface S + d_w/2 (the matched law holds up to there).
+  double escape_radius(double z) const { return surface(z) + 0.5 * wall_diameter_; }
+  double escape_free_radius() const { return a_ - std::fabs(b_) + 0.5 * wall_diameter_; }
 
   // The frame: the surface at the current time, triangulated on a grid of kFrameAround points
   // around by one ring per 0.25 d along the tube (the first ring repeated at z = L, so the tube is
@@ -84,7 +102,25 @@ public:
   }
 
   // For the stability bound: one spring per sphere, so a pressed sphere feels k itself.
-  double pressed_stiffness(double k, double /*depth*/) const { return k; }
+  // dF/dξ of the matched law at the mean radius: k π ν (2σ δ − 2δ²) for a sphere of the paper's
+  // size (σ = (1 + d_w)/2); at most the lattice's k π ν (2σδ − δ²), which bounds the time step.
+  double pressed_stiffness(double k, double depth) const {
+    const double sigma = 0.5 * (1 + wall_diameter_);
+    const double pi_nu = pi_nu_radius_ / (a_ + 0.5 * wall_diameter_);
+    return k * pi_nu * (2 * sigma * depth - 2 * depth * depth);
+  }
+
+  // The matched law's weights for a contact the loop has measured (g.xi, g.sigma = (d_i + d_w)/2,
+  // g.dx from the point of S + d_w/2 to the centre (x, y, ·)): the n(ξ)-fold dashpot, and the
+  // spring and energy factors that turn k ξ and k ξ²/2 into F(ξ) and U(ξ) above.
+  template <class Geometry> void weigh(Geometry& g, double x, double y) const {
+    const double radius = std::hypot(x - g.dx[0], y - g.dx[1]); // of the wall centres there
+    const double pi_nu = pi_nu_radius_ / radius;
+    const double sigma = g.sigma, xi = std::min(g.xi, sigma);
+    g.spring_weight = pi_nu * xi * (sigma - 2.0 / 3.0 * xi);
+    g.dashpot_weight = pi_nu * xi * (2 * sigma - xi);
+    g.energy_weight = pi_nu * xi * (2.0 / 3.0 * sigma - xi / 3.0);
+  }
 
   // (sin, cos) of angle + x for small x (|x| < 0.5: Taylor series, error below 1e-12).
   static void rotate(double& s, double& c, double x) {
@@ -122,26 +158,30 @@ public:
     return {z + delta, s, c};
   }
 
-  // Calls visit(0, dx, r2, sigma, v_wall) if the sphere touches the surface; dx = δ n has the
-  // length of the signed distance (clamped at 1e-9 for a centre beyond the surface, which the
-  // escape guard reports), σ = d_i/2.
+  // Calls visit(0, dx, r2, sigma, v_wall) if the sphere touches the surface. Measured, as the
+  // lattice's contacts are, from the surface its wall spheres' centres span, S + d_w/2 (parallel
+  // to S, same normal n): dx = (δ + d_w/2) n, σ = (d_i + d_w)/2, so the overlap ξ = σ − |dx| =
+  // d_i/2 − δ is the sphere's depth below S, and the overlap share ξ/σ the guards read is the
+  // lattice's. |dx| is clamped at 1e-9 for a centre beyond the wall centres (the escape guard
+  // reports it).
   template <class Visit>
   void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const {
-    const double sigma = 0.5 * d_i;
+    const double reach = 0.5 * d_i; // a contact needs δ < d_i/2
+    const double sigma = 0.5 * (d_i + wall_diameter_);
     const double r = std::sqrt(x * x + y * y);
-    if (r + sigma <= a_ - std::fabs(b_)) return; // cannot reach the narrowest point
+    if (r + reach <= a_ - std::fabs(b_)) return; // cannot reach the narrowest point
     double sA, cA;
     phase_at(z, sA, cA);
     // Within σ of z the surface is no lower than S(z) − σ |b| k: far from it, no contact.
-    if (a_ + b_ * sA - sigma * std::fabs(b_) * k_ - r >= sigma) return;
+    if (a_ + b_ * sA - reach * std::fabs(b_) * k_ - r >= reach) return;
     const Nearest p = nearest(r, z, sA, cA);
     const double S = a_ + b_ * p.s, dS = b_ * k_ * p.c;
     const double cos_t = r > 1e-12 ? x / r : 1.0, sin_t = r > 1e-12 ? y / r : 0.0;
     const double norm = 1.0 / std::sqrt(1 + dS * dS);
     const double n[3] = {-cos_t * norm, -sin_t * norm, dS * norm};
     const double delta = (-(r - S) + (z - p.z) * dS) * norm; // (centre − P)·n
-    if (delta >= sigma) return;
-    const double length = std::max(delta, 1e-9);
+    if (delta >= reach) return;
+    const double length = std::max(delta + 0.5 * wall_diameter_, 1e-9);
     const double dx[3] = {length * n[0], length * n[1], length * n[2]};
     const double S_dot = b_ * k_ * c_ * p.c; // ∂S/∂t at the contact point
     const double v_wall[3] = {S_dot * cos_t, S_dot * sin_t, 0.0};
@@ -151,7 +191,7 @@ public:
 private:
   static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
   static constexpr int kFrameAround = 48;
-  double a_, b_, c_, lambda_, k_, length_, spacing_;
+  double a_, b_, c_, lambda_, k_, length_, wall_diameter_, pi_nu_radius_, spacing_;
   double time_ = 0, phase_ = 0;
   std::vector<double> base_sin_, base_cos_, sin_, cos_;
 };

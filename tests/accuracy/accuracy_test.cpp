@@ -176,7 +176,12 @@ TEST(AccuracyCommand, TinyRunWritesTheTableTheCsvAndThePlot) {
     EXPECT_GE(penetrations, 0) << line;
     if (integrator == "explicit_euler") {
       EXPECT_GT(e, 1.0) << "explicit Euler must come out super-elastic: " << line;
-      EXPECT_GT(drift, 0) << line;
+      // It heats the gas: the energy drifts up, or the gas blows up before the end (at 2 dt
+      // against the smooth wall's matched law, which is as stiff as the lattice).
+      if (std::isnan(drift))
+        EXPECT_NE(line.find("energy: blew up"), std::string::npos) << line;
+      else
+        EXPECT_GT(drift, 0) << line;
     } else {
       EXPECT_NEAR(e, exact_restitution(), 2e-3) << line;
       EXPECT_LT(std::fabs(drift), 1e-3) << line;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "sim/contact/pair_geometry.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/run/simulation.h"
 #include "sim/setup/placement.h"
@@ -67,10 +68,14 @@ TEST(SmoothWall, ContactIsAtTheNearestSurfacePoint) {
         x, y, z, 1.0,
         [&](std::int64_t, const double dx[3], double r2, double sigma, const double v[3]) {
           ++contacts;
-          EXPECT_NEAR(std::sqrt(r2), best, 1e-6); // the distance to the nearest point
-          EXPECT_LT(std::sqrt(r2), sigma);
-          // The contact point P = C − dx lies on the surface.
-          const double P[3] = {x - dx[0], y - dx[1], z - dx[2]};
+          // Measured from the wall centres' surface S + d_w/2 (d_w = 1), as the lattice's are.
+          const double d = std::sqrt(r2);
+          EXPECT_NEAR(d, best + 0.5, 1e-6); // the distance to the nearest point, plus d_w/2
+          EXPECT_DOUBLE_EQ(sigma, 1.0);     // (d_i + d_w)/2
+          EXPECT_LT(d, sigma);
+          // The nearest point of S, P = C − dx + (d_w/2) dx/|dx|, lies on the surface.
+          const double P[3] = {x - dx[0] * (1 - 0.5 / d), y - dx[1] * (1 - 0.5 / d),
+                               z - dx[2] * (1 - 0.5 / d)};
           EXPECT_NEAR(std::hypot(P[0], P[1]), S(P[2]), 1e-9);
           // dx is normal to the surface: orthogonal to the meridian tangent.
           const double dS = b * k * std::cos(phase + k * P[2]);
@@ -83,14 +88,29 @@ TEST(SmoothWall, ContactIsAtTheNearestSurfacePoint) {
   EXPECT_LT(contacts, 200);
 }
 
-TEST(SmoothWall, RunsThePapersSceneAndHoldsTheSpheres) {
-  const Scene scene = perigran::testing::paper_scene(
-      {"effects.wall=smooth", "run.initial=comoving", "control.w=1.4"});
-  Simulation sim(scene);
-  const GuardTrip trip = sim.run(3000);
-  EXPECT_FALSE(trip) << trip.what;
-  EXPECT_NEAR(flux(scene, sim.state()) / scene.derived.J_tilde, 1.0,
-              0.1); // jammed flow rides the wave
+// The paper's scene with the smooth wall, 100,000 steps from rest and from the comoving start:
+// the escape guard (every 10 steps, a centre beyond the wall spheres' centres S + d_w/2, as for
+// the lattice) and the overlap guard never trip, and the flow jams as the lattice's does at w = 2.
+// (With one spring k per contact, 750–780 of 800 spheres had gone through the surface.)
+TEST(SmoothWall, HoldsThePapersSpheresFor100000StepsFromRestAndComoving) {
+  for (const char* initial : {"rest", "comoving"}) {
+    const Scene scene = perigran::testing::paper_scene(
+        {"effects.wall=smooth", std::string("run.initial=") + initial});
+    Simulation sim(scene);
+    const GuardTrip trip = sim.run(100000);
+    EXPECT_FALSE(trip) << initial << ": " << trip.what;
+    EXPECT_EQ(sim.state().step, 100000);
+    EXPECT_NEAR(flux(scene, sim.state()) / scene.derived.J_tilde, 1.0, 0.05)
+        << initial << ": jammed flow rides the wave";
+    // And no centre is beyond the surface S itself at the end (deeper than d_i/2 into the wall).
+    SmoothWall wall(scene);
+    wall.update(sim.state().time);
+    int beyond = 0;
+    for (std::int64_t i = 0; i < sim.state().size(); ++i)
+      beyond += std::hypot(sim.state().position(0, i), sim.state().position(1, i)) >
+                wall.surface(sim.state().position(2, i));
+    EXPECT_EQ(beyond, 0) << initial;
+  }
 }
 
 namespace {
@@ -106,8 +126,29 @@ std::pair<double, double> incline(double alpha, double mu) {
                                   "contact.eta_t=0.3",
                                   "effects.gravity=[" + std::to_string(G * std::cos(alpha)) +
                                       ", 0, " + std::to_string(-G * std::sin(alpha)) + "]"});
+  // Resting at its static overlap: where the smooth wall's law F(ξ) (matched to the lattice,
+  // sim/wall/smooth_wall.h) balances the normal load G cos α; found by bisection.
+  const SmoothWall wall(scene);
+  auto normal_force = [&](double xi) {
+    double f = 0;
+    const double x = 20.0 - 0.5 + xi;
+    wall.for_each_contact(
+        x, 0, 25.0, 1.0,
+        [&](std::int64_t, const double dx[3], double r2, double sigma, const double*) {
+          PairGeometry g;
+          g.r = std::sqrt(r2), g.xi = sigma - g.r, g.sigma = sigma;
+          for (int c = 0; c < 3; ++c)
+            g.dx[c] = dx[c];
+          wall.weigh(g, x, 0);
+          f = g.spring_weight * scene.contact.k * g.xi;
+        });
+    return f;
+  };
+  double lo = 0, hi = 0.5;
+  for (int i = 0; i < 60; ++i)
+    (normal_force(0.5 * (lo + hi)) < G * std::cos(alpha) ? lo : hi) = 0.5 * (lo + hi);
   ParticleState s(1);
-  s.position.col(0) << 20.0 - 0.5 + G * std::cos(alpha), 0, 25.0; // resting at its static overlap
+  s.position.col(0) << 20.0 - 0.5 + 0.5 * (lo + hi), 0, 25.0;
   Simulation sim(scene, s);
   sim.run(1500); // settle
   const double t1 = sim.state().time, v1 = sim.state().velocity(2, 0);

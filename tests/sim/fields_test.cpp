@@ -64,16 +64,17 @@ TEST(Fields, EveryRowCountsNAndCarriesTheFluxOfTheTimeSeries) {
   double largest_flux = 0;
   for (std::size_t row = 0; row < f.t.size(); ++row) {
     std::int64_t total = 0;
-    double momentum = 0;
+    double momentum = 0, scale = 0;
     for (std::int64_t k = 0; k < f.bins; ++k) {
       const auto n = f.count[row * f.bins + k];
       const double u = f.mean_vz[row * f.bins + k];
       total += n;
       EXPECT_EQ(n == 0, std::isnan(u)) << "row " << row << " bin " << k;
-      if (n > 0) momentum += n * u;
+      if (n > 0) momentum += n * u, scale += n * std::fabs(u);
     }
     EXPECT_EQ(total, scene.derived.N) << "row " << row;
-    EXPECT_NEAR(momentum / scene.tube.length, c.J[row], 1e-12 * (1 + std::fabs(c.J[row])));
+    // mean_vz is stored in single precision: each bin's mean to 6e-8 of itself.
+    EXPECT_NEAR(momentum / scene.tube.length, c.J[row], 1e-7 * (1e-9 + scale / scene.tube.length));
     largest_flux = std::max(largest_flux, std::fabs(c.J[row]));
   }
   EXPECT_GT(largest_flux, 0.1) << "the spheres moved, so the check above compared something";

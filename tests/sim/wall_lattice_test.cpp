@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "sim/contact/pair_geometry.h"
 #include "sim/wall/smooth_wall.h"
 #include "sim/wall/wall_lattice.h"
 #include "test_scenes.h"
@@ -127,7 +128,63 @@ TEST(WallLattice, PressedStiffnessIsWhatTheStabilityBoundAssumes) {
               1e-12);
   EXPECT_GT(k_wall, 17 * k); // about 18 springs at once: π(2δ − δ²) / A with A = 0.0629 d²
   EXPECT_LT(k_wall, 19 * k);
-  // The smooth wall presents one spring, so the lattice's bound is the stricter of the two.
+  // The smooth wall's matched law is as stiff as the lattice on average, dF/dξ = kπν(2σδ − 2δ²)
+  // against the lattice's spring count kπν(2σδ − δ²): the lattice's bound covers it.
   const SmoothWall smooth(perigran::testing::paper_scene({"effects.wall=smooth"}));
-  EXPECT_EQ(smooth.pressed_stiffness(k, 0.2), k);
+  const double k_smooth = smooth.pressed_stiffness(k, 0.2);
+  EXPECT_LT(k_smooth, k_wall);
+  EXPECT_GT(k_smooth, 0.7 * k_wall);
+}
+
+// The smooth wall's one contact carries what the lattice's many springs do: a sphere pressed ξ
+// into the lattice, averaged over where it sits between wall spheres (where the wall is widest,
+// S' = 0), feels the force F(ξ) = kπν(σξ² − ⅔ξ³) the matched law gives, to within the share the
+// flat-plane continuum leaves out (the tube's concave curvature brings more wall spheres within
+// reach: the lattice is up to 40 % stronger at small ξ, and the two meet near ξ = 0.35).
+TEST(SmoothWall, ItsMatchedLawCarriesTheLatticesMeanForce) {
+  const Scene scene = perigran::testing::paper_scene();
+  WallLattice lattice(scene);
+  SmoothWall smooth(perigran::testing::paper_scene({"effects.wall=smooth"}));
+  lattice.update(0);
+  smooth.update(0);
+  const double k = 2 * M_PI / scene.tube.wavelength, a = scene.tube.a, b = scene.derived.b;
+  for (const double xi : {0.05, 0.1, 0.2, 0.3, 0.4}) {
+    double lattice_force = 0;
+    int samples = 0;
+    double smooth_force = 0;
+    for (int s = 0; s < 400; ++s) { // 20 × 20 positions over one lattice cell
+      const double z = 2.5 + scene.tube.length / scene.derived.layers * (s % 20) / 20.0;
+      const double theta = 0.3 + 2 * M_PI / scene.derived.per_layer * (s / 20) / 20.0;
+      const double r = a + b * std::sin(k * z) - 0.5 + xi;
+      const double x = r * std::cos(theta), y = r * std::sin(theta);
+      double radial = 0;
+      lattice.for_each_contact(
+          x, y, z, 1.0,
+          [&](std::int64_t, const double dx[3], double r2, double sigma, const double*) {
+            const double d = std::sqrt(r2);
+            radial += (sigma - d) * (-(dx[0] * std::cos(theta) + dx[1] * std::sin(theta)) / d);
+          });
+      lattice_force += radial;
+      ++samples;
+      if (s == 0)
+        smooth.for_each_contact(
+            x, y, z, 1.0,
+            [&](std::int64_t, const double dx[3], double r2, double sigma, const double*) {
+              PairGeometry g;
+              g.r = std::sqrt(r2), g.xi = sigma - g.r, g.sigma = sigma;
+              for (int c = 0; c < 3; ++c)
+                g.dx[c] = dx[c];
+              smooth.weigh(g, x, y);
+              EXPECT_NEAR(g.xi, xi, 1e-9);
+              smooth_force = g.spring_weight * g.xi; // k = 1
+            });
+    }
+    lattice_force /= samples;
+    // F(ξ) itself: πν at the wall centres' radius (S + d_w/2 = a + b + 1/2 here), σ = 1.
+    const double pi_nu = M_PI * scene.derived.per_layer /
+                         (2 * M_PI * (a + b + 0.5) * scene.tube.length / scene.derived.layers);
+    EXPECT_NEAR(smooth_force, pi_nu * (xi * xi - 2.0 / 3.0 * xi * xi * xi), 1e-9) << xi;
+    EXPECT_GT(smooth_force / lattice_force, 0.65) << "xi " << xi; // 0.72 at ξ = 0.05
+    EXPECT_LT(smooth_force / lattice_force, 1.10) << "xi " << xi; // 1.06 at ξ = 0.4
+  }
 }
