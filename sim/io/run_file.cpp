@@ -46,17 +46,26 @@ hid_t create_series(hid_t group, const char* name, hid_t type, hsize_t chunk = k
   return checked(ds, std::string("creating dataset ") + name);
 }
 
-void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsize_t already) {
-  if (count == 0) return;
-  const hsize_t new_size[1] = {already + count}, start[1] = {already}, n[1] = {count};
+// Appends `rows` rows after the first `already` of a dataset extendible in its first dimension:
+// one value a row (columns = 0, a 1-D series) or `columns` values a row (a 2-D table).
+void append_block(hid_t ds, hid_t mem_type, const void* data, hsize_t rows, hsize_t columns,
+                  hsize_t already) {
+  if (rows == 0) return;
+  const int rank = columns == 0 ? 1 : 2;
+  const hsize_t new_size[2] = {already + rows, columns}, start[2] = {already, 0},
+                n[2] = {rows, columns};
   check(H5Dset_extent(ds, new_size), "extending a dataset");
   const hid_t file_space = H5Dget_space(ds);
   H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, n, nullptr);
-  const hid_t mem_space = H5Screate_simple(1, n, nullptr);
+  const hid_t mem_space = H5Screate_simple(rank, n, nullptr);
   const herr_t status = H5Dwrite(ds, mem_type, mem_space, file_space, H5P_DEFAULT, data);
   H5Sclose(mem_space);
   H5Sclose(file_space);
   check(status, "writing rows");
+}
+
+void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsize_t already) {
+  append_block(ds, mem_type, data, count, 0, already);
 }
 
 // rows × columns, extendible in rows, chunked and deflated (the fields: B values a row, mostly
@@ -75,21 +84,6 @@ hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns) {
   H5Pclose(dcpl);
   H5Sclose(space);
   return checked(ds, std::string("creating dataset ") + name);
-}
-
-void append_table_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t rows, hsize_t columns,
-                       hsize_t already) {
-  if (rows == 0) return;
-  const hsize_t new_size[2] = {already + rows, columns}, start[2] = {already, 0},
-                n[2] = {rows, columns};
-  check(H5Dset_extent(ds, new_size), "extending a dataset");
-  const hid_t file_space = H5Dget_space(ds);
-  H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start, nullptr, n, nullptr);
-  const hid_t mem_space = H5Screate_simple(2, n, nullptr);
-  const herr_t status = H5Dwrite(ds, mem_type, mem_space, file_space, H5P_DEFAULT, data);
-  H5Sclose(mem_space);
-  H5Sclose(file_space);
-  check(status, "writing rows");
 }
 
 // The newest file format, which SWMR needs (HDF5 ≥ 1.10 reads it; h5py does).
@@ -261,9 +255,8 @@ void RunFile::append(const TubeFields& row) {
 void RunFile::write_fields() {
   if (field_t_.empty()) return;
   const hsize_t rows = field_t_.size(), bins = static_cast<hsize_t>(field_bins_);
-  append_table_rows(fields_count_, H5T_NATIVE_INT32, field_count_.data(), rows, bins,
-                    fields_total_);
-  append_table_rows(fields_vz_, H5T_NATIVE_FLOAT, field_vz_.data(), rows, bins, fields_total_);
+  append_block(fields_count_, H5T_NATIVE_INT32, field_count_.data(), rows, bins, fields_total_);
+  append_block(fields_vz_, H5T_NATIVE_FLOAT, field_vz_.data(), rows, bins, fields_total_);
   append_rows(fields_t_, H5T_NATIVE_DOUBLE, field_t_.data(), rows, fields_total_);
   fields_total_ += static_cast<std::int64_t>(rows);
   field_t_.clear();
