@@ -143,7 +143,37 @@ std::string fmt(double v) {
 
 } // namespace
 
+// A constructor that throws half way leaves nothing open: an HDF5 handle left behind would be
+// closed at exit by the library, on a file that may by then be damaged or replaced (it crashed
+// inside H5F__close_cb in the fuzzer, HDF5 1.10.8).
 RunFile::RunFile(const std::string& path, const Scene& scene) {
+  try {
+    create(path, scene);
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scene) {
+  try {
+    reopen(path, keep, scene);
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+void RunFile::release() {
+  for (hid_t* ds : {&t_, &step_, &J_, &Jn_, &ke_, &overlap_, &contacts_, &crossings_ds_, &log_ds_,
+                    &fields_t_, &fields_count_, &fields_vz_})
+    if (*ds >= 0) H5Dclose(*ds), *ds = -1;
+  for (hid_t* type : {&crossing_type_, &log_type_})
+    if (*type >= 0) H5Tclose(*type), *type = -1;
+  if (file_ >= 0) H5Fclose(file_), file_ = -1;
+}
+
+void RunFile::create(const std::string& path, const Scene& scene) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); // errors are reported by exceptions
   const hid_t fapl = swmr_access();
   // The newest format gives the root group a header with time stamps unless told not to.
@@ -280,7 +310,7 @@ void RunFile::make_types() {
   H5Tclose(message_type);
 }
 
-RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scene) {
+void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& scene) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const hid_t fapl = swmr_access();
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
@@ -289,18 +319,17 @@ RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scen
   auto open = [&](const char* name, std::int64_t length) {
     const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
     if (ds < 0) throw std::runtime_error(path + ": missing dataset " + name);
-    hsize_t n = 0;
-    try {
-      n = h5check::extent(ds, 1, H5T_NO_CLASS, 1, path + ": " + name)[0];
+    try { // the dataset is closed on every way out but success (release() only knows members)
+      const hsize_t n = h5check::extent(ds, 1, H5T_NO_CLASS, 1, path + ": " + name)[0];
+      if (static_cast<std::int64_t>(n) < length)
+        throw std::runtime_error(path + ": " + name + " holds " + std::to_string(n) +
+                                 " rows, fewer than the checkpoint's " + std::to_string(length));
+      const hsize_t cut[1] = {static_cast<hsize_t>(length)};
+      check(H5Dset_extent(ds, cut), std::string("cutting back ") + name);
     } catch (...) {
       H5Dclose(ds);
       throw;
     }
-    if (static_cast<std::int64_t>(n) < length)
-      throw std::runtime_error(path + ": " + name + " holds " + std::to_string(n) +
-                               " rows, fewer than the checkpoint's " + std::to_string(length));
-    const hsize_t cut[1] = {static_cast<hsize_t>(length)};
-    check(H5Dset_extent(ds, cut), std::string("cutting back ") + name);
     return ds;
   };
   t_ = open("/timeseries/t", keep.rows);
@@ -337,7 +366,10 @@ RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scen
                                    "+ rows of " + std::to_string(field_bins_) + " bins");
         }
         const hsize_t cut[2] = {static_cast<hsize_t>(keep.fields), dims[1]};
-        check(H5Dset_extent(ds, cut), std::string("cutting back ") + name);
+        if (H5Dset_extent(ds, cut) < 0) {
+          H5Dclose(ds);
+          throw std::runtime_error(std::string("HDF5: cutting back ") + name + " failed");
+        }
         return ds;
       };
       fields_count_ = open_table("/fields/count");
@@ -349,8 +381,33 @@ RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scen
   }
   // A file begun by a perigran before SWMR has the older format, in which SWMR cannot start: it
   // is continued as before, and the session says that readers cannot follow it.
+  // H5Fstart_swmr_write re-reads the metadata of every open object, and on a damaged file that
+  // re-read crashed inside HDF5 1.10.8 (H5FO_opened, found by the h5 fuzzer): the datasets are
+  // closed first, checked and cut back as they are, and opened again by name after.
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);
+  std::vector<std::pair<hid_t*, std::string>> datasets = {{&t_, "/timeseries/t"},
+                                                          {&step_, "/timeseries/step"},
+                                                          {&J_, "/timeseries/J"},
+                                                          {&Jn_, "/timeseries/J_over_Jtilde"},
+                                                          {&ke_, "/timeseries/kinetic_energy"},
+                                                          {&overlap_, "/timeseries/max_overlap"},
+                                                          {&contacts_, "/timeseries/contacts"},
+                                                          {&crossings_ds_, "/events/crossings"},
+                                                          {&log_ds_, "/events/log"},
+                                                          {&fields_t_, "/fields/t"},
+                                                          {&fields_count_, "/fields/count"},
+                                                          {&fields_vz_, "/fields/mean_vz"}};
+  for (auto& [id, name] : datasets)
+    if (*id >= 0)
+      H5Dclose(*id);
+    else
+      name.clear(); // not part of this file's run
+  for (auto& [id, name] : datasets)
+    *id = -1;
   swmr_ = H5Fstart_swmr_write(file_) >= 0;
+  for (auto& [id, name] : datasets)
+    if (!name.empty())
+      *id = checked(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), path + ": reopening " + name);
 }
 
 RunFile::~RunFile() {
@@ -417,15 +474,13 @@ void RunFile::flush() {
 
 void RunFile::close() {
   if (file_ < 0) return;
-  flush();
-  for (hid_t ds : {t_, step_, J_, Jn_, ke_, overlap_, contacts_, crossings_ds_, log_ds_})
-    H5Dclose(ds);
-  for (hid_t ds : {fields_t_, fields_count_, fields_vz_})
-    if (ds >= 0) H5Dclose(ds);
-  H5Tclose(crossing_type_);
-  H5Tclose(log_type_);
-  H5Fclose(file_);
-  file_ = -1;
+  try {
+    flush();
+  } catch (...) {
+    release();
+    throw;
+  }
+  release();
 }
 
 // ---------------------------------------------------------------------------------------------

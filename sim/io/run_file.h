@@ -69,6 +69,9 @@ public:
   static Lengths checkpointed_lengths(const CheckpointGroup& group);
 
 private:
+  void create(const std::string& path, const Scene& scene);
+  void reopen(const std::string& path, const Lengths& keep, const Scene& scene);
+  void release(); // closes whatever is open, without a flush
   void make_types();
   void create_fields(const Scene& scene);
   void write_fields(); // the buffered /fields rows, without a flush
