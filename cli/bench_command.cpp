@@ -22,6 +22,7 @@ struct BenchArgs {
   std::vector<std::string> overrides;
   std::int64_t steps = 100000;
   std::int64_t frame_every = 100;
+  bool outputs_off_only = false; // the step loop's rate alone (the cost-with-N table)
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -56,6 +57,7 @@ int bench(const BenchArgs& args) {
   const double bare_rate = args.steps / bare_s;
   std::printf("outputs off : %10.0f steps/s  %12.0f particle-steps/s\n", bare_rate,
               bare_rate * scene.derived.N);
+  if (args.outputs_off_only) return 0;
 
   // Outputs on, in three layers, so that the cost of each shows.
   const fs::path dir = fs::temp_directory_path() / ("perigran-bench-" + std::to_string(::getpid()));
@@ -119,6 +121,8 @@ void add_bench_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--steps", args->steps, "Steps per measurement")->check(CLI::PositiveNumber);
   cmd->add_option("--frame-every", args->frame_every, "Steps between frames in the outputs-on run")
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--outputs-off-only", args->outputs_off_only,
+                "Measure the step loop alone (no outputs-on runs: for large scenes)");
   cmd->callback([args, &exit_status] {
     try {
       exit_status = bench(*args);
