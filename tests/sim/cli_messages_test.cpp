@@ -15,6 +15,7 @@
 
 #include "sim/io/run_file.h"
 #include "sim/scene/scene.h"
+#include "test_scenes.h"
 
 namespace fs = std::filesystem;
 
@@ -195,4 +196,25 @@ TEST(CliMessages, ResumeRefusesARunAGuardStopped) {
   EXPECT_EQ(run_cli("run --resume " + (dir / "nowhere").string(), &out), 2);
   EXPECT_NE(out.find("no such folder"), std::string::npos) << out;
   fs::remove_all(dir);
+}
+
+// perigran bench prints its figures: the bare step loop, then the outputs layer by layer (their
+// values are machine-dependent and not asserted; the benchmark's job is to print them).
+TEST(BenchCommand, PrintsTheBareRateAndEachOutputLayerOrOnlyTheBareRate) {
+  std::string out;
+  ASSERT_EQ(perigran::testing::run_cli("bench " + perigran::testing::paper_scene_path() +
+                                           " --steps 200 --outputs-off-only",
+                                       &out),
+            0)
+      << out;
+  EXPECT_NE(out.find("N = 200, N_wall = 9984"), std::string::npos) << out;
+  EXPECT_NE(out.find("outputs off :"), std::string::npos) << out;
+  EXPECT_EQ(out.find("outputs on"), std::string::npos) << out;
+  ASSERT_EQ(perigran::testing::run_cli(
+                "bench " + perigran::testing::paper_scene_path() + " --steps 200", &out),
+            0)
+      << out;
+  for (const char* layer : {"time series every step, fields every 10, crossings",
+                            "+ particle and wall frames (writer thread)", "peak memory"})
+    EXPECT_NE(out.find(layer), std::string::npos) << layer << "\n" << out;
 }
