@@ -142,6 +142,27 @@ void check_data_array_tags(const fs::path& vtp) {
   std::string xml = file;
   const std::size_t appended_tag = file.find("<AppendedData");
   if (appended_tag != std::string::npos) xml.resize(appended_tag);
+  // VTK makes an array of every element nested in a data section, whatever its name, and a name it
+  // does not expect crashed it as an unknown type does (<DataArrcy> in <FieldData>: a campaign
+  // find, tests/fuzz/corpus/frame/broken_unknown_element_in_field_data.vtp). Only the elements
+  // PolyData files are made of may appear.
+  static const char* const kElements[] = {"VTKFile",   "PolyData", "FieldData", "Piece",
+                                          "PointData", "CellData", "Points",    "Verts",
+                                          "Lines",     "Strips",   "Polys",     "DataArray"};
+  for (std::size_t at = xml.find('<'); at != std::string::npos; at = xml.find('<', at + 1)) {
+    const char first = at + 1 < xml.size() ? xml[at + 1] : '>';
+    if (first == '/' || first == '?' || first == '!') continue; // closing tags, <?xml, comments
+    std::size_t end = at + 1;
+    while (end < xml.size() && !std::isspace(static_cast<unsigned char>(xml[end])) &&
+           xml[end] != '>' && xml[end] != '/')
+      ++end;
+    const std::string name = xml.substr(at + 1, end - at - 1);
+    if (std::find_if(std::begin(kElements), std::end(kElements),
+                     [&](const char* e) { return name == e; }) == std::end(kElements))
+      throw InputError(vtp.string() + ": unexpected element <" + name.substr(0, 40) +
+                       "> (a PolyData frame holds VTKFile, PolyData, FieldData, Piece, PointData, "
+                       "CellData, Points, Verts, Lines, Strips, Polys and DataArray elements)");
+  }
   // Where the appended bytes begin (after the '_' that follows <AppendedData ...>), and how they
   // are laid out, from the <VTKFile> and <AppendedData> tags.
   std::size_t data_start = std::string::npos;
