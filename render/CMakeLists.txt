@@ -12,7 +12,10 @@ add_library(perigran_osmesa INTERFACE)
 target_include_directories(perigran_osmesa INTERFACE ${OSMESA_INCLUDE_DIR})
 target_link_libraries(perigran_osmesa INTERFACE ${CMAKE_DL_LIBS})
 set(PERIGRAN_OSMESA_TARGET perigran_osmesa)
-find_package(PNG REQUIRED)
+find_package(PNG REQUIRED) # reading
+# Writing PNGs: libdeflate (Debian's libdeflate-dev) compresses twice as fast as zlib.
+find_path(LIBDEFLATE_INCLUDE_DIR libdeflate.h REQUIRED)
+find_library(LIBDEFLATE_LIBRARY NAMES deflate REQUIRED)
 
 add_library(perigran_render STATIC
   ambient_occlusion.cpp
@@ -34,7 +37,8 @@ target_include_directories(perigran_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_features(perigran_render PUBLIC cxx_std_20)
 target_link_libraries(perigran_render
   PUBLIC VTK::CommonCore VTK::CommonDataModel VTK::IOXML
-  PRIVATE ${PERIGRAN_OSMESA_TARGET} PNG::PNG)
+  PRIVATE ${PERIGRAN_OSMESA_TARGET} PNG::PNG ${LIBDEFLATE_LIBRARY})
+target_include_directories(perigran_render PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
 
 # Movies (render --movie) through FFmpeg's libraries, when their development files are there.
 if(PkgConfig_FOUND)

@@ -48,6 +48,7 @@ namespace perigran::render {
   X(PFNGLUNIFORMMATRIX4FVPROC, UniformMatrix4fv)                                                   \
   X(PFNGLUNIFORM1IPROC, Uniform1i)                                                                 \
   X(PFNGLUNIFORM1FPROC, Uniform1f)                                                                 \
+  X(PFNGLUNIFORM2FPROC, Uniform2f)                                                                 \
   X(PFNGLUNIFORM3FPROC, Uniform3f)                                                                 \
   X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                     \
   X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                               \

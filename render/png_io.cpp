@@ -2,12 +2,16 @@
 
 #include "render/input_error.h"
 
+#include <libdeflate.h>
 #include <png.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace perigran::render {
 
@@ -31,39 +35,85 @@ void on_png_error(png_structp png, png_const_charp message) {
 }
 void on_png_warning(png_structp, png_const_charp) {}
 
+void put32(std::uint8_t* at, std::uint32_t v) {
+  at[0] = std::uint8_t(v >> 24), at[1] = std::uint8_t(v >> 16), at[2] = std::uint8_t(v >> 8),
+  at[3] = std::uint8_t(v);
+}
+
+// One PNG chunk: length, type, data, and the CRC-32 of type and data, all big-endian.
+bool write_chunk(std::FILE* file, const char* type, const std::uint8_t* data, std::size_t size) {
+  std::uint8_t head[8], tail[4];
+  put32(head, std::uint32_t(size));
+  std::copy_n(type, 4, head + 4);
+  std::uint32_t crc = libdeflate_crc32(0, head + 4, 4);
+  if (size) crc = libdeflate_crc32(crc, data, size);
+  put32(tail, crc);
+  return std::fwrite(head, 1, 8, file) == 8 &&
+         (!size || std::fwrite(data, 1, size, file) == size) && std::fwrite(tail, 1, 4, file) == 4;
+}
+
+struct CompressorCache {
+  libdeflate_compressor* by_level[13] = {};
+  ~CompressorCache() {
+    for (libdeflate_compressor* c : by_level)
+      if (c) libdeflate_free_compressor(c);
+  }
+};
+
 } // namespace
 
+// Written by hand around libdeflate rather than through libpng and zlib: an 800 × 800 frame
+// then costs ~9 ms instead of ~17 (zlib's Huffman stage alone is ~10 ms), and the file is a
+// tenth smaller at the same level. A PNG is the 8-byte signature and three chunks (IHDR, one
+// IDAT holding the zlib stream of the filtered rows, IEND), each length + type + data + CRC-32.
 void write_png(const std::filesystem::path& path, const Image& image, int compression_level) {
   if (image.width <= 0 || image.height <= 0)
     throw std::runtime_error("cannot write an empty image to " + path.string());
+  const std::size_t row_bytes = std::size_t(image.width) * 3, stride = row_bytes + 1;
+  if (stride * std::size_t(image.height) > 0x7fffffffu)
+    throw std::runtime_error("an image of " + std::to_string(image.width) + "x" +
+                             std::to_string(image.height) + " is too large for one PNG chunk");
+  // The sub filter (type 1: each byte minus the one three to its left) suits the flat
+  // backgrounds and smooth shading at a fraction of the cost of an adaptive filter choice.
+  // Buffers of the last frame are kept per thread: fresh megabytes would be zeroed and
+  // faulted in page by page, which cost more than the compression.
+  thread_local std::vector<std::uint8_t> filtered, idat;
+  filtered.resize(stride * image.height);
+  for (int y = 0; y < image.height; ++y) {
+    const std::uint8_t* src = image.pixels.data() + std::size_t(y) * row_bytes;
+    std::uint8_t* dst = filtered.data() + std::size_t(y) * stride;
+    dst[0] = 1;
+    std::copy_n(src, 3, dst + 1);
+    for (std::size_t x = 3; x < row_bytes; ++x)
+      dst[1 + x] = std::uint8_t(src[x] - src[x - 3]);
+  }
+  // A compressor holds its hash tables (megabytes, zeroed on allocation): one per thread and
+  // level, kept, costs nothing per frame.
+  const int level = std::clamp(compression_level, 0, 12);
+  thread_local CompressorCache cache;
+  libdeflate_compressor*& compressor = cache.by_level[level];
+  if (!compressor) compressor = libdeflate_alloc_compressor(level);
+  if (!compressor) throw std::runtime_error("libdeflate could not allocate a compressor");
+  const std::size_t bound = libdeflate_zlib_compress_bound(compressor, filtered.size());
+  if (idat.size() < bound) idat.resize(bound);
+  const std::size_t packed = libdeflate_zlib_compress(compressor, filtered.data(), filtered.size(),
+                                                      idat.data(), idat.size());
+  if (packed == 0) throw std::runtime_error("libdeflate could not compress " + path.string());
+
+  std::uint8_t ihdr[13] = {};
+  put32(ihdr, std::uint32_t(image.width));
+  put32(ihdr + 4, std::uint32_t(image.height));
+  ihdr[8] = 8; // bit depth; then colour type 2 (RGB), deflate, filter method 0, no interlace
+  ihdr[9] = 2;
+
   FilePtr file(std::fopen(path.c_str(), "wb"));
   if (!file) throw std::runtime_error("cannot open " + path.string() + " for writing");
-  ErrorState state;
-  png_structp png =
-      png_create_write_struct(PNG_LIBPNG_VER_STRING, &state, on_png_error, on_png_warning);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("libpng could not allocate a writer");
-  }
-  std::vector<png_bytep> rows(image.height);
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error("writing " + path.string() + " failed: " + state.message);
-  }
-  png_init_io(png, file.get());
-  png_set_compression_level(png, compression_level);
-  // The sub filter suits the flat backgrounds and smooth shading at a fraction of the cost of
-  // libpng's adaptive filter choice.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_SUB);
-  png_set_IHDR(png, info, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  for (int y = 0; y < image.height; ++y)
-    rows[y] = const_cast<png_bytep>(image.pixels.data() + std::size_t(y) * image.width * 3);
-  png_set_rows(png, info, rows.data());
-  png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fflush(file.get()) != 0)
+  static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  bool ok = std::fwrite(kSignature, 1, 8, file.get()) == 8;
+  ok = ok && write_chunk(file.get(), "IHDR", ihdr, sizeof ihdr);
+  ok = ok && write_chunk(file.get(), "IDAT", idat.data(), packed);
+  ok = ok && write_chunk(file.get(), "IEND", nullptr, 0);
+  if (!ok || std::fflush(file.get()) != 0)
     throw std::runtime_error("writing " + path.string() + " failed");
 }
 

@@ -33,6 +33,7 @@ struct SphereRenderer::Impl {
   GLuint colour_buffer = 0, id_buffer = 0, depth_buffer = 0;
   int fb_width = 0, fb_height = 0;
   std::vector<std::uint8_t> readback;
+  bool occlusion_culling = true;
 
   GLuint compile(GLenum kind, const std::string& source) {
     const GLuint shader = gl.CreateShader(kind);
@@ -74,24 +75,56 @@ struct SphereRenderer::Impl {
     return p;
   }
 
+  // One record per piece (occlusion_cull.h): the sphere, and the rectangle its quad is clipped
+  // to, in normalised device coordinates (x0 > x1: not clipped).
+  struct PieceInstance {
+    SphereInstance sphere;
+    float clip[4];
+  };
+
   void set_up_instance_layout() {
     gl.GenVertexArrays(1, &vertex_array);
     gl.BindVertexArray(vertex_array);
     gl.GenBuffers(1, &instance_buffer);
     gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
-    const GLsizei stride = sizeof(SphereInstance);
+    const GLsizei stride = sizeof(PieceInstance);
+    auto at = [](std::size_t offset) { return reinterpret_cast<void*>(offset); };
+    const std::size_t s = offsetof(PieceInstance, sphere);
     gl.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, stride,
-                           reinterpret_cast<void*>(offsetof(SphereInstance, centre)));
+                           at(s + offsetof(SphereInstance, centre)));
     gl.VertexAttribPointer(1, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride,
-                           reinterpret_cast<void*>(offsetof(SphereInstance, colour)));
+                           at(s + offsetof(SphereInstance, colour)));
     gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
-                           reinterpret_cast<void*>(offsetof(SphereInstance, occlusion)));
-    gl.VertexAttribIPointer(3, 1, GL_UNSIGNED_INT, stride,
-                            reinterpret_cast<void*>(offsetof(SphereInstance, code)));
-    for (GLuint a = 0; a < 4; ++a) {
+                           at(s + offsetof(SphereInstance, occlusion)));
+    gl.VertexAttribIPointer(3, 1, GL_UNSIGNED_INT, stride, at(s + offsetof(SphereInstance, code)));
+    gl.VertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, stride, at(offsetof(PieceInstance, clip)));
+    for (GLuint a = 0; a < 5; ++a) {
       gl.EnableVertexAttribArray(a);
       gl.VertexAttribDivisor(a, 1);
     }
+  }
+
+  // What is drawn: every piece that may show, or every sphere whole when culling is off.
+  std::vector<PieceInstance> pieces_to_draw(const std::vector<SphereInstance>& instances,
+                                            const Camera& camera, int width, int height) const {
+    std::vector<PieceInstance> out;
+    if (!occlusion_culling) {
+      out.reserve(instances.size());
+      for (const SphereInstance& s : instances)
+        out.push_back({s, {1.0f, 1.0f, -1.0f, -1.0f}});
+      return out;
+    }
+    const std::vector<SpherePiece> pieces = visible_pieces(instances, camera, width, height);
+    out.reserve(pieces.size());
+    for (const SpherePiece& piece : pieces) {
+      PieceInstance& d = out.emplace_back(PieceInstance{instances[piece.instance], {1, 1, -1, -1}});
+      if (!piece.clipped) continue;
+      d.clip[0] = float(2.0 * piece.x0 / width - 1.0),
+      d.clip[1] = float(2.0 * piece.y0 / height - 1.0);
+      d.clip[2] = float(2.0 * piece.x1 / width - 1.0),
+      d.clip[3] = float(2.0 * piece.y1 / height - 1.0);
+    }
+    return out;
   }
 
   void release_framebuffers() {
@@ -158,10 +191,11 @@ struct SphereRenderer::Impl {
     check_size(width, height);
     ensure_framebuffers(width, height);
     // Kept in file order (rings along the axis): sorting by depth was measured to be slower on
-    // llvmpipe, which tests depth after shading anyway and prefers screen-coherent order. What no
-    // pixel can show is left out first (occlusion_cull.h: the end view's hidden rings).
-    const std::vector<SphereInstance> instances =
-        cull_hidden(build_instances(frame, camera, style), camera, width, height);
+    // llvmpipe, which tests depth after shading anyway and prefers screen-coherent order. Each
+    // sphere is drawn only over the tiles where it may show (occlusion_cull.h: the end view's
+    // hidden rings), its quad clipped to them by four clip planes.
+    const std::vector<PieceInstance> instances =
+        pieces_to_draw(build_instances(frame, camera, style), camera, width, height);
     gl.BindFramebuffer(GL_FRAMEBUFFER, id_pass ? id_framebuffer : colour_framebuffer);
     gl.Viewport(0, 0, width, height);
     gl.Enable(GL_DEPTH_TEST);
@@ -184,10 +218,15 @@ struct SphereRenderer::Impl {
       gl.UniformMatrix4fv(gl.GetUniformLocation(p, "u_view"), 1, GL_FALSE, view.data());
       gl.UniformMatrix4fv(gl.GetUniformLocation(p, "u_projection"), 1, GL_FALSE, projection.data());
       if (!id_pass) gl.Uniform1f(gl.GetUniformLocation(p, "u_occlusion_strength"), 1.5f);
+      gl.Uniform2f(gl.GetUniformLocation(p, "u_viewport"), float(width), float(height));
+      gl.Uniform2f(gl.GetUniformLocation(p, "u_inverse_scale"), 1.0f / projection[0],
+                   1.0f / projection[5]);
       gl.BindVertexArray(vertex_array);
       gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
-      gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(SphereInstance)),
+      gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(PieceInstance)),
                     instances.data(), GL_STREAM_DRAW);
+      for (GLenum plane = 0; plane < 4; ++plane)
+        gl.Enable(GL_CLIP_DISTANCE0 + plane);
       gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(instances.size()));
     }
     const GLenum error = gl.GetError();
@@ -211,6 +250,10 @@ SphereRenderer::~SphereRenderer() {
       if (p) d.gl.DeleteProgram(p);
   d.gl.DeleteBuffers(1, &d.instance_buffer);
   d.gl.DeleteVertexArrays(1, &d.vertex_array);
+}
+
+void SphereRenderer::set_occlusion_culling(bool on) {
+  impl_->occlusion_culling = on;
 }
 
 int SphereRenderer::max_image_size() const {

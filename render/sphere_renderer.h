@@ -41,6 +41,10 @@ public:
   std::string gl_renderer() const;
   std::string gl_version() const;
 
+  // On by default: spheres are drawn only where they may show (occlusion_cull.h). Off draws
+  // every sphere whole, for tests that compare the two and for measuring what culling saves.
+  void set_occlusion_culling(bool on);
+
   // Throws InputError if width or height is below 1 or beyond max_image_size().
   Image render(const ParticleFrame& frame, const Camera& camera, int width, int height,
                const SceneStyle& style);

@@ -9,16 +9,17 @@ layout(location = 0) in vec4 a_centre_radius;
 layout(location = 1) in vec4 a_colour;
 layout(location = 2) in vec3 a_occlusion;
 layout(location = 3) in uint a_code;
+layout(location = 4) in vec4 a_clip; // x0, y0, x1, y1 in NDC; x0 > x1: not clipped
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
 
-out vec3 v_position;          // view-space point on the quad
 flat out vec3 v_centre;       // view-space sphere centre
 flat out float v_radius;
 flat out vec3 v_colour;
 flat out vec3 v_occlusion;    // view-space occlusion vector
 flat out uint v_code;
+out float gl_ClipDistance[4];
 
 void main() {
   // The four corners of a triangle strip, from the vertex index alone (no vertex buffer).
@@ -37,13 +38,19 @@ void main() {
   // The quad sits at the sphere's front so its own depth bounds the surface's from the front.
   vec3 position = centre + vec3(corner * radius, radius);
 #endif
-  v_position = position;
   v_centre = centre;
   v_radius = radius;
   v_colour = a_colour.rgb;
   v_occlusion = mat3(u_view) * a_occlusion;
   v_code = a_code;
   gl_Position = u_projection * vec4(position, 1.0);
+  // The quad is clipped to its piece (occlusion_cull.h): x0 ≤ x/w ≤ x1, y0 ≤ y/w ≤ y1.
+  vec4 p = gl_Position;
+  bool clipped = a_clip.x <= a_clip.z;
+  gl_ClipDistance[0] = clipped ? p.x - a_clip.x * p.w : 1.0;
+  gl_ClipDistance[1] = clipped ? a_clip.z * p.w - p.x : 1.0;
+  gl_ClipDistance[2] = clipped ? p.y - a_clip.y * p.w : 1.0;
+  gl_ClipDistance[3] = clipped ? a_clip.w * p.w - p.y : 1.0;
 }
 )GLSL";
 
@@ -54,8 +61,8 @@ layout(depth_greater) out float gl_FragDepth;
 #endif
 uniform mat4 u_projection;
 uniform float u_occlusion_strength;
-
-in vec3 v_position;
+uniform vec2 u_viewport;          // width, height in pixels
+uniform vec2 u_inverse_scale;     // 1 / P[0][0], 1 / P[1][1]
 flat in vec3 v_centre;
 flat in float v_radius;
 flat in vec3 v_colour;
@@ -69,22 +76,32 @@ out vec4 out_colour;
 #endif
 
 void main() {
+  // The pixel's point (orthographic) or ray (perspective) in view space, from the pixel alone:
+  // not interpolated over the quad, so a sphere clipped to pieces shades every pixel exactly as
+  // drawn whole, and the same depth breaks the same ties.
+  vec2 view_xy = (2.0 * gl_FragCoord.xy / u_viewport - 1.0) * u_inverse_scale;
 #ifdef PERSPECTIVE
-  vec3 direction = normalize(v_position);
+  vec3 direction = normalize(vec3(view_xy, -1.0));
   float b = dot(direction, v_centre);
   float h = b * b - dot(v_centre, v_centre) + v_radius * v_radius;
   if (h < 0.0) discard;
   vec3 hit = direction * (b - sqrt(h));
   vec3 to_eye = -direction;
 #else
-  vec2 offset = v_position.xy - v_centre.xy;
+  vec2 offset = view_xy - v_centre.xy;
   float h = v_radius * v_radius - dot(offset, offset);
   if (h < 0.0) discard;
-  vec3 hit = vec3(v_position.xy, v_centre.z + sqrt(h));
+  vec3 hit = vec3(view_xy, v_centre.z + sqrt(h));
   vec3 to_eye = vec3(0.0, 0.0, 1.0);
 #endif
-  vec4 clip = u_projection * vec4(hit, 1.0);
-  gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;
+  // Only the depth row of the projection matters: z_clip = P[2][2] z + P[3][2], w_clip = −z
+  // (perspective) or 1 (orthographic).
+  float z_clip = u_projection[2][2] * hit.z + u_projection[3][2];
+#ifdef PERSPECTIVE
+  gl_FragDepth = 0.5 * (z_clip / -hit.z) + 0.5;
+#else
+  gl_FragDepth = 0.5 * z_clip + 0.5;
+#endif
 #ifdef ID_PASS
   out_code = v_code;
 #else
@@ -93,7 +110,12 @@ void main() {
   const vec3 light = vec3(-0.408, 0.408, 0.816);
   float diffuse = max(dot(normal, light), 0.0);
   vec3 reflected = reflect(-light, normal);
-  float specular = pow(max(dot(reflected, to_eye), 0.0), 32.0);
+  float specular = max(dot(reflected, to_eye), 0.0); // raised to the 32nd power by squaring
+  specular *= specular;
+  specular *= specular;
+  specular *= specular;
+  specular *= specular;
+  specular *= specular;
   float occlusion = clamp(dot(normal, v_occlusion) * u_occlusion_strength, 0.0, 0.6);
   float ambient = 0.38 * (1.0 - occlusion);
   float lit = ambient + 0.62 * diffuse * (1.0 - 0.5 * occlusion);
