@@ -75,8 +75,8 @@ struct SphereRenderer::Impl {
     return p;
   }
 
-  // One record per piece (occlusion_cull.h): the sphere, and the rectangle its quad is clipped
-  // to, in normalised device coordinates (x0 > x1: not clipped).
+  // One record per piece (occlusion_cull.h): the sphere, and the rectangle drawn for it, in
+  // normalised device coordinates (x0 > x1: the sphere's whole quad).
   struct PieceInstance {
     SphereInstance sphere;
     float clip[4];
@@ -193,7 +193,7 @@ struct SphereRenderer::Impl {
     // Kept in file order (rings along the axis): sorting by depth was measured to be slower on
     // llvmpipe, which tests depth after shading anyway and prefers screen-coherent order. Each
     // sphere is drawn only over the tiles where it may show (occlusion_cull.h: the end view's
-    // hidden rings), its quad clipped to them by four clip planes.
+    // hidden rings), as one rectangle per piece.
     const std::vector<PieceInstance> instances =
         pieces_to_draw(build_instances(frame, camera, style), camera, width, height);
     gl.BindFramebuffer(GL_FRAMEBUFFER, id_pass ? id_framebuffer : colour_framebuffer);
@@ -225,8 +225,6 @@ struct SphereRenderer::Impl {
       gl.BindBuffer(GL_ARRAY_BUFFER, instance_buffer);
       gl.BufferData(GL_ARRAY_BUFFER, GLsizeiptr(instances.size() * sizeof(PieceInstance)),
                     instances.data(), GL_STREAM_DRAW);
-      for (GLenum plane = 0; plane < 4; ++plane)
-        gl.Enable(GL_CLIP_DISTANCE0 + plane);
       gl.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(instances.size()));
     }
     const GLenum error = gl.GetError();

@@ -19,7 +19,6 @@ flat out float v_radius;
 flat out vec3 v_colour;
 flat out vec3 v_occlusion;    // view-space occlusion vector
 flat out uint v_code;
-out float gl_ClipDistance[4];
 
 void main() {
   // The four corners of a triangle strip, from the vertex index alone (no vertex buffer).
@@ -32,11 +31,14 @@ void main() {
   vec3 toward = centre / distance;
   vec3 side = normalize(cross(toward, abs(toward.y) < 0.99 ? vec3(0.0, 1.0, 0.0) : vec3(1.0, 0.0, 0.0)));
   vec3 lift = cross(side, toward);
-  float half_size = radius * distance / sqrt(max(distance * distance - radius * radius, 1e-6));
+  // 0.1 % wider than the silhouette (here and below), so that every pixel the sphere covers
+  // (h ≥ 0 below, in single precision) is inside the quad, as it is inside a piece's rectangle:
+  // what a sphere covers does not depend on how it is drawn.
+  float half_size = 1.001 * radius * distance / sqrt(max(distance * distance - radius * radius, 1e-6));
   vec3 position = centre + (corner.x * side + corner.y * lift) * half_size;
 #else
   // The quad sits at the sphere's front so its own depth bounds the surface's from the front.
-  vec3 position = centre + vec3(corner * radius, radius);
+  vec3 position = centre + vec3(corner * (1.001 * radius), radius);
 #endif
   v_centre = centre;
   v_radius = radius;
@@ -44,13 +46,18 @@ void main() {
   v_occlusion = mat3(u_view) * a_occlusion;
   v_code = a_code;
   gl_Position = u_projection * vec4(position, 1.0);
-  // The quad is clipped to its piece (occlusion_cull.h): x0 ≤ x/w ≤ x1, y0 ≤ y/w ≤ y1.
-  vec4 p = gl_Position;
-  bool clipped = a_clip.x <= a_clip.z;
-  gl_ClipDistance[0] = clipped ? p.x - a_clip.x * p.w : 1.0;
-  gl_ClipDistance[1] = clipped ? a_clip.z * p.w - p.x : 1.0;
-  gl_ClipDistance[2] = clipped ? p.y - a_clip.y * p.w : 1.0;
-  gl_ClipDistance[3] = clipped ? a_clip.w * p.w - p.y : 1.0;
+  if (a_clip.x <= a_clip.z) {
+    // A piece (occlusion_cull.h): the rectangle itself, in NDC, at the depth of the quad's
+    // centre. Nothing is clipped, so no output is interpolated: the flat values reach every
+    // pixel exactly as for the whole quad, and the fragment shader needs nothing else.
+#ifdef PERSPECTIVE
+    vec4 at = u_projection * vec4(centre, 1.0);
+#else
+    vec4 at = u_projection * vec4(centre + vec3(0.0, 0.0, radius), 1.0);
+#endif
+    vec2 ndc = mix(a_clip.xy, a_clip.zw, 0.5 * (corner + 1.0));
+    gl_Position = vec4(ndc * at.w, at.z, at.w);
+  }
 }
 )GLSL";
 
@@ -83,7 +90,11 @@ void main() {
 #ifdef PERSPECTIVE
   vec3 direction = normalize(vec3(view_xy, -1.0));
   float b = dot(direction, v_centre);
-  float h = b * b - dot(v_centre, v_centre) + v_radius * v_radius;
+  // r² − ℓ², ℓ the ray's distance from the centre, from the perpendicular itself: b² − |c|²
+  // would cancel away ~1e-3 of a unit at a hundred units from the eye, and the silhouette's
+  // pixels would then depend on rounding.
+  vec3 perpendicular = v_centre - b * direction;
+  float h = v_radius * v_radius - dot(perpendicular, perpendicular);
   if (h < 0.0) discard;
   vec3 hit = direction * (b - sqrt(h));
   vec3 to_eye = -direction;

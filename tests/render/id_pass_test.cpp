@@ -107,32 +107,35 @@ TEST(ImageSize, ZeroOrBeyondTheLimitIsBadInput) {
 // and in sphere codes. (Shading reads the pixel's ray from the pixel alone, so the clipped quads
 // cannot change a bit, and ties between equally near spheres go the same way.)
 TEST(IdPass, CullingChangesNotOnePixelInAnyView) {
-  const ParticleFrame frame = fixtures::make_paper_like_frame();
   SphereRenderer& renderer = shared_renderer();
-  for (Projection projection : {Projection::orthographic, Projection::perspective})
-    for (ViewPreset preset : {ViewPreset::side, ViewPreset::end_on, ViewPreset::oblique}) {
-      const Camera camera = preset_camera(preset, kTube, 1.0, projection);
-      SCOPED_TRACE(std::string(preset == ViewPreset::side     ? "side"
-                               : preset == ViewPreset::end_on ? "end"
-                                                              : "oblique") +
-                   (projection == Projection::orthographic ? ", orthographic" : ", perspective"));
-      renderer.set_occlusion_culling(false);
-      const Image whole = renderer.render(frame, camera, 400, 400, SceneStyle{});
-      const IdImage whole_ids = renderer.render_ids(frame, camera, 400, 400, SceneStyle{});
-      renderer.set_occlusion_culling(true);
-      const Image culled = renderer.render(frame, camera, 400, 400, SceneStyle{});
-      const IdImage culled_ids = renderer.render_ids(frame, camera, 400, 400, SceneStyle{});
-      std::size_t colour_differs = 0, code_differs = 0;
-      for (std::size_t k = 0; k < whole.pixels.size(); ++k)
-        colour_differs += whole.pixels[k] != culled.pixels[k];
-      for (std::size_t k = 0; k < whole_ids.codes.size(); ++k)
-        code_differs += whole_ids.codes[k] != culled_ids.codes[k];
-      EXPECT_EQ(colour_differs, 0u);
-      EXPECT_EQ(code_differs, 0u);
-      // Not a vacuous comparison: the picture shows both wall and transported spheres.
-      const VisibleSpheres visible = visible_spheres(culled_ids);
-      EXPECT_GT(visible.wall.size(), 100u);
-      EXPECT_FALSE(visible.transported.empty());
-    }
+  for (std::uint64_t seed : {11u, 12u}) {
+    const ParticleFrame frame = fixtures::make_paper_like_frame(seed);
+    for (Projection projection : {Projection::orthographic, Projection::perspective})
+      for (ViewPreset preset : {ViewPreset::side, ViewPreset::end_on, ViewPreset::oblique}) {
+        const Camera camera = preset_camera(preset, kTube, 1.0, projection);
+        SCOPED_TRACE(std::string(preset == ViewPreset::side     ? "side"
+                                 : preset == ViewPreset::end_on ? "end"
+                                                                : "oblique") +
+                     (projection == Projection::orthographic ? ", orthographic" : ", perspective") +
+                     ", seed " + std::to_string(seed));
+        renderer.set_occlusion_culling(false);
+        const Image whole = renderer.render(frame, camera, 800, 800, SceneStyle{});
+        const IdImage whole_ids = renderer.render_ids(frame, camera, 800, 800, SceneStyle{});
+        renderer.set_occlusion_culling(true);
+        const Image culled = renderer.render(frame, camera, 800, 800, SceneStyle{});
+        const IdImage culled_ids = renderer.render_ids(frame, camera, 800, 800, SceneStyle{});
+        std::size_t colour_differs = 0, code_differs = 0;
+        for (std::size_t k = 0; k < whole.pixels.size(); ++k)
+          colour_differs += whole.pixels[k] != culled.pixels[k];
+        for (std::size_t k = 0; k < whole_ids.codes.size(); ++k)
+          code_differs += whole_ids.codes[k] != culled_ids.codes[k];
+        EXPECT_EQ(colour_differs, 0u);
+        EXPECT_EQ(code_differs, 0u);
+        // Not a vacuous comparison: the picture shows both wall and transported spheres.
+        const VisibleSpheres visible = visible_spheres(culled_ids);
+        EXPECT_GT(visible.wall.size(), 100u);
+        EXPECT_FALSE(visible.transported.empty());
+      }
+  }
   renderer.set_occlusion_culling(true);
 }
