@@ -1,5 +1,7 @@
 #include "sim/io/frame_writer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -215,7 +217,11 @@ void FrameSeriesWriter::write_collection() const {
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
     : radius_(0.5 * scene.particles.diameter), particles_(directory, frame_layout::kParticles),
-      wall_model_(make_wall(scene)), threaded_(scene.output.frame_thread) {
+      wall_model_(make_wall(scene)), c_(scene.derived.c), wavelength_(scene.tube.wavelength),
+      reuse_within_(scene.output.reuse_wall_frames
+                        ? 0.5 * scene.derived.c * scene.run.dt / scene.tube.wavelength
+                        : -1.0),
+      threaded_(scene.output.frame_thread) {
   if (scene.output.wall_frames)
     wall_ = std::make_unique<FrameSeriesWriter>(directory, frame_layout::kWall);
   if (threaded_) worker_ = std::thread([this] { work(); });
@@ -234,18 +240,43 @@ FrameWriter::~FrameWriter() {
 void FrameWriter::write(const Frame& f) {
   particles_.write(f.step, f.time, f.J_over_Jtilde, f.position, f.velocity, radius_,
                    f.diameter.size() ? &f.diameter : nullptr);
-  if (wall_) {
-    visit_wall(wall_model_, [&](auto& model) {
-      model.update(f.time);
-      model.frame(wall_frame_);
-    });
-    const WallFrame& w = wall_frame_;
-    if (w.sphere_diameter > 0)
-      wall_->write(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities,
-                   0.5 * w.sphere_diameter);
-    else
-      wall_->write_surface(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, w.triangles);
-  }
+  if (wall_) write_wall(f);
+}
+
+double FrameWriter::wave_phase(double time) const {
+  const double phase = std::fmod(c_ * time, wavelength_) / wavelength_;
+  return phase < 0 ? phase + 1 : phase;
+}
+
+// r(t; z) and ṙ depend on t only through ct mod λ, so a frame at a phase already written would
+// repeat that file to within the wall's motion in half a step.
+void FrameWriter::write_wall(const Frame& f) {
+  const double phase = wave_phase(f.time);
+  if (reuse_within_ >= 0)
+    for (const auto& [written, file] : wall_phases_) {
+      const double apart = std::fabs(phase - written);
+      if (std::min(apart, 1 - apart) <= reuse_within_) return wall_->repeat(f.time, file);
+    }
+  visit_wall(wall_model_, [&](auto& model) {
+    model.update(f.time);
+    model.frame(wall_frame_);
+  });
+  const WallFrame& w = wall_frame_;
+  if (w.sphere_diameter > 0)
+    wall_->write(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, 0.5 * w.sphere_diameter);
+  else
+    wall_->write_surface(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, w.triangles);
+  if (reuse_within_ >= 0) wall_phases_.emplace_back(phase, wall_->entries().back().second);
+}
+
+// The first entry of each file is the frame written at that time: its phase is the file's.
+void FrameWriter::remember_wall_phases() {
+  wall_phases_.clear();
+  if (!wall_ || reuse_within_ < 0) return;
+  for (const auto& entry : wall_->entries())
+    if (std::none_of(wall_phases_.begin(), wall_phases_.end(),
+                     [&](const auto& known) { return known.second == entry.second; }))
+      wall_phases_.emplace_back(wave_phase(entry.first), entry.second);
 }
 
 void FrameWriter::work() {
@@ -329,6 +360,7 @@ void FrameWriter::save_checkpoint(CheckpointGroup& group) const {
 void FrameWriter::restore_checkpoint(const CheckpointGroup& group) {
   particles_.restore(restore_entries(group, "particle_times", "particle_files"));
   if (wall_) wall_->restore(restore_entries(group, "wall_times", "wall_files"));
+  remember_wall_phases();
 }
 
 } // namespace perigran

@@ -40,6 +40,8 @@ public:
   void write_surface(std::int64_t step, double time, double J_over_Jtilde,
                      const Eigen::Matrix3Xf& points, const Eigen::Matrix3Xf& velocity,
                      const std::vector<std::int64_t>& triangles);
+  // Lists an earlier frame's file again, at a new time (a wall frame whose phase repeats).
+  void repeat(double time, const std::string& file) { entries_.emplace_back(time, file); }
   void write_collection() const; // NAME.pvd
   std::size_t frames() const { return entries_.size(); }
   using Entries = std::vector<std::pair<double, std::string>>; // time, relative file name
@@ -82,6 +84,9 @@ private:
     Eigen::VectorXd diameter; // empty for monodisperse spheres
   };
   void write(const Frame& frame);
+  void write_wall(const Frame& frame);
+  void remember_wall_phases();          // from the wall's entries, after a restore
+  double wave_phase(double time) const; // ct mod λ, in wavelengths, in [0, 1)
   void drain();
   void work();
 
@@ -90,6 +95,10 @@ private:
   std::unique_ptr<FrameSeriesWriter> wall_;
   Wall wall_model_; // the writer's own copy: the wall at any t follows from the scene
   WallFrame wall_frame_;
+  // Reusing wall frames: phases (in wavelengths) of the files written, and how close a phase
+  // must be to reuse one (half a step's advance of the wave; negative: never).
+  double c_, wavelength_, reuse_within_;
+  std::vector<std::pair<double, std::string>> wall_phases_;
   bool threaded_;
   std::mutex mutex_;
   std::condition_variable changed_;

@@ -294,6 +294,13 @@ const std::vector<KeyBinding>& bindings() {
            s.output.wall_frames = as_bool("output.wall_frames", n);
          },
          [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
+    b.push_back({"output.reuse_wall_frames",
+                 [](Scene& s, const toml::node& n) {
+                   s.output.reuse_wall_frames = as_bool("output.reuse_wall_frames", n);
+                 },
+                 [](const Scene& s) {
+                   return std::string(s.output.reuse_wall_frames ? "true" : "false");
+                 }});
     b.push_back(
         {"output.frame_thread",
          [](Scene& s, const toml::node& n) {

@@ -125,7 +125,10 @@ struct OutputParams {
   std::int64_t fields_every = 10; // steps between rows of /fields (0: none)
   std::int64_t field_bins = 200;  // bins of /fields over [0, L)
   bool wall_frames = true;        // write wall.pvd beside particles.pvd
-  bool frame_thread = true;       // write VTK frames on a writer thread (off: in the step loop)
+  // The wall is periodic in time: a wall frame at a wave phase (ct mod λ) within half a step's
+  // advance of a frame already written is listed in wall.pvd with that frame's file.
+  bool reuse_wall_frames = true;
+  bool frame_thread = true; // write VTK frames on a writer thread (off: in the step loop)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)
   double flush_seconds = 2.0;            // wall-clock interval between flushes of run.h5
   double section_z = 0.0;                // z' of the section whose crossings are logged

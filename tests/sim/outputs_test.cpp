@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sys/wait.h>
 #include <thread>
 #include <unistd.h>
@@ -125,7 +126,12 @@ TEST(Outputs, RunFileAndFramesReadBack) {
       EXPECT_DOUBLE_EQ(poly->GetPointData()->GetArray("id")->GetTuple1(7), 7.0);
       vtkDataArray* time = poly->GetFieldData()->GetArray("TIME");
       ASSERT_NE(time, nullptr);
-      EXPECT_NEAR(time->GetTuple1(0), entries[k].first, 1e-9);
+      // A file holds the time it was written at: a wall frame listed again at a later time of
+      // the same phase (output.reuse_wall_frames) keeps its first entry's.
+      std::size_t first = 0;
+      while (entries[first].second != entries[k].second)
+        ++first;
+      EXPECT_NEAR(time->GetTuple1(0), entries[first].first, 1e-9);
     }
   }
   // No temporary files are left behind.
@@ -251,7 +257,8 @@ TEST(WallFrames, ASmoothWallRunShowsTheSurfaceItSimulated) {
   const fs::path dir = fresh_dir("smooth-wall-frames");
   ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
                     " --set run.steps=100 --set output.frame_every=100 --set effects.wall=smooth"
-                    " --set control.w=1.0 --set run.initial=comoving"),
+                    " --set control.w=1.0 --set run.initial=comoving"
+                    " --set output.reuse_wall_frames=false"), // each frame exact at its time
             0);
   const Scene scene = perigran::testing::paper_scene({"effects.wall=smooth", "control.w=1.0"});
   const auto entries = read_collection(dir / "wall.pvd");
@@ -277,4 +284,55 @@ TEST(WallFrames, ASmoothWallRunShowsTheSurfaceItSimulated) {
     EXPECT_LT(worst, 1e-5) << file; // single precision
   }
   fs::remove_all(dir);
+}
+
+// The wall is periodic in time. Frames every 100 steps are 1.0028 wave periods apart, so their
+// phases creep by 0.0028 λ: one within half a step's advance (c dt / 2 = 0.005 λ) of a frame
+// already written is listed with that frame's file, which shows the wall where it is to within
+// the motion of half a step, π b c dt / λ. output.reuse_wall_frames = false writes every one.
+TEST(WallFrames, APhaseAlreadyWrittenIsListedWithThatFramesFile) {
+  const Scene scene = perigran::testing::paper_scene({});
+  const double bound =
+      M_PI * scene.derived.b * scene.derived.c * scene.run.dt / scene.tube.wavelength;
+  for (bool reuse : {true, false}) {
+    const fs::path dir = fresh_dir(reuse ? "wall-reuse" : "wall-no-reuse");
+    ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
+                      " --set run.steps=1000 --set output.frames_per_period=0"
+                      " --set output.frame_every=100 --set output.reuse_wall_frames=" +
+                      (reuse ? "true" : "false")),
+              0);
+    const auto walls = read_collection(dir / "wall.pvd");
+    const auto particles = read_collection(dir / "particles.pvd");
+    ASSERT_EQ(walls.size(), 11u);
+    ASSERT_EQ(particles.size(), 11u);
+    std::set<std::string> files;
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+      EXPECT_DOUBLE_EQ(walls[k].first, particles[k].first);
+      const bool first_listing = files.insert(walls[k].second).second;
+      vtkNew<vtkXMLPolyDataReader> reader;
+      reader->SetFileName((dir / walls[k].second).c_str());
+      reader->Update();
+      vtkPolyData* poly = reader->GetOutput();
+      ASSERT_EQ(poly->GetNumberOfPoints(), 9984);
+      // Wall-sphere centres lie on r = a + d_w/2 + b sin(2π(ct + z)/λ) at the listed time.
+      const double t = walls[k].first;
+      double worst = 0;
+      for (vtkIdType p = 0; p < poly->GetNumberOfPoints(); ++p) {
+        double x[3];
+        poly->GetPoint(p, x);
+        const double r = scene.tube.a + 0.5 * scene.tube.wall_diameter +
+                         scene.derived.b * std::sin(2 * M_PI * (scene.derived.c * t + x[2]) /
+                                                    scene.tube.wavelength);
+        worst = std::max(worst, std::fabs(std::hypot(x[0], x[1]) - r));
+      }
+      EXPECT_LT(worst, (first_listing ? 0 : bound) + 1e-5) << walls[k].second << " at t = " << t;
+    }
+    if (reuse) {
+      EXPECT_LT(files.size(), 8u) << "phases 0.0028 λ apart share files";
+      EXPECT_GT(files.size(), 2u) << "phases more than 0.005 λ apart do not";
+    } else {
+      EXPECT_EQ(files.size(), 11u);
+    }
+    fs::remove_all(dir);
+  }
 }
