@@ -12,6 +12,7 @@ option(PERIGRAN_RENDER "Build the OSMesa renderer (render/)" ON)
 option(PERIGRAN_TESTS "Build the GoogleTest suite" ON)
 option(PERIGRAN_PLOTS "Draw the figures of analyze and accuracy with PLplot (when found)" ON)
 option(PERIGRAN_MPI "Let perigran sweep run under mpirun (when MPI is found)" ON)
+option(PERIGRAN_NATIVE "Compile for this machine's instruction set (-march=native); OFF for binaries that run on any x86-64" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
@@ -42,6 +43,19 @@ if(PERIGRAN_MPI)
 endif()
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-adds: the compiler may not contract a*b + c into one rounding, so a native build
+# computes what the portable one does (the golden outputs are the same bytes with either on this
+# project's machine, AVX-512), only faster.
+add_compile_options(-ffp-contract=off)
+if(PERIGRAN_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native PERIGRAN_HAS_MARCH_NATIVE)
+  if(PERIGRAN_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  else()
+    message(WARNING "the compiler does not take -march=native: building for the baseline instruction set")
+  endif()
+endif()
 
 # The layers, each a folder and a library (ARCHITECTURE.md): the engine, the studies that drive
 # it, the renderer that reads its outputs, and the command line over all of them.
