@@ -4,20 +4,27 @@
 // llvmpipe shades every fragment of every one of them: the impostors write their depth, which
 // defeats early depth tests. Most of those rings are not hidden whole: each shows a thin
 // crescent where the wall's radius grows or shrinks along the axis, so leaving out whole
-// spheres removes only half of the work (88 million fragments a frame at 800 × 800). Clipping
-// each sphere's quad to the tiles where it may show leaves the crescents and drops the rest.
+// spheres removes only half of the work (88 million fragments a frame at 800 × 800). Drawing
+// each sphere as rectangles over the tiles where it may show leaves the crescents and drops the
+// rest (1.4 million fragments remain).
 //
 // The test is conservative, so the image is exactly what drawing every sphere whole gives
-// (SphereRenderer's tests compare the two bit for bit). A grid of tiles (kCellPixels on a side)
-// records, per tile, a distance along the view axis that some sphere already visited covers
-// every pixel of the tile nearer than. A sphere covers the tiles that lie wholly inside its
-// silhouette shrunk by 1.5 pixels, at the distance of its farthest visible point there:
-//   orthographic:  d_c − sqrt(r² − ρ²), ρ the tile corner farthest from the centre (in units);
-//   perspective:   d_c + r sin θ, θ the angle between the view axis and the eye→centre line
-//                  (every visible point p has (p − c)·u ≤ −r²/D along u = (c − e)/D, so its
-//                  depth is at most d_c + r sin θ).
-// Spheres are visited nearest point first; a tile of a sphere's bounding square is left out
-// when it is covered nearer than the sphere's nearest point d_c − r.
+// (IdPass.CullingChangesNotOnePixelInAnyView compares the two bit for bit). Spheres are visited
+// nearest point first over a grid of tiles (kCellPixels on a side). Per tile and sphere, from the
+// distances δ between the projected centre and the tile's nearest and farthest points:
+//   - nearest: no pixel of the tile shows the sphere nearer (along the view axis) than
+//       orthographic  d_c − sqrt(r² − ρ²), ρ = δ_near in units;
+//       perspective   d_c − ℓ sin φ − sqrt(r² − ℓ²), ℓ = D sin(δ_near cos²φ / f), φ bounding the
+//                     angle of the tile's rays off the view axis (derivation in the .cpp);
+//   - farthest, when the tile lies wholly inside the silhouette: every pixel shows the sphere no
+//     farther than d_c − sqrt(r² − ρ_far²), or d_c + ℓ_far sin φ − sqrt(r² − ℓ_far²) cos φ.
+// A tile remembers the nearest "farthest" of the spheres that covered it whole; a sphere is left
+// out of the tile when that is nearer than its "nearest". Where silhouettes end (the rims, which
+// no single sphere covers whole), a tile also remembers which of its 64 pixels are covered, and
+// how near at worst: a sphere whose pixels there are all covered nearer is left out too. Blocks
+// of 8 × 8 tiles keep their tiles' largest cover, to skip spheres hidden whole at once. Every
+// pixel distance has `slack` (0.02 pixels and more for large scenes) against the GPU's single
+// precision, every depth a margin of 1e-5 of the depth range.
 #pragma once
 #include "render/camera.h"
 #include "render/sphere_instances.h"
