@@ -74,30 +74,35 @@ struct PerspectiveBounds {
   double focal, slack;
   double image_x, image_y; // the image centre, in window pixels
   int cols;
-  std::vector<double> tile_tan2; // tan² φ_t per tile
+  std::vector<double> tile_tan2, tile_sin, tile_cos; // tan² φ_t, sin φ_t, cos φ_t per tile
   PerspectiveBounds(double f, double slack_pixels, int width, int height)
       : focal(f), slack(slack_pixels), image_x(0.5 * width), image_y(0.5 * height),
         cols((width + T - 1) / T) {
     const int rows = (height + T - 1) / T;
     tile_tan2.resize(std::size_t(cols) * rows);
+    tile_sin.resize(tile_tan2.size());
+    tile_cos.resize(tile_tan2.size());
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c) {
         const double dx = std::max(std::abs(c * T - image_x), std::abs((c + 1) * T - image_x)),
                      dy = std::max(std::abs(r * T - image_y), std::abs((r + 1) * T - image_y));
-        tile_tan2[std::size_t(r) * cols + c] = (dx * dx + dy * dy) / (focal * focal);
+        const std::size_t t = std::size_t(r) * cols + c;
+        tile_tan2[t] = (dx * dx + dy * dy) / (focal * focal);
+        tile_cos[t] = 1.0 / std::sqrt(1.0 + tile_tan2[t]);
+        tile_sin[t] = std::sqrt(tile_tan2[t]) * tile_cos[t];
       }
   }
   TileBounds operator()(const Projected& q, double rho_near, double rho_far, int c, int r) const {
     TileBounds b;
     const double radius = q.radius, r2 = radius * radius;
-    const double tan2_tile = tile_tan2[std::size_t(r) * cols + c];
+    const std::size_t t = std::size_t(r) * cols + c;
+    const double tan2_tile = tile_tan2[t], sin_t = tile_sin[t], cos_t = tile_cos[t];
     const double dxc = q.x - image_x, dyc = q.y - image_y;
     const double tan2_path = std::max(tan2_tile, (dxc * dxc + dyc * dyc) / (focal * focal));
     const double alpha_near = std::max(0.0, rho_near - slack) / (focal * (1.0 + tan2_path));
     const double l_near = alpha_near >= M_PI / 2 ? q.distance : q.distance * std::sin(alpha_near);
     if (l_near >= radius) return b;
     b.touches = true;
-    const double cos_t = 1.0 / std::sqrt(1.0 + tan2_tile), sin_t = std::sqrt(tan2_tile) * cos_t;
     b.nearest =
         std::max(q.near_depth, q.centre_depth - l_near * sin_t - std::sqrt(r2 - l_near * l_near));
     const double alpha_far = (rho_far + slack) / focal;

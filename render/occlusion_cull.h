@@ -40,7 +40,7 @@ inline constexpr int kCellPixels = 8;
 // the bottom row, as GL counts them), over which one instance may show.
 struct SpherePiece {
   std::uint32_t instance = 0; // index into the instances given
-  bool clipped = true;        // false: draw the whole quad (a sphere reaching behind the eye)
+  bool rectangle = true;      // false: draw the whole quad (a sphere reaching behind the eye)
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 

@@ -79,7 +79,7 @@ struct SphereRenderer::Impl {
   // normalised device coordinates (x0 > x1: the sphere's whole quad).
   struct PieceInstance {
     SphereInstance sphere;
-    float clip[4];
+    float rect[4];
   };
 
   void set_up_instance_layout() {
@@ -97,7 +97,7 @@ struct SphereRenderer::Impl {
     gl.VertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, stride,
                            at(s + offsetof(SphereInstance, occlusion)));
     gl.VertexAttribIPointer(3, 1, GL_UNSIGNED_INT, stride, at(s + offsetof(SphereInstance, code)));
-    gl.VertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, stride, at(offsetof(PieceInstance, clip)));
+    gl.VertexAttribPointer(4, 4, GL_FLOAT, GL_FALSE, stride, at(offsetof(PieceInstance, rect)));
     for (GLuint a = 0; a < 5; ++a) {
       gl.EnableVertexAttribArray(a);
       gl.VertexAttribDivisor(a, 1);
@@ -118,11 +118,11 @@ struct SphereRenderer::Impl {
     out.reserve(pieces.size());
     for (const SpherePiece& piece : pieces) {
       PieceInstance& d = out.emplace_back(PieceInstance{instances[piece.instance], {1, 1, -1, -1}});
-      if (!piece.clipped) continue;
-      d.clip[0] = float(2.0 * piece.x0 / width - 1.0),
-      d.clip[1] = float(2.0 * piece.y0 / height - 1.0);
-      d.clip[2] = float(2.0 * piece.x1 / width - 1.0),
-      d.clip[3] = float(2.0 * piece.y1 / height - 1.0);
+      if (!piece.rectangle) continue;
+      d.rect[0] = float(2.0 * piece.x0 / width - 1.0),
+      d.rect[1] = float(2.0 * piece.y0 / height - 1.0);
+      d.rect[2] = float(2.0 * piece.x1 / width - 1.0),
+      d.rect[3] = float(2.0 * piece.y1 / height - 1.0);
     }
     return out;
   }

@@ -9,7 +9,7 @@ layout(location = 0) in vec4 a_centre_radius;
 layout(location = 1) in vec4 a_colour;
 layout(location = 2) in vec3 a_occlusion;
 layout(location = 3) in uint a_code;
-layout(location = 4) in vec4 a_clip; // x0, y0, x1, y1 in NDC; x0 > x1: not clipped
+layout(location = 4) in vec4 a_rect; // x0, y0, x1, y1 in NDC; x0 > x1: the whole quad
 
 uniform mat4 u_view;
 uniform mat4 u_projection;
@@ -46,7 +46,7 @@ void main() {
   v_occlusion = mat3(u_view) * a_occlusion;
   v_code = a_code;
   gl_Position = u_projection * vec4(position, 1.0);
-  if (a_clip.x <= a_clip.z) {
+  if (a_rect.x <= a_rect.z) {
     // A piece (occlusion_cull.h): the rectangle itself, in NDC, at the depth of the quad's
     // centre. Nothing is clipped, so no output is interpolated: the flat values reach every
     // pixel exactly as for the whole quad, and the fragment shader needs nothing else.
@@ -55,7 +55,7 @@ void main() {
 #else
     vec4 at = u_projection * vec4(centre + vec3(0.0, 0.0, radius), 1.0);
 #endif
-    vec2 ndc = mix(a_clip.xy, a_clip.zw, 0.5 * (corner + 1.0));
+    vec2 ndc = mix(a_rect.xy, a_rect.zw, 0.5 * (corner + 1.0));
     gl_Position = vec4(ndc * at.w, at.z, at.w);
   }
 }
@@ -84,7 +84,7 @@ out vec4 out_colour;
 
 void main() {
   // The pixel's point (orthographic) or ray (perspective) in view space, from the pixel alone:
-  // not interpolated over the quad, so a sphere clipped to pieces shades every pixel exactly as
+  // not interpolated over the quad, so a sphere drawn in pieces shades every pixel exactly as
   // drawn whole, and the same depth breaks the same ties.
   vec2 view_xy = (2.0 * gl_FragCoord.xy / u_viewport - 1.0) * u_inverse_scale;
 #ifdef PERSPECTIVE

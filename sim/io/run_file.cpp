@@ -164,9 +164,23 @@ RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scen
   }
 }
 
+std::array<std::pair<hid_t*, const char*>, 12> RunFile::datasets() {
+  return {{{&t_, "/timeseries/t"},
+           {&step_, "/timeseries/step"},
+           {&J_, "/timeseries/J"},
+           {&Jn_, "/timeseries/J_over_Jtilde"},
+           {&ke_, "/timeseries/kinetic_energy"},
+           {&overlap_, "/timeseries/max_overlap"},
+           {&contacts_, "/timeseries/contacts"},
+           {&crossings_ds_, "/events/crossings"},
+           {&log_ds_, "/events/log"},
+           {&fields_t_, "/fields/t"},
+           {&fields_count_, "/fields/count"},
+           {&fields_vz_, "/fields/mean_vz"}}};
+}
+
 void RunFile::release() {
-  for (hid_t* ds : {&t_, &step_, &J_, &Jn_, &ke_, &overlap_, &contacts_, &crossings_ds_, &log_ds_,
-                    &fields_t_, &fields_count_, &fields_vz_})
+  for (auto [ds, name] : datasets())
     if (*ds >= 0) H5Dclose(*ds), *ds = -1;
   for (hid_t* type : {&crossing_type_, &log_type_})
     if (*type >= 0) H5Tclose(*type), *type = -1;
@@ -385,29 +399,12 @@ void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& 
   // re-read crashed inside HDF5 1.10.8 (H5FO_opened, found by the h5 fuzzer): the datasets are
   // closed first, checked and cut back as they are, and opened again by name after.
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing " + path);
-  std::vector<std::pair<hid_t*, std::string>> datasets = {{&t_, "/timeseries/t"},
-                                                          {&step_, "/timeseries/step"},
-                                                          {&J_, "/timeseries/J"},
-                                                          {&Jn_, "/timeseries/J_over_Jtilde"},
-                                                          {&ke_, "/timeseries/kinetic_energy"},
-                                                          {&overlap_, "/timeseries/max_overlap"},
-                                                          {&contacts_, "/timeseries/contacts"},
-                                                          {&crossings_ds_, "/events/crossings"},
-                                                          {&log_ds_, "/events/log"},
-                                                          {&fields_t_, "/fields/t"},
-                                                          {&fields_count_, "/fields/count"},
-                                                          {&fields_vz_, "/fields/mean_vz"}};
-  for (auto& [id, name] : datasets)
-    if (*id >= 0)
-      H5Dclose(*id);
-    else
-      name.clear(); // not part of this file's run
-  for (auto& [id, name] : datasets)
-    *id = -1;
+  std::vector<std::pair<hid_t*, const char*>> closed; // this run's datasets
+  for (auto [ds, name] : datasets())
+    if (*ds >= 0) H5Dclose(*ds), *ds = -1, closed.emplace_back(ds, name);
   swmr_ = H5Fstart_swmr_write(file_) >= 0;
-  for (auto& [id, name] : datasets)
-    if (!name.empty())
-      *id = checked(H5Dopen2(file_, name.c_str(), H5P_DEFAULT), path + ": reopening " + name);
+  for (auto [ds, name] : closed)
+    *ds = checked(H5Dopen2(file_, name, H5P_DEFAULT), path + ": reopening " + name);
 }
 
 RunFile::~RunFile() {

@@ -19,6 +19,7 @@
 #pragma once
 #include <hdf5.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -72,6 +73,8 @@ private:
   void create(const std::string& path, const Scene& scene);
   void reopen(const std::string& path, const Lengths& keep, const Scene& scene);
   void release(); // closes whatever is open, without a flush
+  // Every dataset handle with its path in the file (-1: not open, or not part of this run).
+  std::array<std::pair<hid_t*, const char*>, 12> datasets();
   void make_types();
   void create_fields(const Scene& scene);
   void write_fields(); // the buffered /fields rows, without a flush

@@ -23,6 +23,8 @@ add_test(NAME fuzz.frame_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${P
 add_test(NAME fuzz.sweep_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only sweep --runs 10000)
 add_test(NAME fuzz.png_reader COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only png --runs 20000)
 add_test(NAME fuzz.h5_readers COMMAND bash ${PERIGRAN_FUZZ_SCRIPT} --build ${PERIGRAN_FUZZ_BUILD} --only h5 --runs 1500)
-set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP perigran_fuzzers TIMEOUT 1500 LABELS fuzz)
+# No TIMEOUT: a wall-clock limit would make the verdict depend on the machine and its load (the h5
+# run takes 55 s here). An input that never ends shows as a test that never ends, on every machine.
+set_tests_properties(fuzz.build PROPERTIES FIXTURES_SETUP perigran_fuzzers LABELS fuzz)
 set_tests_properties(fuzz.scene_parser fuzz.frame_reader fuzz.sweep_reader fuzz.png_reader fuzz.h5_readers PROPERTIES
-  FIXTURES_REQUIRED perigran_fuzzers TIMEOUT 300 LABELS fuzz)
+  FIXTURES_REQUIRED perigran_fuzzers LABELS fuzz)

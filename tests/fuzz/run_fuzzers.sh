@@ -82,8 +82,8 @@ for target in "${targets[@]}"; do
   # FUZZ_SEED=0 lets libFuzzer pick one for longer explorations.
   # With --runs nothing in the verdict counts time: libFuzzer's per-input timeout (wall-clock
   # seconds, so a loaded machine could fail an input another passes) is off, and an input that
-  # never ends is left to ctest's TIMEOUT, which it exceeds on every machine. --seconds keeps a
-  # 10 s per-input timeout for explorations.
+  # never ends is a test that never ends, on every machine (ctest sets no time limit either).
+  # --seconds keeps a 10 s per-input timeout for explorations.
   if [[ -n $runs_limit ]]; then bound=(-runs="$runs_limit" -timeout=0); bound_text="$runs_limit runs"
   else bound=(-max_total_time="$seconds" -timeout=10); bound_text="${seconds} s"; fi
   options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -rss_limit_mb=2048)

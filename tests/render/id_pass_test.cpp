@@ -104,7 +104,7 @@ TEST(ImageSize, ZeroOrBeyondTheLimitIsBadInput) {
 
 // Occlusion culling (occlusion_cull.h) may leave out only what no pixel shows: every view of the
 // paper-sized scene, both projections, gives the same bytes with it as without it, in colour
-// and in sphere codes. (Shading reads the pixel's ray from the pixel alone, so the clipped quads
+// and in sphere codes. (Shading reads the pixel's ray from the pixel alone, so the pieces
 // cannot change a bit, and ties between equally near spheres go the same way.)
 TEST(IdPass, CullingChangesNotOnePixelInAnyView) {
   SphereRenderer& renderer = shared_renderer();
