@@ -47,6 +47,10 @@ add_compile_options(-Wall -Wextra)
 # computes what the portable one does (the golden outputs are the same bytes with either on this
 # project's machine, AVX-512), only faster.
 add_compile_options(-ffp-contract=off)
+# `#pragma omp simd` on the neighbour loop's law pass (sim/contact/contact_forces.h): the vector
+# hints of OpenMP without its runtime. sqrt may not set errno, so it is one instruction that
+# vectorises (the same correctly rounded result; no code here reads errno after a math call).
+add_compile_options(-fopenmp-simd -fno-math-errno)
 if(PERIGRAN_NATIVE)
   include(CheckCXXCompilerFlag)
   check_cxx_compiler_flag(-march=native PERIGRAN_HAS_MARCH_NATIVE)

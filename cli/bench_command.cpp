@@ -1,4 +1,5 @@
-// perigran bench [SCENE] [--steps N]: steps/s on one core, outputs off and outputs on
+// perigran bench [SCENE] [--steps N]: steps/s on one core, outputs off (at the start-up and later,
+// where the paper's scene has jammed) and outputs on
 // (time series every step, crossings, a VTK frame of particles and wall every 100 steps),
 // and the peak resident memory.
 #include <chrono>
@@ -9,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "cli/run_options.h"
+#include "sim/observe/diagnostics.h"
 #include "sim/session/run_session.h"
 
 namespace perigran::cli {
@@ -22,7 +24,8 @@ struct BenchArgs {
   std::vector<std::string> overrides;
   std::int64_t steps = 100000;
   std::int64_t frame_every = 100;
-  bool outputs_off_only = false; // the step loop's rate alone (the cost-with-N table)
+  bool outputs_off_only = false;   // the step loop's rate alone (the cost-with-N table)
+  std::int64_t later_from = 60000; // the second outputs-off figure starts here (0: none)
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -55,8 +58,36 @@ int bench(const BenchArgs& args) {
   }
   const double bare_s = seconds_since(t0);
   const double bare_rate = args.steps / bare_s;
-  std::printf("outputs off : %10.0f steps/s  %12.0f particle-steps/s\n", bare_rate,
-              bare_rate * scene.derived.N);
+  std::printf("outputs off : %10.0f steps/s  %12.0f particle-steps/s  (start-up: from step 2000, "
+              "J/J~ %.3f, %lld contacts)\n",
+              bare_rate, bare_rate * scene.derived.N,
+              scene.derived.J_tilde > 0 ? flux(scene, start) / scene.derived.J_tilde : 0.0,
+              static_cast<long long>(warm.contact_stats().contacts));
+  // The same later in the run, where the paper's scene has jammed (or settled into its flow):
+  // fewer spheres press into the wall, so the search and the contacts cost less.
+  if (args.later_from > 2000) {
+    if (const GuardTrip trip = warm.run(args.later_from - 2000)) {
+      std::fprintf(stderr, "perigran: bench: the run to step %lld stopped at step %lld: %s\n",
+                   static_cast<long long>(args.later_from), static_cast<long long>(trip.step),
+                   trip.what.c_str());
+      return 1;
+    }
+    const std::int64_t contacts = warm.contact_stats().contacts;
+    const double Jn =
+        scene.derived.J_tilde > 0 ? flux(scene, warm.state()) / scene.derived.J_tilde : 0.0;
+    Simulation later(scene, warm.state());
+    const auto t1 = std::chrono::steady_clock::now();
+    if (const GuardTrip trip = later.run(args.steps)) {
+      std::fprintf(stderr, "perigran: bench: the run stopped at step %lld: %s\n",
+                   static_cast<long long>(trip.step), trip.what.c_str());
+      return 1;
+    }
+    const double rate = args.steps / seconds_since(t1);
+    std::printf("outputs off : %10.0f steps/s  %12.0f particle-steps/s  (from step %lld: J/J~ "
+                "%.3f, %lld contacts)\n",
+                rate, rate * scene.derived.N, static_cast<long long>(args.later_from), Jn,
+                static_cast<long long>(contacts));
+  }
   if (args.outputs_off_only) return 0;
 
   // Outputs on, in three layers, so that the cost of each shows.
@@ -121,6 +152,10 @@ void add_bench_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--steps", args->steps, "Steps per measurement")->check(CLI::PositiveNumber);
   cmd->add_option("--frame-every", args->frame_every, "Steps between frames in the outputs-on run")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--later-from", args->later_from,
+                  "Step from which the second outputs-off figure is measured, where the paper's "
+                  "scene has jammed (default 60000; 0: skip it)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--outputs-off-only", args->outputs_off_only,
                 "Measure the step loop alone (no outputs-on runs: for large scenes)");
   cmd->callback([args, &exit_status] {

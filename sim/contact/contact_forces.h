@@ -7,8 +7,11 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <vector>
 
 #include "sim/contact/contact_history.h"
+#include "sim/contact/neighbor_scratch.h"
 #include "sim/contact/pair_geometry.h"
 #include "sim/neighbor/cell_list.h"
 #include "sim/state/particle_state.h"
@@ -89,9 +92,13 @@ template <class Law> inline double wall_velocity_share(const Law& law) {
 }
 
 // Forces (and, for tangential laws, torques) on every sphere from every contact; `history` holds
-// the springs of laws that keep them (may be null otherwise).
+// the springs of laws that keep them (may be null otherwise). Three passes over the rows of
+// ContactRows: gather the touching pairs (mobile pairs in cell-list order, then each sphere's
+// wall contacts in the wall model's order), evaluate the law on every row, add the forces in
+// row order: first the pairs' (+ on i, − on j), then each sphere's wall forces summed alone and
+// added to it. The sums are those of a single loop that evaluates as it gathers.
 template <class Law, class Sizes, class Wall>
-void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList& cells,
+void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScratch& scratch,
                             const Law& law, Sizes sizes, double length, ContactStats& stats,
                             ContactHistory* history = nullptr) {
   const std::int64_t n = state.size();
@@ -112,70 +119,135 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, SlabCellList
   sizes.bind(state);
   const double half_length = 0.5 * length;
   const double share = wall_velocity_share(law);
-  std::int64_t contacts = 0;
-  double max_overlap = 0, max_share = 0;
+  ContactRows& rows = scratch.rows;
+  rows.clear();
 
+  // 1. Gather. Mobile pairs from the slab cells: every candidate is written to the touching
+  // list and kept (the count advanced) only if it touches, without a branch: which candidates
+  // touch is not predictable.
+  SlabCellList& cells = scratch.cells;
   cells.build(state.position);
-  cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
-    double dx[3] = {X[3 * i] - X[3 * j], X[3 * i + 1] - X[3 * j + 1], X[3 * i + 2] - X[3 * j + 2]};
-    if (dx[2] > half_length)
-      dx[2] -= length; // minimum image along the periodic axis
-    else if (dx[2] < -half_length)
-      dx[2] += length;
-    const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-    if (r2 >= sizes.pair_squared(i, j)) return;
-    const double sigma = sizes.pair(i, j);
+  const auto candidates = static_cast<std::size_t>(cells.candidate_count()) + 1;
+  if (scratch.touch_i.size() < candidates)
+    for (auto* column : {&scratch.touch_i, &scratch.touch_j})
+      column->resize(candidates);
+  if (scratch.touch_r2.size() < candidates)
+    for (auto* column :
+         {&scratch.touch_dx, &scratch.touch_dy, &scratch.touch_dz, &scratch.touch_r2})
+      column->resize(candidates);
+  std::size_t touching = 0;
+  {
+    std::int32_t* __restrict TI = scratch.touch_i.data();
+    std::int32_t* __restrict TJ = scratch.touch_j.data();
+    double* __restrict TX = scratch.touch_dx.data();
+    double* __restrict TY = scratch.touch_dy.data();
+    double* __restrict TZ = scratch.touch_dz.data();
+    double* __restrict TR = scratch.touch_r2.data();
+    cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
+      const double dx = X[3 * i] - X[3 * j], dy = X[3 * i + 1] - X[3 * j + 1];
+      double dz = X[3 * i + 2] - X[3 * j + 2];
+      dz = dz > half_length ? dz - length : (dz < -half_length ? dz + length : dz); // min. image
+      const double r2 = dx * dx + dy * dy + dz * dz;
+      TI[touching] = i, TJ[touching] = j;
+      TX[touching] = dx, TY[touching] = dy, TZ[touching] = dz, TR[touching] = r2;
+      touching += r2 < sizes.pair_squared(i, j);
+    });
+  }
+  for (std::size_t t = 0; t < touching; ++t) {
+    const std::int32_t i = scratch.touch_i[t], j = scratch.touch_j[t];
+    const double dx[3] = {scratch.touch_dx[t], scratch.touch_dy[t], scratch.touch_dz[t]};
     const double dv[3] = {V[3 * i] - V[3 * j], V[3 * i + 1] - V[3 * j + 1],
                           V[3 * i + 2] - V[3 * j + 2]};
-    PairGeometry g;
-    pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.5 * sizes.of(j),
-                       W ? W + 3 * i : nullptr, W ? W + 3 * j : nullptr);
-    const ContactResult c =
-        evaluate_contact(law, g, history, [&] { return history->mobile_key(i, j); });
-    F[3 * i] += c.force[0], F[3 * i + 1] += c.force[1], F[3 * i + 2] += c.force[2];
-    F[3 * j] -= c.force[0], F[3 * j + 1] -= c.force[1], F[3 * j + 2] -= c.force[2];
-    if constexpr (Law::kTangential)
-      if (T)
-        for (int k = 0; k < 3; ++k)
-          T[3 * i + k] += c.torque_i[k], T[3 * j + k] += c.torque_j[k];
-    ++contacts;
-    max_overlap = std::max(max_overlap, g.xi);
-    max_share = std::max(max_share, g.xi / sigma);
-  });
+    rows.push(i, j, dx, scratch.touch_r2[t], sizes.pair(i, j), dv);
+  }
+  const std::size_t pair_rows = rows.size();
+  // Then each sphere's wall contacts, sphere by sphere, from the wall model's own search.
+  std::vector<std::int32_t>& wall_begin = scratch.wall_begin;
+  wall_begin.assign(n + 1, 0);
+  wall.for_each_contact_of_all(
+      state.position, [&](std::int32_t i) { return sizes.of(i); },
+      [&](std::int32_t i, std::int64_t key, const double dx[3], double r2, double sigma,
+          const double v_wall[3]) {
+        const double dv[3] = {V[3 * i] - share * v_wall[0], V[3 * i + 1] - share * v_wall[1],
+                              V[3 * i + 2] - share * v_wall[2]};
+        rows.push(i, key, dx, r2, sigma, dv);
+        ++wall_begin[i + 1];
+      });
+  wall_begin[0] = static_cast<std::int32_t>(pair_rows);
+  for (std::int64_t i = 0; i < n; ++i)
+    wall_begin[i + 1] += wall_begin[i];
 
+  // 2. Evaluate the law on every row: pure arithmetic on the row, vectorised, for laws that keep
+  // no spring; row by row, in order, for those that do (their springs live in a hash map).
+  auto evaluate_row = [&](std::size_t m, auto wall_row) {
+    const std::int32_t i = rows.i[m];
+    const double dx[3] = {rows.dx[m], rows.dy[m], rows.dz[m]};
+    const double dv[3] = {rows.dvx[m], rows.dvy[m], rows.dvz[m]};
+    PairGeometry g;
+    if constexpr (wall_row) {
+      // Wall elements do not rotate: lever arm 0 on their side.
+      pair_geometry<Law>(g, dx, rows.r2[m], rows.sigma[m], dv, 0.5 * sizes.of(i), 0.0,
+                         W ? W + 3 * i : nullptr, nullptr);
+      if constexpr (requires { wall.weigh(g, 0.0, 0.0); })
+        wall.weigh(g, X[3 * i], X[3 * i + 1]); // a smooth wall stands for the lattice's springs
+    } else {
+      const auto j = static_cast<std::int32_t>(rows.other[m]);
+      pair_geometry<Law>(g, dx, rows.r2[m], rows.sigma[m], dv, 0.5 * sizes.of(i), 0.5 * sizes.of(j),
+                         W ? W + 3 * i : nullptr, W ? W + 3 * j : nullptr);
+    }
+    const ContactResult c = evaluate_contact(law, g, history, [&] {
+      return wall_row ? history->wall_key(i, rows.other[m]) : history->mobile_key(i, rows.other[m]);
+    });
+    rows.fx[m] = c.force[0], rows.fy[m] = c.force[1], rows.fz[m] = c.force[2];
+    rows.xi[m] = g.xi;
+    if constexpr (Law::kTangential)
+      if (T) {
+        for (int k = 0; k < 3; ++k)
+          T[3 * i + k] += c.torque_i[k];
+        if constexpr (!wall_row)
+          for (int k = 0; k < 3; ++k)
+            T[3 * rows.other[m] + k] += c.torque_j[k];
+      }
+  };
+  const std::size_t total = rows.size();
+  if constexpr (Law::kHistory || Law::kTangential) {
+    for (std::size_t m = 0; m < pair_rows; ++m)
+      evaluate_row(m, std::false_type{});
+    for (std::size_t m = pair_rows; m < total; ++m)
+      evaluate_row(m, std::true_type{});
+  } else {
+#pragma omp simd
+    for (std::size_t m = 0; m < pair_rows; ++m)
+      evaluate_row(m, std::false_type{});
+#pragma omp simd
+    for (std::size_t m = pair_rows; m < total; ++m)
+      evaluate_row(m, std::true_type{});
+  }
+
+  // 3. Add the forces in row order.
+  for (std::size_t m = 0; m < pair_rows; ++m) {
+    const std::int32_t i = rows.i[m];
+    const auto j = static_cast<std::int32_t>(rows.other[m]);
+    F[3 * i] += rows.fx[m], F[3 * i + 1] += rows.fy[m], F[3 * i + 2] += rows.fz[m];
+    F[3 * j] -= rows.fx[m], F[3 * j + 1] -= rows.fy[m], F[3 * j + 2] -= rows.fz[m];
+  }
   for (std::int64_t i = 0; i < n; ++i) {
-    const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
-    const double vx = V[3 * i], vy = V[3 * i + 1], vz = V[3 * i + 2];
     double fx = 0, fy = 0, fz = 0;
-    // Captured by value where it can be: the closure is handed to the wall's search, which is not
-    // inlined here, and values in the closure are one load away, references two.
-    wall.for_each_contact(
-        x, y, z, sizes.of(i),
-        [=, &wall, &fx, &fy, &fz, &contacts, &max_overlap, &max_share, &law](
-            std::int64_t key, const double dx[3], double r2, double sigma, const double v_wall[3]) {
-          const double dv[3] = {vx - share * v_wall[0], vy - share * v_wall[1],
-                                vz - share * v_wall[2]};
-          PairGeometry g;
-          // Wall elements do not rotate: lever arm 0 on their side.
-          pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5 * sizes.of(i), 0.0, W ? W + 3 * i : nullptr,
-                             nullptr);
-          if constexpr (requires { wall.weigh(g, x, y); })
-            wall.weigh(g, x, y); // a smooth wall stands for the lattice's many springs
-          const ContactResult c =
-              evaluate_contact(law, g, history, [&] { return history->wall_key(i, key); });
-          fx += c.force[0], fy += c.force[1], fz += c.force[2];
-          if constexpr (Law::kTangential)
-            if (T)
-              for (int k = 0; k < 3; ++k)
-                T[3 * i + k] += c.torque_i[k];
-          ++contacts;
-          max_overlap = std::max(max_overlap, g.xi);
-          max_share = std::max(max_share, g.xi / sigma);
-        });
+    for (std::int32_t m = wall_begin[i]; m < wall_begin[i + 1]; ++m)
+      fx += rows.fx[m], fy += rows.fy[m], fz += rows.fz[m];
     F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
   }
+  // The largest overlaps: a maximum is the same in any order, so this loop may run in lanes.
+  double max_overlap = 0, max_share = 0;
+  const double* __restrict xi = rows.xi.data();
+  const double* __restrict sigma = rows.sigma.data();
+#pragma omp simd reduction(max : max_overlap, max_share)
+  for (std::size_t m = 0; m < total; ++m) {
+    max_overlap = std::max(max_overlap, xi[m]);
+    max_share = std::max(max_share, xi[m] / sigma[m]);
+  }
   if constexpr (Law::kHistory) history->end_evaluation();
-  stats.contacts = contacts;
+  stats.contacts = static_cast<std::int64_t>(total);
   stats.max_overlap = max_overlap;
   stats.max_overlap_share = max_share;
 }

@@ -19,6 +19,17 @@ public:
   std::int32_t begin(int c) const { return start_[c]; }
   const std::vector<std::int32_t>& order() const { return order_; }
 
+  // How many pairs for_each_candidate_pair visits.
+  std::int64_t candidate_count() const {
+    std::int64_t count = 0;
+    for (int c = 0; c < cells_; ++c) {
+      const int next = (c + 1 == cells_) ? 0 : c + 1;
+      const std::int64_t here = start_[c + 1] - start_[c];
+      count += here * (here - 1) / 2 + here * (start_[next + 1] - start_[next]);
+    }
+    return count;
+  }
+
   // Calls visit(i, j) once for every unordered pair in the same or adjacent slabs.
   template <class Visit> void for_each_candidate_pair(Visit&& visit) const {
     for (int c = 0; c < cells_; ++c) {

@@ -11,7 +11,8 @@
 namespace perigran {
 
 Simulation::Simulation(const Scene& scene)
-    : scene_(scene), wall_(make_wall(scene)), cells_(scene.tube.length, scene.particles.diameter) {
+    : scene_(scene), wall_(make_wall(scene)),
+      neighbors_(scene.tube.length, scene.particles.diameter) {
   Placement placement = place_spheres(scene_);
   state_ = std::move(placement.state);
   if (!placement.converged)
@@ -27,8 +28,8 @@ Simulation::Simulation(const Scene& scene)
 }
 
 Simulation::Simulation(const Scene& scene, ParticleState initial)
-    : scene_(scene), wall_(make_wall(scene)), cells_(scene.tube.length, scene.particles.diameter),
-      state_(std::move(initial)) {
+    : scene_(scene), wall_(make_wall(scene)),
+      neighbors_(scene.tube.length, scene.particles.diameter), state_(std::move(initial)) {
   prepare();
 }
 
@@ -42,7 +43,7 @@ void Simulation::bind_kernel(const Law* law, Sizes sizes, Model* wall) {
   evaluate_ = [this, law, sizes, wall, L, g, gravity, masses](ParticleState& s) {
     wrap_periodic(s, L);
     wall->update(s.time);
-    compute_contact_forces(s, *wall, cells_, *law, sizes, L, stats_, history_.get());
+    compute_contact_forces(s, *wall, neighbors_, *law, sizes, L, stats_, history_.get());
     if (masses) s.force.array().rowwise() /= s.mass.transpose().array();
     if (gravity) s.force.colwise() += g;
   };
@@ -57,7 +58,7 @@ void Simulation::prepare() {
     state_.angular_velocity = Eigen::Matrix3Xd::Zero(3, state_.size());
     state_.torque = Eigen::Matrix3Xd::Zero(3, state_.size());
   }
-  cells_ = SlabCellList(sc.tube.length, sc.derived.max_diameter);
+  neighbors_ = NeighborScratch(sc.tube.length, sc.derived.max_diameter);
   normal_ = SpringDashpot{sc.contact.k, sc.contact.eta,
                           sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0};
   if (friction) {

@@ -11,6 +11,7 @@
 
 #include "sim/contact/contact_history.h"
 #include "sim/contact/friction.h"
+#include "sim/contact/neighbor_scratch.h"
 #include "sim/contact/spring_dashpot.h"
 #include "sim/hdf5/checkpoint_group.h"
 #include "sim/integrate/integrators.h"
@@ -81,7 +82,7 @@ private:
 
   Scene scene_;
   Wall wall_;
-  SlabCellList cells_;
+  NeighborScratch neighbors_; // cell list and contact rows, kept between steps
   SpringDashpot normal_;
   Friction<SpringDashpot> friction_;
   std::unique_ptr<ContactHistory> history_; // only with friction

@@ -27,12 +27,12 @@ void relax(const Scene& scene, const Wall& wall, Sizes sizes, Placement& out) {
   ParticleState& s = out.state;
   const double L = scene.tube.length, d = scene.particles.diameter;
   SpringDashpot elastic{scene.contact.k, 0.0};
-  SlabCellList cells(L, scene.derived.max_diameter);
+  NeighborScratch neighbors(L, scene.derived.max_diameter);
   ContactStats stats;
   const double alpha = 0.1, max_move = 0.05 * d;
   int it = 0;
   for (;; ++it) {
-    compute_contact_forces(s, wall, cells, elastic, sizes, L, stats);
+    compute_contact_forces(s, wall, neighbors, elastic, sizes, L, stats);
     if (stats.max_overlap < scene.setup.relax_tolerance) {
       out.converged = true;
       break;

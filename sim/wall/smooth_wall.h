@@ -164,6 +164,16 @@ public:
   // d_i/2 − δ is the sphere's depth below S, and the overlap share ξ/σ the guards read is the
   // lattice's. |dx| is clamped at 1e-9 for a centre beyond the wall centres (the escape guard
   // reports it).
+  // Every sphere's contact, sphere by sphere: visit(i, 0, dx, r2, sigma, v_wall).
+  template <class Diameter, class Visit>
+  void for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
+                               Visit&& visit) const {
+    for (std::int32_t i = 0; i < static_cast<std::int32_t>(position.cols()); ++i)
+      for_each_contact(position(0, i), position(1, i), position(2, i), diameter_of(i),
+                       [&](std::int64_t key, const double dx[3], double r2, double sigma,
+                           const double v_wall[3]) { visit(i, key, dx, r2, sigma, v_wall); });
+  }
+
   template <class Visit>
   void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const {
     const double reach = 0.5 * d_i; // a contact needs δ < d_i/2

@@ -1,6 +1,8 @@
 #include "sim/wall/wall_lattice.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace perigran {
 
@@ -16,6 +18,15 @@ WallLattice::WallLattice(const Scene& scene)
   phase_sin_.resize(layers_);
   radius_.resize(layers_);
   radial_velocity_.resize(layers_);
+  // lift_[o] for the layers o l_z (less the slack) from a slab's nearer edge that the widest
+  // sphere can reach; no more of them than there are layers.
+  const double reach = 0.5 * (scene.derived.max_diameter + wall_diameter_) + kReachSlack;
+  for (int o = 0; o < layers_; ++o) {
+    const double gap = std::max(0.0, o * layer_spacing_ - kReachSlack);
+    if (gap >= reach) break;
+    lift_.push_back(std::sqrt(reach * reach - gap * gap));
+  }
+  reach_.resize(layers_);
   for (int k = 0; k < layers_; ++k) {
     const double phase = 2 * M_PI * layer_z(k) / wavelength_;
     phase_cos_[k] = std::cos(phase);
@@ -29,6 +40,10 @@ WallLattice::WallLattice(const Scene& scene)
       cos_[parity][j] = std::cos(theta);
       sin_[parity][j] = std::sin(theta);
     }
+    for (auto [table, padded] : {std::pair{&cos_[parity], &padded_cos_[parity]},
+                                 std::pair{&sin_[parity], &padded_sin_[parity]}})
+      for (int copy = 0; copy < 3; ++copy)
+        padded->insert(padded->end(), table->begin(), table->end());
   }
   update(0.0);
 }
@@ -46,6 +61,23 @@ void WallLattice::update(double t) {
     radius_[k] = mean_radius_ + amplitude_ * s;
     radial_velocity_[k] = velocity_amplitude * c;
   }
+  // reach_ (wall_lattice.h), from the radii padded periodically by w = lift_.size() layers on
+  // each side: R_{s−o} is padded[s + w − o], R_{s+1+o} is padded[s + w + 1 + o].
+  const int w = static_cast<int>(lift_.size());
+  std::vector<double>& p = padded_radius_;
+  p.resize(layers_ + 2 * w + 1);
+  for (int t = 0; t < layers_ + 2 * w + 1; ++t) {
+    int k = t - w;
+    while (k < 0)
+      k += layers_;
+    while (k >= layers_)
+      k -= layers_;
+    p[t] = radius_[k];
+  }
+  std::fill(reach_.begin(), reach_.end(), std::numeric_limits<double>::infinity());
+  for (int o = 0; o < w; ++o)
+    for (int s = 0; s < layers_; ++s)
+      reach_[s] = std::min(reach_[s], std::min(p[s + w - o], p[s + w + 1 + o]) - lift_[o]);
 }
 
 double WallLattice::radius_formula(double t, double z) const {

@@ -69,6 +69,15 @@ public:
   template <class Visit>
   void for_each_contact_near(double x, double y, double z, double theta, double d_i,
                              Visit&& visit) const;
+  // The same contacts for every sphere at once, in the same order (sphere by sphere, each as
+  // for_each_contact visits them): visit(i, wall_key, dx, r2, sigma, v_wall) for the centres in
+  // the columns of `position` (z in [0, L)) of diameters diameter_of(i). In stages, each a loop
+  // over arrays (the spheres within reach, their live layers, the touching spheres of the layers'
+  // windows) that keeps the survivors of its test without a branch: which layers and candidates
+  // survive is not predictable, and a mispredicted branch per candidate stalls the search.
+  template <class Diameter, class Visit>
+  void for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
+                               Visit&& visit) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
@@ -100,6 +109,31 @@ private:
   std::vector<double> phase_cos_, phase_sin_; // cos, sin of 2π z_k / λ
   std::vector<double> radius_, radial_velocity_;
   std::vector<double> cos_[2], sin_[2];
+  // The same tables with a whole ring before and after: entry j + N'_w is sphere j mod N'_w, for
+  // j in [−N'_w, 2N'_w) (every window the search places lies there).
+  std::vector<double> padded_cos_[2], padded_sin_[2];
+  // Where the wall's reach begins, per slab [z_s, z_s+1) between layers (set by update): a centre
+  // at (r, z) is within σ of the centre (R_k, z_k) of layer k's spheres, in the (r, z) plane, only
+  // if r ≥ R_k − √(σ² − (z − z_k)²). Over the slab the smallest such r is
+  //   reach_[s] = min over o ≥ 0 of min(R_{s−o}, R_{s+1+o}) − lift_[o],  lift_[o] = √(σ² − (o
+  //   l_z)²),
+  // with σ the widest sphere's contact distance (and both σ and the slab widened by kReachSlack,
+  // so that rounding cannot matter). A sphere with r below it touches no wall sphere, and its
+  // search stops there: most spheres, once the flow has left the wall.
+  static constexpr double kReachSlack = 1e-9;
+  std::vector<double> lift_, reach_, padded_radius_;
+
+  // for_each_contact_of_all's stages: per sphere (near the wall), per layer of those, per
+  // window sphere of the live layers.
+  struct BatchScratch {
+    std::vector<std::int32_t> sphere;
+    std::vector<double> r, sigma;
+    std::vector<std::int32_t> entry_sphere, entry_layer;
+    std::vector<double> entry_dz, entry_remaining;
+    std::vector<std::int32_t> hit_entry, hit_j;
+    std::vector<double> hit_dx, hit_dy, hit_r2;
+  };
+  mutable BatchScratch batch_;
 };
 
 template <class Visit>
@@ -148,6 +182,95 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
       const double v_wall[3] = {Rdot * c, Rdot * s, 0.0};
       visit(static_cast<std::int64_t>(layer) * per_layer_ + jj, dx, r2, sigma, v_wall);
     }
+  }
+}
+
+template <class Diameter, class Visit>
+void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
+                                          Visit&& visit) const {
+  BatchScratch& b = batch_;
+  const auto n = static_cast<std::int32_t>(position.cols());
+  const double* X = position.data();
+  const double dz = layer_spacing_, inv_step = 1.0 / angle_step_, inv_dz = 1.0 / dz;
+  // 1. The spheres within the wall's reach (reach_ says why the others touch no wall sphere).
+  b.sphere.resize(n), b.r.resize(n), b.sigma.resize(n);
+  std::int32_t near = 0;
+  for (std::int32_t i = 0; i < n; ++i) {
+    const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
+    const double r = std::sqrt(x * x + y * y);
+    const bool short_of_reach =
+        z >= 0 && z < length_ &&
+        r < reach_[std::min(static_cast<int>(z * inv_dz), layers_ - 1)] - kReachSlack;
+    b.sphere[near] = i, b.r[near] = r, b.sigma[near] = 0.5 * (diameter_of(i) + wall_diameter_);
+    near += !short_of_reach;
+  }
+  // 2. Their layers with something left of σ² after Δz² and (R − r)², in order.
+  std::int32_t live = 0;
+  for (std::int32_t s = 0; s < near; ++s) {
+    const double z = X[3 * b.sphere[s] + 2], r = b.r[s], sigma = b.sigma[s];
+    const double cut2 = sigma * sigma;
+    const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
+    const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
+    if (b.entry_sphere.size() < static_cast<std::size_t>(live + k_hi - k_lo + 1)) {
+      const std::size_t grown = 2 * (live + k_hi - k_lo + 1);
+      b.entry_sphere.resize(grown), b.entry_layer.resize(grown), b.entry_dz.resize(grown);
+      b.entry_remaining.resize(grown);
+    }
+    for (int kk = k_lo; kk <= k_hi; ++kk) {
+      const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+      const double delta_z = z - kk * dz; // unwrapped layer height: no minimum image needed
+      const double dr = radius_[layer] - r;
+      const double remaining = cut2 - delta_z * delta_z - dr * dr;
+      b.entry_sphere[live] = s, b.entry_layer[live] = layer, b.entry_dz[live] = delta_z;
+      b.entry_remaining[live] = remaining;
+      live += remaining > 0;
+    }
+  }
+  // 3. Each live layer's window (for_each_contact_near), and its spheres that touch, in order.
+  std::int32_t hits = 0;
+  for (std::int32_t e = 0; e < live; ++e) {
+    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], layer = b.entry_layer[e];
+    const double x = X[3 * i], y = X[3 * i + 1], r = b.r[s], sigma = b.sigma[s];
+    const double R = radius_[layer], delta_z = b.entry_dz[e];
+    const double s2 = r > 1e-12 ? b.entry_remaining[e] / (4 * r * R) : 2.0;
+    int j_lo = 0, j_hi = per_layer_ - 1;
+    if (s2 < 1.0) {
+      const double u = std::sqrt(s2);
+      const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
+      const double theta = approximate_atan2(y, x), offset = layer_angle_offset(layer);
+      const int a = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
+      const int c = static_cast<int>(std::floor((theta + half_window - offset) * inv_step));
+      if (c - a + 1 < per_layer_) j_lo = a, j_hi = c;
+    }
+    if (b.hit_entry.size() < static_cast<std::size_t>(hits + j_hi - j_lo + 1)) {
+      const std::size_t grown = 2 * (hits + j_hi - j_lo + 1);
+      b.hit_entry.resize(grown), b.hit_j.resize(grown);
+      b.hit_dx.resize(grown), b.hit_dy.resize(grown), b.hit_r2.resize(grown);
+    }
+    const int parity = layer & 1;
+    const double* cos_table = padded_cos_[parity].data() + per_layer_;
+    const double* sin_table = padded_sin_[parity].data() + per_layer_;
+    const double dz2 = delta_z * delta_z, cut2 = sigma * sigma;
+    for (int j = j_lo; j <= j_hi; ++j) {
+      const double ex = x - R * cos_table[j], ey = y - R * sin_table[j];
+      const double r2 = ex * ex + ey * ey + dz2;
+      b.hit_entry[hits] = e, b.hit_j[hits] = j;
+      b.hit_dx[hits] = ex, b.hit_dy[hits] = ey, b.hit_r2[hits] = r2;
+      hits += r2 < cut2;
+    }
+  }
+  // 4. The touching ones, in order.
+  for (std::int32_t t = 0; t < hits; ++t) {
+    const std::int32_t e = b.hit_entry[t], j = b.hit_j[t];
+    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], layer = b.entry_layer[e];
+    const int parity = layer & 1;
+    const double c = padded_cos_[parity][j + per_layer_], sn = padded_sin_[parity][j + per_layer_];
+    const double Rdot = radial_velocity_[layer];
+    const double dx[3] = {b.hit_dx[t], b.hit_dy[t], b.entry_dz[e]};
+    const double v_wall[3] = {Rdot * c, Rdot * sn, 0.0};
+    const int jj = j < 0 ? j + per_layer_ : (j >= per_layer_ ? j - per_layer_ : j);
+    visit(i, static_cast<std::int64_t>(layer) * per_layer_ + jj, dx, b.hit_r2[t], b.sigma[s],
+          v_wall);
   }
 }
 

@@ -1,16 +1,16 @@
 // The wall a simulation runs against: one of the models below, chosen once from effects.wall and
 // visited where the step loop is instantiated (no virtual call per contact). Every model has
-//
-//   void update(double t)                          set the wall to time t
-//   template <class Visit>
-//   void for_each_contact(x, y, z, d_i, visit)     visit(key, dx, r2, σ, v_wall) per touching
-//   element double escape_radius(double z)                 beyond it a centre at height z has left
-//   the tube double escape_free_radius()                    below it no centre can have left void
-//   frame(WallFrame&)                         what wall.pvd shows (spheres or a surface) double
-//   pressed_stiffness(double k, double δ)   the stiffness of a sphere pressed δ into it
-//
-// and a constructor from the Scene. Adding a model: its header, an alternative here, and its name
-// in WallModel and kWallModelNames (sim/scene/scene.h), in the same order.
+// a constructor from the Scene and these members:
+// - update(t): sets the wall to time t;
+// - for_each_contact(x, y, z, d_i, visit): visit(key, dx, r2, σ, v_wall) per touching element;
+// - for_each_contact_of_all(position, diameter_of, visit): visit(i, key, dx, r2, σ, v_wall), the
+//   same contacts for every sphere, sphere by sphere (what the neighbour loop calls);
+// - escape_radius(z): beyond it a centre at height z has left the tube;
+// - escape_free_radius(): below it no centre can have left;
+// - frame(WallFrame&): what wall.pvd shows (spheres or a surface);
+// - pressed_stiffness(k, δ): the stiffness of a sphere pressed δ into it.
+// Adding a model: its header, an alternative here, and its name in WallModel and
+// kWallModelNames (sim/scene/scene.h), in the same order.
 #pragma once
 #include <iterator>
 #include <stdexcept>

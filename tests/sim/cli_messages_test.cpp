@@ -198,20 +198,23 @@ TEST(CliMessages, ResumeRefusesARunAGuardStopped) {
   fs::remove_all(dir);
 }
 
-// perigran bench prints its figures: the bare step loop, then the outputs layer by layer (their
-// values are machine-dependent and not asserted; the benchmark's job is to print them).
+// perigran bench prints its figures: the bare step loop at the start-up and later in the run, then
+// the outputs layer by layer (their values are machine-dependent and not asserted; the benchmark's
+// job is to print them).
 TEST(BenchCommand, PrintsTheBareRateAndEachOutputLayerOrOnlyTheBareRate) {
   std::string out;
   ASSERT_EQ(perigran::testing::run_cli("bench " + perigran::testing::paper_scene_path() +
-                                           " --steps 200 --outputs-off-only",
+                                           " --steps 200 --outputs-off-only --later-from 2500",
                                        &out),
             0)
       << out;
   EXPECT_NE(out.find("N = 200, N_wall = 9984"), std::string::npos) << out;
-  EXPECT_NE(out.find("outputs off :"), std::string::npos) << out;
+  EXPECT_NE(out.find("(start-up: from step 2000"), std::string::npos) << out;
+  EXPECT_NE(out.find("(from step 2500: J/J~"), std::string::npos) << out;
   EXPECT_EQ(out.find("outputs on"), std::string::npos) << out;
-  ASSERT_EQ(perigran::testing::run_cli(
-                "bench " + perigran::testing::paper_scene_path() + " --steps 200", &out),
+  ASSERT_EQ(perigran::testing::run_cli("bench " + perigran::testing::paper_scene_path() +
+                                           " --steps 200 --later-from 0",
+                                       &out),
             0)
       << out;
   for (const char* layer : {"time series every step, fields every 10, crossings",

@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
 
 #include "sim/contact/contact_forces.h"
 #include "sim/contact/spring_dashpot.h"
+#include "sim/run/simulation.h"
 #include "sim/setup/random.h"
 #include "sim/wall/wall_lattice.h"
 #include "test_scenes.h"
@@ -59,9 +63,9 @@ TEST(NeighbourSearch, FindsExactlyTheBruteForceContacts) {
       s.velocity.col(i) << rng.uniform() - 0.5, rng.uniform() - 0.5, rng.uniform() - 0.5;
     }
     SpringDashpot law{1.0, 5.48e-3};
-    SlabCellList cells(50.0, 1.0);
+    NeighborScratch neighbors(50.0, 1.0);
     ContactStats stats;
-    compute_contact_forces(s, wall, cells, law, UniformSizes{1.0}, 50.0, stats);
+    compute_contact_forces(s, wall, neighbors, law, UniformSizes{1.0}, 50.0, stats);
     Eigen::Matrix3Xd F;
     std::int64_t contacts = 0;
     brute_force(scene, wall, s, law, F, contacts);
@@ -83,4 +87,73 @@ TEST(NeighbourSearch, ApproximateAzimuthIsWithinItsSlack) {
   }
   EXPECT_LT(worst, 2.1e-4);
   EXPECT_LT(worst, kAzimuthSlack / 4);
+}
+
+namespace {
+
+// One visit of the wall's search, everything it hands over, bit for bit.
+struct WallVisit {
+  std::int64_t sphere, key;
+  double dx[3], r2, sigma, v_wall[3];
+  bool operator==(const WallVisit& o) const {
+    return sphere == o.sphere && key == o.key && std::memcmp(dx, o.dx, sizeof dx) == 0 &&
+           std::memcmp(&r2, &o.r2, sizeof r2) == 0 && sigma == o.sigma &&
+           std::memcmp(v_wall, o.v_wall, sizeof v_wall) == 0;
+  }
+};
+
+// for_each_contact_of_all (the neighbour loop's batched search) against for_each_contact sphere
+// by sphere (the reference): the same visits in the same order, the same bytes.
+void expect_same_visits(const WallLattice& wall, const ParticleState& s, const std::string& what) {
+  std::vector<WallVisit> batched, reference;
+  wall.for_each_contact_of_all(
+      s.position, [&](std::int32_t i) { return s.diameter[i]; },
+      [&](std::int32_t i, std::int64_t key, const double dx[3], double r2, double sigma,
+          const double v[3]) {
+        batched.push_back({i, key, {dx[0], dx[1], dx[2]}, r2, sigma, {v[0], v[1], v[2]}});
+      });
+  for (std::int64_t i = 0; i < s.size(); ++i)
+    wall.for_each_contact(
+        s.position(0, i), s.position(1, i), s.position(2, i), s.diameter[i],
+        [&](std::int64_t key, const double dx[3], double r2, double sigma, const double v[3]) {
+          reference.push_back({i, key, {dx[0], dx[1], dx[2]}, r2, sigma, {v[0], v[1], v[2]}});
+        });
+  EXPECT_GT(reference.size(), 10u) << what;
+  ASSERT_EQ(batched.size(), reference.size()) << what;
+  for (std::size_t k = 0; k < reference.size(); ++k)
+    ASSERT_TRUE(batched[k] == reference[k])
+        << what << ": visit " << k << " of sphere " << reference[k].sphere << " differs";
+}
+
+} // namespace
+
+TEST(NeighbourSearch, BatchedWallSearchVisitsWhatTheReferenceVisitsInItsOrder) {
+  // Made-up states: centres from the axis to beyond the wall, across the periodic seam, of two
+  // sizes (the reach is computed for the widest, particles.diameter_max).
+  for (double w : {2.0, 1.2, 2.8}) {
+    const Scene scene = perigran::testing::paper_scene(
+        {"control.w=" + std::to_string(w), "control.N=300", "particles.distribution=uniform",
+         "particles.diameter_min=1.0", "particles.diameter_max=1.4"});
+    WallLattice wall(scene);
+    wall.update(3.21);
+    SplitMix64 rng(7);
+    ParticleState s(scene.derived.N);
+    for (std::int64_t i = 0; i < s.size(); ++i) {
+      const double z = i % 10 == 0 ? 1e-3 * rng.uniform() : 50.0 * rng.uniform();
+      const double r = (wall.radius_formula(3.21, z) + 0.6) * std::sqrt(rng.uniform());
+      const double th = 2 * M_PI * rng.uniform();
+      s.position.col(i) << r * std::cos(th), r * std::sin(th), z;
+      s.diameter[i] = i % 2 ? 1.4 : 1.0;
+    }
+    expect_same_visits(wall, s, "made-up state, w = " + std::to_string(w));
+  }
+  // Real states of the paper's scene: the start-up, pressed into the wall, and later.
+  const Scene scene = perigran::testing::paper_scene();
+  Simulation sim(scene);
+  WallLattice wall(scene);
+  for (int leg = 0; leg < 3; ++leg) {
+    sim.run(1500);
+    wall.update(sim.state().time);
+    expect_same_visits(wall, sim.state(), "run, step " + std::to_string(sim.state().step));
+  }
 }

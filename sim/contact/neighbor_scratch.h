@@ -1,0 +1,24 @@
+// What the neighbour loop (contact_forces.h) keeps from one force evaluation to the next.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "sim/contact/contact_rows.h"
+#include "sim/neighbor/cell_list.h"
+
+namespace perigran {
+
+// The scratch of the neighbour loop, kept from one evaluation to the next so that a step does not
+// allocate: the cell list, the rows of the contacts found, and where each sphere's wall rows
+// begin.
+struct NeighborScratch {
+  SlabCellList cells;
+  ContactRows rows;
+  std::vector<std::int32_t> wall_begin; // sphere i's wall rows: [wall_begin[i], wall_begin[i+1])
+  // The candidate pairs that touch, as the cell list's loop finds them (kept without a branch).
+  std::vector<std::int32_t> touch_i, touch_j;
+  std::vector<double> touch_dx, touch_dy, touch_dz, touch_r2;
+  NeighborScratch(double length, double cutoff) : cells(length, cutoff) {}
+};
+
+} // namespace perigran
