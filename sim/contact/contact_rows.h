@@ -25,8 +25,8 @@ struct ContactRows {
   void clear() { size_ = 0; }
 
   // Appends a row (the arrays grow by doubling, so a run allocates only in its first steps).
-  [[gnu::always_inline]] void push(std::int32_t sphere, std::int64_t with, const double d[3], double distance2,
-            double contact_distance, const double v[3]) {
+  [[gnu::always_inline]] void push(std::int32_t sphere, std::int64_t with, const double d[3],
+                                   double distance2, double contact_distance, const double v[3]) {
     if (size_ == i.size()) grow();
     const std::size_t m = size_++;
     i[m] = sphere, other[m] = with;
@@ -39,8 +39,8 @@ private:
   [[gnu::noinline, gnu::cold]] void grow() {
     const std::size_t capacity = i.empty() ? 1024 : 2 * i.size();
     i.resize(capacity), other.resize(capacity);
-    for (std::vector<double>* column : {&dx, &dy, &dz, &r2, &sigma, &dvx, &dvy, &dvz, &fx, &fy,
-                                        &fz, &xi})
+    for (std::vector<double>* column :
+         {&dx, &dy, &dz, &r2, &sigma, &dvx, &dvy, &dvz, &fx, &fy, &fz, &xi})
       column->resize(capacity);
   }
   std::size_t size_ = 0;

@@ -123,11 +123,25 @@ private:
   static constexpr double kReachSlack = 1e-9;
   std::vector<double> lift_, reach_, padded_radius_;
 
+  // The azimuths j_lo … j_hi a layer's search visits for a centre at azimuth theta whose
+  // contacts need sin²(Δθ/2) < s2 (the header's window; the whole ring when s2 ≥ 1 or the window
+  // covers it). Both searches place their windows here, so they visit the same spheres.
+  void azimuth_window(double s2, double theta, int layer, int& j_lo, int& j_hi) const {
+    j_lo = 0, j_hi = per_layer_ - 1;
+    if (s2 >= 1.0) return;
+    const double u = std::sqrt(s2), inv_step = 1.0 / angle_step_;
+    const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
+    const double offset = layer_angle_offset(layer);
+    const int a = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
+    const int c = static_cast<int>(std::floor((theta + half_window - offset) * inv_step));
+    if (c - a + 1 < per_layer_) j_lo = a, j_hi = c;
+  }
+
   // for_each_contact_of_all's stages: per sphere (near the wall), per layer of those, per
   // window sphere of the live layers.
   struct BatchScratch {
     std::vector<std::int32_t> sphere;
-    std::vector<double> r, sigma;
+    std::vector<double> r, sigma, theta;
     std::vector<std::int32_t> entry_sphere, entry_layer;
     std::vector<double> entry_dz, entry_remaining;
     std::vector<std::int32_t> hit_entry, hit_j;
@@ -147,7 +161,7 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
   const double sigma = 0.5 * (d_i + wall_diameter_); // tube.wall_diameter (the paper's d = 1)
   const double cut2 = sigma * sigma;
   const double r = std::sqrt(x * x + y * y);
-  const double dz = layer_spacing_, inv_step = 1.0 / angle_step_;
+  const double dz = layer_spacing_;
   const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
   const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
   for (int kk = k_lo; kk <= k_hi; ++kk) {
@@ -158,17 +172,7 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
     const double remaining = cut2 - delta_z * delta_z - dr * dr;
     if (remaining <= 0) continue;
     int j_lo, j_hi;
-    const double s2 = r > 1e-12 ? remaining / (4 * r * R) : 2.0;
-    if (s2 >= 1.0) {
-      j_lo = 0, j_hi = per_layer_ - 1;
-    } else {
-      const double u = std::sqrt(s2);
-      const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
-      const double offset = layer_angle_offset(layer);
-      j_lo = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
-      j_hi = static_cast<int>(std::floor((theta + half_window - offset) * inv_step));
-      if (j_hi - j_lo + 1 >= per_layer_) j_lo = 0, j_hi = per_layer_ - 1;
-    }
+    azimuth_window(r > 1e-12 ? remaining / (4 * r * R) : 2.0, theta, layer, j_lo, j_hi);
     const int parity = layer & 1;
     const double Rdot = radial_velocity_[layer];
     const double* cos_table = cos_[parity].data();
@@ -191,9 +195,9 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
   BatchScratch& b = batch_;
   const auto n = static_cast<std::int32_t>(position.cols());
   const double* X = position.data();
-  const double dz = layer_spacing_, inv_step = 1.0 / angle_step_, inv_dz = 1.0 / dz;
+  const double dz = layer_spacing_, inv_dz = 1.0 / dz;
   // 1. The spheres within the wall's reach (reach_ says why the others touch no wall sphere).
-  b.sphere.resize(n), b.r.resize(n), b.sigma.resize(n);
+  b.sphere.resize(n), b.r.resize(n), b.sigma.resize(n), b.theta.resize(n);
   std::int32_t near = 0;
   for (std::int32_t i = 0; i < n; ++i) {
     const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
@@ -202,6 +206,7 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
         z >= 0 && z < length_ &&
         r < reach_[std::min(static_cast<int>(z * inv_dz), layers_ - 1)] - kReachSlack;
     b.sphere[near] = i, b.r[near] = r, b.sigma[near] = 0.5 * (diameter_of(i) + wall_diameter_);
+    b.theta[near] = approximate_atan2(y, x);
     near += !short_of_reach;
   }
   // 2. Their layers with something left of σ² after Δz² and (R − r)², in order.
@@ -232,16 +237,9 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
     const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], layer = b.entry_layer[e];
     const double x = X[3 * i], y = X[3 * i + 1], r = b.r[s], sigma = b.sigma[s];
     const double R = radius_[layer], delta_z = b.entry_dz[e];
-    const double s2 = r > 1e-12 ? b.entry_remaining[e] / (4 * r * R) : 2.0;
-    int j_lo = 0, j_hi = per_layer_ - 1;
-    if (s2 < 1.0) {
-      const double u = std::sqrt(s2);
-      const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
-      const double theta = approximate_atan2(y, x), offset = layer_angle_offset(layer);
-      const int a = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
-      const int c = static_cast<int>(std::floor((theta + half_window - offset) * inv_step));
-      if (c - a + 1 < per_layer_) j_lo = a, j_hi = c;
-    }
+    int j_lo, j_hi;
+    azimuth_window(r > 1e-12 ? b.entry_remaining[e] / (4 * r * R) : 2.0, b.theta[s], layer, j_lo,
+                   j_hi);
     if (b.hit_entry.size() < static_cast<std::size_t>(hits + j_hi - j_lo + 1)) {
       const std::size_t grown = 2 * (hits + j_hi - j_lo + 1);
       b.hit_entry.resize(grown), b.hit_j.resize(grown);
