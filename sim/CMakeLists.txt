@@ -7,6 +7,7 @@ add_library(perigran_sim
   run/preflight.cpp
   io/run_file.cpp
   io/frame_writer.cpp
+  io/vtp_spheres.cpp
   session/run_session.cpp
   hdf5/file_diagnosis.cpp
   hdf5/checkpoint_group.cpp

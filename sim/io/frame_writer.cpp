@@ -6,8 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkCellArray.h>
@@ -23,6 +25,7 @@
 #include <vtkXMLPolyDataWriter.h>
 
 #include "sim/io/frame_layout.h"
+#include "sim/io/vtp_spheres.h"
 #include "sim/observe/diagnostics.h"
 
 namespace perigran {
@@ -46,16 +49,29 @@ void write_file_atomically(const fs::path& path, const char* data, std::size_t s
 // Arrays that do not change between frames of one series (ids, radii, Verts), built once.
 struct FrameSeriesWriter::Cache {
   vtkNew<vtkXMLPolyDataWriter> writer;
+  // For the thin encoder: 0, 1, …, n (ids, connectivity and offsets), the radii in both precisions.
+  std::vector<std::int64_t> counting;
+  std::vector<double> radii64;
+  std::vector<float> radii32;
+  bool written = false; // a frame has been written with these arrays
+  // For VTK's writer, built when it first needs them.
   vtkSmartPointer<vtkTypeInt64Array> ids;
   vtkSmartPointer<vtkDataArray> radii;
   vtkSmartPointer<vtkCellArray> verts;
   std::int64_t size = -1;
   double radius = -1;
+  std::string bytes; // the thin encoder's output, reused from frame to frame
+  template <class Scalar> const std::vector<Scalar>& radii_of() const {
+    if constexpr (std::is_same_v<Scalar, double>)
+      return radii64;
+    else
+      return radii32;
+  }
 };
 
 FrameSeriesWriter::FrameSeriesWriter(const std::string& directory, const std::string& name,
-                                     bool lz4)
-    : directory_(directory), name_(name), cache_(std::make_unique<Cache>()) {
+                                     FrameEncoder encoder)
+    : encoder_(encoder), directory_(directory), name_(name), cache_(std::make_unique<Cache>()) {
   fs::create_directories(fs::path(directory_) / frame_layout::kFolder);
   // The run is one core's work: VTK's threaded (TBB) backend would spin helper threads
   // alongside it for arrays this small.
@@ -67,10 +83,7 @@ FrameSeriesWriter::FrameSeriesWriter(const std::string& directory, const std::st
   w->SetDataModeToAppended();
   w->EncodeAppendedDataOff(); // raw binary
   w->SetHeaderTypeToUInt64();
-  if (lz4)
-    w->SetCompressorTypeToLZ4();
-  else
-    w->SetCompressorTypeToNone();
+  w->SetCompressorTypeToNone();
 }
 
 FrameSeriesWriter::~FrameSeriesWriter() = default;
@@ -86,6 +99,36 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
   if (c.size != n || c.radius != radius || diameters) {
     c.size = n;
     c.radius = radius;
+    c.written = false;
+    c.ids = nullptr; // VTK's arrays follow when needed
+    c.counting.resize(static_cast<std::size_t>(n) + 1);
+    std::iota(c.counting.begin(), c.counting.end(), std::int64_t{0});
+    c.radii64.resize(static_cast<std::size_t>(n));
+    c.radii32.resize(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double r = diameters ? 0.5 * (*diameters)[i] : radius;
+      c.radii64[i] = r;
+      c.radii32[i] = static_cast<float>(r);
+    }
+  }
+  if (encoder_ == FrameEncoder::Thin) {
+    const VtpSpheres<Scalar> frame{step,
+                                   time,
+                                   J_over_Jtilde,
+                                   n,
+                                   position.data(),
+                                   velocity.data(),
+                                   c.template radii_of<Scalar>().data(),
+                                   c.counting.data(),
+                                   c.written};
+    c.bytes.clear();
+    if (encode_vtp_spheres(frame, c.bytes)) {
+      write_bytes(c.bytes, step, time);
+      c.written = true;
+      return;
+    }
+  }
+  if (!c.ids) {
     c.ids = vtkSmartPointer<vtkTypeInt64Array>::New();
     c.ids->SetName(frame_layout::kId);
     c.ids->SetNumberOfTuples(n);
@@ -93,7 +136,7 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
     radii->SetName(frame_layout::kRadius);
     radii->SetNumberOfTuples(n);
     for (std::int64_t i = 0; i < n; ++i)
-      radii->SetValue(i, static_cast<Scalar>(diameters ? 0.5 * (*diameters)[i] : radius));
+      radii->SetValue(i, c.template radii_of<Scalar>()[i]);
     c.radii = radii;
     vtkNew<vtkIdTypeArray> offsets, connectivity;
     offsets->SetNumberOfTuples(n + 1);
@@ -106,7 +149,15 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
     offsets->SetValue(n, n);
     c.verts = vtkSmartPointer<vtkCellArray>::New();
     c.verts->SetData(offsets, connectivity);
+    // After thin frames, VTK's arrays are new but stand for arrays already written: their ranges,
+    // cached in their information as a first write leaves them, make VTK write them as it would
+    // have (vtp_spheres.h, arrays_written_before).
+    if (c.written) {
+      c.ids->GetRange();
+      c.radii->GetRange();
+    }
   }
+  c.written = true;
   // Positions and velocities are handed over without copies (save = 1: VTK must not free them).
   vtkNew<Array> xyz;
   xyz->SetNumberOfComponents(3);
@@ -146,16 +197,20 @@ void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, dou
   step_array->SetValue(0, step);
   poly->GetFieldData()->AddArray(step_array);
 
-  const std::string file = frame_layout::file_name(name_, step);
-  const fs::path final_path = fs::path(directory_) / file;
   // VTK's writer emits many small writes and seeks back to patch offsets; writing into its
   // output string and then the file in one call makes a frame several times cheaper.
   Cache& c = *cache_;
   c.writer->SetInputData(poly);
   if (c.writer->Write() != 1)
-    throw std::runtime_error(final_path.string() + ": VTK could not write the frame");
-  const std::string& bytes = c.writer->GetOutputString();
-  write_file_atomically(final_path, bytes.data(), bytes.size());
+    throw std::runtime_error(
+        (fs::path(directory_) / frame_layout::file_name(name_, step)).string() +
+        ": VTK could not write the frame");
+  write_bytes(c.writer->GetOutputString(), step, time);
+}
+
+void FrameSeriesWriter::write_bytes(const std::string& bytes, std::int64_t step, double time) {
+  const std::string file = frame_layout::file_name(name_, step);
+  write_file_atomically(fs::path(directory_) / file, bytes.data(), bytes.size());
   entries_.emplace_back(time, file);
 }
 

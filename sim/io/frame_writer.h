@@ -1,7 +1,9 @@
 // The writing side of the VTK frames (layout: sim/io/frame_layout.h, read by
 // render/frame_reader.h): a FrameSeriesWriter writes one series, NAME.pvd and
-// frames/NAME_<step>.vtp, with vtkXMLPolyDataWriter (appended raw binary, UInt64 headers; LZ4
-// optional). Each frame is written to a temporary name and renamed, so a reader never sees half a
+// frames/NAME_<step>.vtp (appended raw binary, UInt64 headers): sphere frames through the thin
+// encoder of sim/io/vtp_spheres.h, the same bytes as vtkXMLPolyDataWriter's at a fraction of its
+// cost; surfaces, and frames holding a value that is not finite, through vtkXMLPolyDataWriter
+// itself. Each frame is written to a temporary name and renamed, so a reader never sees half a
 // frame; the .pvd is rewritten the same way. Mobile spheres are Float64; the wall is Float32.
 // FrameWriter is the observer that writes the particles and the wall model's frame
 // (sim/wall/wall_frame.h) on its schedule.
@@ -25,9 +27,14 @@ class vtkPolyData;
 
 namespace perigran {
 
+// How sphere frames are encoded: the thin encoder, or VTK's writer for all of them (the tests
+// compare the two).
+enum class FrameEncoder { Thin, Vtk };
+
 class FrameSeriesWriter {
 public:
-  FrameSeriesWriter(const std::string& directory, const std::string& name, bool lz4 = false);
+  FrameSeriesWriter(const std::string& directory, const std::string& name,
+                    FrameEncoder encoder = FrameEncoder::Thin);
   ~FrameSeriesWriter();
   // Scalar double (mobile spheres: the exact state) or float (the wall: 10^4 prescribed spheres,
   // where half the bytes matter more than digits beyond the 7th).
@@ -50,7 +57,9 @@ public:
 
 private:
   void write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde);
+  void write_bytes(const std::string& bytes, std::int64_t step, double time);
   struct Cache;
+  FrameEncoder encoder_;
   std::string directory_, name_;
   std::unique_ptr<Cache> cache_;
   Entries entries_;

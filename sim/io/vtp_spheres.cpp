@@ -1,0 +1,199 @@
+#include "sim/io/vtp_spheres.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <type_traits>
+
+namespace perigran {
+
+namespace {
+
+// ` name="value"` with the value padded to 20 characters.
+void attribute(std::string& out, const char* name, const char* value) {
+  out += ' ';
+  out += name;
+  out += "=\"";
+  out += value;
+  out += '"';
+  const std::size_t length = std::strlen(value);
+  if (length < 20) out.append(20 - length, ' ');
+}
+
+void attribute(std::string& out, const char* name, std::uint64_t value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%llu", static_cast<unsigned long long>(value));
+  attribute(out, name, text);
+}
+
+struct Range {
+  bool empty = true; // the cells' arrays: RangeMin="" RangeMax=""
+  double min = 0, max = 0;
+};
+
+// One data array of the header and its block in the appended data.
+struct Block {
+  const char* type;
+  const char* name;
+  int components;        // 0: no NumberOfComponents attribute (one component)
+  std::int64_t tuples;   // > 0 only for the field data (NumberOfTuples)
+  Range range;
+  const void* data;
+  std::uint64_t bytes;
+  bool open_element;     // "> … </DataArray>" instead of "/>"
+};
+
+void header_line(std::string& out, const char* indent, const Block& b, std::uint64_t offset) {
+  out += indent;
+  out += "<DataArray type=\"";
+  out += b.type;
+  out += "\" Name=\"";
+  out += b.name;
+  out += '"';
+  if (b.tuples > 0) out += " NumberOfTuples=\"" + std::to_string(b.tuples) + '"';
+  if (b.components > 0) out += " NumberOfComponents=\"" + std::to_string(b.components) + '"';
+  out += " format=\"appended\"";
+  char lo[32] = "", hi[32] = "";
+  if (!b.range.empty) {
+    std::snprintf(lo, sizeof lo, "%.11g", b.range.min);
+    std::snprintf(hi, sizeof hi, "%.11g", b.range.max);
+  }
+  attribute(out, "RangeMin", lo);
+  attribute(out, "RangeMax", hi);
+  attribute(out, "offset", offset);
+  if (b.open_element) {
+    out += ">\n";
+    out += indent;
+    out += "</DataArray>\n";
+  } else {
+    out += "/>\n";
+  }
+}
+
+template <class Scalar> const char* type_name() {
+  return std::is_same_v<Scalar, double> ? "Float64" : "Float32";
+}
+
+// min and max of the values, or (3 components) of the norms sqrt(x² + y² + z²), in double; false
+// if a value is not finite.
+template <class Scalar>
+bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  bool finite = true;
+  for (std::int64_t i = 0; i < n; ++i) {
+    double s;
+    if (components == 3) {
+      const double x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
+      s = x * x + y * y + z * z;
+    } else {
+      s = v[i];
+    }
+    finite &= std::isfinite(s);
+    lo = std::min(lo, s);
+    hi = std::max(hi, s);
+  }
+  if (!finite) return false;
+  r.empty = false;
+  r.min = components == 3 ? std::sqrt(lo) : lo;
+  r.max = components == 3 ? std::sqrt(hi) : hi;
+  return true;
+}
+
+} // namespace
+
+template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, std::string& out) {
+  const std::int64_t n = f.n;
+  if (n <= 0 || !std::isfinite(f.time) || !std::isfinite(f.J_over_Jtilde)) return false;
+  Range position, velocity, radius;
+  if (!range_of(f.position, n, 3, position) || !range_of(f.velocity, n, 3, velocity) ||
+      !range_of(f.radius, n, 1, radius))
+    return false;
+  const double step = static_cast<double>(f.step);
+  const std::uint64_t ids = 8 * static_cast<std::uint64_t>(n);
+  const std::uint64_t scalars = sizeof(Scalar) * static_cast<std::uint64_t>(n);
+  const char* real = type_name<Scalar>();
+  const bool again = f.arrays_written_before;
+  const Block field[] = {
+      {"Float64", "TIME", 0, 1, {false, f.time, f.time}, &f.time, 8, false},
+      {"Float64", "J_over_Jtilde", 0, 1, {false, f.J_over_Jtilde, f.J_over_Jtilde},
+       &f.J_over_Jtilde, 8, false},
+      {"Int64", "step", 0, 1, {false, step, step}, &f.step, 8, false},
+  };
+  const Block point[] = {
+      {"Int64", "id", 0, 0, {false, 0.0, static_cast<double>(n - 1)}, f.counting, ids, again},
+      {real, "radius", 0, 0, radius, f.radius, scalars, again},
+      {real, "velocity", 3, 0, velocity, f.velocity, 3 * scalars, false},
+  };
+  const Block points = {real, "Points", 3, 0, position, f.position, 3 * scalars, false};
+  const Block verts[] = {
+      {"Int64", "connectivity", 0, 0, {}, f.counting, ids, false},
+      {"Int64", "offsets", 0, 0, {}, f.counting + 1, ids, false},
+  };
+  const Block none[] = {
+      {"Int64", "connectivity", 0, 0, {}, nullptr, 0, false},
+      {"Int64", "offsets", 0, 0, {}, nullptr, 0, false},
+  };
+
+  out.reserve(out.size() + 4096 + 8 * 16 + 3 * ids + 7 * scalars);
+  std::uint64_t offset = 0;
+  auto line = [&](const char* indent, const Block& b) {
+    header_line(out, indent, b, offset);
+    offset += 8 + b.bytes;
+  };
+  out += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+         "header_type=\"UInt64\">\n  <PolyData>\n    <FieldData>\n";
+  for (const Block& b : field)
+    line("      ", b);
+  out += "    </FieldData>\n    <Piece";
+  attribute(out, "NumberOfPoints", static_cast<std::uint64_t>(n));
+  attribute(out, "NumberOfVerts", static_cast<std::uint64_t>(n));
+  attribute(out, "NumberOfLines", std::uint64_t{0});
+  attribute(out, "NumberOfStrips", std::uint64_t{0});
+  attribute(out, "NumberOfPolys", std::uint64_t{0});
+  out += ">\n      <PointData Scalars=\"radius\">\n";
+  for (const Block& b : point)
+    line("        ", b);
+  out += "      </PointData>\n      <CellData>\n      </CellData>\n      <Points>\n";
+  line("        ", points);
+  out += "      </Points>\n";
+  const char* kinds[] = {"Verts", "Lines", "Strips", "Polys"};
+  for (int k = 0; k < 4; ++k) {
+    out += "      <";
+    out += kinds[k];
+    out += ">\n";
+    for (const Block& b : k == 0 ? verts : none)
+      line("        ", b);
+    out += "      </";
+    out += kinds[k];
+    out += ">\n";
+  }
+  out += "    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+  // The blocks, little-endian as this machine's memory (the header says LittleEndian).
+  static_assert(std::endian::native == std::endian::little);
+  auto block = [&](const Block& b) {
+    char count[8];
+    std::memcpy(count, &b.bytes, 8);
+    out.append(count, 8);
+    if (b.bytes) out.append(static_cast<const char*>(b.data), b.bytes);
+  };
+  for (const Block& b : field)
+    block(b);
+  for (const Block& b : point)
+    block(b);
+  block(points);
+  for (const Block& b : verts)
+    block(b);
+  for (int k = 1; k < 4; ++k)
+    for (const Block& b : none)
+      block(b);
+  out += "\n  </AppendedData>\n</VTKFile>\n";
+  return true;
+}
+
+template bool encode_vtp_spheres<double>(const VtpSpheres<double>&, std::string&);
+template bool encode_vtp_spheres<float>(const VtpSpheres<float>&, std::string&);
+
+} // namespace perigran
