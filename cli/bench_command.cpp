@@ -2,6 +2,7 @@
 // where the paper's scene has jammed) and outputs on
 // (time series every step, crossings, a VTK frame of particles and wall every 100 steps),
 // and the peak resident memory.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -26,6 +27,7 @@ struct BenchArgs {
   std::int64_t frame_every = 100;
   bool outputs_off_only = false;   // the step loop's rate alone (the cost-with-N table)
   std::int64_t later_from = 60000; // the second outputs-off figure starts here (0: none)
+  std::int64_t block = 10000;      // steps per block when outputs on and off alternate
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -90,12 +92,16 @@ int bench(const BenchArgs& args) {
   }
   if (args.outputs_off_only) return 0;
 
-  // Outputs on, in three layers, so that the cost of each shows.
+  // Outputs on, in layers, so that the cost of each shows. Each layer runs beside an outputs-off
+  // run from the same state, in alternating blocks of steps: this machine's speed drifts by tens of
+  // percent within minutes, and the drift then falls on both alike.
   const fs::path dir = fs::temp_directory_path() / ("perigran-bench-" + std::to_string(::getpid()));
+  const std::int64_t block =
+      std::max<std::int64_t>(1, std::min<std::int64_t>(args.block, args.steps));
   auto measure = [&](bool particle_frames, bool wall_frames, bool thread) {
     fs::remove_all(dir);
     fs::create_directories(dir);
-    double rate = 0;
+    double on_s = 0, off_s = 0;
     {
       // The outputs as a run makes them (sim/session), from the warmed-up state: time series
       // every step, crossings, frames as asked, no checkpoints.
@@ -109,13 +115,24 @@ int bench(const BenchArgs& args) {
       measured.output.checkpoint_every = 0;
       measured.run.stop_when = StopWhen::Never;
       auto session = RunSession::from_state(measured, dir, start);
-      const auto t0 = std::chrono::steady_clock::now();
-      if (const GuardTrip trip = session->simulation().run(args.steps))
-        throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " +
-                                 trip.what);
+      Simulation alongside(scene, start);
+      for (std::int64_t done = 0; done < args.steps; done += block) {
+        const std::int64_t n = std::min(block, args.steps - done);
+        auto t = std::chrono::steady_clock::now();
+        if (const GuardTrip trip = alongside.run(n))
+          throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " +
+                                   trip.what);
+        off_s += seconds_since(t);
+        t = std::chrono::steady_clock::now();
+        if (const GuardTrip trip = session->simulation().run(n))
+          throw std::runtime_error("the run stopped at step " + std::to_string(trip.step) + ": " +
+                                   trip.what);
+        on_s += seconds_since(t);
+      }
+      const auto t = std::chrono::steady_clock::now();
       session->finish();
       session->close();
-      rate = args.steps / seconds_since(t0);
+      on_s += seconds_since(t);
     }
     std::uintmax_t bytes = 0;
     for (const auto& e : fs::recursive_directory_iterator(dir))
@@ -126,10 +143,14 @@ int bench(const BenchArgs& args) {
                   ", crossings"
             : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
                   (thread ? " (writer thread)" : " (in the step loop)");
-    std::printf("%-50s %10.0f steps/s  %5.1f%% slower  %6.1f MB written\n", what.c_str(), rate,
-                100.0 * (1 - rate / bare_rate), bytes / 1e6);
+    const double rate = args.steps / on_s, off_rate = args.steps / off_s;
+    std::printf("%-50s %10.0f steps/s  %5.1f%% slower  %6.1f MB written  (outputs off alongside: "
+                "%.0f)\n",
+                what.c_str(), rate, 100.0 * (1 - off_s / on_s), bytes / 1e6, off_rate);
   };
-  std::printf("outputs on (frames every %lld steps):\n", static_cast<long long>(args.frame_every));
+  std::printf("outputs on (frames every %lld steps; each against outputs off alongside, in "
+              "alternating blocks of %lld steps):\n",
+              static_cast<long long>(args.frame_every), static_cast<long long>(block));
   measure(false, false, false);
   measure(true, false, false);
   measure(true, true, false);
@@ -156,6 +177,10 @@ void add_bench_command(CLI::App& app, int& exit_status) {
                   "Step from which the second outputs-off figure is measured, where the paper's "
                   "scene has jammed (default 60000; 0: skip it)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--block", args->block,
+                  "Steps per block when an outputs-on run and an outputs-off run alternate "
+                  "(default 10000)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--outputs-off-only", args->outputs_off_only,
                 "Measure the step loop alone (no outputs-on runs: for large scenes)");
   cmd->callback([args, &exit_status] {

@@ -19,6 +19,7 @@ add_executable(sim_tests
   sim/fields_test.cpp
   sim/paraview_view_test.cpp
   sim/vtp_spheres_test.cpp
+  sim/diagnostics_test.cpp
 )
 target_link_libraries(sim_tests PRIVATE perigran_sim GTest::gtest_main VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(sim_tests PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -17,7 +17,7 @@ namespace perigran {
 
 namespace {
 
-constexpr hsize_t kChunkRows = 4096;
+constexpr hsize_t kChunkRows = RunFile::kRowsPerWrite;
 
 struct CrossingRecord {
   double t;
@@ -40,6 +40,9 @@ hid_t create_series(hid_t group, const char* name, hid_t type, hsize_t chunk = k
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 1, chunk_dims);
   H5Pset_obj_track_times(dcpl, 0); // no creation times: same run, same bytes
+  // Rows are written whole, a chunk's worth at a time: filling new chunks first would only be
+  // overwritten (HDF5 otherwise clears each chunk it allocates).
+  H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER);
   const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl);
   H5Sclose(space);
@@ -68,17 +71,22 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
   append_block(ds, mem_type, data, count, 0, already);
 }
 
-// rows × columns, extendible in rows, chunked and deflated (the fields: B values a row, mostly
-// small integers and repeated NaNs).
-hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns) {
+// rows × columns, extendible in rows, chunked; deflated if asked (the fields' counts: small
+// integers, which shuffled bytes deflate 16 to 1 at 300 MB/s; their mean velocities are noisy
+// floats, which deflate less than 2 to 1 at 50 MB/s, a tenth of a run's time, and stay as they
+// are).
+hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns, bool deflate) {
   const hsize_t dims[2] = {0, columns}, max_dims[2] = {H5S_UNLIMITED, columns};
   const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(64, 65536 / columns));
   const hsize_t chunk_dims[2] = {chunk_rows, columns};
   const hid_t space = H5Screate_simple(2, dims, max_dims);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
   H5Pset_chunk(dcpl, 2, chunk_dims);
-  H5Pset_shuffle(dcpl); // bytes of equal rank together: noisy doubles then deflate well, quickly
-  H5Pset_deflate(dcpl, 1);
+  H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER); // as for the series
+  if (deflate) {
+    H5Pset_shuffle(dcpl); // bytes of equal rank together: they then deflate well, quickly
+    H5Pset_deflate(dcpl, 1);
+  }
   H5Pset_obj_track_times(dcpl, 0);
   const hid_t ds = H5Dcreate2(group, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
   H5Pclose(dcpl);
@@ -259,9 +267,9 @@ void RunFile::create_fields(const Scene& scene) {
   field_bins_ = scene.output.field_bins;
   const hid_t fields = create_group(file_, "fields");
   fields_t_ = create_series(fields, "t", H5T_NATIVE_DOUBLE);
-  fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_);
+  fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_, true);
   // Single precision: a kymograph's colours need no more, and it halves what deflate must do.
-  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_FLOAT, field_bins_);
+  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_FLOAT, field_bins_, false);
   std::vector<double> edges(static_cast<std::size_t>(field_bins_) + 1);
   for (std::size_t k = 0; k < edges.size(); ++k)
     edges[k] = scene.tube.length * static_cast<double>(k) / static_cast<double>(field_bins_);
@@ -425,32 +433,35 @@ void RunFile::log(double t, std::int64_t step, const std::string& kind,
   logs_.push_back(r);
 }
 
+void RunFile::write_rows() {
+  const hsize_t n = rows_.size();
+  if (n == 0 || file_ < 0) return;
+  column_.resize(n);
+  integers_.resize(n);
+  auto write_double = [&](hid_t ds, auto member) {
+    for (hsize_t i = 0; i < n; ++i)
+      column_[i] = rows_[i].*member;
+    append_rows(ds, H5T_NATIVE_DOUBLE, column_.data(), n, rows_total_);
+  };
+  auto write_int = [&](hid_t ds, auto member) {
+    for (hsize_t i = 0; i < n; ++i)
+      integers_[i] = rows_[i].*member;
+    append_rows(ds, H5T_NATIVE_INT64, integers_.data(), n, rows_total_);
+  };
+  write_double(t_, &TimeseriesRow::t);
+  write_int(step_, &TimeseriesRow::step);
+  write_double(J_, &TimeseriesRow::J);
+  write_double(Jn_, &TimeseriesRow::J_over_Jtilde);
+  write_double(ke_, &TimeseriesRow::kinetic_energy);
+  write_double(overlap_, &TimeseriesRow::max_overlap);
+  write_int(contacts_, &TimeseriesRow::contacts);
+  rows_total_ += n;
+  rows_.clear();
+}
+
 void RunFile::flush() {
   if (file_ < 0) return;
-  const hsize_t n = rows_.size();
-  if (n > 0) {
-    std::vector<double> column(n);
-    std::vector<std::int64_t> integers(n);
-    auto write_double = [&](hid_t ds, auto member) {
-      for (hsize_t i = 0; i < n; ++i)
-        column[i] = rows_[i].*member;
-      append_rows(ds, H5T_NATIVE_DOUBLE, column.data(), n, rows_total_);
-    };
-    auto write_int = [&](hid_t ds, auto member) {
-      for (hsize_t i = 0; i < n; ++i)
-        integers[i] = rows_[i].*member;
-      append_rows(ds, H5T_NATIVE_INT64, integers.data(), n, rows_total_);
-    };
-    write_double(t_, &TimeseriesRow::t);
-    write_int(step_, &TimeseriesRow::step);
-    write_double(J_, &TimeseriesRow::J);
-    write_double(Jn_, &TimeseriesRow::J_over_Jtilde);
-    write_double(ke_, &TimeseriesRow::kinetic_energy);
-    write_double(overlap_, &TimeseriesRow::max_overlap);
-    write_int(contacts_, &TimeseriesRow::contacts);
-    rows_total_ += n;
-    rows_.clear();
-  }
+  write_rows();
   if (!crossings_.empty()) {
     std::vector<CrossingRecord> records;
     records.reserve(crossings_.size());

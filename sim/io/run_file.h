@@ -54,7 +54,11 @@ public:
   RunFile(const RunFile&) = delete;
   RunFile& operator=(const RunFile&) = delete;
 
-  void append(const TimeseriesRow& row) { rows_.push_back(row); }
+  static constexpr std::size_t kRowsPerWrite = 4096; // a chunk's rows of /timeseries
+  void append(const TimeseriesRow& row) {
+    rows_.push_back(row);
+    if (rows_.size() >= kRowsPerWrite) write_rows();
+  }
   void append(const CrossingEvent& event) { crossings_.push_back(event); }
   void append(const TubeFields& row); // only when the scene writes /fields
   // kind: "start", "setup", "warning", "error", "end", …; message is cut to 239 bytes.
@@ -78,6 +82,9 @@ private:
   void make_types();
   void create_fields(const Scene& scene);
   void write_fields(); // the buffered /fields rows, without a flush
+  // The buffered /timeseries rows, without a flush. A chunk's worth goes out at once, so the buffer
+  // never grows past it (a flush interval of rows would be megabytes, built anew each interval).
+  void write_rows();
   static constexpr std::size_t kFieldRowsPerWrite = 64; // a chunk's rows (create_table)
   void start_swmr(const std::string& path);
   hid_t file_ = -1;
@@ -91,6 +98,8 @@ private:
   std::vector<float> field_vz_;
   std::vector<std::int32_t> field_count_;
   std::vector<TimeseriesRow> rows_;
+  std::vector<double> column_;         // one column of rows_, as it is written
+  std::vector<std::int64_t> integers_; // the same for integer columns
   std::vector<CrossingEvent> crossings_;
   struct LogRecord {
     double t;

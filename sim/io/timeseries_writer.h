@@ -13,12 +13,11 @@ class TimeseriesRecorder : public Observer {
 public:
   explicit TimeseriesRecorder(RunFile& file) : file_(file) {}
   void observe(const Snapshot& snap) override {
-    const double J = flux(snap.scene, snap.state);
+    const auto [J, energy] = flux_and_kinetic_energy(snap.scene, snap.state);
     const double Jt = snap.scene.derived.J_tilde;
     file_.append(TimeseriesRow{snap.state.time, snap.state.step, J,
-                               Jt > 0 ? J / Jt : std::numeric_limits<double>::quiet_NaN(),
-                               kinetic_energy(snap.scene, snap.state), snap.contacts.max_overlap,
-                               snap.contacts.contacts});
+                               Jt > 0 ? J / Jt : std::numeric_limits<double>::quiet_NaN(), energy,
+                               snap.contacts.max_overlap, snap.contacts.contacts});
   }
   void flush() override { file_.flush(); }
 

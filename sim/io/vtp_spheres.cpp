@@ -38,12 +38,12 @@ struct Range {
 struct Block {
   const char* type;
   const char* name;
-  int components;        // 0: no NumberOfComponents attribute (one component)
-  std::int64_t tuples;   // > 0 only for the field data (NumberOfTuples)
+  int components;      // 0: no NumberOfComponents attribute (one component)
+  std::int64_t tuples; // > 0 only for the field data (NumberOfTuples)
   Range range;
   const void* data;
   std::uint64_t bytes;
-  bool open_element;     // "> … </DataArray>" instead of "/>"
+  bool open_element; // "> … </DataArray>" instead of "/>"
 };
 
 void header_line(std::string& out, const char* indent, const Block& b, std::uint64_t offset) {
@@ -79,8 +79,7 @@ template <class Scalar> const char* type_name() {
 
 // min and max of the values, or (3 components) of the norms sqrt(x² + y² + z²), in double; false
 // if a value is not finite.
-template <class Scalar>
-bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
+template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   bool finite = true;
   for (std::int64_t i = 0; i < n; ++i) {
@@ -118,8 +117,14 @@ template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, std
   const bool again = f.arrays_written_before;
   const Block field[] = {
       {"Float64", "TIME", 0, 1, {false, f.time, f.time}, &f.time, 8, false},
-      {"Float64", "J_over_Jtilde", 0, 1, {false, f.J_over_Jtilde, f.J_over_Jtilde},
-       &f.J_over_Jtilde, 8, false},
+      {"Float64",
+       "J_over_Jtilde",
+       0,
+       1,
+       {false, f.J_over_Jtilde, f.J_over_Jtilde},
+       &f.J_over_Jtilde,
+       8,
+       false},
       {"Int64", "step", 0, 1, {false, step, step}, &f.step, 8, false},
   };
   const Block point[] = {

@@ -37,25 +37,36 @@ public:
         previous_[i] = unwrapped(s, i);
         cell_[i] = cell_of(previous_[i]);
       }
+      set_bounds();
       previous_time_ = s.time;
       return;
     }
+    // The common case, every sphere still within its copy of the section interval, is found in
+    // one pass without a branch per sphere; only a step in which one left takes the second pass.
+    now_.resize(n);
+    bool left = false;
     for (std::int64_t i = 0; i < n; ++i) {
-      const double now = unwrapped(s, i), before = previous_[i];
-      previous_[i] = now;
-      // Cell c spans [z' + cL, z' + (c+1)L): leaving it means crossing a copy of the section.
-      const double low = section_ + length_ * static_cast<double>(cell_[i]);
-      if (now >= low && now < low + length_) continue; // the common case: two comparisons
-      const std::int64_t cell_before = cell_[i], cell_now = cell_of(now);
-      cell_[i] = cell_now;
-      const int dz_sign = cell_now > cell_before ? +1 : -1; // +1: moved toward +z
-      const int direction = static_cast<int>(kWaveDirection) * dz_sign;
-      for (std::int64_t c = cell_before; c != cell_now; c += dz_sign) {
-        const double plane = section_ + length_ * static_cast<double>(dz_sign > 0 ? c + 1 : c);
-        const double fraction = (plane - before) / (now - before);
-        sink_({previous_time_ + fraction * (s.time - previous_time_), i, direction});
-      }
+      const double now = unwrapped(s, i);
+      now_[i] = now;
+      left |= !(now >= low_[i] && now < low_[i] + length_);
     }
+    if (left)
+      for (std::int64_t i = 0; i < n; ++i) {
+        const double now = now_[i], before = previous_[i];
+        // Cell c spans [z' + cL, z' + (c+1)L): leaving it means crossing a copy of the section.
+        if (now >= low_[i] && now < low_[i] + length_) continue;
+        const std::int64_t cell_before = cell_[i], cell_now = cell_of(now);
+        cell_[i] = cell_now;
+        low_[i] = low_of(cell_now);
+        const int dz_sign = cell_now > cell_before ? +1 : -1; // +1: moved toward +z
+        const int direction = static_cast<int>(kWaveDirection) * dz_sign;
+        for (std::int64_t c = cell_before; c != cell_now; c += dz_sign) {
+          const double plane = section_ + length_ * static_cast<double>(dz_sign > 0 ? c + 1 : c);
+          const double fraction = (plane - before) / (now - before);
+          sink_({previous_time_ + fraction * (s.time - previous_time_), i, direction});
+        }
+      }
+    previous_.swap(now_);
     previous_time_ = s.time;
   }
 
@@ -70,6 +81,7 @@ public:
     previous_time_ = g.get_double("previous_time");
     previous_ = g.get_doubles("previous");
     cell_ = g.get_ints("cell", static_cast<std::int64_t>(previous_.size()));
+    set_bounds();
   }
 
 private:
@@ -79,10 +91,18 @@ private:
   std::int64_t cell_of(double z) const {
     return static_cast<std::int64_t>(std::floor((z - section_) / length_));
   }
+  double low_of(std::int64_t cell) const { return section_ + length_ * static_cast<double>(cell); }
+  void set_bounds() {
+    low_.resize(cell_.size());
+    for (std::size_t i = 0; i < cell_.size(); ++i)
+      low_[i] = low_of(cell_[i]);
+  }
   double section_, length_;
   Sink sink_;
   std::vector<double> previous_;
   std::vector<std::int64_t> cell_; // periodic copy of the section interval each sphere is in
+  std::vector<double> low_;        // its lower end, z' + cell · L
+  std::vector<double> now_;        // this observation's unwrapped heights, before they are kept
   double previous_time_ = 0;
 };
 

@@ -272,7 +272,10 @@ GuardTrip Simulation::run(std::int64_t steps,
     observed_initial_ = true;
     notify(true);
   }
-  last_flush_ = std::chrono::steady_clock::now();
+  // The flush interval runs across calls: a run made of many calls (bench's alternating blocks)
+  // flushes as often as one call would.
+  if (last_flush_ == std::chrono::steady_clock::time_point{})
+    last_flush_ = std::chrono::steady_clock::now();
   const auto flush_interval = std::chrono::duration<double>(scene_.output.flush_seconds);
   for (std::int64_t n = 0; n < steps; ++n) {
     advance();

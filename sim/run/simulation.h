@@ -95,7 +95,7 @@ private:
   bool observed_initial_ = false;
   std::string stop_reason_;
   std::vector<const Observer*> stoppers_; // the observers that may end the run (may_stop())
-  std::chrono::steady_clock::time_point last_flush_;
+  std::chrono::steady_clock::time_point last_flush_{}; // set by the first run()
 };
 
 } // namespace perigran

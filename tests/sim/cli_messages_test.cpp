@@ -213,11 +213,14 @@ TEST(BenchCommand, PrintsTheBareRateAndEachOutputLayerOrOnlyTheBareRate) {
   EXPECT_NE(out.find("(from step 2500: J/J~"), std::string::npos) << out;
   EXPECT_EQ(out.find("outputs on"), std::string::npos) << out;
   ASSERT_EQ(perigran::testing::run_cli("bench " + perigran::testing::paper_scene_path() +
-                                           " --steps 200 --later-from 0",
+                                           " --steps 200 --later-from 0 --block 64",
                                        &out),
             0)
       << out;
-  for (const char* layer : {"time series every step, fields every 10, crossings",
-                            "+ particle and wall frames (writer thread)", "peak memory"})
+  // Each layer is measured beside an outputs-off run, in alternating blocks (the last one shorter).
+  EXPECT_NE(out.find("in alternating blocks of 64 steps"), std::string::npos) << out;
+  for (const char* layer :
+       {"time series every step, fields every 10, crossings",
+        "+ particle and wall frames (writer thread)", "(outputs off alongside: ", "peak memory"})
     EXPECT_NE(out.find(layer), std::string::npos) << layer << "\n" << out;
 }

@@ -37,9 +37,9 @@ std::string read_bytes(const fs::path& p) {
 
 // Two series of the same frames, one per encoder, in two folders.
 struct TwoWriters {
-  fs::path root = fs::temp_directory_path() /
-                  ("perigran-vtp-" + std::to_string(::getpid()) + "-" +
-                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::path root =
+      fs::temp_directory_path() / ("perigran-vtp-" + std::to_string(::getpid()) + "-" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
   FrameSeriesWriter thin{(root / "thin").string(), "s", FrameEncoder::Thin};
   FrameSeriesWriter vtk{(root / "vtk").string(), "s", FrameEncoder::Vtk};
   ~TwoWriters() { fs::remove_all(root); }
@@ -57,9 +57,9 @@ struct TwoWriters {
       ASSERT_FALSE(b.empty()) << file;
       EXPECT_TRUE(a == b) << file << ": " << a.size() << " bytes against VTK's " << b.size()
                           << "; first difference at byte "
-                          << std::distance(a.begin(),
-                                           std::mismatch(a.begin(), a.end(), b.begin(), b.end())
-                                               .first);
+                          << std::distance(
+                                 a.begin(),
+                                 std::mismatch(a.begin(), a.end(), b.begin(), b.end()).first);
     }
   }
 };
@@ -129,7 +129,8 @@ TEST(VtpSpheres, VtksReaderReadsBackExactlyWhatWasWritten) {
   Simulation sim(scene);
   ASSERT_FALSE(sim.run(500));
   const auto& s = sim.state();
-  const fs::path dir = fs::temp_directory_path() / ("perigran-vtp-read-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("perigran-vtp-read-" + std::to_string(::getpid()));
   {
     FrameSeriesWriter writer(dir.string(), "p");
     writer.write(s.step, s.time, 0.75, s.position, s.velocity, 0.5);
