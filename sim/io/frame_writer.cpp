@@ -1,9 +1,11 @@
 #include "sim/io/frame_writer.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <numeric>
@@ -11,6 +13,8 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
@@ -34,13 +38,25 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Writes to PATH.tmp, then renames: a reader sees the old file or the whole new one.
+// Writes to PATH.tmp, then renames: a reader sees the old file or the whole new one. Plain POSIX
+// calls: a frame is one write, and stdio's buffer would only copy it once more.
 void write_file_atomically(const fs::path& path, const char* data, std::size_t size) {
   const fs::path temporary = path.string() + ".tmp";
-  std::FILE* f = std::fopen(temporary.c_str(), "wb");
-  if (!f) throw std::runtime_error(temporary.string() + ": cannot create the file");
-  const bool ok = std::fwrite(data, 1, size, f) == size;
-  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(temporary.string() + ": write failed");
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw std::runtime_error(temporary.string() + ": cannot create the file (" +
+                             std::strerror(errno) + ")");
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, data + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
+  }
+  const int write_errno = done < size ? errno : 0;
+  if (::close(fd) != 0 || done < size)
+    throw std::runtime_error(temporary.string() + ": write failed (" +
+                             std::strerror(write_errno ? write_errno : errno) + ")");
   fs::rename(temporary, path);
 }
 

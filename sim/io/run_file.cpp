@@ -71,10 +71,10 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
   append_block(ds, mem_type, data, count, 0, already);
 }
 
-// rows × columns, extendible in rows, chunked; deflated if asked (the fields' counts: small
-// integers, which shuffled bytes deflate 16 to 1 at 300 MB/s; their mean velocities are noisy
-// floats, which deflate less than 2 to 1 at 50 MB/s, a tenth of a run's time, and stay as they
-// are).
+// rows × columns, extendible in rows, chunked; shuffled and deflated if asked. The fields' counts
+// (small integers) then shrink 16 to 1 and their mean velocities (noisy floats) less than 2 to 1,
+// at a cost of 4 and 10 µs a row on the paper's scene: together about a tenth of a run's time with
+// a row every 10 steps, so output.compress_fields is off unless a scene asks.
 hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns, bool deflate) {
   const hsize_t dims[2] = {0, columns}, max_dims[2] = {H5S_UNLIMITED, columns};
   const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(64, 65536 / columns));
@@ -267,9 +267,10 @@ void RunFile::create_fields(const Scene& scene) {
   field_bins_ = scene.output.field_bins;
   const hid_t fields = create_group(file_, "fields");
   fields_t_ = create_series(fields, "t", H5T_NATIVE_DOUBLE);
-  fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_, true);
-  // Single precision: a kymograph's colours need no more, and it halves what deflate must do.
-  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_FLOAT, field_bins_, false);
+  const bool deflate = scene.output.compress_fields;
+  fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_, deflate);
+  // Single precision: a kymograph's colours need no more, and it halves the bytes.
+  fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_FLOAT, field_bins_, deflate);
   std::vector<double> edges(static_cast<std::size_t>(field_bins_) + 1);
   for (std::size_t k = 0; k < edges.size(); ++k)
     edges[k] = scene.tube.length * static_cast<double>(k) / static_cast<double>(field_bins_);

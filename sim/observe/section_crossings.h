@@ -42,13 +42,17 @@ public:
       return;
     }
     // The common case, every sphere still within its copy of the section interval, is found in
-    // one pass without a branch per sphere; only a step in which one left takes the second pass.
+    // one vectorised pass; only a step in which one left (or a height is NaN) takes the second.
     now_.resize(n);
-    bool left = false;
+    int left = 0;
+    const double* z = s.position.data() + 2; // z of sphere i at z[3 i]
+    const std::int64_t* image = s.image.data();
+    const double *low = low_.data(), length = length_;
+    double* now = now_.data();
+#pragma omp simd reduction(| : left)
     for (std::int64_t i = 0; i < n; ++i) {
-      const double now = unwrapped(s, i);
-      now_[i] = now;
-      left |= !(now >= low_[i] && now < low_[i] + length_);
+      now[i] = z[3 * i] + static_cast<double>(image[i]) * length; // as unwrapped(s, i)
+      left |= static_cast<int>(!(now[i] >= low[i])) | static_cast<int>(!(now[i] < low[i] + length));
     }
     if (left)
       for (std::int64_t i = 0; i < n; ++i) {
@@ -91,7 +95,9 @@ private:
   std::int64_t cell_of(double z) const {
     return static_cast<std::int64_t>(std::floor((z - section_) / length_));
   }
-  double low_of(std::int64_t cell) const { return section_ + length_ * static_cast<double>(cell); }
+  double low_of(std::int64_t cell) const {
+    return section_ + length_ * static_cast<double>(cell);
+  }
   void set_bounds() {
     low_.resize(cell_.size());
     for (std::size_t i = 0; i < cell_.size(); ++i)

@@ -289,6 +289,12 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back(integer("output.field_bins",
                         [](Scene& s) -> std::int64_t& { return s.output.field_bins; }));
     b.push_back(
+        {"output.compress_fields",
+         [](Scene& s, const toml::node& n) {
+           s.output.compress_fields = as_bool("output.compress_fields", n);
+         },
+         [](const Scene& s) { return std::string(s.output.compress_fields ? "true" : "false"); }});
+    b.push_back(
         {"output.wall_frames",
          [](Scene& s, const toml::node& n) {
            s.output.wall_frames = as_bool("output.wall_frames", n);

@@ -124,6 +124,7 @@ struct OutputParams {
   double frames_from = 0; // frames_per_period's first time (skip the start-up from rest, say)
   std::int64_t fields_every = 10; // steps between rows of /fields (0: none)
   std::int64_t field_bins = 200;  // bins of /fields over [0, L)
+  bool compress_fields = false;   // shuffle and deflate /fields (smaller, dearer)
   bool wall_frames = true;        // write wall.pvd beside particles.pvd
   // The wall is periodic in time: a wall frame at a wave phase (ct mod λ) within half a step's
   // advance of a frame already written is listed in wall.pvd with that frame's file.

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <regex>
 
+#include <hdf5.h>
+
 #include "cli_runner.h"
 #include "sim/io/frame_layout.h"
 #include "sim/observe/tube_fields.h"
@@ -83,6 +85,47 @@ TEST(Fields, EveryRowCountsNAndCarriesTheFluxOfTheTimeSeries) {
   ASSERT_EQ(w.t.size(), 5u);
   EXPECT_TRUE(std::equal(w.count.begin(), w.count.end(), f.count.begin() + 5 * f.bins));
   fs::remove_all(dir);
+}
+
+// output.compress_fields changes how /fields is stored (shuffle and deflate on both tables, or no
+// filter), never what it holds.
+TEST(Fields, CompressedOrNotTheyHoldTheSameValues) {
+  auto filters = [](const fs::path& file, const char* name) {
+    const hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    const hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(ds);
+    const int n = H5Pget_nfilters(dcpl);
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+    H5Fclose(f);
+    return n;
+  };
+  RunFields read[2];
+  for (int compress = 0; compress < 2; ++compress) {
+    const Scene scene = perigran::testing::paper_scene(
+        {"run.steps=700", "output.frame_every=0", "output.fields_every=5",
+         std::string("output.compress_fields=") + (compress ? "true" : "false")});
+    const fs::path dir = perigran::testing::fresh_dir("fields", compress ? "deflated" : "plain");
+    fs::create_directories(dir);
+    {
+      auto session = RunSession::start(scene, dir);
+      ASSERT_FALSE(session->simulation().run(700));
+      session->finish();
+      session->close();
+    }
+    for (const char* table : {"/fields/count", "/fields/mean_vz"})
+      EXPECT_EQ(filters(dir / "run.h5", table), compress ? 2 : 0) << table;
+    read[compress] = read_run_fields((dir / "run.h5").string());
+    fs::remove_all(dir);
+  }
+  ASSERT_EQ(read[0].t.size(), 141u); // rows 0, 5, …, 700: more than two chunks of 64
+  EXPECT_EQ(read[0].t, read[1].t);
+  EXPECT_EQ(read[0].count, read[1].count);
+  ASSERT_EQ(read[0].mean_vz.size(), read[1].mean_vz.size());
+  for (std::size_t k = 0; k < read[0].mean_vz.size(); ++k)
+    ASSERT_TRUE(read[0].mean_vz[k] == read[1].mean_vz[k] ||
+                (std::isnan(read[0].mean_vz[k]) && std::isnan(read[1].mean_vz[k])))
+        << k;
 }
 
 TEST(Fields, OffMeansNoGroupAndAClearMessage) {
