@@ -14,6 +14,8 @@
 #include <type_traits>
 
 #include <fcntl.h>
+#include <limits.h>
+#include <sys/uio.h>
 #include <unistd.h>
 #include <vtkAOSDataArrayTemplate.h>
 #include <vtkCellArray.h>
@@ -38,25 +40,37 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Writes to PATH.tmp, then renames: a reader sees the old file or the whole new one. Plain POSIX
-// calls: a frame is one write, and stdio's buffer would only copy it once more.
-void write_file_atomically(const fs::path& path, const char* data, std::size_t size) {
+// Writes the pieces, in order, to PATH.tmp, then renames: a reader sees the old file or the whole
+// new one. One writev for all of them: the arrays go to the kernel from where they are.
+void write_file_atomically(const fs::path& path, std::vector<iovec> pieces) {
   const fs::path temporary = path.string() + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw std::runtime_error(temporary.string() + ": cannot create the file (" +
                              std::strerror(errno) + ")");
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t n = ::write(fd, data + done, size - done);
+  std::size_t first = 0;
+  int failure = 0;
+  while (first < pieces.size()) {
+    const int count = static_cast<int>(std::min<std::size_t>(pieces.size() - first, IOV_MAX));
+    const ssize_t n = ::writev(fd, pieces.data() + first, count);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
+    if (n <= 0) {
+      failure = n < 0 ? errno : EIO;
+      break;
+    }
+    // Skip what was written: whole pieces, then part of the next.
+    std::size_t done = static_cast<std::size_t>(n);
+    while (first < pieces.size() && done >= pieces[first].iov_len)
+      done -= pieces[first++].iov_len;
+    if (done > 0) {
+      pieces[first].iov_base = static_cast<char*>(pieces[first].iov_base) + done;
+      pieces[first].iov_len -= done;
+    }
   }
-  const int write_errno = done < size ? errno : 0;
-  if (::close(fd) != 0 || done < size)
-    throw std::runtime_error(temporary.string() + ": write failed (" +
-                             std::strerror(write_errno ? write_errno : errno) + ")");
+  if (::close(fd) != 0 && !failure) failure = errno;
+  if (failure)
+    throw std::runtime_error(temporary.string() + ": write failed (" + std::strerror(failure) +
+                             ")");
   fs::rename(temporary, path);
 }
 
@@ -76,7 +90,7 @@ struct FrameSeriesWriter::Cache {
   vtkSmartPointer<vtkCellArray> verts;
   std::int64_t size = -1;
   double radius = -1;
-  std::string bytes; // the thin encoder's output, reused from frame to frame
+  VtpPieces pieces; // the thin encoder's output, reused from frame to frame
   template <class Scalar> const std::vector<Scalar>& radii_of() const {
     if constexpr (std::is_same_v<Scalar, double>)
       return radii64;
@@ -137,9 +151,12 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
                                    c.template radii_of<Scalar>().data(),
                                    c.counting.data(),
                                    c.written};
-    c.bytes.clear();
-    if (encode_vtp_spheres(frame, c.bytes)) {
-      write_bytes(c.bytes, step, time);
+    if (encode_vtp_spheres(frame, c.pieces)) {
+      std::vector<iovec> pieces;
+      pieces.reserve(c.pieces.pieces.size());
+      for (const auto& p : c.pieces.pieces)
+        pieces.push_back({const_cast<void*>(p.data), p.size});
+      write_pieces(std::move(pieces), step, time);
       c.written = true;
       return;
     }
@@ -221,12 +238,13 @@ void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, dou
     throw std::runtime_error(
         (fs::path(directory_) / frame_layout::file_name(name_, step)).string() +
         ": VTK could not write the frame");
-  write_bytes(c.writer->GetOutputString(), step, time);
+  const std::string& bytes = c.writer->GetOutputString();
+  write_pieces({{const_cast<char*>(bytes.data()), bytes.size()}}, step, time);
 }
 
-void FrameSeriesWriter::write_bytes(const std::string& bytes, std::int64_t step, double time) {
+void FrameSeriesWriter::write_pieces(std::vector<iovec> pieces, std::int64_t step, double time) {
   const std::string file = frame_layout::file_name(name_, step);
-  write_file_atomically(fs::path(directory_) / file, bytes.data(), bytes.size());
+  write_file_atomically(fs::path(directory_) / file, std::move(pieces));
   entries_.emplace_back(time, file);
 }
 
@@ -282,8 +300,8 @@ void FrameSeriesWriter::write_collection() const {
     out << "  </Collection>\n</VTKFile>\n";
   }
   const std::string text = out.str();
-  write_file_atomically(fs::path(directory_) / frame_layout::collection_name(name_), text.data(),
-                        text.size());
+  write_file_atomically(fs::path(directory_) / frame_layout::collection_name(name_),
+                        {{const_cast<char*>(text.data()), text.size()}});
 }
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)

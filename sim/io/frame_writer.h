@@ -16,6 +16,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <sys/uio.h>
 #include <thread>
 #include <vector>
 
@@ -57,7 +58,7 @@ public:
 
 private:
   void write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde);
-  void write_bytes(const std::string& bytes, std::int64_t step, double time);
+  void write_pieces(std::vector<iovec> pieces, std::int64_t step, double time);
   struct Cache;
   FrameEncoder encoder_;
   std::string directory_, name_;

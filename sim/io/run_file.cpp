@@ -298,8 +298,13 @@ void RunFile::append(const TubeFields& row) {
   if (fields_count_ < 0) return;
   field_t_.push_back(row.t);
   field_count_.insert(field_count_.end(), row.count.begin(), row.count.end());
-  for (double v : row.mean_vz)
-    field_vz_.push_back(static_cast<float>(v));
+  const std::size_t at = field_vz_.size(), bins = row.mean_vz.size();
+  field_vz_.resize(at + bins);
+  float* out = field_vz_.data() + at;
+  const double* in = row.mean_vz.data();
+#pragma omp simd
+  for (std::size_t k = 0; k < bins; ++k)
+    out[k] = static_cast<float>(in[k]);
   // A chunk's worth of rows goes out at once: each chunk is compressed once, whole, and the
   // buffer stays small (a flush interval of rows would be megabytes).
   if (field_t_.size() >= kFieldRowsPerWrite) write_fields();

@@ -103,7 +103,7 @@ template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int compo
 
 } // namespace
 
-template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, std::string& out) {
+template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, VtpPieces& pieces) {
   const std::int64_t n = f.n;
   if (n <= 0 || !std::isfinite(f.time) || !std::isfinite(f.J_over_Jtilde)) return false;
   Range position, velocity, radius;
@@ -142,7 +142,9 @@ template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, std
       {"Int64", "offsets", 0, 0, {}, nullptr, 0, false},
   };
 
-  out.reserve(out.size() + 4096 + 8 * 16 + 3 * ids + 7 * scalars);
+  std::string& out = pieces.header;
+  out.clear();
+  pieces.pieces.clear();
   std::uint64_t offset = 0;
   auto line = [&](const char* indent, const Block& b) {
     header_line(out, indent, b, offset);
@@ -178,11 +180,12 @@ template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, std
   out += "    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
   // The blocks, little-endian as this machine's memory (the header says LittleEndian).
   static_assert(std::endian::native == std::endian::little);
+  pieces.pieces.push_back({out.data(), out.size()});
+  std::size_t next = 0;
   auto block = [&](const Block& b) {
-    char count[8];
-    std::memcpy(count, &b.bytes, 8);
-    out.append(count, 8);
-    if (b.bytes) out.append(static_cast<const char*>(b.data), b.bytes);
+    pieces.counts[next] = b.bytes;
+    pieces.pieces.push_back({&pieces.counts[next++], 8});
+    if (b.bytes) pieces.pieces.push_back({b.data, b.bytes});
   };
   for (const Block& b : field)
     block(b);
@@ -194,11 +197,19 @@ template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, std
   for (int k = 1; k < 4; ++k)
     for (const Block& b : none)
       block(b);
-  out += "\n  </AppendedData>\n</VTKFile>\n";
+  static const char tail[] = "\n  </AppendedData>\n</VTKFile>\n";
+  pieces.pieces.push_back({tail, sizeof tail - 1});
   return true;
 }
 
-template bool encode_vtp_spheres<double>(const VtpSpheres<double>&, std::string&);
-template bool encode_vtp_spheres<float>(const VtpSpheres<float>&, std::string&);
+std::size_t VtpPieces::bytes() const {
+  std::size_t n = 0;
+  for (const Piece& p : pieces)
+    n += p.size;
+  return n;
+}
+
+template bool encode_vtp_spheres<double>(const VtpSpheres<double>&, VtpPieces&);
+template bool encode_vtp_spheres<float>(const VtpSpheres<float>&, VtpPieces&);
 
 } // namespace perigran

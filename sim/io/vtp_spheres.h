@@ -18,6 +18,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace perigran {
 
@@ -36,9 +37,23 @@ struct VtpSpheres {
   bool arrays_written_before = false;
 };
 
-// Appends the file's bytes to out and returns true; or returns false and leaves out as it was when
-// a value is not finite or there are no spheres, where VTK's own rules for ranges apply (the
-// caller then writes the frame with VTK's writer).
-template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& frame, std::string& out);
+// A file as the pieces to write in order: the XML header, then each array's UInt64 byte count and
+// its bytes, then the closing tags. The arrays' bytes are not copied: their pieces point into the
+// frame's arrays (and the counts into this object), so write them before either changes.
+struct VtpPieces {
+  struct Piece {
+    const void* data;
+    std::size_t size;
+  };
+  std::string header;
+  std::uint64_t counts[16] = {};
+  std::vector<Piece> pieces;
+  std::size_t bytes() const;
+};
+
+// Fills out and returns true; or returns false when a value is not finite or there are no
+// spheres, where VTK's own rules for ranges apply (the caller then writes the frame with VTK's
+// writer).
+template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& frame, VtpPieces& out);
 
 } // namespace perigran

@@ -13,17 +13,6 @@ namespace perigran {
 // Unit vector of the wave's travel along z (−1: toward −z).
 inline constexpr double kWaveDirection = -1.0;
 
-// The sums below run sphere by sphere in index order, one accumulator each (the order Eigen's
-// reductions took for these strided rows, so the values are those of earlier versions, bit for
-// bit).
-
-inline double flux(const Scene& scene, const ParticleState& s) {
-  double p = 0;
-  for (std::int64_t i = 0; i < s.size(); ++i)
-    p = i == 0 ? s.velocity(2, 0) * s.mass[0] : p + s.velocity(2, i) * s.mass[i];
-  return kWaveDirection * p / scene.tube.length;
-}
-
 // Rotational kinetic energy, I = m d²/10.
 inline double rotational_kinetic_energy(const ParticleState& s) {
   return 0.5 *
@@ -40,18 +29,52 @@ struct FluxAndEnergy {
 };
 
 // J and the kinetic energy (translational plus, with friction, rotational) in one pass over the
-// velocities: what flux() and kinetic_energy() give, for the time series' row of every step.
-inline FluxAndEnergy flux_and_kinetic_energy(const Scene& scene, const ParticleState& s) {
-  double p = 0, e = 0;
-  for (std::int64_t i = 0; i < s.size(); ++i) {
-    const double vx = s.velocity(0, i), vy = s.velocity(1, i), vz = s.velocity(2, i);
-    const double m = s.mass[i], v2 = vx * vx + vy * vy + vz * vz;
-    p = i == 0 ? vz * m : p + vz * m;
-    e = i == 0 ? v2 * m : e + v2 * m;
+// velocities, for the time series' row of every step and everything else that reads J. Each sum
+// is kept in 8 partial sums, sphere i in sum i mod 8, added at the end as
+// ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)): the order is written out, so every build on
+// every machine gives the same bits, and the partial sums are independent, so they run side by
+// side (one running sum waits 4 cycles an addition: 0.7 µs for N = 200, against 0.06 µs).
+// Earlier versions summed in index order with one accumulator: the values differ in the last bits.
+struct MomentumAndEnergySums {
+  double p_z, m_v2; // Σ m_i v_z,i and Σ m_i |v_i|²
+};
+inline MomentumAndEnergySums momentum_and_energy_sums(const ParticleState& s) {
+  constexpr int kLanes = 8;
+  double p[kLanes] = {}, e[kLanes] = {};
+  const double* v = s.velocity.data(); // (vx, vy, vz) of sphere i at v[3 i]
+  const double* m = s.mass.data();
+  const std::int64_t n = s.size();
+  std::int64_t i = 0;
+  for (; i + kLanes <= n; i += kLanes) {
+#pragma omp simd
+    for (int l = 0; l < kLanes; ++l) {
+      const double* c = v + 3 * (i + l);
+      const double v2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+      p[l] += c[2] * m[i + l];
+      e[l] += v2 * m[i + l];
+    }
   }
-  double energy = 0.5 * e;
+  for (int l = 0; i < n; ++i, ++l) {
+    const double* c = v + 3 * i;
+    const double v2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+    p[l] += c[2] * m[i];
+    e[l] += v2 * m[i];
+  }
+  auto total = [](const double* x) {
+    return ((x[0] + x[1]) + (x[2] + x[3])) + ((x[4] + x[5]) + (x[6] + x[7]));
+  };
+  return {total(p), total(e)};
+}
+
+inline FluxAndEnergy flux_and_kinetic_energy(const Scene& scene, const ParticleState& s) {
+  const MomentumAndEnergySums sums = momentum_and_energy_sums(s);
+  double energy = 0.5 * sums.m_v2;
   if (s.rotates()) energy += rotational_kinetic_energy(s);
-  return {kWaveDirection * p / scene.tube.length, energy};
+  return {kWaveDirection * sums.p_z / scene.tube.length, energy};
+}
+
+inline double flux(const Scene& scene, const ParticleState& s) {
+  return kWaveDirection * momentum_and_energy_sums(s).p_z / scene.tube.length;
 }
 
 inline double kinetic_energy(const Scene& scene, const ParticleState& s) {

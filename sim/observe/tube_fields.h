@@ -34,9 +34,12 @@ inline void bin_along_tube(const ParticleState& s, double length, std::int64_t b
     ++out.count[static_cast<std::size_t>(k)];
     out.mean_vz[static_cast<std::size_t>(k)] += kWaveDirection * s.velocity(2, i);
   }
-  for (std::size_t k = 0; k < out.count.size(); ++k)
-    out.mean_vz[k] =
-        out.count[k] > 0 ? out.mean_vz[k] / out.count[k] : std::numeric_limits<double>::quiet_NaN();
+  const std::int32_t* count = out.count.data();
+  double* mean = out.mean_vz.data();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+#pragma omp simd
+  for (std::int64_t k = 0; k < bins; ++k)
+    mean[k] = count[k] > 0 ? mean[k] / count[k] : nan;
 }
 
 } // namespace perigran
