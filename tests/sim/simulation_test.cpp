@@ -55,8 +55,9 @@ TEST(Placement, InitialConditions) {
   const Scene rest = paper_scene({"run.initial=rest"});
   const Scene moving = paper_scene({"run.initial=comoving"});
   Simulation a(rest), b(moving);
-  EXPECT_EQ(flux(rest, a.state()), 0.0);                                   // J(0) = 0
-  EXPECT_DOUBLE_EQ(flux(moving, b.state()) / moving.derived.J_tilde, 1.0); // J(0) = J̃
+  EXPECT_EQ(flux(rest, a.state()), 0.0); // J(0) = 0
+  // J(0) = J̃, to the rounding of a sum of N = 200 equal momenta (a few ulps of J̃).
+  EXPECT_NEAR(flux(moving, b.state()) / moving.derived.J_tilde, 1.0, 200 * 2.3e-16);
   // Same seed: the same positions whatever the velocities.
   EXPECT_EQ(a.state().position, b.state().position);
 }
