@@ -27,6 +27,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkTypeInt64Array.h>
 #include <vtkXMLPolyDataWriter.h>
 
@@ -80,14 +81,14 @@ void write_file_atomically(const fs::path& path, std::vector<iovec> pieces) {
 struct FrameSeriesWriter::Cache {
   vtkNew<vtkXMLPolyDataWriter> writer;
   // For the thin encoder: 0, 1, …, n (ids, connectivity and offsets), the radii in both precisions.
-  std::vector<std::int64_t> counting;
+  std::vector<std::int32_t> counting;
   std::vector<double> radii64;
   std::vector<float> radii32;
   bool written = false; // a frame has been written with these arrays
   // For VTK's writer, built when it first needs them.
-  vtkSmartPointer<vtkTypeInt64Array> ids;
+  vtkSmartPointer<vtkTypeInt32Array> ids;
   vtkSmartPointer<vtkDataArray> radii;
-  vtkSmartPointer<vtkCellArray> verts;
+  vtkSmartPointer<vtkCellArray> verts, none; // the vertex cells; an empty array for the others
   std::int64_t size = -1;
   double radius = -1;
   VtpPieces pieces; // the thin encoder's output, reused from frame to frame
@@ -126,13 +127,16 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
   using Array = vtkAOSDataArrayTemplate<Scalar>;
   const std::int64_t n = position.cols();
   Cache& c = *cache_;
+  if (n >= std::numeric_limits<std::int32_t>::max())
+    throw std::runtime_error(name_ + " frame: " + std::to_string(n) +
+                             " spheres; a frame's Int32 ids and cells hold fewer than 2^31 - 1");
   if (c.size != n || c.radius != radius || diameters) {
     c.size = n;
     c.radius = radius;
     c.written = false;
     c.ids = nullptr; // VTK's arrays follow when needed
     c.counting.resize(static_cast<std::size_t>(n) + 1);
-    std::iota(c.counting.begin(), c.counting.end(), std::int64_t{0});
+    std::iota(c.counting.begin(), c.counting.end(), std::int32_t{0});
     c.radii64.resize(static_cast<std::size_t>(n));
     c.radii32.resize(static_cast<std::size_t>(n));
     for (std::int64_t i = 0; i < n; ++i) {
@@ -162,7 +166,7 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
     }
   }
   if (!c.ids) {
-    c.ids = vtkSmartPointer<vtkTypeInt64Array>::New();
+    c.ids = vtkSmartPointer<vtkTypeInt32Array>::New();
     c.ids->SetName(frame_layout::kId);
     c.ids->SetNumberOfTuples(n);
     auto radii = vtkSmartPointer<Array>::New();
@@ -171,17 +175,21 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
     for (std::int64_t i = 0; i < n; ++i)
       radii->SetValue(i, c.template radii_of<Scalar>()[i]);
     c.radii = radii;
-    vtkNew<vtkIdTypeArray> offsets, connectivity;
+    // Cells in 32-bit storage, so that VTK writes them as Int32 (as the thin encoder does); the
+    // empty kinds too.
+    vtkNew<vtkTypeInt32Array> offsets, connectivity;
     offsets->SetNumberOfTuples(n + 1);
     connectivity->SetNumberOfTuples(n);
     for (std::int64_t i = 0; i < n; ++i) {
-      c.ids->SetValue(i, i);
-      offsets->SetValue(i, i);
-      connectivity->SetValue(i, i);
+      c.ids->SetValue(i, static_cast<std::int32_t>(i));
+      offsets->SetValue(i, static_cast<std::int32_t>(i));
+      connectivity->SetValue(i, static_cast<std::int32_t>(i));
     }
-    offsets->SetValue(n, n);
+    offsets->SetValue(n, static_cast<std::int32_t>(n));
     c.verts = vtkSmartPointer<vtkCellArray>::New();
     c.verts->SetData(offsets, connectivity);
+    c.none = vtkSmartPointer<vtkCellArray>::New();
+    c.none->Use32BitStorage();
     // After thin frames, VTK's arrays are new but stand for arrays already written: their ranges,
     // cached in their information as a first write leaves them, make VTK write them as it would
     // have (vtp_spheres.h, arrays_written_before).
@@ -205,6 +213,9 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(points);
   poly->SetVerts(c.verts);
+  poly->SetLines(c.none);
+  poly->SetStrips(c.none);
+  poly->SetPolys(c.none);
   poly->GetPointData()->AddArray(c.ids);
   poly->GetPointData()->AddArray(c.radii);
   poly->GetPointData()->AddArray(vel);

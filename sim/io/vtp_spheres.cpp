@@ -105,13 +105,15 @@ template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int compo
 
 template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, VtpPieces& pieces) {
   const std::int64_t n = f.n;
-  if (n <= 0 || !std::isfinite(f.time) || !std::isfinite(f.J_over_Jtilde)) return false;
+  if (n <= 0 || n >= std::numeric_limits<std::int32_t>::max() || !std::isfinite(f.time) ||
+      !std::isfinite(f.J_over_Jtilde))
+    return false;
   Range position, velocity, radius;
   if (!range_of(f.position, n, 3, position) || !range_of(f.velocity, n, 3, velocity) ||
       !range_of(f.radius, n, 1, radius))
     return false;
   const double step = static_cast<double>(f.step);
-  const std::uint64_t ids = 8 * static_cast<std::uint64_t>(n);
+  const std::uint64_t ids = 4 * static_cast<std::uint64_t>(n);
   const std::uint64_t scalars = sizeof(Scalar) * static_cast<std::uint64_t>(n);
   const char* real = type_name<Scalar>();
   const bool again = f.arrays_written_before;
@@ -128,18 +130,18 @@ template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& f, Vtp
       {"Int64", "step", 0, 1, {false, step, step}, &f.step, 8, false},
   };
   const Block point[] = {
-      {"Int64", "id", 0, 0, {false, 0.0, static_cast<double>(n - 1)}, f.counting, ids, again},
+      {"Int32", "id", 0, 0, {false, 0.0, static_cast<double>(n - 1)}, f.counting, ids, again},
       {real, "radius", 0, 0, radius, f.radius, scalars, again},
       {real, "velocity", 3, 0, velocity, f.velocity, 3 * scalars, false},
   };
   const Block points = {real, "Points", 3, 0, position, f.position, 3 * scalars, false};
   const Block verts[] = {
-      {"Int64", "connectivity", 0, 0, {}, f.counting, ids, false},
-      {"Int64", "offsets", 0, 0, {}, f.counting + 1, ids, false},
+      {"Int32", "connectivity", 0, 0, {}, f.counting, ids, false},
+      {"Int32", "offsets", 0, 0, {}, f.counting + 1, ids, false},
   };
   const Block none[] = {
-      {"Int64", "connectivity", 0, 0, {}, nullptr, 0, false},
-      {"Int64", "offsets", 0, 0, {}, nullptr, 0, false},
+      {"Int32", "connectivity", 0, 0, {}, nullptr, 0, false},
+      {"Int32", "offsets", 0, 0, {}, nullptr, 0, false},
   };
 
   std::string& out = pieces.header;

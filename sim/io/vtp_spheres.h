@@ -7,9 +7,12 @@
 // The file, in the order VTK writes it:
 //   FieldData  TIME, J_over_Jtilde (Float64), step (Int64), one tuple each
 //   Piece      N points, N vertex cells, no lines, strips or polygons
-//   PointData  id (Int64), radius (Scalar; the active scalars), velocity (Scalar, 3 components)
+//   PointData  id (Int32), radius (Scalar; the active scalars), velocity (Scalar, 3 components)
 //   Points     positions (Scalar, 3 components)
-//   Verts      connectivity 0 … N−1, offsets 1 … N (each cell's end); the other cell kinds empty
+//   Verts      connectivity 0 … N−1, offsets 1 … N (each cell's end), Int32; the other cell kinds
+//              empty
+// (Int32 ids and cells: VTK's writer with SetIdTypeToInt32; they halve what Int64 would take of a
+// wall frame's bytes, and no frame holds 2^31 spheres.)
 //   AppendedData  each array as a UInt64 byte count and its bytes, at the offsets in the header
 // Each data array's header carries RangeMin/RangeMax, printed like %.11g: the values' range, or
 // for 3 components the range of the tuples' Euclidean norms (computed in double); the cells'
@@ -30,7 +33,7 @@ struct VtpSpheres {
   const Scalar* position = nullptr; // 3 n values, x y z per sphere
   const Scalar* velocity = nullptr; // 3 n
   const Scalar* radius = nullptr;   // n
-  const std::int64_t* counting = nullptr; // 0, 1, …, n: ids and connectivity 0 … n−1, offsets 1 … n
+  const std::int32_t* counting = nullptr; // 0, 1, …, n: ids and connectivity 0 … n−1, offsets 1 … n
   // VTK's writer, handed the same id and radius arrays a second time, finds the range it cached in
   // their information on the first write and writes an (empty) element for them: "> … </DataArray>"
   // instead of "/>". True for every frame of a series after the first with those arrays.
@@ -51,9 +54,9 @@ struct VtpPieces {
   std::size_t bytes() const;
 };
 
-// Fills out and returns true; or returns false when a value is not finite or there are no
-// spheres, where VTK's own rules for ranges apply (the caller then writes the frame with VTK's
-// writer).
+// Fills out and returns true; or returns false when a value is not finite, or there are no
+// spheres or 2^31 or more, where VTK's own rules for ranges apply (the caller then writes the frame
+// with VTK's writer).
 template <class Scalar> bool encode_vtp_spheres(const VtpSpheres<Scalar>& frame, VtpPieces& out);
 
 } // namespace perigran
