@@ -71,6 +71,37 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
   append_block(ds, mem_type, data, count, 0, already);
 }
 
+// A table's chunk rows, and whether its chunks go to the file as they are (no filter).
+struct TableChunks {
+  hsize_t rows = 0;
+  bool unfiltered = false;
+};
+TableChunks chunks_of(hid_t ds) {
+  TableChunks c;
+  const hid_t dcpl = H5Dget_create_plist(ds);
+  hsize_t dims[2] = {0, 0};
+  if (dcpl >= 0 && H5Pget_chunk(dcpl, 2, dims) == 2) {
+    c.rows = dims[0];
+    c.unfiltered = H5Pget_nfilters(dcpl) == 0;
+  }
+  if (dcpl >= 0) H5Pclose(dcpl);
+  return c;
+}
+
+// As append_block, for a table whose rows are exactly one whole chunk at a chunk boundary of an
+// unfiltered dataset: that chunk goes straight to the file (H5Dwrite_chunk), without the chunk
+// cache's copy and the selection machinery. The dataset holds the same values either way.
+void append_table(hid_t ds, hsize_t chunk_rows, bool unfiltered, hid_t mem_type,
+                  std::size_t value_size, const void* data, hsize_t rows, hsize_t columns,
+                  hsize_t already) {
+  if (!unfiltered || chunk_rows == 0 || rows != chunk_rows || already % chunk_rows != 0)
+    return append_block(ds, mem_type, data, rows, columns, already);
+  const hsize_t new_size[2] = {already + rows, columns}, offset[2] = {already, 0};
+  check(H5Dset_extent(ds, new_size), "extending a dataset");
+  check(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset, rows * columns * value_size, data),
+        "writing a chunk of rows");
+}
+
 // rows × columns, extendible in rows, chunked; shuffled and deflated if asked. The fields' counts
 // (small integers) then shrink 16 to 1 and their mean velocities (noisy floats) less than 2 to 1,
 // at a cost of 4 and 10 µs a row on the paper's scene: together about a tenth of a run's time with
@@ -271,6 +302,7 @@ void RunFile::create_fields(const Scene& scene) {
   fields_count_ = create_table(fields, "count", H5T_NATIVE_INT32, field_bins_, deflate);
   // Single precision: a kymograph's colours need no more, and it halves the bytes.
   fields_vz_ = create_table(fields, "mean_vz", H5T_NATIVE_FLOAT, field_bins_, deflate);
+  set_field_chunks();
   std::vector<double> edges(static_cast<std::size_t>(field_bins_) + 1);
   for (std::size_t k = 0; k < edges.size(); ++k)
     edges[k] = scene.tube.length * static_cast<double>(k) / static_cast<double>(field_bins_);
@@ -307,14 +339,26 @@ void RunFile::append(const TubeFields& row) {
     out[k] = static_cast<float>(in[k]);
   // A chunk's worth of rows goes out at once: each chunk is compressed once, whole, and the
   // buffer stays small (a flush interval of rows would be megabytes).
-  if (field_t_.size() >= kFieldRowsPerWrite) write_fields();
+  // (The buffer is written when it completes a chunk, so that after a flush's partial chunk the
+  // writes fall on chunk boundaries again.)
+  if ((static_cast<std::size_t>(fields_total_) + field_t_.size()) % field_chunk_rows_ == 0)
+    write_fields();
+}
+
+void RunFile::set_field_chunks() {
+  const TableChunks count = chunks_of(fields_count_), vz = chunks_of(fields_vz_);
+  count_chunks_ = {count.rows, count.unfiltered};
+  vz_chunks_ = {vz.rows, vz.unfiltered};
+  field_chunk_rows_ = std::max<std::size_t>(1, count.rows);
 }
 
 void RunFile::write_fields() {
   if (field_t_.empty()) return;
   const hsize_t rows = field_t_.size(), bins = static_cast<hsize_t>(field_bins_);
-  append_block(fields_count_, H5T_NATIVE_INT32, field_count_.data(), rows, bins, fields_total_);
-  append_block(fields_vz_, H5T_NATIVE_FLOAT, field_vz_.data(), rows, bins, fields_total_);
+  append_table(fields_count_, count_chunks_.rows, count_chunks_.unfiltered, H5T_NATIVE_INT32,
+               sizeof(std::int32_t), field_count_.data(), rows, bins, fields_total_);
+  append_table(fields_vz_, vz_chunks_.rows, vz_chunks_.unfiltered, H5T_NATIVE_FLOAT, sizeof(float),
+               field_vz_.data(), rows, bins, fields_total_);
   append_rows(fields_t_, H5T_NATIVE_DOUBLE, field_t_.data(), rows, fields_total_);
   fields_total_ += static_cast<std::int64_t>(rows);
   field_t_.clear();
@@ -402,6 +446,7 @@ void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& 
       };
       fields_count_ = open_table("/fields/count");
       fields_vz_ = open_table("/fields/mean_vz");
+      set_field_chunks();
       fields_total_ = keep.fields;
     } else {
       create_fields(scene); // a run begun before /fields existed: its fields start here

@@ -85,7 +85,13 @@ private:
   // The buffered /timeseries rows, without a flush. A chunk's worth goes out at once, so the buffer
   // never grows past it (a flush interval of rows would be megabytes, built anew each interval).
   void write_rows();
-  static constexpr std::size_t kFieldRowsPerWrite = 64; // a chunk's rows (create_table)
+  void set_field_chunks(); // the /fields tables' chunk rows and filters, once they are open
+  struct FieldChunks {
+    unsigned long long rows = 0;
+    bool unfiltered = false;
+  };
+  FieldChunks count_chunks_, vz_chunks_;
+  std::size_t field_chunk_rows_ = 64; // rows buffered before a write: a chunk's (create_table)
   void start_swmr(const std::string& path);
   hid_t file_ = -1;
   hid_t crossing_type_ = -1, log_type_ = -1;
