@@ -2,12 +2,13 @@
 // both sides (sim/io/frame_writer.h writes it, render/frame_reader.h reads it):
 //
 //   DIR/particles.pvd, DIR/wall.pvd      ParaView collections: one <DataSet timestep file> per
-//   frame DIR/frames/<series>_<step>.vtp       vtkXMLPolyDataWriter, appended raw binary, UInt64
-//   headers,
-//                                        uncompressed (readers refuse other layouts)
-//   point arrays   id (Int64), radius (Float64, or Float32 for the wall), velocity (3 components)
-//   cells          one Verts cell per sphere; a continuous wall's surface is Polys (triangles)
-//                  with velocity but no id or radius
+//                                        frame
+//   DIR/frames/<series>_<step>.vtp       VTK XML PolyData (sim/io/vtp_spheres.h, or VTK's writer),
+//                                        appended raw binary, UInt64 headers, uncompressed
+//                                        (readers refuse other layouts)
+//   point arrays   id (Int32), radius (Float64, or Float32 for the wall), velocity (3 components)
+//   cells          one Verts cell per sphere (Int32 connectivity and offsets); a continuous
+//                  wall's surface is Polys (triangles, Int64) with velocity but no id or radius
 //   field data     TIME (Float64), step (Int64), J_over_Jtilde (Float64)
 #pragma once
 #include <cmath>
