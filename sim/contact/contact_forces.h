@@ -122,27 +122,20 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
   ContactRows& rows = scratch.rows;
   rows.clear();
 
-  // 1. Gather. Mobile pairs from the slab cells: every candidate is written to the touching
-  // list and kept (the count advanced) only if it touches, without a branch: which candidates
-  // touch is not predictable.
+  // 1. Gather. Mobile pairs from the slab cells: every candidate is written as the next row and
+  // kept (the count advanced) only if it touches, without a branch: which candidates touch is not
+  // predictable. σ and dv are then filled in for the rows kept.
   SlabCellList& cells = scratch.cells;
   cells.build(state.position);
-  const auto candidates = static_cast<std::size_t>(cells.candidate_count()) + 1;
-  if (scratch.touch_i.size() < candidates)
-    for (auto* column : {&scratch.touch_i, &scratch.touch_j})
-      column->resize(candidates);
-  if (scratch.touch_r2.size() < candidates)
-    for (auto* column :
-         {&scratch.touch_dx, &scratch.touch_dy, &scratch.touch_dz, &scratch.touch_r2})
-      column->resize(candidates);
+  rows.reserve_more(static_cast<std::size_t>(cells.candidate_count()) + 1);
   std::size_t touching = 0;
   {
-    std::int32_t* __restrict TI = scratch.touch_i.data();
-    std::int32_t* __restrict TJ = scratch.touch_j.data();
-    double* __restrict TX = scratch.touch_dx.data();
-    double* __restrict TY = scratch.touch_dy.data();
-    double* __restrict TZ = scratch.touch_dz.data();
-    double* __restrict TR = scratch.touch_r2.data();
+    std::int32_t* __restrict TI = rows.i.data();
+    std::int64_t* __restrict TJ = rows.other.data();
+    double* __restrict TX = rows.dx.data();
+    double* __restrict TY = rows.dy.data();
+    double* __restrict TZ = rows.dz.data();
+    double* __restrict TR = rows.r2.data();
     cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
       const double dx = X[3 * i] - X[3 * j], dy = X[3 * i + 1] - X[3 * j + 1];
       double dz = X[3 * i + 2] - X[3 * j + 2];
@@ -153,12 +146,14 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
       touching += r2 < sizes.pair_squared(i, j);
     });
   }
+  rows.extend(touching);
   for (std::size_t t = 0; t < touching; ++t) {
-    const std::int32_t i = scratch.touch_i[t], j = scratch.touch_j[t];
-    const double dx[3] = {scratch.touch_dx[t], scratch.touch_dy[t], scratch.touch_dz[t]};
-    const double dv[3] = {V[3 * i] - V[3 * j], V[3 * i + 1] - V[3 * j + 1],
-                          V[3 * i + 2] - V[3 * j + 2]};
-    rows.push(i, j, dx, scratch.touch_r2[t], sizes.pair(i, j), dv);
+    const std::int32_t i = rows.i[t];
+    const auto j = static_cast<std::int32_t>(rows.other[t]);
+    rows.sigma[t] = sizes.pair(i, j);
+    rows.dvx[t] = V[3 * i] - V[3 * j];
+    rows.dvy[t] = V[3 * i + 1] - V[3 * j + 1];
+    rows.dvz[t] = V[3 * i + 2] - V[3 * j + 2];
   }
   const std::size_t pair_rows = rows.size();
   // Then each sphere's wall contacts, sphere by sphere, from the wall model's own search.

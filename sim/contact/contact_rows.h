@@ -23,6 +23,13 @@ struct ContactRows {
 
   std::size_t size() const { return size_; }
   void clear() { size_ = 0; }
+  // Room for n rows after the current ones, for a pass that writes the columns itself (through
+  // data()) and keeps each row by advancing a count; then extend() takes the rows it kept.
+  void reserve_more(std::size_t n) {
+    while (size_ + n > i.size())
+      grow();
+  }
+  void extend(std::size_t kept) { size_ += kept; }
 
   // Appends a row (the arrays grow by doubling, so a run allocates only in its first steps).
   [[gnu::always_inline]] void push(std::int32_t sphere, std::int64_t with, const double d[3],

@@ -15,9 +15,6 @@ struct NeighborScratch {
   SlabCellList cells;
   ContactRows rows;
   std::vector<std::int32_t> wall_begin; // sphere i's wall rows: [wall_begin[i], wall_begin[i+1])
-  // The candidate pairs that touch, as the cell list's loop finds them (kept without a branch).
-  std::vector<std::int32_t> touch_i, touch_j;
-  std::vector<double> touch_dx, touch_dy, touch_dz, touch_r2;
   NeighborScratch(double length, double cutoff) : cells(length, cutoff) {}
 };
 

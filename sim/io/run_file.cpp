@@ -71,13 +71,8 @@ void append_rows(hid_t ds, hid_t mem_type, const void* data, hsize_t count, hsiz
   append_block(ds, mem_type, data, count, 0, already);
 }
 
-// A table's chunk rows, and whether its chunks go to the file as they are (no filter).
-struct TableChunks {
-  hsize_t rows = 0;
-  bool unfiltered = false;
-};
-TableChunks chunks_of(hid_t ds) {
-  TableChunks c;
+RunFile::TableChunks chunks_of(hid_t ds) {
+  RunFile::TableChunks c;
   const hid_t dcpl = H5Dget_create_plist(ds);
   hsize_t dims[2] = {0, 0};
   if (dcpl >= 0 && H5Pget_chunk(dcpl, 2, dims) == 2) {
@@ -91,10 +86,10 @@ TableChunks chunks_of(hid_t ds) {
 // As append_block, for a table whose rows are exactly one whole chunk at a chunk boundary of an
 // unfiltered dataset: that chunk goes straight to the file (H5Dwrite_chunk), without the chunk
 // cache's copy and the selection machinery. The dataset holds the same values either way.
-void append_table(hid_t ds, hsize_t chunk_rows, bool unfiltered, hid_t mem_type,
+void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
                   std::size_t value_size, const void* data, hsize_t rows, hsize_t columns,
                   hsize_t already) {
-  if (!unfiltered || chunk_rows == 0 || rows != chunk_rows || already % chunk_rows != 0)
+  if (!chunks.unfiltered || chunks.rows == 0 || rows != chunks.rows || already % chunks.rows != 0)
     return append_block(ds, mem_type, data, rows, columns, already);
   const hsize_t new_size[2] = {already + rows, columns}, offset[2] = {already, 0};
   check(H5Dset_extent(ds, new_size), "extending a dataset");
@@ -341,24 +336,22 @@ void RunFile::append(const TubeFields& row) {
   // buffer stays small (a flush interval of rows would be megabytes).
   // (The buffer is written when it completes a chunk, so that after a flush's partial chunk the
   // writes fall on chunk boundaries again.)
-  if ((static_cast<std::size_t>(fields_total_) + field_t_.size()) % field_chunk_rows_ == 0)
-    write_fields();
+  const hsize_t chunk_rows = std::max<hsize_t>(1, count_chunks_.rows);
+  if ((static_cast<hsize_t>(fields_total_) + field_t_.size()) % chunk_rows == 0) write_fields();
 }
 
 void RunFile::set_field_chunks() {
-  const TableChunks count = chunks_of(fields_count_), vz = chunks_of(fields_vz_);
-  count_chunks_ = {count.rows, count.unfiltered};
-  vz_chunks_ = {vz.rows, vz.unfiltered};
-  field_chunk_rows_ = std::max<std::size_t>(1, count.rows);
+  count_chunks_ = chunks_of(fields_count_);
+  vz_chunks_ = chunks_of(fields_vz_);
 }
 
 void RunFile::write_fields() {
   if (field_t_.empty()) return;
   const hsize_t rows = field_t_.size(), bins = static_cast<hsize_t>(field_bins_);
-  append_table(fields_count_, count_chunks_.rows, count_chunks_.unfiltered, H5T_NATIVE_INT32,
-               sizeof(std::int32_t), field_count_.data(), rows, bins, fields_total_);
-  append_table(fields_vz_, vz_chunks_.rows, vz_chunks_.unfiltered, H5T_NATIVE_FLOAT, sizeof(float),
-               field_vz_.data(), rows, bins, fields_total_);
+  append_table(fields_count_, count_chunks_, H5T_NATIVE_INT32, sizeof(std::int32_t),
+               field_count_.data(), rows, bins, fields_total_);
+  append_table(fields_vz_, vz_chunks_, H5T_NATIVE_FLOAT, sizeof(float), field_vz_.data(), rows,
+               bins, fields_total_);
   append_rows(fields_t_, H5T_NATIVE_DOUBLE, field_t_.data(), rows, fields_total_);
   fields_total_ += static_cast<std::int64_t>(rows);
   field_t_.clear();

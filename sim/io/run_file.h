@@ -55,6 +55,11 @@ public:
   RunFile& operator=(const RunFile&) = delete;
 
   static constexpr std::size_t kRowsPerWrite = 4096; // a chunk's rows of /timeseries
+  // A table's chunk rows, and whether its chunks go to the file as they are (no filter).
+  struct TableChunks {
+    hsize_t rows = 0;
+    bool unfiltered = false;
+  };
   void append(const TimeseriesRow& row) {
     rows_.push_back(row);
     if (rows_.size() >= kRowsPerWrite) write_rows();
@@ -86,12 +91,7 @@ private:
   // never grows past it (a flush interval of rows would be megabytes, built anew each interval).
   void write_rows();
   void set_field_chunks(); // the /fields tables' chunk rows and filters, once they are open
-  struct FieldChunks {
-    unsigned long long rows = 0;
-    bool unfiltered = false;
-  };
-  FieldChunks count_chunks_, vz_chunks_;
-  std::size_t field_chunk_rows_ = 64; // rows buffered before a write: a chunk's (create_table)
+  TableChunks count_chunks_, vz_chunks_; // rows are buffered until they complete a chunk
   void start_swmr(const std::string& path);
   hid_t file_ = -1;
   hid_t crossing_type_ = -1, log_type_ = -1;

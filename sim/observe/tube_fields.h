@@ -3,6 +3,7 @@
 // spheres move with the wave). Rows of these, one per observation, make the space–time diagram
 // (perigran kymograph). Every centre is in exactly one bin, so a row's counts sum to N.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -37,9 +38,12 @@ inline void bin_along_tube(const ParticleState& s, double length, std::int64_t b
   const std::int32_t* count = out.count.data();
   double* mean = out.mean_vz.data();
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  // The division runs in every bin (by 1 in an empty one), so that the loop has no branch.
 #pragma omp simd
-  for (std::int64_t k = 0; k < bins; ++k)
-    mean[k] = count[k] > 0 ? mean[k] / count[k] : nan;
+  for (std::int64_t k = 0; k < bins; ++k) {
+    const double quotient = mean[k] / std::max(count[k], std::int32_t{1});
+    mean[k] = count[k] > 0 ? quotient : nan;
+  }
 }
 
 } // namespace perigran

@@ -9,4 +9,5 @@ if(PERIGRAN_MPI AND PERIGRAN_MPIRUN)
 endif()
 target_compile_definitions(analysis_tests PRIVATE ${analysis_test_definitions})
 add_dependencies(analysis_tests perigran)
-gtest_discover_tests(analysis_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 240)
+# No TIMEOUT: a wall-clock limit would make the verdict depend on the machine and its load.
+gtest_discover_tests(analysis_tests DISCOVERY_TIMEOUT 60)

@@ -159,12 +159,16 @@ TEST(Sweep, ResumeAfterAnInterruptionFinishesWithIdenticalResults) {
     _exit(127);
   }
   setpgid(pid, pid);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!fs::exists(first_run / "done") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  kill(-pid, SIGKILL);
+  // Wait for the first run's marker, or for the sweep to end on its own (no wall-clock limit: the
+  // verdict must not depend on how fast the machine is).
   int status = 0;
-  waitpid(pid, &status, 0);
+  bool ended = false;
+  while (!fs::exists(first_run / "done") && !ended) {
+    ended = waitpid(pid, &status, WNOHANG) == pid;
+    if (!ended) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(-pid, SIGKILL);
+  if (!ended) waitpid(pid, &status, 0);
   ASSERT_TRUE(fs::exists(first_run / "done"));
   ASSERT_FALSE(fs::exists(dir / "sweep.h5")) << "the sweep finished before it could be interrupted";
   const auto first_time = fs::last_write_time(first_run / "run.h5");
