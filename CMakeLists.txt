@@ -17,6 +17,7 @@ option(PERIGRAN_NATIVE "Compile for this machine's instruction set (-march=nativ
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus REQUIRED)
+find_package(hwy REQUIRED) # Highway: the vector passes of the neighbour search
 find_package(CLI11 REQUIRED)
 # Only the XML readers/writers: VTK's rendering modules bring libGL, which must not share a
 # process with libOSMesa.

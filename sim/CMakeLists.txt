@@ -2,6 +2,7 @@ add_library(perigran_sim
   scene/scene.cpp
   wall/wall_lattice.cpp
   neighbor/cell_list.cpp
+  contact/pair_search.cpp
   setup/placement.cpp
   run/simulation.cpp
   run/preflight.cpp
@@ -17,4 +18,8 @@ add_library(perigran_sim
 target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(perigran_sim
   PUBLIC Eigen3::Eigen HDF5::HDF5
+  PRIVATE hwy::hwy
   PRIVATE tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+# Highway's static dispatch: the vector passes use the instruction set the build targets
+# (-march=native by default, the x86-64 baseline with PERIGRAN_NATIVE=OFF), with no runtime choice.
+target_compile_definitions(perigran_sim PRIVATE HWY_COMPILE_ONLY_STATIC=1)

@@ -27,6 +27,7 @@ struct UniformSizes {
   double pair(std::int64_t, std::int64_t) const { return d; }
   double pair_squared(std::int64_t, std::int64_t) const { return d2; }
   double of(std::int64_t) const { return d; }
+  const double* diameters() const { return nullptr; } // PairSearch: every sphere has diameter d
 };
 
 // Polydisperse: σ_ij = (d_i + d_j)/2.
@@ -36,6 +37,7 @@ struct PerSphereSizes {
   double pair(std::int64_t i, std::int64_t j) const { return 0.5 * (diameter[i] + diameter[j]); }
   double pair_squared(std::int64_t i, std::int64_t j) const { return pair(i, j) * pair(i, j); }
   double of(std::int64_t i) const { return diameter[i]; }
+  const double* diameters() const { return diameter; }
 };
 
 // The geometry of a touching pair (r2 < σ²); dv is v_i − v_j. For tangential laws also the
@@ -117,36 +119,18 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
   }
   if constexpr (Law::kHistory) history->begin_evaluation();
   sizes.bind(state);
-  const double half_length = 0.5 * length;
   const double share = wall_velocity_share(law);
   ContactRows& rows = scratch.rows;
   rows.clear();
 
-  // 1. Gather. Mobile pairs from the slab cells: every candidate is written as the next row and
-  // kept (the count advanced) only if it touches, without a branch: which candidates touch is not
-  // predictable. σ and dv are then filled in for the rows kept.
+  // 1. Gather. Mobile pairs from the slab cells, several candidates at a time (PairSearch: the
+  // rows a loop over for_each_candidate_pair would write, in its order); σ and dv are then filled
+  // in for the rows kept.
   SlabCellList& cells = scratch.cells;
   cells.build(state.position);
-  rows.reserve_more(static_cast<std::size_t>(cells.candidate_count()) + 1);
-  std::size_t touching = 0;
-  {
-    std::int32_t* __restrict TI = rows.i.data();
-    std::int64_t* __restrict TJ = rows.other.data();
-    double* __restrict TX = rows.dx.data();
-    double* __restrict TY = rows.dy.data();
-    double* __restrict TZ = rows.dz.data();
-    double* __restrict TR = rows.r2.data();
-    cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
-      const double dx = X[3 * i] - X[3 * j], dy = X[3 * i + 1] - X[3 * j + 1];
-      double dz = X[3 * i + 2] - X[3 * j + 2];
-      dz = dz > half_length ? dz - length : (dz < -half_length ? dz + length : dz); // min. image
-      const double r2 = dx * dx + dy * dy + dz * dz;
-      TI[touching] = i, TJ[touching] = j;
-      TX[touching] = dx, TY[touching] = dy, TZ[touching] = dz, TR[touching] = r2;
-      touching += r2 < sizes.pair_squared(i, j);
-    });
-  }
-  rows.extend(touching);
+  const std::size_t touching =
+      scratch.pairs.gather(cells, state.position, sizes.diameters(),
+                           sizes.diameters() ? 0.0 : sizes.of(0), length, rows);
   for (std::size_t t = 0; t < touching; ++t) {
     const std::int32_t i = rows.i[t];
     const auto j = static_cast<std::int32_t>(rows.other[t]);

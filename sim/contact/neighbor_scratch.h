@@ -4,15 +4,17 @@
 #include <vector>
 
 #include "sim/contact/contact_rows.h"
+#include "sim/contact/pair_search.h"
 #include "sim/neighbor/cell_list.h"
 
 namespace perigran {
 
 // The scratch of the neighbour loop, kept from one evaluation to the next so that a step does not
-// allocate: the cell list, the rows of the contacts found, and where each sphere's wall rows
-// begin.
+// allocate: the cell list, the pair search's cell-ordered copies, the rows of the contacts found,
+// and where each sphere's wall rows begin.
 struct NeighborScratch {
   SlabCellList cells;
+  PairSearch pairs;
   ContactRows rows;
   std::vector<std::int32_t> wall_begin; // sphere i's wall rows: [wall_begin[i], wall_begin[i+1])
   NeighborScratch(double length, double cutoff) : cells(length, cutoff) {}

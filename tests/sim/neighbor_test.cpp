@@ -2,6 +2,7 @@
 // find exactly the contacts a brute-force search over all pairs finds.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -156,4 +157,53 @@ TEST(NeighbourSearch, BatchedWallSearchVisitsWhatTheReferenceVisitsInItsOrder) {
     wall.update(sim.state().time);
     expect_same_visits(wall, sim.state(), "run, step " + std::to_string(sim.state().step));
   }
+}
+
+// The vector pair search keeps exactly the rows a scalar loop over the cell list's candidates
+// writes, in its order and to the last bit (dx to its minimum image, r² summed as (dx² + dy²) +
+// dz²): with one diameter and with several, at densities where a slab holds more candidates than
+// a vector has lanes, and with spheres on both sides of the periodic seam.
+TEST(PairSearch, KeepsTheScalarLoopsRowsBitForBit) {
+  const double L = 20.0;
+  for (const bool polydisperse : {false, true})
+    for (const int n : {3, 40, 400}) {
+      SplitMix64 rng(7 + n);
+      Eigen::Matrix3Xd X(3, n);
+      std::vector<double> diameter(n);
+      for (int i = 0; i < n; ++i) {
+        const double z = i % 5 == 0 ? L * (1 - 1e-3 * rng.uniform()) : L * rng.uniform();
+        X.col(i) << 1.4 * (rng.uniform() - 0.5), 1.4 * (rng.uniform() - 0.5), z;
+        diameter[i] = polydisperse ? 0.8 + 0.4 * rng.uniform() : 1.0;
+      }
+      const double d_max = polydisperse ? 1.2 : 1.0;
+      SlabCellList cells(L, d_max);
+      cells.build(X);
+      ContactRows expected;
+      cells.for_each_candidate_pair([&](std::int32_t i, std::int32_t j) {
+        const double dx[3] = {X(0, i) - X(0, j), X(1, i) - X(1, j), X(2, i) - X(2, j)};
+        double d[3] = {dx[0], dx[1],
+                       dx[2] > L / 2 ? dx[2] - L : (dx[2] < -L / 2 ? dx[2] + L : dx[2])};
+        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        const double sigma = 0.5 * (diameter[i] + diameter[j]);
+        const double v[3] = {0, 0, 0};
+        if (r2 < sigma * sigma) expected.push(i, j, d, r2, 0.0, v);
+      });
+      ContactRows rows;
+      rows.push(-1, -1, std::array<double, 3>{9, 9, 9}.data(), 81.0, 0.0,
+                std::array<double, 3>{0, 0, 0}.data()); // a row already there stays first
+      PairSearch search;
+      const std::size_t kept =
+          search.gather(cells, X, polydisperse ? diameter.data() : nullptr, 1.0, L, rows);
+      SCOPED_TRACE("n = " + std::to_string(n) + (polydisperse ? ", several diameters" : ""));
+      ASSERT_EQ(kept, expected.size());
+      ASSERT_EQ(rows.size(), kept + 1);
+      EXPECT_EQ(rows.i[0], -1);
+      if (n == 400) EXPECT_GT(kept, 100u); // the dense case exercises full vectors
+      for (std::size_t m = 0; m < kept; ++m) {
+        EXPECT_EQ(rows.i[m + 1], expected.i[m]);
+        EXPECT_EQ(rows.other[m + 1], expected.other[m]);
+        for (auto column : {&ContactRows::dx, &ContactRows::dy, &ContactRows::dz, &ContactRows::r2})
+          EXPECT_EQ(std::memcmp(&(rows.*column)[m + 1], &(expected.*column)[m], sizeof(double)), 0);
+      }
+    }
 }

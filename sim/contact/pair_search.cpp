@@ -1,0 +1,92 @@
+#include "sim/contact/pair_search.h"
+
+#include <hwy/highway.h>
+
+namespace perigran {
+
+namespace hn = hwy::HWY_NAMESPACE;
+
+namespace {
+
+using Doubles = hn::ScalableTag<double>;
+
+} // namespace
+
+std::size_t PairSearch::lanes() { return hn::Lanes(Doubles()); }
+
+std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd& position,
+                               const double* diameter, double d, double length,
+                               ContactRows& rows) {
+  const Doubles dd;
+  const std::size_t lanes = hn::Lanes(dd);
+  const auto n = static_cast<std::size_t>(position.cols());
+  const std::vector<std::int32_t>& order = cells.order();
+  // The cell-ordered copies; the padding lanes hold values that are loaded and never kept.
+  for (std::vector<double>* column : {&x_, &y_, &z_, &d_})
+    column->assign(n + lanes, 0.0);
+  id_.assign(n + lanes, 0);
+  const double* X = position.data();
+  for (std::size_t p = 0; p < n; ++p) {
+    const std::int32_t i = order[p];
+    x_[p] = X[3 * i], y_[p] = X[3 * i + 1], z_[p] = X[3 * i + 2];
+    id_[p] = i;
+    if (diameter) d_[p] = diameter[i];
+  }
+  // Room for every candidate.
+  const std::size_t first = rows.size();
+  rows.reserve_more(static_cast<std::size_t>(cells.candidate_count()));
+  std::int32_t* __restrict TI = rows.i.data() + first;
+  std::int64_t* __restrict TJ = rows.other.data() + first;
+  double* __restrict TX = rows.dx.data() + first;
+  double* __restrict TY = rows.dy.data() + first;
+  double* __restrict TZ = rows.dz.data() + first;
+  double* __restrict TR = rows.r2.data() + first;
+
+  const auto half = hn::Set(dd, 0.5 * length), minus_half = hn::Set(dd, -0.5 * length);
+  const auto L = hn::Set(dd, length), uniform_cut2 = hn::Set(dd, d * d), one_half = hn::Set(dd, 0.5);
+  std::size_t kept = 0;
+  auto write_row = [&](std::size_t p, std::size_t q) {
+    const double dx = x_[p] - x_[q], dy = y_[p] - y_[q];
+    double dz = z_[p] - z_[q];
+    dz = dz > 0.5 * length ? dz - length : (dz < -0.5 * length ? dz + length : dz);
+    TI[kept] = id_[p], TJ[kept] = id_[q];
+    TX[kept] = dx, TY[kept] = dy, TZ[kept] = dz, TR[kept] = dx * dx + dy * dy + dz * dz;
+    ++kept;
+  };
+  // The candidates q in [q0, q1) of the sphere at cell position p.
+  auto run = [&](std::size_t p, std::int32_t q0, std::int32_t q1) {
+    const auto xp = hn::Set(dd, x_[p]), yp = hn::Set(dd, y_[p]), zp = hn::Set(dd, z_[p]);
+    for (std::int32_t q = q0; q < q1; q += static_cast<std::int32_t>(lanes)) {
+      const auto dx = hn::Sub(xp, hn::LoadU(dd, &x_[q]));
+      const auto dy = hn::Sub(yp, hn::LoadU(dd, &y_[q]));
+      auto dz = hn::Sub(zp, hn::LoadU(dd, &z_[q]));
+      dz = hn::IfThenElse(hn::Gt(dz, half), hn::Sub(dz, L),
+                          hn::IfThenElse(hn::Lt(dz, minus_half), hn::Add(dz, L), dz));
+      const auto r2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+      auto cut2 = uniform_cut2;
+      if (diameter) {
+        const auto sigma = hn::Mul(one_half, hn::Add(hn::Set(dd, d_[p]), hn::LoadU(dd, &d_[q])));
+        cut2 = hn::Mul(sigma, sigma);
+      }
+      const auto touch = hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(q1 - q)));
+      // Few candidates touch (about 1 in 14 on the paper's scene): the vector pass only finds
+      // them, and each is written by the scalar arithmetic it matched (the same bits).
+      std::uint8_t bits[8] = {};
+      hn::StoreMaskBits(dd, touch, bits);
+      for (std::uint64_t left = bits[0]; left; left &= left - 1)
+        write_row(p, q + __builtin_ctzll(left));
+    }
+  };
+  for (int c = 0; c < cells.cells(); ++c) {
+    const int next = (c + 1 == cells.cells()) ? 0 : c + 1;
+    const std::int32_t b = cells.begin(c), e = cells.begin(c + 1);
+    for (std::int32_t p = b; p < e; ++p) {
+      run(p, p + 1, e);
+      run(p, cells.begin(next), cells.begin(next + 1));
+    }
+  }
+  rows.extend(kept);
+  return kept;
+}
+
+} // namespace perigran
