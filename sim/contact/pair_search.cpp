@@ -9,15 +9,18 @@ namespace hn = hwy::HWY_NAMESPACE;
 namespace {
 
 using Doubles = hn::ScalableTag<double>;
+using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
 
 } // namespace
 
-std::size_t PairSearch::lanes() { return hn::Lanes(Doubles()); }
+std::size_t PairSearch::lanes() {
+  return hn::Lanes(Doubles());
+}
 
 std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd& position,
-                               const double* diameter, double d, double length,
-                               ContactRows& rows) {
+                               const double* diameter, double d, double length, ContactRows& rows) {
   const Doubles dd;
+  const Ints di;
   const std::size_t lanes = hn::Lanes(dd);
   const auto n = static_cast<std::size_t>(position.cols());
   const std::vector<std::int32_t>& order = cells.order();
@@ -43,8 +46,12 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
   double* __restrict TR = rows.r2.data() + first;
 
   const auto half = hn::Set(dd, 0.5 * length), minus_half = hn::Set(dd, -0.5 * length);
-  const auto L = hn::Set(dd, length), uniform_cut2 = hn::Set(dd, d * d), one_half = hn::Set(dd, 0.5);
-  std::size_t kept = 0;
+  const auto L = hn::Set(dd, length), uniform_cut2 = hn::Set(dd, d * d),
+             one_half = hn::Set(dd, 0.5);
+  // The touching candidates' cell positions, with room for a whole vector past the last.
+  const auto candidates = static_cast<std::size_t>(cells.candidate_count());
+  hit_p_.resize(candidates + lanes), hit_q_.resize(candidates + lanes);
+  std::size_t found = 0, kept = 0;
   auto write_row = [&](std::size_t p, std::size_t q) {
     const double dx = x_[p] - x_[q], dy = y_[p] - y_[q];
     double dz = z_[p] - z_[q];
@@ -68,23 +75,32 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
         const auto sigma = hn::Mul(one_half, hn::Add(hn::Set(dd, d_[p]), hn::LoadU(dd, &d_[q])));
         cut2 = hn::Mul(sigma, sigma);
       }
-      const auto touch = hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(q1 - q)));
-      // Few candidates touch (about 1 in 14 on the paper's scene): the vector pass only finds
-      // them, and each is written by the scalar arithmetic it matched (the same bits).
-      std::uint8_t bits[8] = {};
+      const auto touch =
+          hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(q1 - q)));
+      // Few candidates touch (about 1 in 14 on the paper's scene): this pass only lists them,
+      // without a branch (the cell positions compressed into the list), and each row is then
+      // written by the scalar arithmetic it matched (the same bits).
+      std::uint8_t bits[8] = {}; // the mask as bits: from double lanes to int32 lanes
       hn::StoreMaskBits(dd, touch, bits);
-      for (std::uint64_t left = bits[0]; left; left &= left - 1)
-        write_row(p, q + __builtin_ctzll(left));
+      hn::StoreU(hn::Set(di, static_cast<std::int32_t>(p)), di, &hit_p_[found]);
+      hn::StoreU(hn::Compress(hn::Add(hn::Set(di, q), hn::Iota(di, 0)), hn::LoadMaskBits(di, bits)),
+                 di, &hit_q_[found]);
+      found += hn::CountTrue(dd, touch);
     }
   };
-  for (int c = 0; c < cells.cells(); ++c) {
-    const int next = (c + 1 == cells.cells()) ? 0 : c + 1;
-    const std::int32_t b = cells.begin(c), e = cells.begin(c + 1);
-    for (std::int32_t p = b; p < e; ++p) {
-      run(p, p + 1, e);
-      run(p, cells.begin(next), cells.begin(next + 1));
-    }
+  // A sphere's candidates are the spheres after it in its slab, then those of the next slab: in
+  // cell order one run [p + 1, end of the next slab), except in the last slab, whose next is the
+  // first.
+  const int last = cells.cells() - 1;
+  for (int c = 0; c < last; ++c)
+    for (std::int32_t p = cells.begin(c); p < cells.begin(c + 1); ++p)
+      run(p, p + 1, cells.begin(c + 2));
+  for (std::int32_t p = cells.begin(last); p < cells.begin(last + 1); ++p) {
+    run(p, p + 1, cells.begin(last + 1));
+    run(p, cells.begin(0), cells.begin(1));
   }
+  for (std::size_t t = 0; t < found; ++t)
+    write_row(hit_p_[t], hit_q_[t]);
   rows.extend(kept);
   return kept;
 }

@@ -37,6 +37,7 @@ private:
   // Cell-ordered copies, padded by a vector's lanes so that a run's last load stays inside.
   std::vector<double> x_, y_, z_, d_;
   std::vector<std::int32_t> id_;
+  std::vector<std::int32_t> hit_p_, hit_q_; // the touching candidates' cell positions
 };
 
 } // namespace perigran
