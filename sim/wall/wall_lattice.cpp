@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <hwy/highway.h>
+
 namespace perigran {
 
 WallLattice::WallLattice(const Scene& scene)
@@ -44,6 +46,8 @@ WallLattice::WallLattice(const Scene& scene)
                                  std::pair{&sin_[parity], &padded_sin_[parity]}})
       for (int copy = 0; copy < 3; ++copy)
         padded->insert(padded->end(), table->begin(), table->end());
+    for (auto* padded : {&padded_cos_[parity], &padded_sin_[parity]})
+      padded->resize(padded->size() + kVectorPad, 0.0);
   }
   update(0.0);
 }
@@ -65,7 +69,7 @@ void WallLattice::update(double t) {
   // each side: R_{s−o} is padded[s + w − o], R_{s+1+o} is padded[s + w + 1 + o].
   const int w = static_cast<int>(lift_.size());
   std::vector<double>& p = padded_radius_;
-  p.resize(layers_ + 2 * w + 1);
+  p.resize(layers_ + 2 * w + 1 + kVectorPad);
   for (int t = 0; t < layers_ + 2 * w + 1; ++t) {
     int k = t - w;
     while (k < 0)
@@ -93,6 +97,141 @@ Eigen::Vector3d WallLattice::position(std::int64_t index) const {
 Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
   const int k = static_cast<int>(index / per_layer_), j = static_cast<int>(index % per_layer_);
   return {radial_velocity_[k] * cos_[k & 1][j], radial_velocity_[k] * sin_[k & 1][j], 0.0};
+}
+
+namespace hn = hwy::HWY_NAMESPACE;
+namespace {
+using Doubles = hn::ScalableTag<double>;
+using Longs = hn::Rebind<std::int64_t, Doubles>;
+using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
+} // namespace
+
+std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
+  static_assert(hn::MaxLanes(Doubles()) <= kVectorPad);
+  const Doubles dd;
+  const Longs dl;
+  const Ints di;
+  const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
+  BatchScratch& b = batch_;
+  const std::size_t padded = static_cast<std::size_t>(n) + lanes;
+  for (auto* column : {&b.x, &b.y, &b.z, &b.r_all, &b.theta_all})
+    column->resize(padded);
+  b.sphere.resize(padded);
+  for (std::int32_t i = 0; i < n; ++i)
+    b.x[i] = X[3 * i], b.y[i] = X[3 * i + 1], b.z[i] = X[3 * i + 2];
+  const double inv_dz = 1.0 / layer_spacing_;
+  std::int32_t near = 0;
+  for (std::int32_t i = 0; i < n; i += lanes) {
+    const auto x = hn::LoadU(dd, &b.x[i]), y = hn::LoadU(dd, &b.y[i]), z = hn::LoadU(dd, &b.z[i]);
+    const auto r = hn::Sqrt(hn::Add(hn::Mul(x, x), hn::Mul(y, y)));
+    // reach_ of the slab at z (any index, for the lanes where z is outside [0, L)).
+    const auto slab =
+        hn::Min(hn::Max(hn::ConvertTo(dl, hn::Mul(z, hn::Set(dd, inv_dz))), hn::Zero(dl)),
+                hn::Set(dl, layers_ - 1));
+    const auto reach = hn::Sub(hn::GatherIndex(dd, reach_.data(), slab), hn::Set(dd, kReachSlack));
+    const auto short_of_reach = hn::And(
+        hn::And(hn::Ge(z, hn::Zero(dd)), hn::Lt(z, hn::Set(dd, length_))), hn::Lt(r, reach));
+    // approximate_atan2, lane by lane the same operations.
+    const auto ax = hn::Abs(x), ay = hn::Abs(y);
+    const auto big = hn::Max(ax, ay), small = hn::Min(ax, ay);
+    const auto a = hn::IfThenElseZero(hn::Gt(big, hn::Zero(dd)), hn::Div(small, big));
+    const auto s2 = hn::Mul(a, a);
+    auto t = hn::Add(hn::Mul(hn::Set(dd, -0.0464964749), s2), hn::Set(dd, 0.15931422));
+    t = hn::Sub(hn::Mul(t, s2), hn::Set(dd, 0.327622764));
+    t = hn::Add(hn::Mul(hn::Mul(t, s2), a), a);
+    t = hn::IfThenElse(hn::Gt(ay, ax), hn::Sub(hn::Set(dd, M_PI_2), t), t);
+    t = hn::IfThenElse(hn::Lt(x, hn::Zero(dd)), hn::Sub(hn::Set(dd, M_PI), t), t);
+    t = hn::IfThenElse(hn::Lt(y, hn::Zero(dd)), hn::Neg(t), t);
+    hn::StoreU(r, dd, &b.r_all[i]);
+    hn::StoreU(t, dd, &b.theta_all[i]);
+    const auto keep = hn::AndNot(short_of_reach, hn::FirstN(dd, static_cast<std::size_t>(n - i)));
+    std::uint8_t bits[8] = {}; // the mask as bits: from double lanes to int32 lanes
+    hn::StoreMaskBits(dd, keep, bits);
+    hn::StoreU(hn::Compress(hn::Iota(di, i), hn::LoadMaskBits(di, bits)), di, &b.sphere[near]);
+    near += static_cast<std::int32_t>(hn::CountTrue(dd, keep));
+  }
+  b.r.resize(near), b.theta.resize(near);
+  for (std::int32_t s = 0; s < near; ++s)
+    b.r[s] = b.r_all[b.sphere[s]], b.theta[s] = b.theta_all[b.sphere[s]];
+  return near;
+}
+
+std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
+  const Doubles dd;
+  const Ints di;
+  const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
+  BatchScratch& b = batch_;
+  const double dz = layer_spacing_;
+  const int w =
+      static_cast<int>(lift_.size()); // padded_radius_[k + w] is R_k for k in [−w, N_l + w]
+  auto room = [&](std::vector<std::int32_t>& first, std::vector<std::int32_t>& second,
+                  std::int32_t needed) {
+    if (first.size() < static_cast<std::size_t>(needed))
+      first.resize(2 * needed), second.resize(2 * needed);
+  };
+  // 2. Each sphere's layers k_lo … k_hi (unwrapped) with σ² − Δz² − (R_k − r)² > 0, in order.
+  std::int32_t live = 0;
+  for (std::int32_t s = 0; s < near; ++s) {
+    const double z = X[3 * b.sphere[s] + 2], r = b.r[s], sigma = b.sigma[s];
+    const double cut2 = sigma * sigma;
+    const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
+    const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
+    room(b.entry_sphere, b.entry_layer, live + k_hi - k_lo + 1 + lanes);
+    if (k_lo < -w || k_hi > layers_ + w) { // a centre outside [0, L): layer by layer
+      for (int kk = k_lo; kk <= k_hi; ++kk) {
+        const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+        const double delta_z = z - kk * dz, dr = radius_[layer] - r;
+        b.entry_sphere[live] = s, b.entry_layer[live] = kk;
+        live += cut2 - delta_z * delta_z - dr * dr > 0;
+      }
+      continue;
+    }
+    for (int k0 = k_lo; k0 <= k_hi; k0 += lanes) {
+      const auto kk = hn::Iota(di, k0);
+      const auto delta_z = hn::Sub(hn::Set(dd, z), hn::Mul(hn::PromoteTo(dd, kk), hn::Set(dd, dz)));
+      const auto dr = hn::Sub(hn::LoadU(dd, &padded_radius_[k0 + w]), hn::Set(dd, r));
+      const auto remaining =
+          hn::Sub(hn::Sub(hn::Set(dd, cut2), hn::Mul(delta_z, delta_z)), hn::Mul(dr, dr));
+      const auto keep = hn::And(hn::Gt(remaining, hn::Zero(dd)),
+                                hn::FirstN(dd, static_cast<std::size_t>(k_hi - k0 + 1)));
+      std::uint8_t bits[8] = {};
+      hn::StoreMaskBits(dd, keep, bits);
+      hn::StoreU(hn::Set(di, s), di, &b.entry_sphere[live]);
+      hn::StoreU(hn::Compress(kk, hn::LoadMaskBits(di, bits)), di, &b.entry_layer[live]);
+      live += static_cast<std::int32_t>(hn::CountTrue(dd, keep));
+    }
+  }
+  // 3. Each live layer's window (for_each_contact_near), and its spheres that touch, in order.
+  std::int32_t hits = 0;
+  for (std::int32_t e = 0; e < live; ++e) {
+    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
+    const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+    const double x = X[3 * i], y = X[3 * i + 1], r = b.r[s], sigma = b.sigma[s];
+    const double R = radius_[layer], delta_z = X[3 * i + 2] - kk * dz, dr = R - r;
+    const double cut2 = sigma * sigma, remaining = cut2 - delta_z * delta_z - dr * dr;
+    int j_lo, j_hi;
+    azimuth_window(r > 1e-12 ? remaining / (4 * r * R) : 2.0, b.theta[s], layer, j_lo, j_hi);
+    room(b.hit_entry, b.hit_j, hits + j_hi - j_lo + 1 + lanes);
+    const int parity = layer & 1;
+    const double* cos_table = padded_cos_[parity].data() + per_layer_;
+    const double* sin_table = padded_sin_[parity].data() + per_layer_;
+    const auto dz2 = hn::Set(dd, delta_z * delta_z);
+    for (int j0 = j_lo; j0 <= j_hi; j0 += lanes) {
+      const auto ex =
+          hn::Sub(hn::Set(dd, x), hn::Mul(hn::Set(dd, R), hn::LoadU(dd, cos_table + j0)));
+      const auto ey =
+          hn::Sub(hn::Set(dd, y), hn::Mul(hn::Set(dd, R), hn::LoadU(dd, sin_table + j0)));
+      const auto r2 = hn::Add(hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), dz2);
+      const auto keep = hn::And(hn::Lt(r2, hn::Set(dd, cut2)),
+                                hn::FirstN(dd, static_cast<std::size_t>(j_hi - j0 + 1)));
+      std::uint8_t bits[8] = {};
+      hn::StoreMaskBits(dd, keep, bits);
+      hn::StoreU(hn::Set(di, e), di, &b.hit_entry[hits]);
+      hn::StoreU(hn::Compress(hn::Iota(di, j0), hn::LoadMaskBits(di, bits)), di, &b.hit_j[hits]);
+      hits += static_cast<std::int32_t>(hn::CountTrue(dd, keep));
+    }
+  }
+  return hits;
 }
 
 void WallLattice::frame(WallFrame& out) const {

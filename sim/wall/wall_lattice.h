@@ -121,6 +121,9 @@ private:
   // so that rounding cannot matter). A sphere with r below it touches no wall sphere, and its
   // search stops there: most spheres, once the flow has left the wall.
   static constexpr double kReachSlack = 1e-9;
+  // Entries past the end of padded_radius_ and the padded tables, so that a vector load that
+  // starts at a valid entry stays inside (at least the widest vector's lanes).
+  static constexpr int kVectorPad = 16;
   std::vector<double> lift_, reach_, padded_radius_;
 
   // The azimuths j_lo … j_hi a layer's search visits for a centre at azimuth theta whose
@@ -137,15 +140,22 @@ private:
     if (c - a + 1 < per_layer_) j_lo = a, j_hi = c;
   }
 
-  // for_each_contact_of_all's stages: per sphere (near the wall), per layer of those, per
-  // window sphere of the live layers.
+  // for_each_contact_of_all's stages (wall_lattice.cpp), each a pass in Highway vectors that lists
+  // its survivors without a branch: which spheres, layers and candidates survive is not
+  // predictable, and a mispredicted branch per candidate stalls the search.
+  //   find_near: the centres within reach (sphere), with r and θ (approximate_atan2);
+  //   find_hits: for each of those (with its σ in sigma) the layers k (unwrapped, entry_layer)
+  //     with σ² − Δz² − (R_k − r)² > 0, then the spheres j of each such layer's window with
+  //     |r_i − r_w|² < σ² (hit_entry, hit_j).
+  // Each returns how many it listed.
+  std::int32_t find_near(const double* X, std::int32_t n) const;
+  std::int32_t find_hits(const double* X, std::int32_t near) const;
   struct BatchScratch {
-    std::vector<std::int32_t> sphere;
-    std::vector<double> r, sigma, theta;
-    std::vector<std::int32_t> entry_sphere, entry_layer;
-    std::vector<double> entry_dz, entry_remaining;
-    std::vector<std::int32_t> hit_entry, hit_j;
-    std::vector<double> hit_dx, hit_dy, hit_r2;
+    std::vector<double> x, y, z, r_all, theta_all;       // every sphere, padded to whole vectors
+    std::vector<std::int32_t> sphere;                    // the spheres within reach …
+    std::vector<double> r, sigma, theta;                 // … and theirs
+    std::vector<std::int32_t> entry_sphere, entry_layer; // live layers: (near index, k)
+    std::vector<std::int32_t> hit_entry, hit_j;          // touching: (entry, j in [−N'_w, 2N'_w))
   };
   mutable BatchScratch batch_;
 };
@@ -195,80 +205,29 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
   BatchScratch& b = batch_;
   const auto n = static_cast<std::int32_t>(position.cols());
   const double* X = position.data();
-  const double dz = layer_spacing_, inv_dz = 1.0 / dz;
-  // 1. The spheres within the wall's reach (reach_ says why the others touch no wall sphere).
-  b.sphere.resize(n), b.r.resize(n), b.sigma.resize(n), b.theta.resize(n);
-  std::int32_t near = 0;
-  for (std::int32_t i = 0; i < n; ++i) {
-    const double x = X[3 * i], y = X[3 * i + 1], z = X[3 * i + 2];
-    const double r = std::sqrt(x * x + y * y);
-    const bool short_of_reach =
-        z >= 0 && z < length_ &&
-        r < reach_[std::min(static_cast<int>(z * inv_dz), layers_ - 1)] - kReachSlack;
-    b.sphere[near] = i, b.r[near] = r, b.sigma[near] = 0.5 * (diameter_of(i) + wall_diameter_);
-    b.theta[near] = approximate_atan2(y, x);
-    near += !short_of_reach;
-  }
-  // 2. Their layers with something left of σ² after Δz² and (R − r)², in order.
-  std::int32_t live = 0;
-  for (std::int32_t s = 0; s < near; ++s) {
-    const double z = X[3 * b.sphere[s] + 2], r = b.r[s], sigma = b.sigma[s];
-    const double cut2 = sigma * sigma;
-    const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
-    const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
-    if (b.entry_sphere.size() < static_cast<std::size_t>(live + k_hi - k_lo + 1)) {
-      const std::size_t grown = 2 * (live + k_hi - k_lo + 1);
-      b.entry_sphere.resize(grown), b.entry_layer.resize(grown), b.entry_dz.resize(grown);
-      b.entry_remaining.resize(grown);
-    }
-    for (int kk = k_lo; kk <= k_hi; ++kk) {
-      const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
-      const double delta_z = z - kk * dz; // unwrapped layer height: no minimum image needed
-      const double dr = radius_[layer] - r;
-      const double remaining = cut2 - delta_z * delta_z - dr * dr;
-      b.entry_sphere[live] = s, b.entry_layer[live] = layer, b.entry_dz[live] = delta_z;
-      b.entry_remaining[live] = remaining;
-      live += remaining > 0;
-    }
-  }
-  // 3. Each live layer's window (for_each_contact_near), and its spheres that touch, in order.
-  std::int32_t hits = 0;
-  for (std::int32_t e = 0; e < live; ++e) {
-    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], layer = b.entry_layer[e];
-    const double x = X[3 * i], y = X[3 * i + 1], r = b.r[s], sigma = b.sigma[s];
-    const double R = radius_[layer], delta_z = b.entry_dz[e];
-    int j_lo, j_hi;
-    azimuth_window(r > 1e-12 ? b.entry_remaining[e] / (4 * r * R) : 2.0, b.theta[s], layer, j_lo,
-                   j_hi);
-    if (b.hit_entry.size() < static_cast<std::size_t>(hits + j_hi - j_lo + 1)) {
-      const std::size_t grown = 2 * (hits + j_hi - j_lo + 1);
-      b.hit_entry.resize(grown), b.hit_j.resize(grown);
-      b.hit_dx.resize(grown), b.hit_dy.resize(grown), b.hit_r2.resize(grown);
-    }
-    const int parity = layer & 1;
-    const double* cos_table = padded_cos_[parity].data() + per_layer_;
-    const double* sin_table = padded_sin_[parity].data() + per_layer_;
-    const double dz2 = delta_z * delta_z, cut2 = sigma * sigma;
-    for (int j = j_lo; j <= j_hi; ++j) {
-      const double ex = x - R * cos_table[j], ey = y - R * sin_table[j];
-      const double r2 = ex * ex + ey * ey + dz2;
-      b.hit_entry[hits] = e, b.hit_j[hits] = j;
-      b.hit_dx[hits] = ex, b.hit_dy[hits] = ey, b.hit_r2[hits] = r2;
-      hits += r2 < cut2;
-    }
-  }
-  // 4. The touching ones, in order.
+  // 1. The spheres within the wall's reach, with their contact distances.
+  const std::int32_t near = find_near(X, n);
+  b.sigma.resize(near);
+  for (std::int32_t s = 0; s < near; ++s)
+    b.sigma[s] = 0.5 * (diameter_of(b.sphere[s]) + wall_diameter_);
+  // 2. and 3. Their live layers and the touching spheres of the layers' windows, in order.
+  const std::int32_t hits = find_hits(X, near);
+  // 4. The touching ones, in order, each measured again by the arithmetic that found it.
+  const double dz = layer_spacing_;
   for (std::int32_t t = 0; t < hits; ++t) {
     const std::int32_t e = b.hit_entry[t], j = b.hit_j[t];
-    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], layer = b.entry_layer[e];
+    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
+    const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
     const int parity = layer & 1;
     const double c = padded_cos_[parity][j + per_layer_], sn = padded_sin_[parity][j + per_layer_];
-    const double Rdot = radial_velocity_[layer];
-    const double dx[3] = {b.hit_dx[t], b.hit_dy[t], b.entry_dz[e]};
+    const double R = radius_[layer], Rdot = radial_velocity_[layer];
+    const double delta_z = X[3 * i + 2] - kk * dz; // unwrapped layer height: no minimum image
+    const double ex = X[3 * i] - R * c, ey = X[3 * i + 1] - R * sn;
+    const double dx[3] = {ex, ey, delta_z};
     const double v_wall[3] = {Rdot * c, Rdot * sn, 0.0};
     const int jj = j < 0 ? j + per_layer_ : (j >= per_layer_ ? j - per_layer_ : j);
-    visit(i, static_cast<std::int64_t>(layer) * per_layer_ + jj, dx, b.hit_r2[t], b.sigma[s],
-          v_wall);
+    visit(i, static_cast<std::int64_t>(layer) * per_layer_ + jj, dx,
+          ex * ex + ey * ey + delta_z * delta_z, b.sigma[s], v_wall);
   }
 }
 
