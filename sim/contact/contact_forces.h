@@ -140,21 +140,38 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
     rows.dvz[t] = V[3 * i + 2] - V[3 * j + 2];
   }
   const std::size_t pair_rows = rows.size();
-  // Then each sphere's wall contacts, sphere by sphere, from the wall model's own search.
+  // Then each sphere's wall contacts, sphere by sphere, from the wall model's own search, written
+  // through local pointers and a local count (rows.push would reload its count after every
+  // store of a key, which may alias it). wall_begin[i + 1] is first the end of sphere i's rows
+  // (0 if it has none), then, carried forward, where sphere i + 1's begin.
   std::vector<std::int32_t>& wall_begin = scratch.wall_begin;
   wall_begin.assign(n + 1, 0);
+  std::size_t m = pair_rows;
+  std::int32_t* RI = nullptr;
+  std::int64_t* RK = nullptr;
+  double *RX = nullptr, *RY = nullptr, *RZ = nullptr, *RR = nullptr, *RS = nullptr;
+  double *DX = nullptr, *DY = nullptr, *DZ = nullptr;
   wall.for_each_contact_of_all(
       state.position, [&](std::int32_t i) { return sizes.of(i); },
+      [&](std::size_t most) {
+        rows.reserve_more(most);
+        RI = rows.i.data(), RK = rows.other.data();
+        RX = rows.dx.data(), RY = rows.dy.data(), RZ = rows.dz.data();
+        RR = rows.r2.data(), RS = rows.sigma.data();
+        DX = rows.dvx.data(), DY = rows.dvy.data(), DZ = rows.dvz.data();
+      },
       [&](std::int32_t i, std::int64_t key, const double dx[3], double r2, double sigma,
           const double v_wall[3]) {
-        const double dv[3] = {V[3 * i] - share * v_wall[0], V[3 * i + 1] - share * v_wall[1],
-                              V[3 * i + 2] - share * v_wall[2]};
-        rows.push(i, key, dx, r2, sigma, dv);
-        ++wall_begin[i + 1];
+        RI[m] = i, RK[m] = key, RX[m] = dx[0], RY[m] = dx[1], RZ[m] = dx[2];
+        RR[m] = r2, RS[m] = sigma;
+        DX[m] = V[3 * i] - share * v_wall[0], DY[m] = V[3 * i + 1] - share * v_wall[1];
+        DZ[m] = V[3 * i + 2] - share * v_wall[2];
+        wall_begin[i + 1] = static_cast<std::int32_t>(++m);
       });
+  rows.extend(m - pair_rows);
   wall_begin[0] = static_cast<std::int32_t>(pair_rows);
   for (std::int64_t i = 0; i < n; ++i)
-    wall_begin[i + 1] += wall_begin[i];
+    wall_begin[i + 1] = std::max(wall_begin[i + 1], wall_begin[i]);
 
   // 2. Evaluate the law on every row: pure arithmetic on the row, vectorised, for laws that keep
   // no spring; row by row, in order, for those that do (their springs live in a hash map).

@@ -165,9 +165,11 @@ public:
   // lattice's. |dx| is clamped at 1e-9 for a centre beyond the wall centres (the escape guard
   // reports it).
   // Every sphere's contact, sphere by sphere: visit(i, 0, dx, r2, sigma, v_wall).
-  template <class Diameter, class Visit>
-  void for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
-                               Visit&& visit) const {
+  template <class Diameter, class Reserve, class Visit>
+  [[gnu::always_inline]] void for_each_contact_of_all(const Eigen::Matrix3Xd& position,
+                                                      Diameter&& diameter_of, Reserve&& reserve,
+                                                      Visit&& visit) const {
+    reserve(static_cast<std::size_t>(position.cols())); // one contact a sphere at most
     for (std::int32_t i = 0; i < static_cast<std::int32_t>(position.cols()); ++i)
       for_each_contact(position(0, i), position(1, i), position(2, i), diameter_of(i),
                        [&](std::int64_t key, const double dx[3], double r2, double sigma,

@@ -75,9 +75,10 @@ public:
   // over arrays (the spheres within reach, their live layers, the touching spheres of the layers'
   // windows) that keeps the survivors of its test without a branch: which layers and candidates
   // survive is not predictable, and a mispredicted branch per candidate stalls the search.
-  template <class Diameter, class Visit>
-  void for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
-                               Visit&& visit) const;
+  template <class Diameter, class Reserve, class Visit>
+  [[gnu::always_inline]] void for_each_contact_of_all(const Eigen::Matrix3Xd& position,
+                                                      Diameter&& diameter_of, Reserve&& reserve,
+                                                      Visit&& visit) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
@@ -199,9 +200,9 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
   }
 }
 
-template <class Diameter, class Visit>
+template <class Diameter, class Reserve, class Visit>
 void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
-                                          Visit&& visit) const {
+                                          Reserve&& reserve, Visit&& visit) const {
   BatchScratch& b = batch_;
   const auto n = static_cast<std::int32_t>(position.cols());
   const double* X = position.data();
@@ -212,6 +213,7 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
     b.sigma[s] = 0.5 * (diameter_of(b.sphere[s]) + wall_diameter_);
   // 2. and 3. Their live layers and the touching spheres of the layers' windows, in order.
   const std::int32_t hits = find_hits(X, near);
+  reserve(static_cast<std::size_t>(hits));
   // 4. The touching ones, in order, each measured again by the arithmetic that found it.
   const double dz = layer_spacing_;
   for (std::int32_t t = 0; t < hits; ++t) {

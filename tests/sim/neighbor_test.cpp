@@ -107,8 +107,14 @@ struct WallVisit {
 // by sphere (the reference): the same visits in the same order, the same bytes.
 void expect_same_visits(const WallLattice& wall, const ParticleState& s, const std::string& what) {
   std::vector<WallVisit> batched, reference;
+  std::size_t bound = 0;
+  int reserves = 0;
   wall.for_each_contact_of_all(
       s.position, [&](std::int32_t i) { return s.diameter[i]; },
+      [&](std::size_t most) {
+        EXPECT_TRUE(batched.empty()) << what; // before any visit
+        bound = most, ++reserves;
+      },
       [&](std::int32_t i, std::int64_t key, const double dx[3], double r2, double sigma,
           const double v[3]) {
         batched.push_back({i, key, {dx[0], dx[1], dx[2]}, r2, sigma, {v[0], v[1], v[2]}});
@@ -120,6 +126,8 @@ void expect_same_visits(const WallLattice& wall, const ParticleState& s, const s
           reference.push_back({i, key, {dx[0], dx[1], dx[2]}, r2, sigma, {v[0], v[1], v[2]}});
         });
   EXPECT_GT(reference.size(), 10u) << what;
+  EXPECT_EQ(reserves, 1) << what;
+  EXPECT_GE(bound, batched.size()) << what; // the bound the rows are reserved for holds
   ASSERT_EQ(batched.size(), reference.size()) << what;
   for (std::size_t k = 0; k < reference.size(); ++k)
     ASSERT_TRUE(batched[k] == reference[k])
@@ -198,7 +206,9 @@ TEST(PairSearch, KeepsTheScalarLoopsRowsBitForBit) {
       ASSERT_EQ(kept, expected.size());
       ASSERT_EQ(rows.size(), kept + 1);
       EXPECT_EQ(rows.i[0], -1);
-      if (n == 400) EXPECT_GT(kept, 100u); // the dense case exercises full vectors
+      if (n == 400) {
+        EXPECT_GT(kept, 100u); // the dense case exercises full vectors
+      }
       for (std::size_t m = 0; m < kept; ++m) {
         EXPECT_EQ(rows.i[m + 1], expected.i[m]);
         EXPECT_EQ(rows.other[m + 1], expected.other[m]);
