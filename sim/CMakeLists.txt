@@ -1,6 +1,7 @@
 add_library(perigran_sim
   scene/scene.cpp
   wall/wall_lattice.cpp
+  wall/smooth_wall.cpp
   neighbor/cell_list.cpp
   contact/pair_search.cpp
   setup/placement.cpp

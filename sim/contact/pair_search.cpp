@@ -1,17 +1,12 @@
 #include "sim/contact/pair_search.h"
 
-#include <hwy/highway.h>
+#include "sim/simd/lanes.h"
 
 namespace perigran {
 
-namespace hn = hwy::HWY_NAMESPACE;
-
-namespace {
-
-using Doubles = hn::ScalableTag<double>;
-using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
-
-} // namespace
+namespace hn = simd::hn;
+using simd::Doubles;
+using simd::Ints;
 
 std::size_t PairSearch::lanes() {
   return hn::Lanes(Doubles());
@@ -80,12 +75,8 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
       // Few candidates touch (about 1 in 14 on the paper's scene): this pass only lists them,
       // without a branch (the cell positions compressed into the list), and each row is then
       // written by the scalar arithmetic it matched (the same bits).
-      std::uint8_t bits[8] = {}; // the mask as bits: from double lanes to int32 lanes
-      hn::StoreMaskBits(dd, touch, bits);
       hn::StoreU(hn::Set(di, static_cast<std::int32_t>(p)), di, &hit_p_[found]);
-      hn::StoreU(hn::Compress(hn::Add(hn::Set(di, q), hn::Iota(di, 0)), hn::LoadMaskBits(di, bits)),
-                 di, &hit_q_[found]);
-      found += hn::CountTrue(dd, touch);
+      found += simd::append_lanes(touch, q, &hit_q_[found]);
     }
   };
   // A sphere's candidates are the spheres after it in its slab, then those of the next slab: in

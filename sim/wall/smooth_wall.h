@@ -23,8 +23,10 @@
 // the force, damping and energy of the n(ξ) it stands for. The corrugation of the lattice (the
 // force's dependence on where the sphere sits between wall spheres) is what the surface leaves out.
 #pragma once
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "sim/scene/scene.h"
@@ -122,11 +124,16 @@ public:
     g.energy_weight = pi_nu * xi * (2.0 / 3.0 * sigma - xi / 3.0);
   }
 
-  // (sin, cos) of angle + x for small x (|x| < 0.5: Taylor series, error below 1e-12).
+  // (sin, cos) of angle + x for small x (|x| < 0.5: Taylor series, error below 1e-12). The
+  // factors 1/((2m)(2m+1)) and 1/((2m−1)(2m)) are multiplied, not divided by: nine divisions in a
+  // dependent chain, four times a sphere, were a third of the smooth wall's step.
   static void rotate(double& s, double& c, double x) {
+    constexpr double i6 = 1.0 / 6, i20 = 1.0 / 20, i42 = 1.0 / 42, i72 = 1.0 / 72;
+    constexpr double i12 = 1.0 / 12, i30 = 1.0 / 30, i56 = 1.0 / 56, i90 = 1.0 / 90;
     const double x2 = x * x;
-    const double sx = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72))));
-    const double cx = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90))));
+    const double sx = x * (1 - x2 * i6 * (1 - x2 * i20 * (1 - x2 * i42 * (1 - x2 * i72))));
+    const double cx =
+        1 - x2 * 0.5 * (1 - x2 * i12 * (1 - x2 * i30 * (1 - x2 * i56 * (1 - x2 * i90))));
     const double s0 = s;
     s = s0 * cx + c * sx;
     c = c * cx - s0 * sx;
@@ -164,16 +171,26 @@ public:
   // d_i/2 − δ is the sphere's depth below S, and the overlap share ξ/σ the guards read is the
   // lattice's. |dx| is clamped at 1e-9 for a centre beyond the wall centres (the escape guard
   // reports it).
-  // Every sphere's contact, sphere by sphere: visit(i, 0, dx, r2, sigma, v_wall).
+  // Every sphere's contact, sphere by sphere: visit(i, 0, dx, r2, sigma, v_wall). The spheres
+  // are measured several at a time (find_contacts, smooth_wall.cpp: Highway vectors, lane by lane
+  // the operations of for_each_contact in its order, so the same bits), then visited in order.
   template <class Diameter, class Reserve, class Visit>
   [[gnu::always_inline]] void for_each_contact_of_all(const Eigen::Matrix3Xd& position,
                                                       Diameter&& diameter_of, Reserve&& reserve,
                                                       Visit&& visit) const {
-    reserve(static_cast<std::size_t>(position.cols())); // one contact a sphere at most
-    for (std::int32_t i = 0; i < static_cast<std::int32_t>(position.cols()); ++i)
-      for_each_contact(position(0, i), position(1, i), position(2, i), diameter_of(i),
-                       [&](std::int64_t key, const double dx[3], double r2, double sigma,
-                           const double v_wall[3]) { visit(i, key, dx, r2, sigma, v_wall); });
+    const auto n = static_cast<std::int32_t>(position.cols());
+    Batch& b = batch_;
+    b.diameter.resize(static_cast<std::size_t>(n) + kVectorPad);
+    for (std::int32_t i = 0; i < n; ++i)
+      b.diameter[i] = diameter_of(i);
+    const std::int32_t touching = find_contacts(position.data(), n);
+    reserve(static_cast<std::size_t>(touching));
+    for (std::int32_t t = 0; t < touching; ++t) {
+      const std::int32_t i = b.sphere[t];
+      const double dx[3] = {b.dx[i], b.dy[i], b.dz[i]};
+      const double v_wall[3] = {b.vx[i], b.vy[i], 0.0};
+      visit(i, std::int64_t{0}, dx, b.r2[i], 0.5 * (b.diameter[i] + wall_diameter_), v_wall);
+    }
   }
 
   template <class Visit>
@@ -201,7 +218,16 @@ public:
   }
 
 private:
-  static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
+  static constexpr int kTable = 512;    // grid points along L (spacing 0.1 d for L = 50)
+  static constexpr int kVectorPad = 16; // at least the widest vector's lanes
+  // find_contacts' results: the touching spheres in order, and per sphere (index i) the contact's
+  // dx, r2 and the wall's velocity there, from the centres (x, y, z) and diameters it is given.
+  struct Batch {
+    std::vector<double> x, y, z, diameter, dx, dy, dz, r2, vx, vy;
+    std::vector<std::int32_t> sphere;
+  };
+  mutable Batch batch_;
+  std::int32_t find_contacts(const double* X, std::int32_t n) const;
   static constexpr int kFrameAround = 48;
   double a_, b_, c_, lambda_, k_, length_, wall_diameter_, pi_nu_radius_, spacing_;
   double time_ = 0, phase_ = 0;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include <hwy/highway.h>
+#include "sim/simd/lanes.h"
 
 namespace perigran {
 
@@ -99,15 +99,11 @@ Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
   return {radial_velocity_[k] * cos_[k & 1][j], radial_velocity_[k] * sin_[k & 1][j], 0.0};
 }
 
-namespace hn = hwy::HWY_NAMESPACE;
-namespace {
-using Doubles = hn::ScalableTag<double>;
-using Longs = hn::Rebind<std::int64_t, Doubles>;
-using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
-} // namespace
+namespace hn = simd::hn;
+using simd::Doubles, simd::Longs, simd::Ints;
 
 std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
-  static_assert(hn::MaxLanes(Doubles()) <= kVectorPad);
+  static_assert(simd::kPad <= kVectorPad);
   const Doubles dd;
   const Longs dl;
   const Ints di;
@@ -145,10 +141,7 @@ std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
     hn::StoreU(r, dd, &b.r_all[i]);
     hn::StoreU(t, dd, &b.theta_all[i]);
     const auto keep = hn::AndNot(short_of_reach, hn::FirstN(dd, static_cast<std::size_t>(n - i)));
-    std::uint8_t bits[8] = {}; // the mask as bits: from double lanes to int32 lanes
-    hn::StoreMaskBits(dd, keep, bits);
-    hn::StoreU(hn::Compress(hn::Iota(di, i), hn::LoadMaskBits(di, bits)), di, &b.sphere[near]);
-    near += static_cast<std::int32_t>(hn::CountTrue(dd, keep));
+    near += static_cast<std::int32_t>(simd::append_lanes(keep, i, &b.sphere[near]));
   }
   b.r.resize(near), b.theta.resize(near);
   for (std::int32_t s = 0; s < near; ++s)
@@ -194,11 +187,8 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
           hn::Sub(hn::Sub(hn::Set(dd, cut2), hn::Mul(delta_z, delta_z)), hn::Mul(dr, dr));
       const auto keep = hn::And(hn::Gt(remaining, hn::Zero(dd)),
                                 hn::FirstN(dd, static_cast<std::size_t>(k_hi - k0 + 1)));
-      std::uint8_t bits[8] = {};
-      hn::StoreMaskBits(dd, keep, bits);
       hn::StoreU(hn::Set(di, s), di, &b.entry_sphere[live]);
-      hn::StoreU(hn::Compress(kk, hn::LoadMaskBits(di, bits)), di, &b.entry_layer[live]);
-      live += static_cast<std::int32_t>(hn::CountTrue(dd, keep));
+      live += static_cast<std::int32_t>(simd::append_lanes(keep, k0, &b.entry_layer[live]));
     }
   }
   // 3. Each live layer's window (for_each_contact_near), and its spheres that touch, in order.
@@ -224,11 +214,8 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
       const auto r2 = hn::Add(hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), dz2);
       const auto keep = hn::And(hn::Lt(r2, hn::Set(dd, cut2)),
                                 hn::FirstN(dd, static_cast<std::size_t>(j_hi - j0 + 1)));
-      std::uint8_t bits[8] = {};
-      hn::StoreMaskBits(dd, keep, bits);
       hn::StoreU(hn::Set(di, e), di, &b.hit_entry[hits]);
-      hn::StoreU(hn::Compress(hn::Iota(di, j0), hn::LoadMaskBits(di, bits)), di, &b.hit_j[hits]);
-      hits += static_cast<std::int32_t>(hn::CountTrue(dd, keep));
+      hits += static_cast<std::int32_t>(simd::append_lanes(keep, j0, &b.hit_j[hits]));
     }
   }
   return hits;

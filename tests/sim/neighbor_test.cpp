@@ -12,6 +12,7 @@
 #include "sim/contact/spring_dashpot.h"
 #include "sim/run/simulation.h"
 #include "sim/setup/random.h"
+#include "sim/wall/smooth_wall.h"
 #include "sim/wall/wall_lattice.h"
 #include "test_scenes.h"
 
@@ -105,7 +106,8 @@ struct WallVisit {
 
 // for_each_contact_of_all (the neighbour loop's batched search) against for_each_contact sphere
 // by sphere (the reference): the same visits in the same order, the same bytes.
-void expect_same_visits(const WallLattice& wall, const ParticleState& s, const std::string& what) {
+template <class WallModel>
+void expect_same_visits(const WallModel& wall, const ParticleState& s, const std::string& what) {
   std::vector<WallVisit> batched, reference;
   std::size_t bound = 0;
   int reserves = 0;
@@ -160,6 +162,39 @@ TEST(NeighbourSearch, BatchedWallSearchVisitsWhatTheReferenceVisitsInItsOrder) {
   const Scene scene = perigran::testing::paper_scene();
   Simulation sim(scene);
   WallLattice wall(scene);
+  for (int leg = 0; leg < 3; ++leg) {
+    sim.run(1500);
+    wall.update(sim.state().time);
+    expect_same_visits(wall, sim.state(), "run, step " + std::to_string(sim.state().step));
+  }
+}
+
+// The smooth wall's search, several spheres at a time, against its per-sphere reference: the
+// same contacts in the same order, the same bytes. Made-up centres from the axis to beyond the
+// surface and across the seam, of two sizes, and real states of the paper's scene with that wall.
+TEST(NeighbourSearch, BatchedSmoothWallSearchVisitsWhatTheReferenceVisits) {
+  for (double w : {2.0, 1.2, 2.8}) {
+    const Scene scene = perigran::testing::paper_scene(
+        {"control.w=" + std::to_string(w), "control.N=300", "effects.wall=smooth",
+         "particles.distribution=uniform", "particles.diameter_min=1.0",
+         "particles.diameter_max=1.4"});
+    SmoothWall wall(scene);
+    wall.update(3.21);
+    SplitMix64 rng(11);
+    ParticleState s(scene.derived.N);
+    for (std::int64_t i = 0; i < s.size(); ++i) {
+      const double z = i % 10 == 0 ? 50.0 * (1 - 1e-3 * rng.uniform()) : 50.0 * rng.uniform();
+      const double r = (wall.surface(z) + 0.8) * std::sqrt(rng.uniform());
+      const double th = 2 * M_PI * rng.uniform();
+      s.position.col(i) << r * std::cos(th), r * std::sin(th), z;
+      s.diameter[i] = i % 2 ? 1.4 : 1.0;
+    }
+    s.position.col(3) << 0.0, 0.0, 7.0; // on the axis
+    expect_same_visits(wall, s, "made-up state, w = " + std::to_string(w));
+  }
+  const Scene scene = perigran::testing::paper_scene({"effects.wall=smooth"});
+  Simulation sim(scene);
+  SmoothWall wall(scene);
   for (int leg = 0; leg < 3; ++leg) {
     sim.run(1500);
     wall.update(sim.state().time);
