@@ -11,7 +11,7 @@ namespace {
 using V = hn::Vec<Doubles>;
 
 // SmoothWall::rotate, lane by lane.
-void rotate_lanes(V& s, V& c, V x) {
+HWY_INLINE void rotate_lanes(V& s, V& c, V x) {
   const Doubles d;
   const V one = hn::Set(d, 1.0);
   auto term = [&](V x2, double inv, V rest) {
