@@ -103,7 +103,10 @@ void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
 // a row every 10 steps, so output.compress_fields is off unless a scene asks.
 hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns, bool deflate) {
   const hsize_t dims[2] = {0, columns}, max_dims[2] = {H5S_UNLIMITED, columns};
-  const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(64, 65536 / columns));
+  // Up to 512 rows a chunk, and at most 128 Ki values (512 kB of 4-byte values; 512 rows of the
+  // paper's 200 bins): each chunk written costs an extent change of three datasets (about 60 µs
+  // each on this project's machine, SWMR), and at 64 rows a chunk that was most of a row's cost.
+  const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(512, 131072 / columns));
   const hsize_t chunk_dims[2] = {chunk_rows, columns};
   const hid_t space = H5Screate_simple(2, dims, max_dims);
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);

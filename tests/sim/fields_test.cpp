@@ -104,6 +104,7 @@ TEST(Fields, CompressedOrNotTheyHoldTheSameValues) {
   for (int compress = 0; compress < 2; ++compress) {
     const Scene scene = perigran::testing::paper_scene(
         {"run.steps=700", "output.frame_every=0", "output.fields_every=5",
+         "output.field_bins=2048", // chunks of 131072 / 2048 = 64 rows
          std::string("output.compress_fields=") + (compress ? "true" : "false")});
     const fs::path dir = perigran::testing::fresh_dir("fields", compress ? "deflated" : "plain");
     fs::create_directories(dir);
@@ -118,7 +119,7 @@ TEST(Fields, CompressedOrNotTheyHoldTheSameValues) {
     read[compress] = read_run_fields((dir / "run.h5").string());
     fs::remove_all(dir);
   }
-  ASSERT_EQ(read[0].t.size(), 141u); // rows 0, 5, …, 700: more than two chunks of 64
+  ASSERT_EQ(read[0].t.size(), 141u); // rows 0, 5, …, 700: two whole chunks of 64 and a part
   EXPECT_EQ(read[0].t, read[1].t);
   EXPECT_EQ(read[0].count, read[1].count);
   ASSERT_EQ(read[0].mean_vz.size(), read[1].mean_vz.size());
