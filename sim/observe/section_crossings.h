@@ -41,24 +41,30 @@ public:
       previous_time_ = s.time;
       return;
     }
-    // The common case, every sphere still within its copy of the section interval, is found in
-    // one vectorised pass; only a step in which one left (or a height is NaN) takes the second.
+    // Which spheres left their copy of the section interval (or have a NaN height) is found in one
+    // vectorised pass that marks them; in a step where one did (a third of the steps on the paper's
+    // scene), a scan of the marks, taken only at a mark, reports its crossings.
     now_.resize(n);
+    gone_.resize(n);
     int left = 0;
     const double* z = s.position.data() + 2; // z of sphere i at z[3 i]
     const std::int64_t* image = s.image.data();
     const double *low = low_.data(), length = length_;
     double* now = now_.data();
+    std::uint8_t* gone = gone_.data();
 #pragma omp simd reduction(| : left)
     for (std::int64_t i = 0; i < n; ++i) {
       now[i] = z[3 * i] + static_cast<double>(image[i]) * length; // as unwrapped(s, i)
-      left |= static_cast<int>(!(now[i] >= low[i])) | static_cast<int>(!(now[i] < low[i] + length));
+      const int out = static_cast<int>(!(now[i] >= low[i])) |
+                      static_cast<int>(!(now[i] < low[i] + length)); // as the cell test below
+      gone[i] = static_cast<std::uint8_t>(out);
+      left |= out;
     }
     if (left)
       for (std::int64_t i = 0; i < n; ++i) {
+        if (!gone_[i]) continue;
         const double now = now_[i], before = previous_[i];
         // Cell c spans [z' + cL, z' + (c+1)L): leaving it means crossing a copy of the section.
-        if (now >= low_[i] && now < low_[i] + length_) continue;
         const std::int64_t cell_before = cell_[i], cell_now = cell_of(now);
         cell_[i] = cell_now;
         low_[i] = low_of(cell_now);
@@ -109,6 +115,7 @@ private:
   std::vector<std::int64_t> cell_; // periodic copy of the section interval each sphere is in
   std::vector<double> low_;        // its lower end, z' + cell · L
   std::vector<double> now_;        // this observation's unwrapped heights, before they are kept
+  std::vector<std::uint8_t> gone_; // 1 for the spheres that left their interval this step
   double previous_time_ = 0;
 };
 
