@@ -39,6 +39,7 @@ target_link_options(fuzz_frame PRIVATE -fsanitize=fuzzer,address,undefined)
 # The engine and the studies' readers, instrumented, for the HDF5 and sweep harnesses.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(hwy REQUIRED)
 file(GLOB fuzz_engine_files ${PERIGRAN_SOURCE_DIR}/sim/*/*.cpp)
 add_library(fuzz_engine_sources STATIC ${fuzz_engine_files}
   ${PERIGRAN_SOURCE_DIR}/analysis/flux_statistics.cpp ${PERIGRAN_SOURCE_DIR}/analysis/segmented_fit.cpp
@@ -48,8 +49,8 @@ add_library(fuzz_engine_sources STATIC ${fuzz_engine_files}
   ${PERIGRAN_SOURCE_DIR}/analysis/plots.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/kymograph.cpp)
 target_include_directories(fuzz_engine_sources PUBLIC ${PERIGRAN_SOURCE_DIR})
-target_link_libraries(fuzz_engine_sources PUBLIC Eigen3::Eigen HDF5::HDF5 VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-target_compile_definitions(fuzz_engine_sources PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=1)
+target_link_libraries(fuzz_engine_sources PUBLIC Eigen3::Eigen HDF5::HDF5 hwy::hwy VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_compile_definitions(fuzz_engine_sources PRIVATE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=1 HWY_COMPILE_ONLY_STATIC=1)
 target_compile_options(fuzz_engine_sources PRIVATE -fsanitize=fuzzer-no-link ${sanitizers}
   -include ${CMAKE_CURRENT_SOURCE_DIR}/toml_assertions_off.h)
 
