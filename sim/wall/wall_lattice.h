@@ -71,10 +71,11 @@ public:
                              Visit&& visit) const;
   // The same contacts for every sphere at once, in the same order (sphere by sphere, each as
   // for_each_contact visits them): visit(i, wall_key, dx, r2, sigma, v_wall) for the centres in
-  // the columns of `position` (z in [0, L)) of diameters diameter_of(i). In stages, each a loop
-  // over arrays (the spheres within reach, their live layers, the touching spheres of the layers'
-  // windows) that keeps the survivors of its test without a branch: which layers and candidates
-  // survive is not predictable, and a mispredicted branch per candidate stalls the search.
+  // the columns of `position` (z in [0, L)) of diameters diameter_of(i), after one call of
+  // reserve(most) with a bound on the visits. In stages, each a pass in vectors over arrays (the
+  // spheres within reach, their live layers, the touching spheres of the layers' windows) that
+  // keeps the survivors of its test without a branch: which layers and candidates survive is not
+  // predictable, and a mispredicted branch per candidate stalls the search.
   template <class Diameter, class Reserve, class Visit>
   [[gnu::always_inline]] void for_each_contact_of_all(const Eigen::Matrix3Xd& position,
                                                       Diameter&& diameter_of, Reserve&& reserve,
