@@ -13,6 +13,7 @@
 #include "cli/run_options.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/session/run_session.h"
+#include "sim/simd/vector_target.h"
 
 namespace perigran::cli {
 
@@ -41,6 +42,8 @@ int bench(const BenchArgs& args) {
               scene.source.c_str(), static_cast<long long>(scene.derived.N),
               static_cast<long long>(scene.derived.N_wall), to_string(scene.run.integrator),
               scene.run.dt, static_cast<long long>(args.steps));
+  std::printf("vector passes: %s (the build's instruction set; README, Speed and memory)\n",
+              simd::vector_target().c_str());
 
   // Both measurements start from the same placed state after a short warm-up into the flow.
   Simulation warm(scene);

@@ -4,6 +4,7 @@ add_library(perigran_sim
   wall/smooth_wall.cpp
   neighbor/cell_list.cpp
   contact/pair_search.cpp
+  simd/vector_target.cpp
   setup/placement.cpp
   run/simulation.cpp
   run/preflight.cpp

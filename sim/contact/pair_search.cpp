@@ -8,10 +8,6 @@ namespace hn = simd::hn;
 using simd::Doubles;
 using simd::Ints;
 
-std::size_t PairSearch::lanes() {
-  return hn::Lanes(Doubles());
-}
-
 std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd& position,
                                const double* diameter, double d, double length, ContactRows& rows) {
   const Doubles dd;

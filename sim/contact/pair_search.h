@@ -30,9 +30,6 @@ public:
   std::size_t gather(const SlabCellList& cells, const Eigen::Matrix3Xd& position,
                      const double* diameter, double d, double length, ContactRows& rows);
 
-  // How many lanes the vector pass runs (8 doubles with AVX-512, 4 with AVX2, 2 with SSE).
-  static std::size_t lanes();
-
 private:
   // Cell-ordered copies, padded by a vector's lanes so that a run's last load stays inside.
   std::vector<double> x_, y_, z_, d_;

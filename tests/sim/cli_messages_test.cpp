@@ -209,6 +209,7 @@ TEST(BenchCommand, PrintsTheBareRateAndEachOutputLayerOrOnlyTheBareRate) {
             0)
       << out;
   EXPECT_NE(out.find("N = 200, N_wall = 9984"), std::string::npos) << out;
+  EXPECT_NE(out.find("vector passes: "), std::string::npos) << out; // which instruction set
   EXPECT_NE(out.find("(start-up: from step 2000"), std::string::npos) << out;
   EXPECT_NE(out.find("(from step 2500: J/J~"), std::string::npos) << out;
   EXPECT_EQ(out.find("outputs on"), std::string::npos) << out;
