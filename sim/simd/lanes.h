@@ -12,6 +12,8 @@
 
 #include <hwy/highway.h>
 
+#include "sim/simd/padding.h"
+
 namespace perigran::simd {
 
 namespace hn = hwy::HWY_NAMESPACE;
@@ -20,9 +22,6 @@ using Longs = hn::Rebind<std::int64_t, Doubles>;
 using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
 using Keep = decltype(hn::FirstN(Doubles(), 0));
 
-// Entries a padded array holds past its last one, so that a vector load starting at a valid entry
-// stays inside it: at least the widest target's lanes of doubles.
-inline constexpr int kPad = 16;
 static_assert(hn::MaxLanes(Doubles()) <= kPad);
 
 // Writes first + k for every lane k that `keep` holds, in order, at out[0 …], and returns how

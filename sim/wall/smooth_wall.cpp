@@ -14,19 +14,13 @@ using V = hn::Vec<Doubles>;
 HWY_INLINE void rotate_lanes(V& s, V& c, V x) {
   const Doubles d;
   const V one = hn::Set(d, 1.0);
-  auto term = [&](V x2, double inv, V rest) {
-    return hn::Sub(one, hn::Mul(hn::Mul(x2, hn::Set(d, inv)), rest));
-  };
   const V x2 = hn::Mul(x, x);
-  const V sx =
-      hn::Mul(x, term(x2, 1.0 / 6,
-                      term(x2, 1.0 / 20,
-                           term(x2, 1.0 / 42, hn::Sub(one, hn::Mul(x2, hn::Set(d, 1.0 / 72)))))));
-  const V cx =
-      term(x2, 0.5,
-           term(x2, 1.0 / 12,
-                term(x2, 1.0 / 30,
-                     term(x2, 1.0 / 56, hn::Sub(one, hn::Mul(x2, hn::Set(d, 1.0 / 90)))))));
+  V sx = one, cx = one;
+  for (int m = 3; m >= 0; --m)
+    sx = hn::Sub(one, hn::Mul(hn::Mul(x2, hn::Set(d, SmoothWall::kSinFactors[m])), sx));
+  for (int m = 4; m >= 0; --m)
+    cx = hn::Sub(one, hn::Mul(hn::Mul(x2, hn::Set(d, SmoothWall::kCosFactors[m])), cx));
+  sx = hn::Mul(x, sx);
   const V s0 = s;
   s = hn::Add(hn::Mul(s0, cx), hn::Mul(c, sx));
   c = hn::Sub(hn::Mul(c, cx), hn::Mul(s0, sx));
@@ -34,12 +28,11 @@ HWY_INLINE void rotate_lanes(V& s, V& c, V x) {
 } // namespace
 
 std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
-  static_assert(simd::kPad <= kVectorPad);
   const Doubles d;
   const Longs dl;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(d));
   Batch& b = batch_;
-  const std::size_t padded = static_cast<std::size_t>(n) + kVectorPad;
+  const std::size_t padded = static_cast<std::size_t>(n) + simd::kPad;
   for (auto* column : {&b.x, &b.y, &b.z, &b.dx, &b.dy, &b.dz, &b.r2, &b.vx, &b.vy})
     column->resize(padded);
   b.sphere.resize(padded);

@@ -30,6 +30,7 @@
 #include <vector>
 
 #include "sim/scene/scene.h"
+#include "sim/simd/padding.h"
 #include "sim/wall/wall_frame.h"
 
 namespace perigran {
@@ -127,13 +128,17 @@ public:
   // (sin, cos) of angle + x for small x (|x| < 0.5: Taylor series, error below 1e-12). The
   // factors 1/((2m)(2m+1)) and 1/((2m−1)(2m)) are multiplied, not divided by: nine divisions in a
   // dependent chain, four times a sphere, were a third of the smooth wall's step.
+  // Nested from the innermost factor: sin x = x (1 − x²/6 (1 − x²/20 (…))), cos x = 1 − x²/2 (…).
+  static constexpr double kSinFactors[4] = {1.0 / 6, 1.0 / 20, 1.0 / 42, 1.0 / 72};
+  static constexpr double kCosFactors[5] = {1.0 / 2, 1.0 / 12, 1.0 / 30, 1.0 / 56, 1.0 / 90};
   static void rotate(double& s, double& c, double x) {
-    constexpr double i6 = 1.0 / 6, i20 = 1.0 / 20, i42 = 1.0 / 42, i72 = 1.0 / 72;
-    constexpr double i12 = 1.0 / 12, i30 = 1.0 / 30, i56 = 1.0 / 56, i90 = 1.0 / 90;
     const double x2 = x * x;
-    const double sx = x * (1 - x2 * i6 * (1 - x2 * i20 * (1 - x2 * i42 * (1 - x2 * i72))));
-    const double cx =
-        1 - x2 * 0.5 * (1 - x2 * i12 * (1 - x2 * i30 * (1 - x2 * i56 * (1 - x2 * i90))));
+    double sx = 1, cx = 1;
+    for (int m = 3; m >= 0; --m)
+      sx = 1 - x2 * kSinFactors[m] * sx;
+    for (int m = 4; m >= 0; --m)
+      cx = 1 - x2 * kCosFactors[m] * cx;
+    sx *= x;
     const double s0 = s;
     s = s0 * cx + c * sx;
     c = c * cx - s0 * sx;
@@ -180,7 +185,7 @@ public:
                                                       Visit&& visit) const {
     const auto n = static_cast<std::int32_t>(position.cols());
     Batch& b = batch_;
-    b.diameter.resize(static_cast<std::size_t>(n) + kVectorPad);
+    b.diameter.resize(static_cast<std::size_t>(n) + simd::kPad);
     for (std::int32_t i = 0; i < n; ++i)
       b.diameter[i] = diameter_of(i);
     const std::int32_t touching = find_contacts(position.data(), n);
@@ -218,8 +223,7 @@ public:
   }
 
 private:
-  static constexpr int kTable = 512;    // grid points along L (spacing 0.1 d for L = 50)
-  static constexpr int kVectorPad = 16; // at least the widest vector's lanes
+  static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
   // find_contacts' results: the touching spheres in order, and per sphere (index i) the contact's
   // dx, r2 and the wall's velocity there, from the centres (x, y, z) and diameters it is given.
   struct Batch {

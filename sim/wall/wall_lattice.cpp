@@ -47,7 +47,7 @@ WallLattice::WallLattice(const Scene& scene)
       for (int copy = 0; copy < 3; ++copy)
         padded->insert(padded->end(), table->begin(), table->end());
     for (auto* padded : {&padded_cos_[parity], &padded_sin_[parity]})
-      padded->resize(padded->size() + kVectorPad, 0.0);
+      padded->resize(padded->size() + simd::kPad, 0.0);
   }
   update(0.0);
 }
@@ -69,7 +69,7 @@ void WallLattice::update(double t) {
   // each side: R_{s−o} is padded[s + w − o], R_{s+1+o} is padded[s + w + 1 + o].
   const int w = static_cast<int>(lift_.size());
   std::vector<double>& p = padded_radius_;
-  p.resize(layers_ + 2 * w + 1 + kVectorPad);
+  p.resize(layers_ + 2 * w + 1 + simd::kPad);
   for (int t = 0; t < layers_ + 2 * w + 1; ++t) {
     int k = t - w;
     while (k < 0)
@@ -103,7 +103,6 @@ namespace hn = simd::hn;
 using simd::Doubles, simd::Longs, simd::Ints;
 
 std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
-  static_assert(simd::kPad <= kVectorPad);
   const Doubles dd;
   const Longs dl;
   const Ints di;
@@ -132,8 +131,8 @@ std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
     const auto big = hn::Max(ax, ay), small = hn::Min(ax, ay);
     const auto a = hn::IfThenElseZero(hn::Gt(big, hn::Zero(dd)), hn::Div(small, big));
     const auto s2 = hn::Mul(a, a);
-    auto t = hn::Add(hn::Mul(hn::Set(dd, -0.0464964749), s2), hn::Set(dd, 0.15931422));
-    t = hn::Sub(hn::Mul(t, s2), hn::Set(dd, 0.327622764));
+    auto t = hn::Add(hn::Mul(hn::Set(dd, kAtan2Poly[0]), s2), hn::Set(dd, kAtan2Poly[1]));
+    t = hn::Sub(hn::Mul(t, s2), hn::Set(dd, kAtan2Poly[2]));
     t = hn::Add(hn::Mul(hn::Mul(t, s2), a), a);
     t = hn::IfThenElse(hn::Gt(ay, ax), hn::Sub(hn::Set(dd, M_PI_2), t), t);
     t = hn::IfThenElse(hn::Lt(x, hn::Zero(dd)), hn::Sub(hn::Set(dd, M_PI), t), t);
@@ -172,7 +171,7 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
     room(b.entry_sphere, b.entry_layer, live + k_hi - k_lo + 1 + lanes);
     if (k_lo < -w || k_hi > layers_ + w) { // a centre outside [0, L): layer by layer
       for (int kk = k_lo; kk <= k_hi; ++kk) {
-        const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+        const int layer = wrap_layer(kk);
         const double delta_z = z - kk * dz, dr = radius_[layer] - r;
         b.entry_sphere[live] = s, b.entry_layer[live] = kk;
         live += cut2 - delta_z * delta_z - dr * dr > 0;
@@ -195,7 +194,7 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
   std::int32_t hits = 0;
   for (std::int32_t e = 0; e < live; ++e) {
     const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
-    const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+    const int layer = wrap_layer(kk);
     const double x = X[3 * i], y = X[3 * i + 1], r = b.r[s], sigma = b.sigma[s];
     const double R = radius_[layer], delta_z = X[3 * i + 2] - kk * dz, dr = R - r;
     const double cut2 = sigma * sigma, remaining = cut2 - delta_z * delta_z - dr * dr;

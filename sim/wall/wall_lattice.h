@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/scene/scene.h"
+#include "sim/simd/padding.h"
 #include "sim/wall/wall_frame.h"
 
 namespace perigran {
@@ -18,12 +19,14 @@ namespace perigran {
 // atan2 to within 2.1e-4 rad (a 7th-order polynomial on [0, 1] and octant folding), about
 // four times cheaper than std::atan2. It only places the azimuth window, which is widened by
 // kAzimuthSlack; the contacts themselves use exact distances.
+// The polynomial's coefficients, also used by the search's vector pass (wall_lattice.cpp).
+inline constexpr double kAtan2Poly[3] = {-0.0464964749, 0.15931422, 0.327622764};
 inline double approximate_atan2(double y, double x) {
   const double ax = std::fabs(x), ay = std::fabs(y);
   const double big = std::max(ax, ay), small = std::min(ax, ay);
   const double a = big > 0 ? small / big : 0.0;
   const double s = a * a;
-  double r = ((-0.0464964749 * s + 0.15931422) * s - 0.327622764) * s * a + a;
+  double r = ((kAtan2Poly[0] * s + kAtan2Poly[1]) * s - kAtan2Poly[2]) * s * a + a;
   if (ay > ax) r = M_PI_2 - r;
   if (x < 0) r = M_PI - r;
   return y < 0 ? -r : r;
@@ -123,14 +126,17 @@ private:
   // so that rounding cannot matter). A sphere with r below it touches no wall sphere, and its
   // search stops there: most spheres, once the flow has left the wall.
   static constexpr double kReachSlack = 1e-9;
-  // Entries past the end of padded_radius_ and the padded tables, so that a vector load that
-  // starts at a valid entry stays inside (at least the widest vector's lanes).
-  static constexpr int kVectorPad = 16;
   std::vector<double> lift_, reach_, padded_radius_;
 
   // The azimuths j_lo … j_hi a layer's search visits for a centre at azimuth theta whose
   // contacts need sin²(Δθ/2) < s2 (the header's window; the whole ring when s2 ≥ 1 or the window
   // covers it). Both searches place their windows here, so they visit the same spheres.
+  // A layer index k in [−N_l, 2N_l) and an azimuth index j in [−N'_w, 2N'_w), folded into one
+  // ring (the searches' unwrapped indices: no division).
+  int wrap_layer(int k) const { return k < 0 ? k + layers_ : (k >= layers_ ? k - layers_ : k); }
+  int wrap_azimuth(int j) const {
+    return j < 0 ? j + per_layer_ : (j >= per_layer_ ? j - per_layer_ : j);
+  }
   void azimuth_window(double s2, double theta, int layer, int& j_lo, int& j_hi) const {
     j_lo = 0, j_hi = per_layer_ - 1;
     if (s2 >= 1.0) return;
@@ -177,7 +183,7 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
   const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
   const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
   for (int kk = k_lo; kk <= k_hi; ++kk) {
-    const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+    const int layer = wrap_layer(kk);
     const double delta_z = z - kk * dz; // unwrapped layer height: no minimum image needed
     const double R = radius_[layer];
     const double dr = R - r;
@@ -190,7 +196,7 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
     const double* cos_table = cos_[parity].data();
     const double* sin_table = sin_[parity].data();
     for (int j = j_lo; j <= j_hi; ++j) {
-      const int jj = j < 0 ? j + per_layer_ : (j >= per_layer_ ? j - per_layer_ : j);
+      const int jj = wrap_azimuth(j);
       const double c = cos_table[jj], s = sin_table[jj];
       const double dx[3] = {x - R * c, y - R * s, delta_z};
       const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
@@ -220,7 +226,7 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
   for (std::int32_t t = 0; t < hits; ++t) {
     const std::int32_t e = b.hit_entry[t], j = b.hit_j[t];
     const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
-    const int layer = kk < 0 ? kk + layers_ : (kk >= layers_ ? kk - layers_ : kk);
+    const int layer = wrap_layer(kk);
     const int parity = layer & 1;
     const double c = padded_cos_[parity][j + per_layer_], sn = padded_sin_[parity][j + per_layer_];
     const double R = radius_[layer], Rdot = radial_velocity_[layer];
@@ -228,8 +234,7 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
     const double ex = X[3 * i] - R * c, ey = X[3 * i + 1] - R * sn;
     const double dx[3] = {ex, ey, delta_z};
     const double v_wall[3] = {Rdot * c, Rdot * sn, 0.0};
-    const int jj = j < 0 ? j + per_layer_ : (j >= per_layer_ ? j - per_layer_ : j);
-    visit(i, static_cast<std::int64_t>(layer) * per_layer_ + jj, dx,
+    visit(i, static_cast<std::int64_t>(layer) * per_layer_ + wrap_azimuth(j), dx,
           ex * ex + ey * ey + delta_z * delta_z, b.sigma[s], v_wall);
   }
 }

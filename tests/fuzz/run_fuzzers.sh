@@ -84,9 +84,12 @@ for target in "${targets[@]}"; do
   # seconds, so a loaded machine could fail an input another passes) is off, and an input that
   # never ends is a test that never ends, on every machine (ctest sets no time limit either).
   # --seconds keeps a 10 s per-input timeout for explorations.
-  if [[ -n $runs_limit ]]; then bound=(-runs="$runs_limit" -timeout=0); bound_text="$runs_limit runs"
-  else bound=(-max_total_time="$seconds" -timeout=10); bound_text="${seconds} s"; fi
-  options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/" -rss_limit_mb=2048)
+  # The memory bound too: the RSS limit is sampled by a thread once a second (whether it sees a
+  # peak depends on timing), so --runs checks every malloc against the limit instead.
+  if [[ -n $runs_limit ]]; then
+    bound=(-runs="$runs_limit" -timeout=0 -rss_limit_mb=0 -malloc_limit_mb=2048); bound_text="$runs_limit runs"
+  else bound=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048); bound_text="${seconds} s"; fi
+  options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/")
   env_options=()
   if [[ $target == frame || $target == h5 ]]; then
     if [[ ${FUZZ_FRAME_LEAKS:-0} == 1 ]]; then

@@ -138,68 +138,55 @@ void expect_same_visits(const WallModel& wall, const ParticleState& s, const std
 
 } // namespace
 
-TEST(NeighbourSearch, BatchedWallSearchVisitsWhatTheReferenceVisitsInItsOrder) {
-  // Made-up states: centres from the axis to beyond the wall, across the periodic seam, of two
-  // sizes (the reach is computed for the widest, particles.diameter_max).
+// A wall model's batched search against its per-sphere reference (expect_same_visits), on
+// made-up states (centres from the axis to `beyond` past the wall, on both sides of the periodic
+// seam, one on the axis, of two sizes: the reach is computed for the widest,
+// particles.diameter_max) and on real states of the paper's scene with that wall (the start-up,
+// pressed into the wall, and later).
+template <class WallModel, class WallRadius>
+void check_batched_search(const std::string& wall_name, WallRadius&& wall_radius, double beyond) {
   for (double w : {2.0, 1.2, 2.8}) {
     const Scene scene = perigran::testing::paper_scene(
-        {"control.w=" + std::to_string(w), "control.N=300", "particles.distribution=uniform",
-         "particles.diameter_min=1.0", "particles.diameter_max=1.4"});
-    WallLattice wall(scene);
+        {"control.w=" + std::to_string(w), "control.N=300", "effects.wall=" + wall_name,
+         "particles.distribution=uniform", "particles.diameter_min=1.0",
+         "particles.diameter_max=1.4"});
+    WallModel wall(scene);
     wall.update(3.21);
     SplitMix64 rng(7);
     ParticleState s(scene.derived.N);
     for (std::int64_t i = 0; i < s.size(); ++i) {
-      const double z = i % 10 == 0 ? 1e-3 * rng.uniform() : 50.0 * rng.uniform();
-      const double r = (wall.radius_formula(3.21, z) + 0.6) * std::sqrt(rng.uniform());
-      const double th = 2 * M_PI * rng.uniform();
-      s.position.col(i) << r * std::cos(th), r * std::sin(th), z;
-      s.diameter[i] = i % 2 ? 1.4 : 1.0;
-    }
-    expect_same_visits(wall, s, "made-up state, w = " + std::to_string(w));
-  }
-  // Real states of the paper's scene: the start-up, pressed into the wall, and later.
-  const Scene scene = perigran::testing::paper_scene();
-  Simulation sim(scene);
-  WallLattice wall(scene);
-  for (int leg = 0; leg < 3; ++leg) {
-    sim.run(1500);
-    wall.update(sim.state().time);
-    expect_same_visits(wall, sim.state(), "run, step " + std::to_string(sim.state().step));
-  }
-}
-
-// The smooth wall's search, several spheres at a time, against its per-sphere reference: the
-// same contacts in the same order, the same bytes. Made-up centres from the axis to beyond the
-// surface and across the seam, of two sizes, and real states of the paper's scene with that wall.
-TEST(NeighbourSearch, BatchedSmoothWallSearchVisitsWhatTheReferenceVisits) {
-  for (double w : {2.0, 1.2, 2.8}) {
-    const Scene scene = perigran::testing::paper_scene(
-        {"control.w=" + std::to_string(w), "control.N=300", "effects.wall=smooth",
-         "particles.distribution=uniform", "particles.diameter_min=1.0",
-         "particles.diameter_max=1.4"});
-    SmoothWall wall(scene);
-    wall.update(3.21);
-    SplitMix64 rng(11);
-    ParticleState s(scene.derived.N);
-    for (std::int64_t i = 0; i < s.size(); ++i) {
-      const double z = i % 10 == 0 ? 50.0 * (1 - 1e-3 * rng.uniform()) : 50.0 * rng.uniform();
-      const double r = (wall.surface(z) + 0.8) * std::sqrt(rng.uniform());
+      const double u = rng.uniform();
+      const double z = i % 20 == 0 ? 1e-3 * u : (i % 20 == 10 ? 50.0 * (1 - 1e-3 * u) : 50.0 * u);
+      const double r = (wall_radius(wall, z) + beyond) * std::sqrt(rng.uniform());
       const double th = 2 * M_PI * rng.uniform();
       s.position.col(i) << r * std::cos(th), r * std::sin(th), z;
       s.diameter[i] = i % 2 ? 1.4 : 1.0;
     }
     s.position.col(3) << 0.0, 0.0, 7.0; // on the axis
-    expect_same_visits(wall, s, "made-up state, w = " + std::to_string(w));
+    expect_same_visits(wall, s, wall_name + ", made-up state, w = " + std::to_string(w));
   }
-  const Scene scene = perigran::testing::paper_scene({"effects.wall=smooth"});
+  const Scene scene = perigran::testing::paper_scene({"effects.wall=" + wall_name});
   Simulation sim(scene);
-  SmoothWall wall(scene);
+  WallModel wall(scene);
   for (int leg = 0; leg < 3; ++leg) {
     sim.run(1500);
     wall.update(sim.state().time);
-    expect_same_visits(wall, sim.state(), "run, step " + std::to_string(sim.state().step));
+    expect_same_visits(wall, sim.state(),
+                       wall_name + ", run, step " + std::to_string(sim.state().step));
   }
+}
+
+TEST(NeighbourSearch, BatchedWallSearchVisitsWhatTheReferenceVisitsInItsOrder) {
+  check_batched_search<WallLattice>(
+      "lattice", [](const WallLattice& wall, double z) { return wall.radius_formula(3.21, z); },
+      0.6);
+}
+
+// The smooth wall's search, several spheres at a time (smooth_wall.cpp): the same contacts in the
+// same order, the same bytes.
+TEST(NeighbourSearch, BatchedSmoothWallSearchVisitsWhatTheReferenceVisits) {
+  check_batched_search<SmoothWall>(
+      "smooth", [](const SmoothWall& wall, double z) { return wall.surface(z); }, 0.8);
 }
 
 // The vector pair search keeps exactly the rows a scalar loop over the cell list's candidates
