@@ -75,7 +75,7 @@ RunFile::TableChunks chunks_of(hid_t ds) {
   RunFile::TableChunks c;
   const hid_t dcpl = H5Dget_create_plist(ds);
   hsize_t dims[2] = {0, 0};
-  if (dcpl >= 0 && H5Pget_chunk(dcpl, 2, dims) == 2) {
+  if (dcpl >= 0 && H5Pget_chunk(dcpl, 2, dims) > 0) { // a series (rank 1) or a table (rank 2)
     c.rows = dims[0];
     c.unfiltered = H5Pget_nfilters(dcpl) == 0;
   }
@@ -83,9 +83,13 @@ RunFile::TableChunks chunks_of(hid_t ds) {
   return c;
 }
 
-// As append_block, for a table whose rows are exactly one whole chunk at a chunk boundary of an
-// unfiltered dataset: that chunk goes straight to the file (H5Dwrite_chunk), without the chunk
-// cache's copy and the selection machinery. The dataset holds the same values either way.
+// As append_block, for rows that are exactly one whole chunk at a chunk boundary of an unfiltered
+// dataset (a table, or a series with columns = 0): that chunk goes straight to the file
+// (H5Dwrite_chunk), without the selection machinery and without the chunk cache. The cache
+// would copy each new chunk into memory it has just allocated: on this project's machine a page
+// touched for the first time costs about 15 µs (a virtual machine's page fault), and a
+// /timeseries chunk written through the cache cost 190 µs against 95 µs straight. The dataset
+// holds the same values either way.
 void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
                   std::size_t value_size, const void* data, hsize_t rows, hsize_t columns,
                   hsize_t already) {
@@ -93,7 +97,8 @@ void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
     return append_block(ds, mem_type, data, rows, columns, already);
   const hsize_t new_size[2] = {already + rows, columns}, offset[2] = {already, 0};
   check(H5Dset_extent(ds, new_size), "extending a dataset");
-  check(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset, rows * columns * value_size, data),
+  check(H5Dwrite_chunk(ds, H5P_DEFAULT, 0, offset,
+                       rows * std::max<hsize_t>(columns, 1) * value_size, data),
         "writing a chunk of rows");
 }
 
@@ -276,6 +281,7 @@ void RunFile::create(const std::string& path, const Scene& scene) {
   overlap_ = create_series(ts, "max_overlap", H5T_NATIVE_DOUBLE);
   contacts_ = create_series(ts, "contacts", H5T_NATIVE_INT64);
   H5Gclose(ts);
+  series_chunks_ = chunks_of(t_);
 
   make_types();
 
@@ -407,6 +413,7 @@ void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& 
   ke_ = open("/timeseries/kinetic_energy", keep.rows);
   overlap_ = open("/timeseries/max_overlap", keep.rows);
   contacts_ = open("/timeseries/contacts", keep.rows);
+  series_chunks_ = chunks_of(t_); // the same for every column
   crossings_ds_ = open("/events/crossings", keep.crossings);
   log_ds_ = open("/events/log", keep.logs);
   rows_total_ = keep.rows;
@@ -488,12 +495,14 @@ void RunFile::write_rows() {
   auto write_double = [&](hid_t ds, auto member) {
     for (hsize_t i = 0; i < n; ++i)
       column_[i] = rows_[i].*member;
-    append_rows(ds, H5T_NATIVE_DOUBLE, column_.data(), n, rows_total_);
+    append_table(ds, series_chunks_, H5T_NATIVE_DOUBLE, sizeof(double), column_.data(), n, 0,
+                 rows_total_);
   };
   auto write_int = [&](hid_t ds, auto member) {
     for (hsize_t i = 0; i < n; ++i)
       integers_[i] = rows_[i].*member;
-    append_rows(ds, H5T_NATIVE_INT64, integers_.data(), n, rows_total_);
+    append_table(ds, series_chunks_, H5T_NATIVE_INT64, sizeof(std::int64_t), integers_.data(), n, 0,
+                 rows_total_);
   };
   write_double(t_, &TimeseriesRow::t);
   write_int(step_, &TimeseriesRow::step);

@@ -19,6 +19,7 @@
 #pragma once
 #include <hdf5.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -62,7 +63,12 @@ public:
   };
   void append(const TimeseriesRow& row) {
     rows_.push_back(row);
-    if (rows_.size() >= kRowsPerWrite) write_rows();
+    // Written when the rows complete a chunk, so that after a flush's partial chunk the writes
+    // fall on chunk boundaries again and go out as whole chunks.
+    if ((static_cast<hsize_t>(rows_total_) + rows_.size()) %
+            std::max<hsize_t>(1, series_chunks_.rows) ==
+        0)
+      write_rows();
   }
   void append(const CrossingEvent& event) { crossings_.push_back(event); }
   void append(const TubeFields& row); // only when the scene writes /fields
@@ -92,6 +98,7 @@ private:
   void write_rows();
   void set_field_chunks(); // the /fields tables' chunk rows and filters, once they are open
   TableChunks count_chunks_, vz_chunks_; // rows are buffered until they complete a chunk
+  TableChunks series_chunks_;            // the same for /timeseries (each column alike)
   void start_swmr(const std::string& path);
   hid_t file_ = -1;
   hid_t crossing_type_ = -1, log_type_ = -1;
