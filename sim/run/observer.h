@@ -1,8 +1,10 @@
 // Observers attach to the step loop with a schedule and only read state (HOOMD's Analyzer +
 // Trigger). Writers are observers too. An observer sees an immutable Snapshot.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -58,6 +60,17 @@ struct Schedule {
       return static_cast<std::int64_t>(std::nearbyint(k * steps_apart)) == step;
     }
     return period > 0 && step % period == 0;
+  }
+  // The first step after `step` that is due (INT64_MAX: none), so that the step loop compares one
+  // integer an observer instead of dividing (due() stays the definition; tests check they agree).
+  std::int64_t next_due(std::int64_t step) const {
+    const std::int64_t first = std::max(step + 1, from_step);
+    if (steps_apart > 0) { // the definition itself, from `first` on: one due() a step, amortised
+      for (std::int64_t at = first;; ++at)
+        if (due(at)) return at;
+    }
+    if (period <= 0) return std::numeric_limits<std::int64_t>::max();
+    return (first + period - 1) / period * period;
   }
 };
 

@@ -225,12 +225,14 @@ void Simulation::restore_checkpoint(const CheckpointGroup& g) {
     history_->restore(springs, g.get_int("friction_evaluation"));
   }
   observed_initial_ = true;
+  for (Attached& a : observers_)
+    a.next_due = -1; // found again from the restored step
   visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
 }
 
 void Simulation::attach(std::shared_ptr<Observer> observer, Schedule schedule) {
   if (observer->may_stop()) stoppers_.push_back(observer.get());
-  observers_.emplace_back(std::move(observer), schedule);
+  observers_.push_back({std::move(observer), schedule});
 }
 
 bool Simulation::stop_requested() {
@@ -244,8 +246,17 @@ bool Simulation::stop_requested() {
 
 void Simulation::notify(bool initial) {
   bool wall_current = false;
-  for (auto& [observer, schedule] : observers_) {
-    if (initial ? state_.step < schedule.from_step : !schedule.due(state_.step)) continue;
+  for (Attached& a : observers_) {
+    if (initial) {
+      if (state_.step < a.schedule.from_step) continue;
+    } else {
+      // The step moves on by one between calls; after a jump (a restored checkpoint) the next
+      // due step is found again from here.
+      if (a.next_due < state_.step) a.next_due = a.schedule.next_due(state_.step - 1);
+      if (state_.step != a.next_due) continue;
+      a.next_due = a.schedule.next_due(state_.step);
+    }
+    Observer* observer = a.observer.get();
     // The last force evaluation left the wall at its own time (the start of the step for the
     // Euler schemes); observers see it at the state's time. Done only when someone looks.
     if (!wall_current && observer->reads_wall()) {
@@ -301,15 +312,15 @@ GuardTrip Simulation::run(std::int64_t steps,
 }
 
 void Simulation::flush_observers() {
-  for (auto& entry : observers_)
-    entry.first->flush();
+  for (Attached& a : observers_)
+    a.observer->flush();
 }
 
 void Simulation::finish_observers() {
   visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
   const Snapshot snap = snapshot();
-  for (auto& entry : observers_)
-    entry.first->finish(snap);
+  for (Attached& a : observers_)
+    a.observer->finish(snap);
 }
 
 } // namespace perigran

@@ -90,7 +90,12 @@ private:
   ContactStats stats_;
   std::function<void(ParticleState&)> evaluate_; // forces at the state's time, law × sizes × wall
   VelocityVerletStep verlet_;                    // keeps its scratch between steps
-  std::vector<std::pair<std::shared_ptr<Observer>, Schedule>> observers_;
+  struct Attached {
+    std::shared_ptr<Observer> observer;
+    Schedule schedule;
+    std::int64_t next_due = -1; // the schedule's next step (-1: to be found, e.g. after a restore)
+  };
+  std::vector<Attached> observers_;
   std::vector<std::string> setup_notes_;
   bool observed_initial_ = false;
   std::string stop_reason_;

@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
 
 #include "sim/observe/diagnostics.h"
 #include "sim/run/simulation.h"
@@ -112,5 +115,50 @@ TEST(Simulation, DenseAndNarrowCasesStayFiniteAndInside) {
     // Bounded energy: below that of every sphere moving at 3 c.
     EXPECT_LT(kinetic_energy(scene, sim.state()),
               0.5 * scene.derived.N * std::pow(3 * scene.derived.c, 2));
+  }
+}
+
+// The step loop calls an observer at Schedule::next_due's steps instead of asking due() every
+// step: both must name the same steps, for steps schedules and for schedules in time.
+TEST(Schedule, NextDueNamesExactlyTheStepsDueAccepts) {
+  const std::vector<Schedule> schedules = {
+      {1, 0, 0},   {7, 0, 0},     {100, 0, 35}, {3, 0, 1000}, {0, 0, 0},
+      {1, 8.3, 0}, {1, 99.7, 40}, {1, 1.0, 0},  {1, 2.5, 3},  {1, 1234.5678, 0}};
+  for (const Schedule& s : schedules) {
+    std::vector<std::int64_t> by_due, by_next;
+    for (std::int64_t step = 1; step <= 5000; ++step)
+      if (s.due(step)) by_due.push_back(step);
+    for (std::int64_t step = s.next_due(0); step <= 5000; step = s.next_due(step))
+      by_next.push_back(step);
+    EXPECT_EQ(by_next, by_due) << "period " << s.period << ", steps_apart " << s.steps_apart
+                               << ", from_step " << s.from_step;
+    if (s.period == 0 && s.steps_apart == 0) {
+      EXPECT_TRUE(by_due.empty());
+      EXPECT_EQ(s.next_due(0), std::numeric_limits<std::int64_t>::max());
+    } else {
+      EXPECT_FALSE(by_due.empty());
+    }
+  }
+}
+
+// An attached observer sees step 0 (from_step permitting) and then exactly the due steps, over
+// runs of several calls.
+TEST(Schedule, AnAttachedObserverSeesTheDueStepsOverSeveralCalls) {
+  struct Steps : Observer {
+    std::vector<std::int64_t> seen;
+    void observe(const Snapshot& snap) override { seen.push_back(snap.state.step); }
+  };
+  for (const Schedule& schedule : {Schedule{7, 0, 0}, Schedule{1, 8.3, 20}}) {
+    Simulation sim(paper_scene({}));
+    auto steps = std::make_shared<Steps>();
+    sim.attach(steps, schedule);
+    ASSERT_FALSE(sim.run(40));
+    ASSERT_FALSE(sim.run(1));
+    ASSERT_FALSE(sim.run(59));
+    std::vector<std::int64_t> expected;
+    if (schedule.from_step == 0) expected.push_back(0);
+    for (std::int64_t step = 1; step <= 100; ++step)
+      if (schedule.due(step)) expected.push_back(step);
+    EXPECT_EQ(steps->seen, expected) << "period " << schedule.period;
   }
 }
