@@ -41,13 +41,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Writes the pieces, in order, to PATH.tmp, then renames: a reader sees the old file or the whole
-// new one. One writev for all of them: the arrays go to the kernel from where they are.
-void write_file_atomically(const fs::path& path, std::vector<iovec> pieces) {
-  const fs::path temporary = path.string() + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+// Writes the pieces, in order, with one writev for all of them: the arrays go to the kernel from
+// where they are. A new name is written in place: no reader looks at a frame before its .pvd lists
+// it, and the .pvd is rewritten (flush()) only after its frames are complete. A name that is
+// already there (a resumed run writing again a frame that the .pvd on disk may list), and a .pvd
+// always (`listing`: readers open it by name), is written to PATH.tmp and renamed, so that a reader
+// sees the old file or the whole new one. The rename cost about 11 µs a frame on this project's
+// machine, a quarter of a sphere frame.
+void write_file(const fs::path& path, std::vector<iovec> pieces, bool listing = false) {
+  fs::path written = path;
+  int fd = listing ? -1 : ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (listing || (fd < 0 && errno == EEXIST)) {
+    written = path.string() + ".tmp";
+    fd = ::open(written.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  }
   if (fd < 0)
-    throw std::runtime_error(temporary.string() + ": cannot create the file (" +
+    throw std::runtime_error(written.string() + ": cannot create the file (" +
                              std::strerror(errno) + ")");
   std::size_t first = 0;
   int failure = 0;
@@ -70,9 +79,8 @@ void write_file_atomically(const fs::path& path, std::vector<iovec> pieces) {
   }
   if (::close(fd) != 0 && !failure) failure = errno;
   if (failure)
-    throw std::runtime_error(temporary.string() + ": write failed (" + std::strerror(failure) +
-                             ")");
-  fs::rename(temporary, path);
+    throw std::runtime_error(written.string() + ": write failed (" + std::strerror(failure) + ")");
+  if (written != path) fs::rename(written, path);
 }
 
 } // namespace
@@ -255,7 +263,7 @@ void FrameSeriesWriter::write_polydata(vtkPolyData* poly, std::int64_t step, dou
 
 void FrameSeriesWriter::write_pieces(std::vector<iovec> pieces, std::int64_t step, double time) {
   const std::string file = frame_layout::file_name(name_, step);
-  write_file_atomically(fs::path(directory_) / file, std::move(pieces));
+  write_file(fs::path(directory_) / file, std::move(pieces));
   entries_.emplace_back(time, file);
 }
 
@@ -311,8 +319,8 @@ void FrameSeriesWriter::write_collection() const {
     out << "  </Collection>\n</VTKFile>\n";
   }
   const std::string text = out.str();
-  write_file_atomically(fs::path(directory_) / frame_layout::collection_name(name_),
-                        {{const_cast<char*>(text.data()), text.size()}});
+  write_file(fs::path(directory_) / frame_layout::collection_name(name_),
+             {{const_cast<char*>(text.data()), text.size()}}, /*listing=*/true);
 }
 
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)

@@ -3,8 +3,9 @@
 // frames/NAME_<step>.vtp (appended raw binary, UInt64 headers): sphere frames through the thin
 // encoder of sim/io/vtp_spheres.h, the same bytes as vtkXMLPolyDataWriter's at a fraction of its
 // cost; surfaces, and frames holding a value that is not finite, through vtkXMLPolyDataWriter
-// itself. Each frame is written to a temporary name and renamed, so a reader never sees half a
-// frame; the .pvd is rewritten the same way. Mobile spheres are Float64; the wall is Float32.
+// itself. A reader never sees half a frame: the .pvd lists a frame only once it is complete, and
+// the .pvd itself, like a frame written again under a name that is there already (a resumed run),
+// is written to a temporary name and renamed. Mobile spheres are Float64; the wall is Float32.
 // FrameWriter is the observer that writes the particles and the wall model's frame
 // (sim/wall/wall_frame.h) on its schedule.
 #pragma once

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <string>
@@ -164,6 +165,45 @@ TEST(VtpSpheres, VtksReaderReadsBackExactlyWhatWasWritten) {
       EXPECT_EQ(poly->GetFieldData()->GetArray("step")->GetTuple1(0),
                 static_cast<double>(t == s.time ? s.step : s.step + 1));
     }
+  }
+  fs::remove_all(dir);
+}
+
+// A frame under a new name is written in place (no reader looks at it before the .pvd lists it);
+// one whose name is already there (a resumed run writing a frame again, which the .pvd on disk may
+// list) and the .pvd itself are replaced whole by a rename: a reader holding the old file keeps
+// reading the old bytes. Checked through a hard link to the old file.
+TEST(VtpSpheres, AnExistingFrameOrListingIsReplacedWholeANewOneWrittenInPlace) {
+  Eigen::Matrix3Xd x = Eigen::Matrix3Xd::Random(3, 5), v = Eigen::Matrix3Xd::Zero(3, 5);
+  const fs::path dir =
+      fs::temp_directory_path() / ("perigran-vtp-replace-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  auto slurp = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  {
+    FrameSeriesWriter writer(dir.string(), "p");
+    writer.write(1, 1.0, 0.5, x, v, 0.5);
+    writer.write_collection();
+    const fs::path frame = dir / writer.entries()[0].second, pvd = dir / "p.pvd";
+    ASSERT_TRUE(fs::exists(frame));
+    EXPECT_EQ(fs::hard_link_count(frame), 1u);
+    fs::create_hard_link(frame, dir / "old-frame");
+    fs::create_hard_link(pvd, dir / "old-pvd");
+    const std::string old_frame = slurp(frame), old_pvd = slurp(pvd);
+    x(0, 0) += 1; // the frame at step 1 written again, with other positions
+    FrameSeriesWriter again(dir.string(), "p");
+    again.write(1, 1.0, 0.5, x, v, 0.5);
+    again.write(2, 2.0, 0.5, x, v, 0.5);
+    again.write_collection();
+    EXPECT_EQ(slurp(dir / "old-frame"), old_frame); // the old inode untouched
+    EXPECT_NE(slurp(frame), old_frame);             // the name holds the new frame
+    EXPECT_EQ(slurp(dir / "old-pvd"), old_pvd);
+    EXPECT_NE(slurp(pvd), old_pvd);
+    EXPECT_EQ(fs::hard_link_count(frame), 1u); // a new inode
+    for (const auto& e : fs::recursive_directory_iterator(dir))
+      EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   }
   fs::remove_all(dir);
 }
