@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <numeric>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -326,9 +327,11 @@ void FrameSeriesWriter::write_collection() const {
 FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
     : radius_(0.5 * scene.particles.diameter), particles_(directory, frame_layout::kParticles),
       wall_model_(make_wall(scene)), c_(scene.derived.c), wavelength_(scene.tube.wavelength),
-      reuse_within_(scene.output.reuse_wall_frames
-                        ? 0.5 * scene.derived.c * scene.run.dt / scene.tube.wavelength
-                        : -1.0),
+      phase_grid_(!scene.output.reuse_wall_frames ? 0
+                  : scene.derived.c > 0
+                      ? static_cast<std::int64_t>(
+                            std::ceil(scene.tube.wavelength / (scene.derived.c * scene.run.dt)))
+                      : 1), // a wave that does not move: one phase
       threaded_(scene.output.frame_thread) {
   if (scene.output.wall_frames)
     wall_ = std::make_unique<FrameSeriesWriter>(directory, frame_layout::kWall);
@@ -356,35 +359,51 @@ double FrameWriter::wave_phase(double time) const {
   return phase < 0 ? phase + 1 : phase;
 }
 
-// r(t; z) and ṙ depend on t only through ct mod λ, so a frame at a phase already written would
-// repeat that file to within the wall's motion in half a step.
+// r(t; z) and ṙ depend on t only through ct mod λ. With reuse, the wall is written only at the
+// phases m / M of a fixed grid, M = ⌈λ / (c dt)⌉ (the steps in a period, rounded up): a frame
+// shows the wall at the grid phase nearest its own, at most 1 / (2M), half a step's advance of the
+// wave, away; the first frame at a grid phase writes its file, and later ones list that file. The
+// grid bounds a run's wall files by M (100 on the paper's scene) whatever the frame schedule:
+// reusing the phases written so far, as earlier versions did, kept up to twice as many.
 void FrameWriter::write_wall(const Frame& f) {
-  const double phase = wave_phase(f.time);
-  if (reuse_within_ >= 0)
-    for (const auto& [written, file] : wall_phases_) {
-      const double apart = std::fabs(phase - written);
-      if (std::min(apart, 1 - apart) <= reuse_within_) return wall_->repeat(f.time, file);
-    }
+  double t = f.time;
+  std::int64_t m = -1;
+  if (phase_grid_ > 0) {
+    const double phase = wave_phase(f.time), M = static_cast<double>(phase_grid_);
+    m = static_cast<std::int64_t>(std::nearbyint(phase * M)) % phase_grid_;
+    if (const auto known = grid_files_.find(m); known != grid_files_.end())
+      return wall_->repeat(f.time, known->second);
+    // The time nearest the frame's at which the wave is at the grid phase (c > 0 when M > 1).
+    double shift = static_cast<double>(m) / M - phase; // in wavelengths, within ±1/(2M) mod 1
+    shift -= std::nearbyint(shift);
+    if (phase_grid_ > 1) t += shift * wavelength_ / c_;
+  }
   visit_wall(wall_model_, [&](auto& model) {
-    model.update(f.time);
+    model.update(t);
     model.frame(wall_frame_);
   });
+  // The file is listed at the frame's time and says so in its TIME (its wall is within half a
+  // step's advance of the wave of that time, as for every later listing).
   const WallFrame& w = wall_frame_;
   if (w.sphere_diameter > 0)
     wall_->write(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, 0.5 * w.sphere_diameter);
   else
     wall_->write_surface(f.step, f.time, f.J_over_Jtilde, w.points, w.velocities, w.triangles);
-  if (reuse_within_ >= 0) wall_phases_.emplace_back(phase, wall_->entries().back().second);
+  if (m >= 0) grid_files_.emplace(m, wall_->entries().back().second);
 }
 
-// The first entry of each file is the frame written at that time: its phase is the file's.
+// The first entry of each file is the frame that wrote it: its grid phase is the file's (the
+// same arithmetic as write_wall's). A file of an earlier version, written at its frame's own
+// phase, stands for the grid phase nearest it.
 void FrameWriter::remember_wall_phases() {
-  wall_phases_.clear();
-  if (!wall_ || reuse_within_ < 0) return;
-  for (const auto& entry : wall_->entries())
-    if (std::none_of(wall_phases_.begin(), wall_phases_.end(),
-                     [&](const auto& known) { return known.second == entry.second; }))
-      wall_phases_.emplace_back(wave_phase(entry.first), entry.second);
+  grid_files_.clear();
+  if (!wall_ || phase_grid_ <= 0) return;
+  const double M = static_cast<double>(phase_grid_);
+  std::set<std::string> seen;
+  for (const auto& [time, file] : wall_->entries())
+    if (seen.insert(file).second)
+      grid_files_.emplace(
+          static_cast<std::int64_t>(std::nearbyint(wave_phase(time) * M)) % phase_grid_, file);
 }
 
 void FrameWriter::work() {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <deque>
 #include <exception>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -106,10 +107,11 @@ private:
   std::unique_ptr<FrameSeriesWriter> wall_;
   Wall wall_model_; // the writer's own copy: the wall at any t follows from the scene
   WallFrame wall_frame_;
-  // Reusing wall frames: phases (in wavelengths) of the files written, and how close a phase
-  // must be to reuse one (half a step's advance of the wave; negative: never).
-  double c_, wavelength_, reuse_within_;
-  std::vector<std::pair<double, std::string>> wall_phases_;
+  // Reusing wall frames (write_wall): the phase grid's M (0: no reuse) and the file written at
+  // each grid phase m so far.
+  double c_, wavelength_;
+  std::int64_t phase_grid_;
+  std::map<std::int64_t, std::string> grid_files_;
   bool threaded_;
   std::mutex mutex_;
   std::condition_variable changed_;

@@ -126,8 +126,9 @@ struct OutputParams {
   std::int64_t field_bins = 200;  // bins of /fields over [0, L)
   bool compress_fields = false;   // shuffle and deflate /fields (smaller, dearer)
   bool wall_frames = true;        // write wall.pvd beside particles.pvd
-  // The wall is periodic in time: a wall frame at a wave phase (ct mod λ) within half a step's
-  // advance of a frame already written is listed in wall.pvd with that frame's file.
+  // The wall is periodic in time: wall frames are written at ⌈λ / (c dt)⌉ grid phases only, each
+  // frame shows the one nearest its phase (ct mod λ; within half a step's advance), and a frame at
+  // a grid phase already written is listed in wall.pvd with that file (sim/io/frame_writer.cpp).
   bool reuse_wall_frames = true;
   bool frame_thread = true; // write VTK frames on a writer thread (off: in the step loop)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)

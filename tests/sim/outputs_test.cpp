@@ -242,7 +242,7 @@ TEST(Outputs, SameSeedSameSceneSameBytes) {
     return std::string((std::istreambuf_iterator<char>(in)), {});
   };
   for (const char* file : {"run.h5", "particles.pvd", "frames/particles_0000000400.vtp",
-                           "frames/wall_0000000400.vtp"}) {
+                           "frames/wall_0000000200.vtp"}) { // step 400 lists step 200's wall
     const std::string x = bytes(a / file), y = bytes(b / file);
     EXPECT_FALSE(x.empty()) << file;
     EXPECT_TRUE(x == y) << file << " differs between two identical runs";
@@ -325,7 +325,10 @@ TEST(WallFrames, APhaseAlreadyWrittenIsListedWithThatFramesFile) {
                                                     scene.tube.wavelength);
         worst = std::max(worst, std::fabs(std::hypot(x[0], x[1]) - r));
       }
-      EXPECT_LT(worst, (first_listing ? 0 : bound) + 1e-5) << walls[k].second << " at t = " << t;
+      // With reuse every listing, the first too, shows the wall at the grid phase nearest its
+      // time: at most half a step's advance of the wave away.
+      (void)first_listing;
+      EXPECT_LT(worst, (reuse ? bound : 0) + 1e-5) << walls[k].second << " at t = " << t;
     }
     if (reuse) {
       EXPECT_LT(files.size(), 8u) << "phases 0.0028 λ apart share files";
@@ -335,4 +338,30 @@ TEST(WallFrames, APhaseAlreadyWrittenIsListedWithThatFramesFile) {
     }
     fs::remove_all(dir);
   }
+}
+
+// However many wall frames a run writes, their files number at most the phase grid's
+// M = ⌈λ / (c dt)⌉ (100 on the paper's scene): here a frame every step for three periods, whose
+// phases visit every grid phase three times.
+TEST(WallFrames, TheWallFilesOfARunNumberAtMostTheStepsInAPeriod) {
+  const Scene scene = perigran::testing::paper_scene({});
+  const auto M =
+      static_cast<std::size_t>(std::ceil(scene.tube.wavelength / (scene.derived.c * scene.run.dt)));
+  ASSERT_EQ(M, 100u);
+  const fs::path dir = fresh_dir("wall-grid");
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
+                    " --set run.steps=300 --set output.frame_every=1"),
+            0);
+  const auto walls = read_collection(dir / "wall.pvd");
+  ASSERT_EQ(walls.size(), 301u);
+  std::set<std::string> files;
+  for (const auto& entry : walls)
+    files.insert(entry.second);
+  EXPECT_LE(files.size(), M);
+  EXPECT_GE(files.size(), M - 1) << "a phase every 1/99.7 of a period visits the whole grid";
+  std::size_t on_disk = 0;
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    on_disk += e.path().filename().string().rfind("wall_", 0) == 0;
+  EXPECT_EQ(on_disk, files.size()); // every file written is listed
+  fs::remove_all(dir);
 }
