@@ -24,7 +24,8 @@ struct Snapshot {
 class Observer {
 public:
   virtual ~Observer() = default;
-  // Called at step 0 (after setup) and after every step whose index is a multiple of the period.
+  // Called at step 0 (after setup) and after every step whose index is a multiple of the period;
+  // never with a period of 0 (Schedule::never).
   virtual void observe(const Snapshot& snapshot) = 0;
   // Make everything observed so far durable (called on the wall-clock flush interval and at the
   // end).
@@ -61,6 +62,9 @@ struct Schedule {
     }
     return period > 0 && step % period == 0;
   }
+  // A schedule with neither a period nor a spacing in time (an output set to 0: none) is never
+  // due, not even for the initial observation or the state that trips a guard.
+  bool never() const { return period <= 0 && steps_apart <= 0; }
   // The first step after `step` that is due (INT64_MAX: none), so that the step loop compares one
   // integer an observer instead of dividing (due() stays the definition; tests check they agree).
   std::int64_t next_due(std::int64_t step) const {

@@ -248,7 +248,7 @@ void Simulation::notify(bool initial) {
   bool wall_current = false;
   for (Attached& a : observers_) {
     if (initial) {
-      if (state_.step < a.schedule.from_step) continue;
+      if (state_.step < a.schedule.from_step || a.schedule.never()) continue;
     } else {
       // The step moves on by one between calls; after a jump (a restored checkpoint) the next
       // due step is found again from here.
