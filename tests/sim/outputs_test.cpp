@@ -140,6 +140,19 @@ TEST(Outputs, RunFileAndFramesReadBack) {
   fs::remove_all(dir);
 }
 
+// An output set to 0 steps writes nothing, not even at step 0 (the initial observation).
+TEST(Outputs, AnOutputEveryZeroStepsWritesNoRowAtStepZeroEither) {
+  const fs::path dir = fresh_dir("every-zero");
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() +
+                    " --set run.steps=50 --set output.timeseries_every=0"
+                    " --set output.fields_every=10 --set output.frames_per_period=0"),
+            0);
+  const RunFileContents c = read_run_file((dir / "run.h5").string());
+  EXPECT_TRUE(c.t.empty()) << c.t.size() << " rows";
+  EXPECT_TRUE(c.step.empty());
+  fs::remove_all(dir);
+}
+
 TEST(Outputs, BadInputExitsTwoAndWritesNothing) {
   const fs::path dir = fresh_dir("bad");
   EXPECT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set control.w=3.5"), 2);
