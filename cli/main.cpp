@@ -2,13 +2,28 @@
 #include "build_info.h"
 #include "cli/commands.h"
 #include "sim/version.h"
+#include <cstdlib>
+#include <malloc.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
+#include <malloc.h>
 #include <string>
 #include <vector>
 
 int main(int argc, char** argv) {
+  // Memory that the run frees is kept for its next allocations instead of going back to the
+  // kernel: glibc otherwise maps blocks of 128 kB and more afresh and trims the heap's top, and
+  // on a virtual machine a page touched for the first time costs about 10 µs (22,000 cycles on
+  // this project's machine, against 60 for one touched before). HDF5's chunk and metadata
+  // buffers, the frame writer's and the event buffers were faulted in again and again: half the
+  // page faults of `perigran bench`. The resident memory stays at its peak. A GLIBC_TUNABLES in
+  // the environment is the user's word on the allocator: then none of this.
+  if (!std::getenv("GLIBC_TUNABLES")) {
+    mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest: blocks up to 32 MB from the heap
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  }
   CLI::App app{"perigran: discrete-element simulation of granular peristaltic transport"};
   app.set_version_flag("--version", std::string(perigran::kVersion) + " (commit " +
                                         PERIGRAN_GIT_COMMIT + ", " + PERIGRAN_BUILD_TYPE +
