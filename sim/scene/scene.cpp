@@ -378,11 +378,14 @@ void apply_override(Scene& scene, const std::string& assignment) {
   if (key == "control.density") scene.control.N = -1;
   if (key == "control.density" || key == "control.N") scene.density_and_N_in_file = false;
   // Likewise for the two frame schedules: one set here replaces the file's other one.
-  // (`--set output.frame_every=0` still means no frames at all.)
+  // (`--set output.frame_every=0` still means no frames at all; `--set
+  // output.frames_per_period=0` only turns that schedule off, and keeps a frame_every.)
   if (key == "output.frame_every") scene.output.frames_per_period = 0, scene.output.frames_from = 0;
   if (key == "output.frames_per_period") {
-    scene.output.frame_every = 0;
-    if (scene.output.frames_per_period == 0) scene.output.frames_from = 0;
+    if (scene.output.frames_per_period != 0)
+      scene.output.frame_every = 0;
+    else
+      scene.output.frames_from = 0;
   }
 }
 

@@ -225,6 +225,14 @@ TEST(FrameSchedule, TwoSchedulesOrMoreFramesThanStepsAreRefusedByName) {
   EXPECT_EQ(steps.output.frames_from, 0.0);
   const Scene none = perigran::testing::paper_scene({"output.frame_every=0"});
   EXPECT_EQ(none.output.frame_every + none.output.frames_per_period, 0) << "0 still means none";
+  // Turning the schedule in time off keeps a schedule in steps set before it.
+  const Scene off =
+      perigran::testing::paper_scene({"output.frame_every=100", "output.frames_per_period=0"});
+  EXPECT_EQ(off.output.frame_every, 100);
+  EXPECT_EQ(off.output.frames_per_period, 0);
+  EXPECT_EQ(off.output.frames_from, 0.0);
+  const Scene neither = perigran::testing::paper_scene({"output.frames_per_period=0"});
+  EXPECT_EQ(neither.output.frame_every + neither.output.frames_per_period, 0);
   const Scene six = perigran::testing::paper_scene({"output.frames_per_period=6"});
   EXPECT_EQ(six.output.frames_per_period, 6);
   EXPECT_EQ(six.output.frames_from, 1074.0);
