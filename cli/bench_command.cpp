@@ -105,6 +105,7 @@ int bench(const BenchArgs& args) {
     fs::remove_all(dir);
     fs::create_directories(dir);
     double on_s = 0, off_s = 0;
+    bool on_a_thread = false;
     {
       // The outputs as a run makes them (sim/session), from the warmed-up state: time series
       // every step, crossings, frames as asked, no checkpoints.
@@ -118,6 +119,7 @@ int bench(const BenchArgs& args) {
       measured.output.checkpoint_every = 0;
       measured.run.stop_when = StopWhen::Never;
       auto session = RunSession::from_state(measured, dir, start);
+      on_a_thread = session->frames_on_a_thread(); // not on one CPU (FrameWriter::threaded)
       Simulation alongside(scene, start);
       for (std::int64_t done = 0; done < args.steps; done += block) {
         const std::int64_t n = std::min(block, args.steps - done);
@@ -145,9 +147,11 @@ int bench(const BenchArgs& args) {
             ? "time series every step, fields every " + std::to_string(scene.output.fields_every) +
                   ", crossings"
             : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
-                  (thread ? " (writer thread)" : " (in the step loop)");
+                  (!thread       ? " (in the step loop)"
+                   : on_a_thread ? " (writer thread)"
+                                 : " (writer thread: off on 1 CPU)");
     const double rate = args.steps / on_s, off_rate = args.steps / off_s;
-    std::printf("%-50s %10.0f steps/s  %5.1f%% slower  %6.1f MB written  (outputs off alongside: "
+    std::printf("%-56s %10.0f steps/s  %5.1f%% slower  %6.1f MB written  (outputs off alongside: "
                 "%.0f)\n",
                 what.c_str(), rate, 100.0 * (1 - off_s / on_s), bytes / 1e6, off_rate);
   };

@@ -16,6 +16,7 @@
 
 #include <fcntl.h>
 #include <limits.h>
+#include <sched.h>
 #include <sys/uio.h>
 #include <unistd.h>
 #include <vtkAOSDataArrayTemplate.h>
@@ -332,10 +333,17 @@ FrameWriter::FrameWriter(const std::string& directory, const Scene& scene)
                       ? static_cast<std::int64_t>(
                             std::ceil(scene.tube.wavelength / (scene.derived.c * scene.run.dt)))
                       : 1), // a wave that does not move: one phase
-      threaded_(scene.output.frame_thread) {
+      threaded_(scene.output.frame_thread && usable_cpus() > 1) {
   if (scene.output.wall_frames)
     wall_ = std::make_unique<FrameSeriesWriter>(directory, frame_layout::kWall);
   if (threaded_) worker_ = std::thread([this] { work(); });
+}
+
+int FrameWriter::usable_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return 2; // unknown: as if not restricted
+  return std::max(1, CPU_COUNT(&set));
 }
 
 FrameWriter::~FrameWriter() {

@@ -83,6 +83,12 @@ public:
   bool reads_wall() const override { return false; } // the writer rebuilds the wall from t
   FrameSeriesWriter& particles() { return particles_; }
   FrameSeriesWriter* wall() { return wall_.get(); }
+  // Whether frames go to a writer thread: output.frame_thread, unless this process may run on one
+  // CPU only (usable_cpus()), where the thread would only take turns with the step loop.
+  bool threaded() const { return threaded_; }
+  // The CPUs this process may run on (its affinity mask: taskset, a cgroup's cpuset, a batch
+  // system's slot), at least 1.
+  static int usable_cpus();
   // Its slice of a checkpoint: the frames listed so far in particles.pvd and wall.pvd (after a
   // flush, so that every file named is complete).
   void save_checkpoint(CheckpointGroup& group) const override;

@@ -130,7 +130,7 @@ struct OutputParams {
   // frame shows the one nearest its phase (ct mod λ; within half a step's advance), and a frame at
   // a grid phase already written is listed in wall.pvd with that file (sim/io/frame_writer.cpp).
   bool reuse_wall_frames = true;
-  bool frame_thread = true; // write VTK frames on a writer thread (off: in the step loop)
+  bool frame_thread = true; // VTK frames on a writer thread (off, or on 1 CPU: in the step loop)
   std::int64_t checkpoint_every = 50000; // steps between checkpoints (0: only on SIGINT/SIGTERM)
   double flush_seconds = 2.0;            // wall-clock interval between flushes of run.h5
   double section_z = 0.0;                // z' of the section whose crossings are logged

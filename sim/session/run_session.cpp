@@ -220,6 +220,14 @@ void RunSession::attach_observers() {
   if (scene_.output.frame_every > 0 || scene_.output.frames_per_period > 0) {
     frames_ = std::make_shared<FrameWriter>(dir_.string(), scene_);
     sim.attach(frames_, frame_schedule(scene_));
+    if (scene_.output.frame_thread && !frames_->threaded()) {
+      const std::string note =
+          "output.frame_thread = true, but this process may run on 1 CPU only (taskset, a "
+          "cpuset, a batch slot of one core): frames are written in the step loop, where a "
+          "writer thread would only take turns with it";
+      file.log(simulation_->state().time, simulation_->state().step, "warning", note);
+      warnings_.push_back(note);
+    }
   }
   if (scene_.output.fields_every > 0)
     sim.attach(std::make_shared<FieldsRecorder>(scene_, file), {scene_.output.fields_every});

@@ -54,6 +54,7 @@ public:
   Simulation& simulation() { return *simulation_; }
   RunFile& file() { return *file_; }
   bool writes_frames() const { return frames_ != nullptr; }
+  bool frames_on_a_thread() const { return frames_ && frames_->threaded(); }
   const std::vector<std::string>& warnings() const { return warnings_; }
   const std::filesystem::path& checkpoint_path() const { return checkpoint_path_; }
 

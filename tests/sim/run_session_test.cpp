@@ -5,8 +5,12 @@
 
 #include <cstring>
 #include <filesystem>
+#include <sched.h>
+#include <string>
+#include <vector>
 
 #include "cli_runner.h"
+#include "sim/io/frame_writer.h"
 #include "sim/session/run_session.h"
 #include "test_scenes.h"
 
@@ -93,4 +97,54 @@ TEST(RunSession, ACheckpointWithoutAComponentsSliceIsRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("section_crossings"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);
+}
+
+// On one CPU (taskset, a cpuset, a one-core batch slot) a writer thread would only take turns with
+// the step loop: the frames are then written in the loop, and the run says so on stderr and in
+// its log. The process's affinity is narrowed to one CPU for the first session and restored.
+TEST(RunSession, OnOneCpuFramesAreWrittenInTheStepLoopAndTheRunSaysSo) {
+  const Scene scene = perigran::testing::paper_scene(
+      {"run.steps=200", "output.frame_every=50", "output.frame_thread=true"});
+  cpu_set_t all;
+  ASSERT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
+  auto run_with = [&](const cpu_set_t& cpus, const char* name, bool& threaded,
+                      std::vector<std::string>& warnings) {
+    ASSERT_EQ(sched_setaffinity(0, sizeof cpus, &cpus), 0);
+    const fs::path dir = perigran::testing::fresh_dir("session", name);
+    fs::create_directories(dir);
+    {
+      auto session = RunSession::start(scene, dir);
+      threaded = session->frames_on_a_thread();
+      warnings = session->warnings();
+      ASSERT_FALSE(session->simulation().run(200));
+      session->finish();
+      session->close();
+    }
+    ASSERT_EQ(sched_setaffinity(0, sizeof all, &all), 0);
+    EXPECT_TRUE(fs::exists(dir / "frames" / "particles_0000000200.vtp"));
+    fs::remove_all(dir);
+  };
+  auto says_so = [](const std::vector<std::string>& warnings) {
+    for (const auto& w : warnings)
+      if (w.find("output.frame_thread") != std::string::npos &&
+          w.find("1 CPU") != std::string::npos)
+        return true;
+    return false;
+  };
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &all)) {
+      CPU_SET(c, &one);
+      break;
+    }
+  bool threaded = true;
+  std::vector<std::string> warnings;
+  run_with(one, "one-cpu", threaded, warnings);
+  EXPECT_FALSE(threaded);
+  EXPECT_TRUE(says_so(warnings));
+  if (CPU_COUNT(&all) < 2) GTEST_SKIP() << "this machine lets the test use one CPU only";
+  run_with(all, "all-cpus", threaded, warnings);
+  EXPECT_TRUE(threaded);
+  EXPECT_FALSE(says_so(warnings));
 }
