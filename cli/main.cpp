@@ -2,8 +2,6 @@
 #include "build_info.h"
 #include "cli/commands.h"
 #include "sim/version.h"
-#include <cstdlib>
-#include <malloc.h>
 
 #include <algorithm>
 #include <cstdlib>

@@ -87,7 +87,7 @@ RunFile::TableChunks chunks_of(hid_t ds) {
 // dataset (a table, or a series with columns = 0): that chunk goes straight to the file
 // (H5Dwrite_chunk), without the selection machinery and without the chunk cache. The cache
 // would copy each new chunk into memory it has just allocated: on this project's machine a page
-// touched for the first time costs about 15 µs (a virtual machine's page fault), and a
+// touched for the first time costs about 10 µs (a virtual machine's page fault), and a
 // /timeseries chunk written through the cache cost 190 µs against 95 µs straight. The dataset
 // holds the same values either way.
 void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
