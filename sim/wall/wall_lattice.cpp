@@ -105,7 +105,6 @@ using simd::Doubles, simd::Longs, simd::Ints;
 std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
   const Doubles dd;
   const Longs dl;
-  const Ints di;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
   BatchScratch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + lanes;
