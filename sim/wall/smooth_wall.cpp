@@ -50,6 +50,9 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
     const V r = hn::Sqrt(hn::Add(hn::Mul(x, x), hn::Mul(y, y)));
     auto keep = hn::And(hn::Not(hn::Le(hn::Add(r, reach), narrowest)),
                         hn::FirstN(d, static_cast<std::size_t>(n - i)));
+    // Vectors whose lanes are all out of reach are left there, as for_each_contact returns early
+    // (only the listed spheres' columns are read): most of them once the flow has left the wall.
+    if (hn::AllFalse(d, keep)) continue;
     // phase_at(z)
     const auto j =
         hn::Min(hn::Max(hn::ConvertTo(dl, hn::Div(z, spacing)), hn::Zero(dl)), hn::Set(dl, kTable));
@@ -60,6 +63,7 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
         hn::Not(hn::Ge(
             hn::Sub(hn::Sub(hn::Add(a, hn::Mul(bb, sA)), hn::Mul(hn::Mul(reach, abs_b), k)), r),
             reach)));
+    if (hn::AllFalse(d, keep)) continue; // the costly part, nearest(), for none of them
     // nearest(r, z, sA, cA)
     V delta = zero, s = sA, c = cA;
     for (int iteration = 0; iteration < 3; ++iteration) {
