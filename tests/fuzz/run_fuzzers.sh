@@ -7,7 +7,8 @@
 #   tests/fuzz/run_fuzzers.sh [--build DIR] [--seconds N | --runs N] [--only scene|sweep|frame|png|h5] [--build-only]
 #
 # --runs N bounds each fuzzer by a number of inputs from a fixed seed: the same commit explores the
-# same inputs on any machine under any load, so ctest uses it. --seconds N (default 25) bounds it
+# same inputs on any machine under any load (checked: two runs write the same log, less its speed
+# figures), so ctest uses it. --seconds N (default 25) bounds it
 # by time instead, for explorations someone runs on purpose; how far it gets depends on the machine.
 #
 # Without clang++ or libFuzzer (Debian: clang, libclang-rt-14-dev; scripts/install-deps installs
@@ -78,17 +79,39 @@ for target in "${targets[@]}"; do
   artifacts=$build_dir/artifacts-$target
   mkdir -p "$artifacts"
   log=$build_dir/fuzz_$target.log
-  # A fixed seed: with --runs the CI run explores the same inputs in the same order every time;
-  # FUZZ_SEED=0 lets libFuzzer pick one for longer explorations.
-  # With --runs nothing in the verdict counts time: libFuzzer's per-input timeout (wall-clock
-  # seconds, so a loaded machine could fail an input another passes) is off, and an input that
-  # never ends is a test that never ends, on every machine (ctest sets no time limit either).
-  # --seconds keeps a 10 s per-input timeout for explorations.
-  # The memory bound too: the RSS limit is sampled by a thread once a second (whether it sees a
-  # peak depends on timing), so --runs checks every malloc against the limit instead.
+  # With --runs the verdict must not depend on the machine, its load or its clock:
+  # - a fixed seed (FUZZ_SEED=0 lets libFuzzer pick one for longer explorations);
+  # - libFuzzer's per-input timeout (wall-clock seconds) is off; an input that never ends is a
+  #   test that never ends, on every machine (ctest sets no time limit either);
+  # - the memory bound is checked at every malloc, not by a thread sampling RSS once a second;
+  # - no corpus reload every -reload seconds (it could read back an input since reduced away);
+  # - no comparison operands as mutation words (-use_cmp=0): they include heap addresses, which
+  #   differ between runs (two runs parted at input 9,254 over such a word);
+  # - the seed inputs are handed over as a list in name order (-seed_inputs), not as a folder
+  #   whose listing order depends on the file system (libFuzzer sorts them by size only, and
+  #   inputs of one size then ran in readdir order);
+  # - and, where the kernel allows it, without address-space randomisation (setarch -R): the
+  #   harnesses' coverage depends on where memory lands (alignment branches in Eigen and the
+  #   standard library), and two runs of one commit reached 1,903 and 1,896 edges on the same
+  #   seed inputs before any mutation.
+  # --seconds keeps a 10 s per-input timeout, the RSS limit and a folder corpus for explorations.
+  launch=()
   if [[ -n $runs_limit ]]; then
-    bound=(-runs="$runs_limit" -timeout=0 -rss_limit_mb=0 -malloc_limit_mb=2048); bound_text="$runs_limit runs"
-  else bound=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048); bound_text="${seconds} s"; fi
+    bound=(-runs="$runs_limit" -timeout=0 -rss_limit_mb=0 -malloc_limit_mb=2048 -reload=0 -use_cmp=0)
+    bound_text="$runs_limit runs"
+    seeds=$work.seeds
+    (cd "$here/corpus/$target" && LC_ALL=C ls -1) | sed "s|^|$here/corpus/$target/|" | paste -sd, >"$seeds"
+    bound+=(-seed_inputs=@"$seeds")
+    corpus_dirs=("$work")
+    if setarch "$(uname -m)" -R true 2>/dev/null; then
+      launch=(setarch "$(uname -m)" -R)
+    else
+      echo "fuzz_$target: note: setarch -R is not allowed here: addresses are randomised, so the inputs explored can differ from run to run" >&2
+    fi
+  else
+    bound=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048); bound_text="${seconds} s"
+    corpus_dirs=("$work" "$here/corpus/$target")
+  fi
   options=(-seed="${FUZZ_SEED:-1}" "${bound[@]}" -print_final_stats=1 -artifact_prefix="$artifacts/")
   env_options=()
   if [[ $target == frame || $target == h5 ]]; then
@@ -100,7 +123,7 @@ for target in "${targets[@]}"; do
     fi
   fi
   status=0
-  env "${env_options[@]}" "$binary" "${options[@]}" "$work" "$here/corpus/$target" >"$log" 2>&1 || status=$?
+  env "${env_options[@]}" "${launch[@]}" "$binary" "${options[@]}" "${corpus_dirs[@]}" >"$log" 2>&1 || status=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log")
   coverage=$(grep -o 'cov: [0-9]*' "$log" | tail -1)
   if ((status == 0)); then
@@ -111,7 +134,7 @@ for target in "${targets[@]}"; do
     banner "fuzz_$target found a bug (exit status $status)" "input kept in $artifacts/, full log $log"
     failed=$((failed + 1))
   fi
-  rm -rf "$work"
+  rm -rf "$work" "$work.seeds"
 done
 echo "fuzz: $passed passed, $failed failed"
 ((failed == 0))
