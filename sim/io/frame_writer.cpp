@@ -362,6 +362,11 @@ void FrameWriter::write(const Frame& f) {
   if (wall_) write_wall(f);
 }
 
+std::int64_t FrameWriter::grid_phase(double phase) const {
+  return static_cast<std::int64_t>(std::nearbyint(phase * static_cast<double>(phase_grid_))) %
+         phase_grid_;
+}
+
 double FrameWriter::wave_phase(double time) const {
   const double phase = std::fmod(c_ * time, wavelength_) / wavelength_;
   return phase < 0 ? phase + 1 : phase;
@@ -378,7 +383,7 @@ void FrameWriter::write_wall(const Frame& f) {
   std::int64_t m = -1;
   if (phase_grid_ > 0) {
     const double phase = wave_phase(f.time), M = static_cast<double>(phase_grid_);
-    m = static_cast<std::int64_t>(std::nearbyint(phase * M)) % phase_grid_;
+    m = grid_phase(phase);
     if (const auto known = grid_files_.find(m); known != grid_files_.end())
       return wall_->repeat(f.time, known->second);
     // The time nearest the frame's at which the wave is at the grid phase (c > 0 when M > 1).
@@ -400,18 +405,15 @@ void FrameWriter::write_wall(const Frame& f) {
   if (m >= 0) grid_files_.emplace(m, wall_->entries().back().second);
 }
 
-// The first entry of each file is the frame that wrote it: its grid phase is the file's (the
-// same arithmetic as write_wall's). A file of an earlier version, written at its frame's own
-// phase, stands for the grid phase nearest it.
+// The first entry of each file is the frame that wrote it: its grid phase (grid_phase, as in
+// write_wall) is the file's. A file of an earlier version, written at its frame's own phase,
+// stands for the grid phase nearest it.
 void FrameWriter::remember_wall_phases() {
   grid_files_.clear();
   if (!wall_ || phase_grid_ <= 0) return;
-  const double M = static_cast<double>(phase_grid_);
   std::set<std::string> seen;
   for (const auto& [time, file] : wall_->entries())
-    if (seen.insert(file).second)
-      grid_files_.emplace(
-          static_cast<std::int64_t>(std::nearbyint(wave_phase(time) * M)) % phase_grid_, file);
+    if (seen.insert(file).second) grid_files_.emplace(grid_phase(wave_phase(time)), file);
 }
 
 void FrameWriter::work() {

@@ -103,8 +103,9 @@ private:
   };
   void write(const Frame& frame);
   void write_wall(const Frame& frame);
-  void remember_wall_phases();          // from the wall's entries, after a restore
-  double wave_phase(double time) const; // ct mod λ, in wavelengths, in [0, 1)
+  void remember_wall_phases();                 // from the wall's entries, after a restore
+  double wave_phase(double time) const;        // ct mod λ, in wavelengths, in [0, 1)
+  std::int64_t grid_phase(double phase) const; // the grid phase m nearest it (phase_grid_ > 0)
   void drain();
   void work();
 
