@@ -638,7 +638,7 @@ struct ReportPlots {
 void plot_all(const SweepResults& r, const Analysis& a, const fs::path& plots,
               std::vector<std::string>& written, std::vector<std::string>& notes) {
   fs::create_directories(plots);
-  ReportPlots p{r, a, plots, written, notes};
+  ReportPlots p{r, a, plots, written, notes, nullptr, {}};
   p.primary = a.primary >= 0 ? &a.series[a.primary] : (a.series.empty() ? nullptr : &a.series[0]);
   if (!p.primary) return;
   p.shown = spread(p.primary->points, 6);

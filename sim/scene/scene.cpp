@@ -202,8 +202,12 @@ const std::vector<KeyBinding>& bindings() {
                    }
                  },
                  [](const Scene& s) {
-                   return "[" + fmt(s.effects.gravity[0]) + ", " + fmt(s.effects.gravity[1]) +
-                          ", " + fmt(s.effects.gravity[2]) + "]";
+                   // Appended in place: GCC 12 misreads "[" + a temporary as an overlapping
+                   // copy (-Wrestrict, its bug 105329).
+                   std::string out = "[";
+                   for (int k = 0; k < 3; ++k)
+                     out += fmt(s.effects.gravity[k]) + (k < 2 ? ", " : "]");
+                   return out;
                  }});
     b.push_back(
         {"effects.friction",
@@ -747,7 +751,7 @@ std::string Scene::to_toml() const {
     }
     bool literal = true;
     try {
-      toml::parse("v = " + value);
+      [[maybe_unused]] const toml::table probe = toml::parse("v = " + value);
     } catch (const toml::parse_error&) {
       literal = false;
     }

@@ -80,9 +80,9 @@ public:
   // keeps the survivors of its test without a branch: which layers and candidates survive is not
   // predictable, and a mispredicted branch per candidate stalls the search.
   template <class Diameter, class Reserve, class Visit>
-  [[gnu::always_inline]] void for_each_contact_of_all(const Eigen::Matrix3Xd& position,
-                                                      Diameter&& diameter_of, Reserve&& reserve,
-                                                      Visit&& visit) const;
+  [[gnu::always_inline]] inline void
+  for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
+                          Reserve&& reserve, Visit&& visit) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):

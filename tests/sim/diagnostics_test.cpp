@@ -48,7 +48,9 @@ TEST(Diagnostics, FluxAndKineticEnergyAgreeWithLongDoubleSumsToTheirRounding) {
     EXPECT_NEAR(both.kinetic_energy - rotational, static_cast<double>(0.5L * e),
                 bound * 0.5 * e_scale + 4 * eps * rotational)
         << "n = " << n;
-    if (s.rotates()) EXPECT_GT(rotational, 0) << "n = " << n;
+    if (s.rotates()) {
+      EXPECT_GT(rotational, 0) << "n = " << n;
+    }
     ASSERT_EQ(flux(scene, s), both.J) << "n = " << n;
     ASSERT_EQ(kinetic_energy(scene, s), both.kinetic_energy) << "n = " << n;
   }
