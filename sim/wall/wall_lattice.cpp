@@ -191,6 +191,7 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
   }
   // 3. Each live layer's window (for_each_contact_near), and its spheres that touch, in order.
   std::int32_t hits = 0;
+  if (b.window.size() < static_cast<std::size_t>(live)) b.window.resize(2 * live);
   for (std::int32_t e = 0; e < live; ++e) {
     const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
     const int layer = wrap_layer(kk);
@@ -203,6 +204,16 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
     const int parity = layer & 1;
     const double* cos_table = padded_cos_[parity].data() + per_layer_;
     const double* sin_table = padded_sin_[parity].data() + per_layer_;
+    b.window[e] = {x,
+                   y,
+                   R,
+                   radial_velocity_[layer],
+                   delta_z,
+                   sigma,
+                   static_cast<std::int64_t>(layer) * per_layer_,
+                   cos_table,
+                   sin_table,
+                   i};
     const auto dz2 = hn::Set(dd, delta_z * delta_z);
     for (int j0 = j_lo; j0 <= j_hi; j0 += lanes) {
       const auto ex =

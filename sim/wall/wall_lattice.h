@@ -164,6 +164,15 @@ private:
     std::vector<double> r, sigma, theta;                 // … and theirs
     std::vector<std::int32_t> entry_sphere, entry_layer; // live layers: (near index, k)
     std::vector<std::int32_t> hit_entry, hit_j;          // touching: (entry, j in [−N'_w, 2N'_w))
+    // What find_hits measured of each live layer, for writing its touching spheres' rows: one
+    // load of a record a hit instead of a chain of index loads and the parity's table choice.
+    struct Window {
+      double x, y, R, R_dot, delta_z, sigma; // the centre, the layer's radius and speed, Δz, σ
+      std::int64_t key;                      // layer × N'_w: wall key of the layer's sphere 0
+      const double *cos, *sin;               // the layer's parity's tables, indexed by j
+      std::int32_t sphere;
+    };
+    std::vector<Window> window; // per live layer (entry)
   };
   mutable BatchScratch batch_;
 };
@@ -221,21 +230,18 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
   // 2. and 3. Their live layers and the touching spheres of the layers' windows, in order.
   const std::int32_t hits = find_hits(X, near);
   reserve(static_cast<std::size_t>(hits));
-  // 4. The touching ones, in order, each measured again by the arithmetic that found it.
-  const double dz = layer_spacing_;
+  // 4. The touching ones, in order, each measured again by the arithmetic that found it (from
+  // its layer's record: the same values, so the same bits).
+  const BatchScratch::Window* windows = b.window.data();
   for (std::int32_t t = 0; t < hits; ++t) {
-    const std::int32_t e = b.hit_entry[t], j = b.hit_j[t];
-    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
-    const int layer = wrap_layer(kk);
-    const int parity = layer & 1;
-    const double c = padded_cos_[parity][j + per_layer_], sn = padded_sin_[parity][j + per_layer_];
-    const double R = radius_[layer], Rdot = radial_velocity_[layer];
-    const double delta_z = X[3 * i + 2] - kk * dz; // unwrapped layer height: no minimum image
-    const double ex = X[3 * i] - R * c, ey = X[3 * i + 1] - R * sn;
-    const double dx[3] = {ex, ey, delta_z};
-    const double v_wall[3] = {Rdot * c, Rdot * sn, 0.0};
-    visit(i, static_cast<std::int64_t>(layer) * per_layer_ + wrap_azimuth(j), dx,
-          ex * ex + ey * ey + delta_z * delta_z, b.sigma[s], v_wall);
+    const BatchScratch::Window& w = windows[b.hit_entry[t]];
+    const std::int32_t j = b.hit_j[t];
+    const double c = w.cos[j], sn = w.sin[j];
+    const double ex = w.x - w.R * c, ey = w.y - w.R * sn;
+    const double dx[3] = {ex, ey, w.delta_z}; // Δz to the unwrapped layer: no minimum image
+    const double v_wall[3] = {w.R_dot * c, w.R_dot * sn, 0.0};
+    visit(w.sphere, w.key + wrap_azimuth(j), dx, ex * ex + ey * ey + w.delta_z * w.delta_z, w.sigma,
+          v_wall);
   }
 }
 
