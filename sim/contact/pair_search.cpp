@@ -51,19 +51,27 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
     TX[kept] = dx, TY[kept] = dy, TZ[kept] = dz, TR[kept] = dx * dx + dy * dy + dz * dz;
     ++kept;
   };
-  // The candidates q in [q0, q1) of the sphere at cell position p.
+  // The candidates q in [q0, q1) of the sphere at cell position p. Through local pointers: the
+  // stores to the hit lists would otherwise make the compiler reload the columns' addresses in
+  // every iteration.
+  const double* __restrict xs = x_.data();
+  const double* __restrict ys = y_.data();
+  const double* __restrict zs = z_.data();
+  const double* __restrict ds = d_.data();
+  std::int32_t* __restrict hit_p = hit_p_.data();
+  std::int32_t* __restrict hit_q = hit_q_.data();
   auto run = [&](std::size_t p, std::int32_t q0, std::int32_t q1) {
-    const auto xp = hn::Set(dd, x_[p]), yp = hn::Set(dd, y_[p]), zp = hn::Set(dd, z_[p]);
+    const auto xp = hn::Set(dd, xs[p]), yp = hn::Set(dd, ys[p]), zp = hn::Set(dd, zs[p]);
     for (std::int32_t q = q0; q < q1; q += static_cast<std::int32_t>(lanes)) {
-      const auto dx = hn::Sub(xp, hn::LoadU(dd, &x_[q]));
-      const auto dy = hn::Sub(yp, hn::LoadU(dd, &y_[q]));
-      auto dz = hn::Sub(zp, hn::LoadU(dd, &z_[q]));
+      const auto dx = hn::Sub(xp, hn::LoadU(dd, xs + q));
+      const auto dy = hn::Sub(yp, hn::LoadU(dd, ys + q));
+      auto dz = hn::Sub(zp, hn::LoadU(dd, zs + q));
       dz = hn::IfThenElse(hn::Gt(dz, half), hn::Sub(dz, L),
                           hn::IfThenElse(hn::Lt(dz, minus_half), hn::Add(dz, L), dz));
       const auto r2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
       auto cut2 = uniform_cut2;
       if (diameter) {
-        const auto sigma = hn::Mul(one_half, hn::Add(hn::Set(dd, d_[p]), hn::LoadU(dd, &d_[q])));
+        const auto sigma = hn::Mul(one_half, hn::Add(hn::Set(dd, ds[p]), hn::LoadU(dd, ds + q)));
         cut2 = hn::Mul(sigma, sigma);
       }
       const auto touch =
@@ -71,8 +79,8 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
       // Few candidates touch (about 1 in 14 on the paper's scene): this pass only lists them,
       // without a branch (the cell positions compressed into the list), and each row is then
       // written by the scalar arithmetic it matched (the same bits).
-      hn::StoreU(hn::Set(di, static_cast<std::int32_t>(p)), di, &hit_p_[found]);
-      found += simd::append_lanes(touch, q, &hit_q_[found]);
+      hn::StoreU(hn::Set(di, static_cast<std::int32_t>(p)), di, hit_p + found);
+      found += simd::append_lanes(touch, q, hit_q + found);
     }
   };
   // A sphere's candidates are the spheres after it in its slab, then those of the next slab: in

@@ -34,7 +34,10 @@ inline std::size_t append_lanes(Keep keep, std::int32_t first, std::int32_t* out
   const Ints di;
   std::uint8_t bits[8] = {};
   hn::StoreMaskBits(dd, keep, bits);
-  hn::StoreU(hn::Compress(hn::Iota(di, first), hn::LoadMaskBits(di, bits)), di, out);
+  // first + (0, 1, …): Iota with a variable start is built lane by lane from scalars (about 15
+  // instructions with GCC 12); a constant Iota plus a broadcast is two.
+  const auto index = hn::Add(hn::Set(di, first), hn::Iota(di, 0));
+  hn::StoreU(hn::Compress(index, hn::LoadMaskBits(di, bits)), di, out);
   return hn::CountTrue(dd, keep);
 }
 
