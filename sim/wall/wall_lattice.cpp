@@ -59,24 +59,38 @@ void WallLattice::update(double t) {
   const double A = omega * std::fmod(speed_ * t, wavelength_);
   const double sA = std::sin(A), cA = std::cos(A);
   const double velocity_amplitude = amplitude_ * omega * speed_;
+  // Through local pointers, so that the compiler may run the loop in vectors (lane by lane the
+  // same operations).
+  const double* __restrict phase_cos = phase_cos_.data();
+  const double* __restrict phase_sin = phase_sin_.data();
+  double* __restrict radius = radius_.data();
+  double* __restrict radial_velocity = radial_velocity_.data();
+  const double mean_radius = mean_radius_, amplitude = amplitude_;
+#pragma omp simd
   for (int k = 0; k < layers_; ++k) {
-    const double s = sA * phase_cos_[k] + cA * phase_sin_[k];
-    const double c = cA * phase_cos_[k] - sA * phase_sin_[k];
-    radius_[k] = mean_radius_ + amplitude_ * s;
-    radial_velocity_[k] = velocity_amplitude * c;
+    const double s = sA * phase_cos[k] + cA * phase_sin[k];
+    const double c = cA * phase_cos[k] - sA * phase_sin[k];
+    radius[k] = mean_radius + amplitude * s;
+    radial_velocity[k] = velocity_amplitude * c;
   }
   // reach_ (wall_lattice.h), from the radii padded periodically by w = lift_.size() layers on
   // each side: R_{s−o} is padded[s + w − o], R_{s+1+o} is padded[s + w + 1 + o].
   const int w = static_cast<int>(lift_.size());
   std::vector<double>& p = padded_radius_;
   p.resize(layers_ + 2 * w + 1 + simd::kPad);
-  for (int t = 0; t < layers_ + 2 * w + 1; ++t) {
-    int k = t - w;
-    while (k < 0)
-      k += layers_;
-    while (k >= layers_)
-      k -= layers_;
-    p[t] = radius_[k];
+  if (w + 1 <= layers_) { // three copies: the last w layers, all of them, the first w + 1
+    std::copy(radius_.end() - w, radius_.end(), p.begin());
+    std::copy(radius_.begin(), radius_.end(), p.begin() + w);
+    std::copy(radius_.begin(), radius_.begin() + w + 1, p.begin() + w + layers_);
+  } else { // a tube of fewer layers than the reach spans: layer by layer
+    for (int t = 0; t < layers_ + 2 * w + 1; ++t) {
+      int k = t - w;
+      while (k < 0)
+        k += layers_;
+      while (k >= layers_)
+        k -= layers_;
+      p[t] = radius_[k];
+    }
   }
   std::fill(reach_.begin(), reach_.end(), std::numeric_limits<double>::infinity());
   for (int o = 0; o < w; ++o)
