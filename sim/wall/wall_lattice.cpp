@@ -192,7 +192,7 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
       continue;
     }
     for (int k0 = k_lo; k0 <= k_hi; k0 += lanes) {
-      const auto kk = hn::Iota(di, k0);
+      const auto kk = hn::Add(hn::Set(di, k0), hn::Iota(di, 0)); // not Iota(di, k0): see lanes.h
       const auto delta_z = hn::Sub(hn::Set(dd, z), hn::Mul(hn::PromoteTo(dd, kk), hn::Set(dd, dz)));
       const auto dr = hn::Sub(hn::LoadU(dd, &padded_radius_[k0 + w]), hn::Set(dd, r));
       const auto remaining =
