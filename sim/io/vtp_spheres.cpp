@@ -79,20 +79,29 @@ template <class Scalar> const char* type_name() {
 
 // min and max of the values, or (3 components) of the norms sqrt(x² + y² + z²), in double; false
 // if a value is not finite.
+// The extremes do not depend on the order they are taken in, so the loops run in lanes (one
+// running minimum and maximum waited for each other: about 3 cycles a value, 40 µs for a wall
+// frame's 30,000); any value that is not finite makes the result false whatever it did to them.
 template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  bool finite = true;
-  for (std::int64_t i = 0; i < n; ++i) {
-    double s;
-    if (components == 3) {
+  int finite = 1;
+  if (components == 3) {
+#pragma omp simd reduction(min : lo) reduction(max : hi) reduction(& : finite)
+    for (std::int64_t i = 0; i < n; ++i) {
       const double x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
-      s = x * x + y * y + z * z;
-    } else {
-      s = v[i];
+      const double s = x * x + y * y + z * z;
+      finite &= static_cast<int>(std::isfinite(s));
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
     }
-    finite &= std::isfinite(s);
-    lo = std::min(lo, s);
-    hi = std::max(hi, s);
+  } else {
+#pragma omp simd reduction(min : lo) reduction(max : hi) reduction(& : finite)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const double s = v[i];
+      finite &= static_cast<int>(std::isfinite(s));
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
   }
   if (!finite) return false;
   r.empty = false;

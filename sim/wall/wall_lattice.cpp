@@ -249,16 +249,18 @@ void WallLattice::frame(WallFrame& out) const {
   out.velocities.resize(3, size());
   out.sphere_diameter = wall_diameter_;
   out.triangles.clear();
-  std::int64_t i = 0;
+  // Straight into the columns' storage (x, y, z of sphere i at 3 i): Eigen's comma initialiser
+  // a column at a time cost more than the arithmetic.
+  float* __restrict P = out.points.data();
+  float* __restrict U = out.velocities.data();
   for (int k = 0; k < layers_; ++k) {
-    const auto& c = cos_[k & 1];
-    const auto& s = sin_[k & 1];
-    const double R = radius_[k], Rdot = radial_velocity_[k], z = layer_z(k);
-    for (int j = 0; j < per_layer_; ++j, ++i) {
-      out.points.col(i) << static_cast<float>(R * c[j]), static_cast<float>(R * s[j]),
-          static_cast<float>(z);
-      out.velocities.col(i) << static_cast<float>(Rdot * c[j]), static_cast<float>(Rdot * s[j]),
-          0.0f;
+    const double* __restrict c = cos_[k & 1].data();
+    const double* __restrict s = sin_[k & 1].data();
+    const double R = radius_[k], Rdot = radial_velocity_[k];
+    const auto z = static_cast<float>(layer_z(k));
+    for (int j = 0; j < per_layer_; ++j, P += 3, U += 3) {
+      P[0] = static_cast<float>(R * c[j]), P[1] = static_cast<float>(R * s[j]), P[2] = z;
+      U[0] = static_cast<float>(Rdot * c[j]), U[1] = static_cast<float>(Rdot * s[j]), U[2] = 0.0f;
     }
   }
 }
