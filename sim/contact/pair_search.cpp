@@ -76,7 +76,8 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
       }
       const auto touch =
           hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(q1 - q)));
-      // Few candidates touch (about 1 in 14 on the paper's scene): this pass only lists them,
+      // Few candidates touch (on the paper's scene about 1 in 10 at the start-up from rest, 1 in
+      // 100 once the spheres move with the wave): this pass only lists them,
       // without a branch (the cell positions compressed into the list), and each row is then
       // written by the scalar arithmetic it matched (the same bits).
       hn::StoreU(hn::Set(di, static_cast<std::int32_t>(p)), di, hit_p + found);

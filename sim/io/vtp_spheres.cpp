@@ -78,10 +78,10 @@ template <class Scalar> const char* type_name() {
 }
 
 // min and max of the values, or (3 components) of the norms sqrt(x² + y² + z²), in double; false
-// if a value is not finite.
-// The extremes do not depend on the order they are taken in, so the loops run in lanes (one
-// running minimum and maximum waited for each other: about 3 cycles a value, 40 µs for a wall
-// frame's 30,000); any value that is not finite makes the result false whatever it did to them.
+// if a value is not finite. The extremes do not depend on the order they are taken in, so the
+// loops run in lanes (one running minimum and maximum waited for each other: about 3 cycles a
+// value, 40 µs for a wall frame's 30,000); a value that is not finite makes the result false
+// whatever it did to them.
 template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   int finite = 1;
