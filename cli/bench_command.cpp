@@ -151,9 +151,11 @@ int bench(const BenchArgs& args) {
                    : on_a_thread ? " (writer thread)"
                                  : " (writer thread: off on 1 CPU)");
     const double rate = args.steps / on_s, off_rate = args.steps / off_s;
-    std::printf("%-56s %10.0f steps/s  %5.1f%% slower  %6.1f MB written  (outputs off alongside: "
-                "%.0f)\n",
-                what.c_str(), rate, 100.0 * (1 - off_s / on_s), bytes / 1e6, off_rate);
+    // The share depends on how fast the loop runs; the time a step the layer adds does not.
+    std::printf("%-56s %10.0f steps/s  %5.1f%% slower (+%.2f us a step)  %6.1f MB written  "
+                "(outputs off alongside: %.0f)\n",
+                what.c_str(), rate, 100.0 * (1 - off_s / on_s), 1e6 * (on_s - off_s) / args.steps,
+                bytes / 1e6, off_rate);
   };
   std::printf("outputs on (frames every %lld steps; each against outputs off alongside, in "
               "alternating blocks of %lld steps):\n",
