@@ -85,24 +85,23 @@ template <class Scalar> const char* type_name() {
 template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   int finite = 1;
-  if (components == 3) {
+  // value(i): the i-th value, or the i-th squared norm; the same loop for both.
+  auto extremes = [&](auto value) {
 #pragma omp simd reduction(min : lo) reduction(max : hi) reduction(& : finite)
     for (std::int64_t i = 0; i < n; ++i) {
+      const double s = value(i);
+      finite &= static_cast<int>(std::isfinite(s));
+      lo = std::min(lo, s);
+      hi = std::max(hi, s);
+    }
+  };
+  if (components == 3)
+    extremes([v](std::int64_t i) {
       const double x = v[3 * i], y = v[3 * i + 1], z = v[3 * i + 2];
-      const double s = x * x + y * y + z * z;
-      finite &= static_cast<int>(std::isfinite(s));
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
-    }
-  } else {
-#pragma omp simd reduction(min : lo) reduction(max : hi) reduction(& : finite)
-    for (std::int64_t i = 0; i < n; ++i) {
-      const double s = v[i];
-      finite &= static_cast<int>(std::isfinite(s));
-      lo = std::min(lo, s);
-      hi = std::max(hi, s);
-    }
-  }
+      return x * x + y * y + z * z;
+    });
+  else
+    extremes([v](std::int64_t i) { return static_cast<double>(v[i]); });
   if (!finite) return false;
   r.empty = false;
   r.min = components == 3 ? std::sqrt(lo) : lo;
