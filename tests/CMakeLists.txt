@@ -6,6 +6,7 @@ add_executable(sim_tests
   sim/crossings_test.cpp
   sim/simulation_test.cpp
   sim/outputs_test.cpp
+  sim/lanes_test.cpp
   sim/neighbor_test.cpp
   sim/effects_test.cpp
   sim/stability_test.cpp

@@ -1,12 +1,13 @@
 // What the vector passes of the neighbour search share (sim/contact/pair_search.cpp,
 // sim/wall/*.cpp): Highway's types for as many doubles as the build's instruction set holds (static
-// dispatch, HWY_COMPILE_ONLY_STATIC: AVX-512 in a native build on this project's machine, 8
-// lanes; Highway's scalar target, 1 lane, in a portable build), and the way each pass lists the
-// lanes that survive its test without a branch.
+// dispatch, HWY_COMPILE_ONLY_STATIC: 8 lanes with AVX-512, 4 with AVX2, in a native build;
+// Highway's scalar target, 1 lane, in a portable build), and the way each pass lists the lanes that
+// survive its test without a branch.
 //
 // Every pass computes lane by lane the operations of its scalar reference in the same order, with
 // no fused multiply-add (-ffp-contract=off), so its results are the scalar code's to the bit.
 #pragma once
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 
@@ -22,23 +23,47 @@ using Longs = hn::Rebind<std::int64_t, Doubles>;
 using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
 using Keep = decltype(hn::FirstN(Doubles(), 0));
 
-static_assert(hn::MaxLanes(Doubles()) <= kPad);
+inline constexpr std::size_t kLanes = hn::MaxLanes(Doubles());
+static_assert(kLanes <= static_cast<std::size_t>(kPad));
+
+// For a vector of L ≤ 4 lanes: row m lists, lowest first, the lanes whose bits are set in m (the
+// rest of the row is 0).
+template <std::size_t L> struct LaneTable {
+  alignas(64) std::int32_t lane[std::size_t{1} << L][L];
+  constexpr LaneTable() : lane{} {
+    for (std::size_t m = 0; m < (std::size_t{1} << L); ++m)
+      for (std::size_t b = 0, k = 0; b < L; ++b)
+        if ((m >> b) & 1) lane[m][k++] = static_cast<std::int32_t>(b);
+  }
+};
+inline constexpr LaneTable<(kLanes <= 4 ? kLanes : 1)> kLaneTable{};
 
 // Writes first + k for every lane k that `keep` holds, in order, at out[0 …], and returns how
 // many. The whole vector is stored (out needs room for Lanes(Doubles()) entries); the entries past
-// the count are overwritten by the next call. The lanes go through a compress in a register:
-// Highway 1.0.3 compresses 64-bit lanes through a table that GCC copies to the stack each time,
-// and a compress straight to memory is slow on some CPUs, so the mask moves to int32 lanes.
+// the count are overwritten by the next call.
+// - 8 lanes (AVX-512): the lanes go through a compress in a register. Highway 1.0.3 compresses
+//   64-bit lanes through a table that GCC copies to the stack at each call, and a compress straight
+//   to memory is slow on some CPUs, so the mask moves to int32 lanes.
+// - 4 lanes or fewer (AVX2, SSE4, scalar): the lane numbers are one load from kLaneTable, indexed
+//   by the mask's bits. Highway's compress of four int32 lanes also copies its table (256 bytes,
+//   a call to memcpy) to the stack at each call: on an AVX2 machine that was a fifth of the pair
+//   search's time.
 inline std::size_t append_lanes(Keep keep, std::int32_t first, std::int32_t* out) {
   const Doubles dd;
   const Ints di;
   std::uint8_t bits[8] = {};
   hn::StoreMaskBits(dd, keep, bits);
   // first + (0, 1, …): Iota with a variable start is built lane by lane from scalars (about 15
-  // instructions with GCC 12); a constant Iota plus a broadcast is two.
-  const auto index = hn::Add(hn::Set(di, first), hn::Iota(di, 0));
-  hn::StoreU(hn::Compress(index, hn::LoadMaskBits(di, bits)), di, out);
-  return hn::CountTrue(dd, keep);
+  // instructions with GCC 12); a broadcast added to constant lanes is two.
+  const auto start = hn::Set(di, first);
+  if constexpr (kLanes <= 4) {
+    const unsigned m = bits[0] & ((1u << kLanes) - 1);
+    hn::StoreU(hn::Add(start, hn::LoadU(di, kLaneTable.lane[m])), di, out);
+    return static_cast<std::size_t>(std::popcount(m));
+  } else {
+    hn::StoreU(hn::Compress(hn::Add(start, hn::Iota(di, 0)), hn::LoadMaskBits(di, bits)), di, out);
+    return hn::CountTrue(dd, keep);
+  }
 }
 
 } // namespace perigran::simd
