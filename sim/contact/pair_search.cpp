@@ -1,5 +1,7 @@
 #include "sim/contact/pair_search.h"
 
+#include <algorithm>
+
 #include "sim/simd/lanes.h"
 
 namespace perigran {
@@ -15,10 +17,13 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
   const std::size_t lanes = hn::Lanes(dd);
   const auto n = static_cast<std::size_t>(position.cols());
   const std::vector<std::int32_t>& order = cells.order();
-  // The cell-ordered copies; the padding lanes hold values that are loaded and never kept.
-  for (std::vector<double>* column : {&x_, &y_, &z_, &d_})
-    column->assign(n + lanes, 0.0);
-  id_.assign(n + lanes, 0);
+  // The cell-ordered copies; the padding lanes hold values that are loaded and never kept. Only
+  // the padding is cleared: the rest is written below (clearing all of it was a memset a column).
+  for (std::vector<double>* column : {&x_, &y_, &z_, &d_}) {
+    column->resize(n + lanes);
+    std::fill(column->begin() + static_cast<std::ptrdiff_t>(n), column->end(), 0.0);
+  }
+  id_.resize(n + lanes);
   const double* X = position.data();
   for (std::size_t p = 0; p < n; ++p) {
     const std::int32_t i = order[p];

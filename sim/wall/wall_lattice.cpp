@@ -13,7 +13,8 @@ WallLattice::WallLattice(const Scene& scene)
       length_(scene.tube.length), wavelength_(scene.tube.wavelength), speed_(scene.derived.c),
       amplitude_(scene.derived.b), mean_radius_(scene.tube.a + scene.tube.wall_diameter / 2),
       layer_spacing_(scene.tube.length / scene.derived.layers),
-      angle_step_(2 * M_PI / scene.derived.per_layer), wall_diameter_(scene.tube.wall_diameter),
+      angle_step_(2 * M_PI / scene.derived.per_layer), inv_angle_step_(1.0 / angle_step_),
+      wall_diameter_(scene.tube.wall_diameter),
       arc_spacing_(2 * M_PI * (scene.tube.a + scene.particles.diameter / 2) /
                    scene.derived.per_layer) {
   phase_cos_.resize(layers_);

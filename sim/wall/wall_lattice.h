@@ -108,6 +108,7 @@ private:
   int layers_, per_layer_;
   double length_, wavelength_, speed_, amplitude_, mean_radius_;
   double layer_spacing_, angle_step_;
+  double inv_angle_step_; // 1 / angle_step_, once: azimuth_window runs for every live layer
   double wall_diameter_;
   double arc_spacing_; // 2π (a + d/2) / N'_w, the lattice's spacing where a sphere touches it
   double time_ = 0;
@@ -140,7 +141,7 @@ private:
   void azimuth_window(double s2, double theta, int layer, int& j_lo, int& j_hi) const {
     j_lo = 0, j_hi = per_layer_ - 1;
     if (s2 >= 1.0) return;
-    const double u = std::sqrt(s2), inv_step = 1.0 / angle_step_;
+    const double u = std::sqrt(s2), inv_step = inv_angle_step_;
     const double half_window = 2 * (u + (M_PI / 2 - 1) * u * u * u) + kAzimuthSlack;
     const double offset = layer_angle_offset(layer);
     const int a = static_cast<int>(std::ceil((theta - half_window - offset) * inv_step));
