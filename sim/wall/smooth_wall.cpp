@@ -1,5 +1,7 @@
 #include "sim/wall/smooth_wall.h"
 
+#include <algorithm>
+
 #include "sim/simd/lanes.h"
 
 namespace perigran {
@@ -33,9 +35,11 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(d));
   Batch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + simd::kPad;
-  for (auto* column : {&b.x, &b.y, &b.z, &b.dx, &b.dy, &b.dz, &b.r2, &b.vx, &b.vy})
+  for (auto* column :
+       {&b.x, &b.y, &b.z, &b.r, &b.sA, &b.cA, &b.dx, &b.dy, &b.dz, &b.r2, &b.vx, &b.vy, &b.near_x,
+        &b.near_y, &b.near_z, &b.near_reach, &b.near_r, &b.near_sA, &b.near_cA})
     column->resize(padded);
-  b.sphere.resize(padded);
+  b.near.resize(padded), b.sphere.resize(padded);
   for (std::int32_t i = 0; i < n; ++i)
     b.x[i] = X[3 * i], b.y[i] = X[3 * i + 1], b.z[i] = X[3 * i + 2];
   const V a = hn::Set(d, a_), bb = hn::Set(d, b_), k = hn::Set(d, k_), zero = hn::Zero(d);
@@ -43,15 +47,16 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   const V narrowest = hn::Set(d, a_ - std::fabs(b_)), bk = hn::Set(d, b_ * k_);
   const V minus_bkk = hn::Set(d, -b_ * k_ * k_), bkc = hn::Set(d, b_ * k_ * c_);
   const V half_wall = hn::Set(d, 0.5 * wall_diameter_), spacing = hn::Set(d, spacing_);
-  std::int32_t touching = 0;
+  // 1. The spheres the surface may reach (for_each_contact's two early returns), listed in order
+  // with r and (sin, cos) of phase + k z. Vectors whose lanes are all out of reach are left there:
+  // most of them once the flow has left the wall.
+  std::int32_t near = 0;
   for (std::int32_t i = 0; i < n; i += lanes) {
     const V x = hn::LoadU(d, &b.x[i]), y = hn::LoadU(d, &b.y[i]), z = hn::LoadU(d, &b.z[i]);
     const V reach = hn::Mul(half, hn::LoadU(d, &b.diameter[i]));
     const V r = hn::Sqrt(hn::Add(hn::Mul(x, x), hn::Mul(y, y)));
     auto keep = hn::And(hn::Not(hn::Le(hn::Add(r, reach), narrowest)),
                         hn::FirstN(d, static_cast<std::size_t>(n - i)));
-    // Vectors whose lanes are all out of reach are left there, as for_each_contact returns early
-    // (only the listed spheres' columns are read): most of them once the flow has left the wall.
     if (hn::AllFalse(d, keep)) continue;
     // phase_at(z)
     const auto j =
@@ -63,8 +68,29 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
         hn::Not(hn::Ge(
             hn::Sub(hn::Sub(hn::Add(a, hn::Mul(bb, sA)), hn::Mul(hn::Mul(reach, abs_b), k)), r),
             reach)));
-    if (hn::AllFalse(d, keep)) continue; // the costly part, nearest(), for none of them
-    // nearest(r, z, sA, cA)
+    hn::StoreU(r, d, &b.r[i]);
+    hn::StoreU(sA, d, &b.sA[i]);
+    hn::StoreU(cA, d, &b.cA[i]);
+    near += static_cast<std::int32_t>(simd::append_lanes(keep, i, &b.near[near]));
+  }
+  // 2. Their inputs side by side, so that the costly part, nearest(), runs in full vectors: about
+  // 125 of the paper's 200 spheres pass step 1 once the flow moves with the wave, spread over
+  // nearly every vector (2.5 lanes of 4 a vector). The padding lanes copy the last one's inputs
+  // (finite values, never kept).
+  for (std::int32_t t = 0; near > 0 && t < near + lanes; ++t) {
+    const std::int32_t i = b.near[std::min(t, near - 1)];
+    b.near_x[t] = b.x[i], b.near_y[t] = b.y[i], b.near_z[t] = b.z[i];
+    b.near_reach[t] = 0.5 * b.diameter[i], b.near_r[t] = b.r[i];
+    b.near_sA[t] = b.sA[i], b.near_cA[t] = b.cA[i];
+  }
+  // 3. nearest(r, z, sA, cA) and the contact of each, in vectors of the listed spheres; the
+  // touching ones listed (by their place t in the list) in order.
+  std::int32_t touching = 0;
+  for (std::int32_t t = 0; t < near; t += lanes) {
+    const V x = hn::LoadU(d, &b.near_x[t]), y = hn::LoadU(d, &b.near_y[t]);
+    const V z = hn::LoadU(d, &b.near_z[t]), reach = hn::LoadU(d, &b.near_reach[t]);
+    const V r = hn::LoadU(d, &b.near_r[t]);
+    const V sA = hn::LoadU(d, &b.near_sA[t]), cA = hn::LoadU(d, &b.near_cA[t]);
     V delta = zero, s = sA, c = cA;
     for (int iteration = 0; iteration < 3; ++iteration) {
       const V S = hn::Add(a, hn::Mul(bb, s)), dS = hn::Mul(bk, c), d2S = hn::Mul(minus_bkk, s);
@@ -83,17 +109,18 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
     const V norm = hn::Div(one, hn::Sqrt(hn::Add(one, hn::Mul(dS, dS))));
     const V depth =
         hn::Mul(hn::Add(hn::Neg(hn::Sub(r, S)), hn::Mul(hn::Sub(z, pz), dS)), norm); // δ
-    keep = hn::And(keep, hn::Not(hn::Ge(depth, reach)));
+    const auto keep =
+        hn::And(hn::Not(hn::Ge(depth, reach)), hn::FirstN(d, static_cast<std::size_t>(near - t)));
     const V lifted = hn::Add(depth, half_wall), floor = hn::Set(d, 1e-9);
     const V length = hn::IfThenElse(hn::Lt(lifted, floor), floor, lifted); // std::max's rule
-    hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(cos_t), norm)), d, &b.dx[i]);
-    hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(sin_t), norm)), d, &b.dy[i]);
-    hn::StoreU(hn::Mul(length, hn::Mul(dS, norm)), d, &b.dz[i]);
-    hn::StoreU(hn::Mul(length, length), d, &b.r2[i]);
+    hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(cos_t), norm)), d, &b.dx[t]);
+    hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(sin_t), norm)), d, &b.dy[t]);
+    hn::StoreU(hn::Mul(length, hn::Mul(dS, norm)), d, &b.dz[t]);
+    hn::StoreU(hn::Mul(length, length), d, &b.r2[t]);
     const V S_dot = hn::Mul(bkc, c);
-    hn::StoreU(hn::Mul(S_dot, cos_t), d, &b.vx[i]);
-    hn::StoreU(hn::Mul(S_dot, sin_t), d, &b.vy[i]);
-    touching += static_cast<std::int32_t>(simd::append_lanes(keep, i, &b.sphere[touching]));
+    hn::StoreU(hn::Mul(S_dot, cos_t), d, &b.vx[t]);
+    hn::StoreU(hn::Mul(S_dot, sin_t), d, &b.vy[t]);
+    touching += static_cast<std::int32_t>(simd::append_lanes(keep, t, &b.sphere[touching]));
   }
   return touching;
 }

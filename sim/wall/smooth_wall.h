@@ -191,10 +191,10 @@ public:
     const std::int32_t touching = find_contacts(position.data(), n);
     reserve(static_cast<std::size_t>(touching));
     for (std::int32_t t = 0; t < touching; ++t) {
-      const std::int32_t i = b.sphere[t];
-      const double dx[3] = {b.dx[i], b.dy[i], b.dz[i]};
-      const double v_wall[3] = {b.vx[i], b.vy[i], 0.0};
-      visit(i, std::int64_t{0}, dx, b.r2[i], 0.5 * (b.diameter[i] + wall_diameter_), v_wall);
+      const std::int32_t u = b.sphere[t], i = b.near[u]; // u: the place in find_contacts' list
+      const double dx[3] = {b.dx[u], b.dy[u], b.dz[u]};
+      const double v_wall[3] = {b.vx[u], b.vy[u], 0.0};
+      visit(i, std::int64_t{0}, dx, b.r2[u], 0.5 * (b.diameter[i] + wall_diameter_), v_wall);
     }
   }
 
@@ -224,11 +224,15 @@ public:
 
 private:
   static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
-  // find_contacts' results: the touching spheres in order, and per sphere (index i) the contact's
-  // dx, r2 and the wall's velocity there, from the centres (x, y, z) and diameters it is given.
+  // find_contacts' work, from the centres (x, y, z) and diameters it is given: per sphere (index
+  // i) r and (sin, cos) of phase + k z; the spheres the surface may reach (near, in order) and
+  // their inputs side by side (near_*); per place u in that list the contact's dx, r2 and the
+  // wall's velocity there; and the places of the touching ones, in order (sphere).
   struct Batch {
-    std::vector<double> x, y, z, diameter, dx, dy, dz, r2, vx, vy;
-    std::vector<std::int32_t> sphere;
+    std::vector<double> x, y, z, diameter, r, sA, cA;
+    std::vector<double> near_x, near_y, near_z, near_reach, near_r, near_sA, near_cA;
+    std::vector<double> dx, dy, dz, r2, vx, vy;
+    std::vector<std::int32_t> near, sphere;
   };
   mutable Batch batch_;
   std::int32_t find_contacts(const double* X, std::int32_t n) const;
