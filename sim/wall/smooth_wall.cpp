@@ -45,6 +45,7 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   const V a = hn::Set(d, a_), bb = hn::Set(d, b_), k = hn::Set(d, k_), zero = hn::Zero(d);
   const V one = hn::Set(d, 1.0), half = hn::Set(d, 0.5), abs_b = hn::Set(d, std::fabs(b_));
   const V narrowest = hn::Set(d, a_ - std::fabs(b_)), bk = hn::Set(d, b_ * k_);
+  const V abs_bk = hn::Set(d, std::fabs(b_) * k_);
   const V minus_bkk = hn::Set(d, -b_ * k_ * k_), bkc = hn::Set(d, b_ * k_ * c_);
   const V half_wall = hn::Set(d, 0.5 * wall_diameter_), spacing = hn::Set(d, spacing_);
   // 1. The spheres the surface may reach (for_each_contact's two early returns), listed in order
@@ -63,11 +64,10 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
         hn::Min(hn::Max(hn::ConvertTo(dl, hn::Div(z, spacing)), hn::Zero(dl)), hn::Set(dl, kTable));
     V sA = hn::GatherIndex(d, sin_.data(), j), cA = hn::GatherIndex(d, cos_.data(), j);
     rotate_lanes(sA, cA, hn::Mul(k, hn::Sub(z, hn::Mul(hn::ConvertTo(d, j), spacing))));
-    keep = hn::And(
-        keep,
-        hn::Not(hn::Ge(
-            hn::Sub(hn::Sub(hn::Add(a, hn::Mul(bb, sA)), hn::Mul(hn::Mul(reach, abs_b), k)), r),
-            reach)));
+    const V curved = hn::Mul(hn::Mul(hn::Mul(hn::Mul(half, reach), abs_b), k), k);
+    const V drop = hn::Mul(reach, hn::Min(abs_bk, hn::Add(hn::Abs(hn::Mul(bk, cA)), curved)));
+    keep = hn::And(keep,
+                   hn::Not(hn::Ge(hn::Sub(hn::Sub(hn::Add(a, hn::Mul(bb, sA)), drop), r), reach)));
     hn::StoreU(r, d, &b.r[i]);
     hn::StoreU(sA, d, &b.sA[i]);
     hn::StoreU(cA, d, &b.cA[i]);
@@ -75,52 +75,67 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   }
   // 2. Their inputs side by side, so that the costly part, nearest(), runs in full vectors: about
   // 125 of the paper's 200 spheres pass step 1 once the flow moves with the wave, spread over
-  // nearly every vector (2.5 lanes of 4 a vector). The padding lanes copy the last one's inputs
-  // (finite values, never kept).
-  for (std::int32_t t = 0; near > 0 && t < near + lanes; ++t) {
+  // nearly every vector (2.5 lanes of 4 a vector). The padding lanes, to a whole group of step 3,
+  // copy the last one's inputs (finite values, never kept).
+  for (std::int32_t t = 0; near > 0 && t < near + kGroup * lanes; ++t) {
     const std::int32_t i = b.near[std::min(t, near - 1)];
     b.near_x[t] = b.x[i], b.near_y[t] = b.y[i], b.near_z[t] = b.z[i];
     b.near_reach[t] = 0.5 * b.diameter[i], b.near_r[t] = b.r[i];
     b.near_sA[t] = b.sA[i], b.near_cA[t] = b.cA[i];
   }
   // 3. nearest(r, z, sA, cA) and the contact of each, in vectors of the listed spheres; the
-  // touching ones listed (by their place t in the list) in order.
+  // touching ones listed (by their place t in the list) in order. kGroup vectors go through each
+  // step together: one vector's iterations are a chain of dependent operations (a division and
+  // the Taylor series each time, about 300 cycles on a Zen 3), and the group gives the CPU
+  // independent work to overlap with it.
   std::int32_t touching = 0;
-  for (std::int32_t t = 0; t < near; t += lanes) {
-    const V x = hn::LoadU(d, &b.near_x[t]), y = hn::LoadU(d, &b.near_y[t]);
-    const V z = hn::LoadU(d, &b.near_z[t]), reach = hn::LoadU(d, &b.near_reach[t]);
-    const V r = hn::LoadU(d, &b.near_r[t]);
-    const V sA = hn::LoadU(d, &b.near_sA[t]), cA = hn::LoadU(d, &b.near_cA[t]);
-    V delta = zero, s = sA, c = cA;
-    for (int iteration = 0; iteration < 3; ++iteration) {
-      const V S = hn::Add(a, hn::Mul(bb, s)), dS = hn::Mul(bk, c), d2S = hn::Mul(minus_bkk, s);
-      const V rS = hn::Sub(r, S);
-      const V g = hn::Add(hn::Mul(hn::Neg(rS), dS), delta);
-      const V dg = hn::Sub(hn::Add(one, hn::Mul(dS, dS)), hn::Mul(rS, d2S));
-      delta = hn::Sub(delta, hn::Div(g, dg));
-      s = sA, c = cA;
-      rotate_lanes(s, c, hn::Mul(k, delta));
+  const std::int32_t group = kGroup * lanes;
+  for (std::int32_t t0 = 0; t0 < near; t0 += group) {
+    V x[kGroup], y[kGroup], z[kGroup], r[kGroup], sA[kGroup], cA[kGroup], delta[kGroup], s[kGroup],
+        c[kGroup];
+    for (int g = 0; g < kGroup; ++g) {
+      const std::int32_t t = t0 + g * lanes;
+      x[g] = hn::LoadU(d, &b.near_x[t]), y[g] = hn::LoadU(d, &b.near_y[t]);
+      z[g] = hn::LoadU(d, &b.near_z[t]), r[g] = hn::LoadU(d, &b.near_r[t]);
+      sA[g] = hn::LoadU(d, &b.near_sA[t]), cA[g] = hn::LoadU(d, &b.near_cA[t]);
+      delta[g] = zero, s[g] = sA[g], c[g] = cA[g];
     }
-    const V pz = hn::Add(z, delta);
-    const V S = hn::Add(a, hn::Mul(bb, s)), dS = hn::Mul(bk, c);
-    const auto off_axis = hn::Gt(r, hn::Set(d, 1e-12));
-    const V cos_t = hn::IfThenElse(off_axis, hn::Div(x, r), one);
-    const V sin_t = hn::IfThenElseZero(off_axis, hn::Div(y, r));
-    const V norm = hn::Div(one, hn::Sqrt(hn::Add(one, hn::Mul(dS, dS))));
-    const V depth =
-        hn::Mul(hn::Add(hn::Neg(hn::Sub(r, S)), hn::Mul(hn::Sub(z, pz), dS)), norm); // δ
-    const auto keep =
-        hn::And(hn::Not(hn::Ge(depth, reach)), hn::FirstN(d, static_cast<std::size_t>(near - t)));
-    const V lifted = hn::Add(depth, half_wall), floor = hn::Set(d, 1e-9);
-    const V length = hn::IfThenElse(hn::Lt(lifted, floor), floor, lifted); // std::max's rule
-    hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(cos_t), norm)), d, &b.dx[t]);
-    hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(sin_t), norm)), d, &b.dy[t]);
-    hn::StoreU(hn::Mul(length, hn::Mul(dS, norm)), d, &b.dz[t]);
-    hn::StoreU(hn::Mul(length, length), d, &b.r2[t]);
-    const V S_dot = hn::Mul(bkc, c);
-    hn::StoreU(hn::Mul(S_dot, cos_t), d, &b.vx[t]);
-    hn::StoreU(hn::Mul(S_dot, sin_t), d, &b.vy[t]);
-    touching += static_cast<std::int32_t>(simd::append_lanes(keep, t, &b.sphere[touching]));
+    for (int iteration = 0; iteration < 3; ++iteration)
+      for (int g = 0; g < kGroup; ++g) {
+        const V S = hn::Add(a, hn::Mul(bb, s[g])), dS = hn::Mul(bk, c[g]);
+        const V d2S = hn::Mul(minus_bkk, s[g]);
+        const V rS = hn::Sub(r[g], S);
+        const V gv = hn::Add(hn::Mul(hn::Neg(rS), dS), delta[g]);
+        const V dg = hn::Sub(hn::Add(one, hn::Mul(dS, dS)), hn::Mul(rS, d2S));
+        delta[g] = hn::Sub(delta[g], hn::Div(gv, dg));
+        s[g] = sA[g], c[g] = cA[g];
+        rotate_lanes(s[g], c[g], hn::Mul(k, delta[g]));
+      }
+    for (int g = 0; g < kGroup; ++g) {
+      const std::int32_t t = t0 + g * lanes;
+      if (t >= near) break;
+      const V reach = hn::LoadU(d, &b.near_reach[t]);
+      const V pz = hn::Add(z[g], delta[g]);
+      const V S = hn::Add(a, hn::Mul(bb, s[g])), dS = hn::Mul(bk, c[g]);
+      const auto off_axis = hn::Gt(r[g], hn::Set(d, 1e-12));
+      const V cos_t = hn::IfThenElse(off_axis, hn::Div(x[g], r[g]), one);
+      const V sin_t = hn::IfThenElseZero(off_axis, hn::Div(y[g], r[g]));
+      const V norm = hn::Div(one, hn::Sqrt(hn::Add(one, hn::Mul(dS, dS))));
+      const V depth =
+          hn::Mul(hn::Add(hn::Neg(hn::Sub(r[g], S)), hn::Mul(hn::Sub(z[g], pz), dS)), norm); // δ
+      const auto keep =
+          hn::And(hn::Not(hn::Ge(depth, reach)), hn::FirstN(d, static_cast<std::size_t>(near - t)));
+      const V lifted = hn::Add(depth, half_wall), floor = hn::Set(d, 1e-9);
+      const V length = hn::IfThenElse(hn::Lt(lifted, floor), floor, lifted); // std::max's rule
+      hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(cos_t), norm)), d, &b.dx[t]);
+      hn::StoreU(hn::Mul(length, hn::Mul(hn::Neg(sin_t), norm)), d, &b.dy[t]);
+      hn::StoreU(hn::Mul(length, hn::Mul(dS, norm)), d, &b.dz[t]);
+      hn::StoreU(hn::Mul(length, length), d, &b.r2[t]);
+      const V S_dot = hn::Mul(bkc, c[g]);
+      hn::StoreU(hn::Mul(S_dot, cos_t), d, &b.vx[t]);
+      hn::StoreU(hn::Mul(S_dot, sin_t), d, &b.vy[t]);
+      touching += static_cast<std::int32_t>(simd::append_lanes(keep, t, &b.sphere[touching]));
+    }
   }
   return touching;
 }

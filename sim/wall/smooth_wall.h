@@ -206,8 +206,14 @@ public:
     if (r + reach <= a_ - std::fabs(b_)) return; // cannot reach the narrowest point
     double sA, cA;
     phase_at(z, sA, cA);
-    // Within σ of z the surface is no lower than S(z) − σ |b| k: far from it, no contact.
-    if (a_ + b_ * sA - reach * std::fabs(b_) * k_ - r >= reach) return;
+    // A touching sphere's nearest point lies within reach of z, where the surface is no lower
+    // than S(z) − reach · min(|b| k, |S'(z)| + ½ reach |b| k²) (|S'| ≤ |b| k everywhere,
+    // |S''| ≤ |b| k²): farther in than that, no contact. (|b| k alone let through about 120 of
+    // the paper's 200 spheres later, for about 20 contacts.)
+    const double drop =
+        reach * std::min(std::fabs(b_) * k_,
+                         std::fabs(b_ * k_ * cA) + 0.5 * reach * std::fabs(b_) * k_ * k_);
+    if (a_ + b_ * sA - drop - r >= reach) return;
     const Nearest p = nearest(r, z, sA, cA);
     const double S = a_ + b_ * p.s, dS = b_ * k_ * p.c;
     const double cos_t = r > 1e-12 ? x / r : 1.0, sin_t = r > 1e-12 ? y / r : 0.0;
@@ -235,6 +241,7 @@ private:
     std::vector<std::int32_t> near, sphere;
   };
   mutable Batch batch_;
+  static constexpr int kGroup = 4; // vectors find_contacts' nearest-point step takes together
   std::int32_t find_contacts(const double* X, std::int32_t n) const;
   static constexpr int kFrameAround = 48;
   double a_, b_, c_, lambda_, k_, length_, wall_diameter_, pi_nu_radius_, spacing_;
