@@ -5,8 +5,10 @@
 // Σ directions over a run = (net displacement along the wave) / L, to within one crossing.
 #pragma once
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <vector>
 
@@ -42,31 +44,64 @@ public:
       previous_time_ = s.time;
       return;
     }
-    // Which spheres left their copy of the section interval (or have a NaN height) is found in
-    // two passes: the unwrapped heights (scalar: converting the int64 images to double takes
-    // AVX-512, without it GCC leaves the loop scalar), then one test over contiguous arrays that
-    // runs in lanes with any instruction set and stores nothing. Only in a step where a sphere left
-    // (a third of the steps on the paper's scene) are the spheres scanned for their crossings, in
-    // order. One loop that also stored a mark a sphere stayed scalar on AVX2: about 5 cycles a
-    // sphere, the dearest part of the outputs there.
+    // Which spheres left their copy of the section interval (or have a NaN height) is found in one
+    // vectorised pass that marks them; in a step where one did (a third of the steps on the paper's
+    // scene), a scan of the marks, taken only at a mark, reports its crossings. The images go to
+    // double through exact_double(): a plain conversion of int64 to double in lanes takes AVX-512,
+    // and without it GCC left the whole pass scalar (about 5 cycles a sphere on a Zen 3, the
+    // dearest of the outputs there). `huge` collects the images beyond its range.
     now_.resize(n);
+    gone_.resize(n);
+    std::int64_t left = 0, huge = 0;
     const double* z = s.position.data() + 2; // z of sphere i at z[3 i]
     const std::int64_t* image = s.image.data();
     const double *low = low_.data(), length = length_;
     double* now = now_.data();
-    for (std::int64_t i = 0; i < n; ++i)
-      now[i] = z[3 * i] + static_cast<double>(image[i]) * length; // as unwrapped(s, i)
-    std::int64_t left = 0;
-#pragma omp simd reduction(| : left)
-    for (std::int64_t i = 0; i < n; ++i)
-      left |= static_cast<std::int64_t>(!(now[i] >= low[i]) | !(now[i] < low[i] + length));
+    std::uint8_t* gone = gone_.data();
+#pragma omp simd reduction(| : left, huge)
+    for (std::int64_t i = 0; i < n; ++i) {
+      now[i] = z[3 * i] + exact_double(image[i]) * length; // as unwrapped(s, i)
+      huge |= beyond_exact(image[i]);
+      const std::int64_t out = static_cast<std::int64_t>(!(now[i] >= low[i])) |
+                               static_cast<std::int64_t>(!(now[i] < low[i] + length)); // cell test
+      gone[i] = static_cast<std::uint8_t>(out);
+      left |= out;
+    }
+    if (huge) // 2^51 periodic images or more: never on a real run, but then the plain conversion
+      for (std::int64_t i = 0; i < n; ++i) {
+        now[i] = unwrapped(s, i);
+        gone[i] = static_cast<std::uint8_t>(!(now[i] >= low[i]) || !(now[i] < low[i] + length));
+        left |= gone[i];
+      }
+    // The marks are read 8 at a time: a word of eight 0/1 bytes is zero for eight spheres that
+    // stayed, and otherwise its set bits (one a marked sphere) are taken lowest first, so the
+    // crossings come in the order of the spheres. A byte-by-byte scan with a branch each cost
+    // about 870 cycles in a step with a crossing.
+    static_assert(std::endian::native == std::endian::little); // byte k is bits 8k … 8k + 7
     if (left)
-      for (std::int64_t i = 0; i < n; ++i)
-        if (!(now[i] >= low[i]) || !(now[i] < low[i] + length)) report(s, i); // the cell test
+      for (std::int64_t base = 0; base < n; base += 8) {
+        std::uint64_t word = 0;
+        std::memcpy(&word, gone + base,
+                    static_cast<std::size_t>(std::min<std::int64_t>(8, n - base)));
+        for (; word != 0; word &= word - 1)
+          report(s, base + std::countr_zero(word) / 8);
+      }
     previous_.swap(now_);
     previous_time_ = s.time;
   }
 
+  // The double nearest an image, in operations that run in lanes with AVX2: for |v| < 2^51, the
+  // bits of the double 2^52 + 2^51 plus v are those of the double 2^52 + 2^51 + v (the same
+  // exponent, v units of 1 in the mantissa), and subtracting 2^52 + 2^51 from it is exact. So it
+  // equals static_cast<double>(v) to the bit there; beyond_exact(v) is nonzero outside.
+  static double exact_double(std::int64_t v) {
+    constexpr std::uint64_t kBits = 0x4338000000000000; // the double 2^52 + 2^51
+    return std::bit_cast<double>(static_cast<std::uint64_t>(v) + kBits) - 6755399441055744.0;
+  }
+  static std::int64_t beyond_exact(std::int64_t v) {
+    return static_cast<std::int64_t>((static_cast<std::uint64_t>(v) + (std::uint64_t{1} << 51)) >>
+                                     52);
+  }
   // What a checkpoint keeps so that a resumed run reports exactly the same crossings: each
   // sphere's last unwrapped z and section cell, and the time of the last observation.
   void save_checkpoint(CheckpointGroup& g) const override {
@@ -117,6 +152,7 @@ private:
   std::vector<std::int64_t> cell_; // periodic copy of the section interval each sphere is in
   std::vector<double> low_;        // its lower end, z' + cell · L
   std::vector<double> now_;        // this observation's unwrapped heights, before they are kept
+  std::vector<std::uint8_t> gone_; // 1 for the spheres that left their interval this step
   double previous_time_ = 0;
 };
 

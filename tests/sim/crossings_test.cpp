@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include "sim/observe/diagnostics.h"
@@ -100,4 +102,25 @@ TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
     const int passed = copies_between(z0, z1, 0.0, 50.0);
     EXPECT_EQ(std::abs(mine), passed) << "sphere " << i;
   }
+}
+
+// The images' conversion in lanes (exact_double) is static_cast<double> to the bit for every
+// |v| < 2^51, and beyond_exact marks every image outside, where the observer converts plainly.
+TEST(SectionCrossings, ImagesConvertExactlyWhereTheLanesConvertThem) {
+  const std::int64_t edge = std::int64_t{1} << 51;
+  std::vector<std::int64_t> inside = {0,          1,        -1,    2,         -3,       1000003,
+                                      -999999937, edge - 1, -edge, -edge + 1, edge / 3, -edge / 7};
+  std::uint64_t x = 88172645463325252ull; // xorshift: images spread over the whole range
+  for (int k = 0; k < 10000; ++k) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;
+    inside.push_back(static_cast<std::int64_t>(x % (2 * static_cast<std::uint64_t>(edge))) - edge);
+  }
+  for (const std::int64_t v : inside) {
+    const double expected = static_cast<double>(v), got = SectionCrossings::exact_double(v);
+    EXPECT_EQ(std::memcmp(&expected, &got, sizeof got), 0) << v;
+    EXPECT_EQ(SectionCrossings::beyond_exact(v), 0) << v;
+  }
+  for (const std::int64_t v : {edge, -edge - 1, 3 * edge, std::numeric_limits<std::int64_t>::max(),
+                               std::numeric_limits<std::int64_t>::min()})
+    EXPECT_NE(SectionCrossings::beyond_exact(v), 0) << v;
 }
