@@ -64,19 +64,21 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
         hn::Min(hn::Max(hn::ConvertTo(dl, hn::Div(z, spacing)), hn::Zero(dl)), hn::Set(dl, kTable));
     V sA = hn::GatherIndex(d, sin_.data(), j), cA = hn::GatherIndex(d, cos_.data(), j);
     rotate_lanes(sA, cA, hn::Mul(k, hn::Sub(z, hn::Mul(hn::ConvertTo(d, j), spacing))));
-    const V curved = hn::Mul(hn::Mul(hn::Mul(hn::Mul(half, reach), abs_b), k), k);
-    const V drop = hn::Mul(reach, hn::Min(abs_bk, hn::Add(hn::Abs(hn::Mul(bk, cA)), curved)));
-    keep = hn::And(keep,
-                   hn::Not(hn::Ge(hn::Sub(hn::Sub(hn::Add(a, hn::Mul(bb, sA)), drop), r), reach)));
+    const V slope = hn::Min(
+        abs_bk, hn::Add(hn::Abs(hn::Mul(bk, cA)), hn::Mul(hn::Mul(hn::Mul(reach, abs_b), k), k)));
+    const V h = hn::Sub(hn::Add(a, hn::Mul(bb, sA)), r);
+    const V bound = hn::Mul(hn::Mul(hn::Mul(reach, reach), hn::Add(one, hn::Mul(slope, slope))),
+                            hn::Set(d, kCone));
+    keep = hn::AndNot(hn::And(hn::Gt(h, zero), hn::Ge(hn::Mul(h, h), bound)), keep);
     hn::StoreU(r, d, &b.r[i]);
     hn::StoreU(sA, d, &b.sA[i]);
     hn::StoreU(cA, d, &b.cA[i]);
     near += static_cast<std::int32_t>(simd::append_lanes(keep, i, &b.near[near]));
   }
   // 2. Their inputs side by side, so that the costly part, nearest(), runs in full vectors: about
-  // 125 of the paper's 200 spheres pass step 1 once the flow moves with the wave, spread over
-  // nearly every vector (2.5 lanes of 4 a vector). The padding lanes, to a whole group of step 3,
-  // copy the last one's inputs (finite values, never kept).
+  // 45–80 of the paper's 200 spheres pass step 1, spread over most vectors (1 or 2 lanes of 4 a
+  // vector). The padding lanes, to a whole group of step 3, copy the last one's inputs (finite
+  // values, never kept).
   for (std::int32_t t = 0; near > 0 && t < near + kGroup * lanes; ++t) {
     const std::int32_t i = b.near[std::min(t, near - 1)];
     b.near_x[t] = b.x[i], b.near_y[t] = b.y[i], b.near_z[t] = b.z[i];

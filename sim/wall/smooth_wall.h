@@ -206,14 +206,16 @@ public:
     if (r + reach <= a_ - std::fabs(b_)) return; // cannot reach the narrowest point
     double sA, cA;
     phase_at(z, sA, cA);
-    // A touching sphere's nearest point lies within reach of z, where the surface is no lower
-    // than S(z) − reach · min(|b| k, |S'(z)| + ½ reach |b| k²) (|S'| ≤ |b| k everywhere,
-    // |S''| ≤ |b| k²): farther in than that, no contact. (|b| k alone let through about 120 of
-    // the paper's 200 spheres later, for about 20 contacts.)
-    const double drop =
-        reach * std::min(std::fabs(b_) * k_,
-                         std::fabs(b_ * k_ * cA) + 0.5 * reach * std::fabs(b_) * k_ * k_);
-    if (a_ + b_ * sA - drop - r >= reach) return;
+    // A touching sphere lies within reach of the surface, at a point within reach of z, where the
+    // surface's slope is at most m = min(|b| k, |S'(z)| + reach |b| k²) (|S''| ≤ |b| k²). Below
+    // the surface by h = S(z) − r > 0, a centre is then at least h / √(1 + m²) from it (the
+    // surface stays above the cone of slope m through (S(z), z)): no contact if h² ≥ reach² (1 +
+    // m²) (kCone: a margin for the nearest point's iterations). (The bound S(z) − reach |b| k let
+    // through about 120 of the paper's 200 spheres later, for about 38 contacts.)
+    const double slope =
+        std::min(std::fabs(b_) * k_, std::fabs(b_ * k_ * cA) + reach * std::fabs(b_) * k_ * k_);
+    const double h = a_ + b_ * sA - r;
+    if (h > 0 && h * h >= reach * reach * (1 + slope * slope) * kCone) return;
     const Nearest p = nearest(r, z, sA, cA);
     const double S = a_ + b_ * p.s, dS = b_ * k_ * p.c;
     const double cos_t = r > 1e-12 ? x / r : 1.0, sin_t = r > 1e-12 ? y / r : 0.0;
@@ -242,6 +244,7 @@ private:
   };
   mutable Batch batch_;
   static constexpr int kGroup = 4; // vectors find_contacts' nearest-point step takes together
+  static constexpr double kCone = 1 + 1e-6; // for_each_contact's reach test: see there
   std::int32_t find_contacts(const double* X, std::int32_t n) const;
   static constexpr int kFrameAround = 48;
   double a_, b_, c_, lambda_, k_, length_, wall_diameter_, pi_nu_radius_, spacing_;
