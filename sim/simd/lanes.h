@@ -66,4 +66,17 @@ inline std::size_t append_lanes(Keep keep, std::int32_t first, std::int32_t* out
   }
 }
 
+// trunc(v) clamped to [0, hi] lane by lane, as int32 lanes (clamped_index32) or int64 lanes
+// (clamped_index, for GatherIndex), the same numbers as std::clamp of a conversion to int64.
+// Through int32 lanes because a conversion of double to int64 in lanes, and int64 minimum and
+// maximum, take AVX-512: on AVX2 Highway builds the conversion from about 30 integer
+// instructions. Lanes beyond int32's range (or NaN) come out as 0 or hi, as they would clamped.
+inline hn::Vec<Ints> clamped_index32(hn::Vec<Doubles> v, std::int32_t hi) {
+  const Ints di;
+  return hn::Min(hn::Max(hn::DemoteTo(di, v), hn::Zero(di)), hn::Set(di, hi));
+}
+inline hn::Vec<Longs> clamped_index(hn::Vec<Doubles> v, std::int32_t hi) {
+  return hn::PromoteTo(Longs(), clamped_index32(v, hi));
+}
+
 } // namespace perigran::simd

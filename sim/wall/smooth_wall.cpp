@@ -60,10 +60,10 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
                         hn::FirstN(d, static_cast<std::size_t>(n - i)));
     if (hn::AllFalse(d, keep)) continue;
     // phase_at(z)
-    const auto j =
-        hn::Min(hn::Max(hn::ConvertTo(dl, hn::Div(z, spacing)), hn::Zero(dl)), hn::Set(dl, kTable));
+    const auto j32 = simd::clamped_index32(hn::Div(z, spacing), kTable);
+    const auto j = hn::PromoteTo(dl, j32);
     V sA = hn::GatherIndex(d, sin_.data(), j), cA = hn::GatherIndex(d, cos_.data(), j);
-    rotate_lanes(sA, cA, hn::Mul(k, hn::Sub(z, hn::Mul(hn::ConvertTo(d, j), spacing))));
+    rotate_lanes(sA, cA, hn::Mul(k, hn::Sub(z, hn::Mul(hn::PromoteTo(d, j32), spacing))));
     const V slope = hn::Min(
         abs_bk, hn::Add(hn::Abs(hn::Mul(bk, cA)), hn::Mul(hn::Mul(hn::Mul(reach, abs_b), k), k)));
     const V h = hn::Sub(hn::Add(a, hn::Mul(bb, sA)), r);

@@ -115,11 +115,10 @@ Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
 }
 
 namespace hn = simd::hn;
-using simd::Doubles, simd::Longs, simd::Ints;
+using simd::Doubles, simd::Ints;
 
 std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
   const Doubles dd;
-  const Longs dl;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
   BatchScratch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + lanes;
@@ -134,9 +133,7 @@ std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
     const auto x = hn::LoadU(dd, &b.x[i]), y = hn::LoadU(dd, &b.y[i]), z = hn::LoadU(dd, &b.z[i]);
     const auto r = hn::Sqrt(hn::Add(hn::Mul(x, x), hn::Mul(y, y)));
     // reach_ of the slab at z (any index, for the lanes where z is outside [0, L)).
-    const auto slab =
-        hn::Min(hn::Max(hn::ConvertTo(dl, hn::Mul(z, hn::Set(dd, inv_dz))), hn::Zero(dl)),
-                hn::Set(dl, layers_ - 1));
+    const auto slab = simd::clamped_index(hn::Mul(z, hn::Set(dd, inv_dz)), layers_ - 1);
     const auto reach = hn::Sub(hn::GatherIndex(dd, reach_.data(), slab), hn::Set(dd, kReachSlack));
     const auto short_of_reach = hn::And(
         hn::And(hn::Ge(z, hn::Zero(dd)), hn::Lt(z, hn::Set(dd, length_))), hn::Lt(r, reach));

@@ -35,3 +35,33 @@ TEST(AppendLanes, ListsEveryMaskOfAVectorInOrder) {
 
 } // namespace
 } // namespace perigran
+
+namespace perigran {
+namespace {
+
+// simd::clamped_index: trunc(v) clamped to [0, hi] in every lane, also far outside int32's range.
+TEST(ClampedIndex, TruncatesAndClampsEveryLane) {
+  const simd::Doubles dd;
+  const std::size_t lanes = hn::Lanes(dd);
+  const std::int32_t hi = 191;
+  std::vector<double> values = {0.0,   -0.0, 0.3,  0.999, 1.0,   190.99, 191.0, 191.5,
+                                192.0, -0.5, -1.0, -7.25, 3.5e9, -3.5e9, 1e300, -1e300};
+  for (int k = 0; k < 400; ++k)
+    values.push_back(-20.0 + 0.537 * k);
+  auto reference = [&](double v) -> std::int64_t {
+    if (!(v >= 0)) return 0;
+    if (v >= hi) return hi;
+    return static_cast<std::int64_t>(v);
+  };
+  values.resize((values.size() + lanes - 1) / lanes * lanes, 5.5);
+  for (std::size_t i = 0; i < values.size(); i += lanes) {
+    std::vector<std::int64_t> got(lanes);
+    hn::StoreU(simd::clamped_index(hn::LoadU(dd, values.data() + i), hi), simd::Longs(),
+               got.data());
+    for (std::size_t l = 0; l < lanes; ++l)
+      EXPECT_EQ(got[l], reference(values[i + l])) << values[i + l];
+  }
+}
+
+} // namespace
+} // namespace perigran
