@@ -227,9 +227,16 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
     F[3 * i] += rows.fx[m], F[3 * i + 1] += rows.fy[m], F[3 * i + 2] += rows.fz[m];
     F[3 * j] -= rows.fx[m], F[3 * j + 1] -= rows.fy[m], F[3 * j + 2] -= rows.fz[m];
   }
-  for (std::int64_t i = 0; i < n; ++i) {
+  // Each sphere's wall rows, consecutive from pair_rows on, summed alone and added to it; spheres
+  // with none are skipped (adding their sum, +0, changes no force: a sum of forces that starts at
+  // +0 is never −0). Only the spheres with rows are visited, so with the smooth wall (one row at
+  // most) the loop's branches are predictable.
+  const std::int32_t* __restrict RowSphere = rows.i.data();
+  for (std::size_t m = pair_rows; m < total;) {
+    const std::int32_t i = RowSphere[m];
+    const auto end = static_cast<std::size_t>(wall_begin[i + 1]);
     double fx = 0, fy = 0, fz = 0;
-    for (std::int32_t m = wall_begin[i]; m < wall_begin[i + 1]; ++m)
+    for (; m < end; ++m)
       fx += rows.fx[m], fy += rows.fy[m], fz += rows.fz[m];
     F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
   }
