@@ -35,11 +35,14 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(d));
   Batch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + simd::kPad;
-  for (auto* column :
-       {&b.x, &b.y, &b.z, &b.r, &b.sA, &b.cA, &b.dx, &b.dy, &b.dz, &b.r2, &b.vx, &b.vy, &b.near_x,
-        &b.near_y, &b.near_z, &b.near_reach, &b.near_r, &b.near_sA, &b.near_cA})
+  // The lists of step 2 and 3 run to a whole group of vectors past their last entry.
+  const std::size_t grouped = static_cast<std::size_t>(n) + kGroup * simd::kLanes;
+  for (auto* column : {&b.x, &b.y, &b.z, &b.r, &b.sA, &b.cA})
     column->resize(padded);
-  b.near.resize(padded), b.sphere.resize(padded);
+  for (auto* column : {&b.near_x, &b.near_y, &b.near_z, &b.near_reach, &b.near_r, &b.near_sA,
+                       &b.near_cA, &b.dx, &b.dy, &b.dz, &b.r2, &b.vx, &b.vy})
+    column->resize(grouped);
+  b.near.resize(padded), b.sphere.resize(grouped);
   for (std::int32_t i = 0; i < n; ++i)
     b.x[i] = X[3 * i], b.y[i] = X[3 * i + 1], b.z[i] = X[3 * i + 2];
   const V a = hn::Set(d, a_), bb = hn::Set(d, b_), k = hn::Set(d, k_), zero = hn::Zero(d);
