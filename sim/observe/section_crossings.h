@@ -44,35 +44,36 @@ public:
       previous_time_ = s.time;
       return;
     }
-    // Which spheres left their copy of the section interval (or have a NaN height) is found in one
+    // Which spheres left their copy of the section interval (or have a NaN height) is found in a
     // vectorised pass that marks them; in a step where one did (a third of the steps on the paper's
-    // scene), a scan of the marks, taken only at a mark, reports its crossings. The images go to
-    // double through exact_double(): a plain conversion of int64 to double in lanes takes AVX-512,
-    // and without it GCC left the whole pass scalar (about 5 cycles a sphere on a Zen 3, the
-    // dearest of the outputs there). `huge` collects the images beyond its range.
+    // scene), a scan of the marks, taken only at a mark, reports its crossings. The unwrapped
+    // heights come first, the images going to double through exact_double(): a plain conversion
+    // of int64 to double in lanes takes AVX-512, and without it GCC left the pass scalar (about 5
+    // cycles a sphere on a Zen 3, the dearest of the outputs there). Both loops run in lanes.
     now_.resize(n);
     gone_.resize(n);
-    std::int64_t left = 0, huge = 0;
     const double* z = s.position.data() + 2; // z of sphere i at z[3 i]
     const std::int64_t* image = s.image.data();
     const double *low = low_.data(), length = length_;
     double* now = now_.data();
     std::uint8_t* gone = gone_.data();
-#pragma omp simd reduction(| : left, huge)
+    std::int64_t huge = 0;
+#pragma omp simd reduction(| : huge)
     for (std::int64_t i = 0; i < n; ++i) {
       now[i] = z[3 * i] + exact_double(image[i]) * length; // as unwrapped(s, i)
       huge |= beyond_exact(image[i]);
+    }
+    if (huge) // 2^51 periodic images or more: never on a real run, but then the plain conversion
+      for (std::int64_t i = 0; i < n; ++i)
+        now[i] = unwrapped(s, i);
+    std::int64_t left = 0;
+#pragma omp simd reduction(| : left)
+    for (std::int64_t i = 0; i < n; ++i) {
       const std::int64_t out = static_cast<std::int64_t>(!(now[i] >= low[i])) |
                                static_cast<std::int64_t>(!(now[i] < low[i] + length)); // cell test
       gone[i] = static_cast<std::uint8_t>(out);
       left |= out;
     }
-    if (huge) // 2^51 periodic images or more: never on a real run, but then the plain conversion
-      for (std::int64_t i = 0; i < n; ++i) {
-        now[i] = unwrapped(s, i);
-        gone[i] = static_cast<std::uint8_t>(!(now[i] >= low[i]) || !(now[i] < low[i] + length));
-        left |= gone[i];
-      }
     // The marks are read 8 at a time: a word of eight 0/1 bytes is zero for eight spheres that
     // stayed, and otherwise its set bits (one a marked sphere) are taken lowest first, so the
     // crossings come in the order of the spheres. A byte-by-byte scan with a branch each cost
