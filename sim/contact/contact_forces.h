@@ -14,6 +14,7 @@
 #include "sim/contact/neighbor_scratch.h"
 #include "sim/contact/pair_geometry.h"
 #include "sim/neighbor/cell_list.h"
+#include "sim/simd/lanes.h"
 #include "sim/state/particle_state.h"
 
 namespace perigran {
@@ -142,10 +143,10 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
   const std::size_t pair_rows = rows.size();
   // Then each sphere's wall contacts, sphere by sphere, from the wall model's own search, written
   // through local pointers and a local count (rows.push would reload its count after every
-  // store of a key, which may alias it). wall_begin[i + 1] is first the end of sphere i's rows
-  // (0 if it has none), then, carried forward, where sphere i + 1's begin.
-  std::vector<std::int32_t>& wall_begin = scratch.wall_begin;
-  wall_begin.assign(n + 1, 0);
+  // store of a key, which may alias it). wall_end[i] is where sphere i's rows end, written only
+  // for the spheres that have rows (the only ones the sums below read it for).
+  std::vector<std::int32_t>& wall_end = scratch.wall_end;
+  wall_end.resize(n);
   std::size_t m = pair_rows;
   std::int32_t* RI = nullptr;
   std::int64_t* RK = nullptr;
@@ -166,12 +167,9 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
         RR[m] = r2, RS[m] = sigma;
         DX[m] = V[3 * i] - share * v_wall[0], DY[m] = V[3 * i + 1] - share * v_wall[1];
         DZ[m] = V[3 * i + 2] - share * v_wall[2];
-        wall_begin[i + 1] = static_cast<std::int32_t>(++m);
+        wall_end[i] = static_cast<std::int32_t>(++m);
       });
   rows.extend(m - pair_rows);
-  wall_begin[0] = static_cast<std::int32_t>(pair_rows);
-  for (std::int64_t i = 0; i < n; ++i)
-    wall_begin[i + 1] = std::max(wall_begin[i + 1], wall_begin[i]);
 
   // 2. Evaluate the law on every row: pure arithmetic on the row, vectorised, for laws that keep
   // no spring; row by row, in order, for those that do (their springs live in a hash map).
@@ -234,21 +232,15 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
   const std::int32_t* __restrict RowSphere = rows.i.data();
   for (std::size_t m = pair_rows; m < total;) {
     const std::int32_t i = RowSphere[m];
-    const auto end = static_cast<std::size_t>(wall_begin[i + 1]);
+    const auto end = static_cast<std::size_t>(wall_end[i]);
     double fx = 0, fy = 0, fz = 0;
     for (; m < end; ++m)
       fx += rows.fx[m], fy += rows.fy[m], fz += rows.fz[m];
     F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
   }
-  // The largest overlaps: a maximum is the same in any order, so this loop may run in lanes.
-  double max_overlap = 0, max_share = 0;
-  const double* __restrict xi = rows.xi.data();
-  const double* __restrict sigma = rows.sigma.data();
-#pragma omp simd reduction(max : max_overlap, max_share)
-  for (std::size_t m = 0; m < total; ++m) {
-    max_overlap = std::max(max_overlap, xi[m]);
-    max_share = std::max(max_share, xi[m] / sigma[m]);
-  }
+  // The largest overlaps (in lanes: a maximum is the same in any order).
+  const double max_overlap = simd::largest_ratio(rows.xi.data(), nullptr, total);
+  const double max_share = simd::largest_ratio(rows.xi.data(), rows.sigma.data(), total);
   if constexpr (Law::kHistory) history->end_evaluation();
   stats.contacts = static_cast<std::int64_t>(total);
   stats.max_overlap = max_overlap;

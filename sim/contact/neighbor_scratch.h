@@ -11,12 +11,12 @@ namespace perigran {
 
 // The scratch of the neighbour loop, kept from one evaluation to the next so that a step does not
 // allocate: the cell list, the pair search's cell-ordered copies, the rows of the contacts found,
-// and where each sphere's wall rows begin.
+// and where each sphere's wall rows end.
 struct NeighborScratch {
   SlabCellList cells;
   PairSearch pairs;
   ContactRows rows;
-  std::vector<std::int32_t> wall_begin; // sphere i's wall rows: [wall_begin[i], wall_begin[i+1])
+  std::vector<std::int32_t> wall_end; // where sphere i's wall rows end (spheres with rows only)
   NeighborScratch(double length, double cutoff) : cells(length, cutoff) {}
 };
 

@@ -80,3 +80,40 @@ inline hn::Vec<Longs> clamped_index(hn::Vec<Doubles> v, std::int32_t hi) {
 }
 
 } // namespace perigran::simd
+
+namespace perigran::simd {
+
+// The largest of 0 and a[m] / b[m] over m < n (b null: of a[m]), as the scalar loop
+//   best = 0; for m: best = std::max(best, a[m] / b[m]);
+// gives it: lane by lane the same division (exactly rounded), and a lane keeps its value unless
+// the new one is larger, so a NaN is skipped as std::max skips it. A maximum is the same in any
+// order, so the lanes may each take every Lanes-th entry. (GCC does not run that loop in lanes
+// even under `omp simd reduction(max)`: a division a row, one at a time.)
+inline double largest_ratio(const double* a, const double* b, std::size_t n) {
+  const Doubles dd;
+  const std::size_t lanes = hn::Lanes(dd);
+  auto best = hn::Zero(dd);
+  auto take = [&](auto v, auto mask) {
+    best = hn::IfThenElse(hn::And(mask, hn::Lt(best, v)), v, best);
+  };
+  std::size_t m = 0;
+  for (; m + lanes <= n; m += lanes) {
+    auto v = hn::LoadU(dd, a + m);
+    if (b) v = hn::Div(v, hn::LoadU(dd, b + m));
+    take(v, hn::FirstN(dd, lanes));
+  }
+  if (m < n) { // the tail, through a masked load (no read past the arrays)
+    const auto mask = hn::FirstN(dd, n - m);
+    auto v = hn::MaskedLoad(mask, dd, a + m);
+    if (b) v = hn::Div(v, hn::IfThenElse(mask, hn::MaskedLoad(mask, dd, b + m), hn::Set(dd, 1.0)));
+    take(v, mask);
+  }
+  alignas(64) double lane[kLanes];
+  hn::Store(best, dd, lane);
+  double out = 0;
+  for (std::size_t k = 0; k < lanes; ++k)
+    out = out < lane[k] ? lane[k] : out;
+  return out;
+}
+
+} // namespace perigran::simd

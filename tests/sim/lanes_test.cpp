@@ -1,7 +1,9 @@
 // simd::append_lanes lists the kept lanes of a vector in order, whichever way the build's
-// instruction set takes (a compress with 8 lanes, a table with 4 or fewer).
+// instruction set takes (a compress with 8 lanes, a table with 4 or fewer); clamped_index and
+// largest_ratio give their scalar references' results.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -61,6 +63,39 @@ TEST(ClampedIndex, TruncatesAndClampsEveryLane) {
     for (std::size_t l = 0; l < lanes; ++l)
       EXPECT_EQ(got[l], reference(values[i + l])) << values[i + l];
   }
+}
+
+} // namespace
+} // namespace perigran
+
+namespace perigran {
+namespace {
+
+// simd::largest_ratio: the scalar loop's maximum to the bit, for every length around the lanes
+// (whole vectors and tails), with NaN entries skipped as std::max skips them, and 0 when every
+// entry is negative.
+TEST(LargestRatio, EqualsTheScalarMaximumForEveryLength) {
+  std::vector<double> a, b;
+  std::uint64_t state = 12345;
+  auto uniform = [&] { // a fixed sequence (xorshift), the same on every machine
+    state ^= state << 13, state ^= state >> 7, state ^= state << 17;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < 64; ++k)
+    a.push_back(0.1 * uniform() - 0.02), b.push_back(0.5 + uniform());
+  a[5] = std::nan(""), a[17] = std::nan(""); // a run's NaN must not hide the others
+  for (std::size_t n = 0; n <= a.size(); ++n) {
+    double best_a = 0, best_ratio = 0;
+    for (std::size_t m = 0; m < n; ++m) {
+      best_a = std::max(best_a, a[m]);
+      best_ratio = std::max(best_ratio, a[m] / b[m]);
+    }
+    EXPECT_EQ(simd::largest_ratio(a.data(), nullptr, n), best_a) << "n " << n;
+    EXPECT_EQ(simd::largest_ratio(a.data(), b.data(), n), best_ratio) << "n " << n;
+  }
+  const std::vector<double> negative(11, -1.0);
+  EXPECT_EQ(simd::largest_ratio(negative.data(), nullptr, negative.size()), 0.0);
+  EXPECT_GT(simd::largest_ratio(a.data(), b.data(), a.size()), 0.05); // not trivially 0
 }
 
 } // namespace
