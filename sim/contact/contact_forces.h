@@ -15,6 +15,7 @@
 #include "sim/contact/pair_geometry.h"
 #include "sim/neighbor/cell_list.h"
 #include "sim/simd/lanes.h"
+#include "sim/simd/padding.h"
 #include "sim/state/particle_state.h"
 
 namespace perigran {
@@ -141,35 +142,37 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
     rows.dvz[t] = V[3 * i + 2] - V[3 * j + 2];
   }
   const std::size_t pair_rows = rows.size();
-  // Then each sphere's wall contacts, sphere by sphere, from the wall model's own search, written
-  // through local pointers and a local count (rows.push would reload its count after every
-  // store of a key, which may alias it). wall_end[i] is where sphere i's rows end, written only
-  // for the spheres that have rows (the only ones the sums below read it for).
+  // Then each sphere's wall contacts, sphere by sphere, written as rows by the wall model's own
+  // search (its element's velocity in dv's columns, turned into dv below). wall_end[i] is where
+  // sphere i's rows end, written only for the spheres that have rows (the only ones the sums
+  // below read it for).
+  const std::int32_t wall_rows = wall.write_contacts(
+      state.position, [&](std::int32_t i) { return sizes.of(i); },
+      [&](std::size_t most, auto& out) {
+        rows.reserve_more(most + simd::kPad); // whole vectors may be stored past the last row
+        out.sphere = rows.i.data() + pair_rows, out.key = rows.other.data() + pair_rows;
+        out.dx = rows.dx.data() + pair_rows, out.dy = rows.dy.data() + pair_rows;
+        out.dz = rows.dz.data() + pair_rows, out.r2 = rows.r2.data() + pair_rows;
+        out.sigma = rows.sigma.data() + pair_rows;
+        out.vx = rows.dvx.data() + pair_rows, out.vy = rows.dvy.data() + pair_rows;
+        out.vz = rows.dvz.data() + pair_rows;
+      });
+  rows.extend(static_cast<std::size_t>(wall_rows));
   std::vector<std::int32_t>& wall_end = scratch.wall_end;
   wall_end.resize(n);
-  std::size_t m = pair_rows;
-  std::int32_t* RI = nullptr;
-  std::int64_t* RK = nullptr;
-  double *RX = nullptr, *RY = nullptr, *RZ = nullptr, *RR = nullptr, *RS = nullptr;
-  double *DX = nullptr, *DY = nullptr, *DZ = nullptr;
-  wall.for_each_contact_of_all(
-      state.position, [&](std::int32_t i) { return sizes.of(i); },
-      [&](std::size_t most) {
-        rows.reserve_more(most);
-        RI = rows.i.data(), RK = rows.other.data();
-        RX = rows.dx.data(), RY = rows.dy.data(), RZ = rows.dz.data();
-        RR = rows.r2.data(), RS = rows.sigma.data();
-        DX = rows.dvx.data(), DY = rows.dvy.data(), DZ = rows.dvz.data();
-      },
-      [&](std::int32_t i, std::int64_t key, const double dx[3], double r2, double sigma,
-          const double v_wall[3]) {
-        RI[m] = i, RK[m] = key, RX[m] = dx[0], RY[m] = dx[1], RZ[m] = dx[2];
-        RR[m] = r2, RS[m] = sigma;
-        DX[m] = V[3 * i] - share * v_wall[0], DY[m] = V[3 * i + 1] - share * v_wall[1];
-        DZ[m] = V[3 * i + 2] - share * v_wall[2];
-        wall_end[i] = static_cast<std::int32_t>(++m);
-      });
-  rows.extend(m - pair_rows);
+  {
+    const std::int32_t* __restrict RI = rows.i.data();
+    double* __restrict DX = rows.dvx.data();
+    double* __restrict DY = rows.dvy.data();
+    double* __restrict DZ = rows.dvz.data();
+    std::int32_t* __restrict end = wall_end.data();
+    for (std::size_t m = pair_rows; m < rows.size(); ++m) {
+      const std::int32_t i = RI[m];
+      DX[m] = V[3 * i] - share * DX[m], DY[m] = V[3 * i + 1] - share * DY[m];
+      DZ[m] = V[3 * i + 2] - share * DZ[m];
+      end[i] = static_cast<std::int32_t>(m + 1);
+    }
+  }
 
   // 2. Evaluate the law on every row: pure arithmetic on the row, vectorised, for laws that keep
   // no spring; row by row, in order, for those that do (their springs live in a hash map).

@@ -38,32 +38,46 @@ template <std::size_t L> struct LaneTable {
 };
 inline constexpr LaneTable<(kLanes <= 4 ? kLanes : 1)> kLaneTable{};
 
-// Writes first + k for every lane k that `keep` holds, in order, at out[0 …], and returns how
-// many. The whole vector is stored (out needs room for Lanes(Doubles()) entries); the entries past
-// the count are overwritten by the next call.
-// - 8 lanes (AVX-512): the lanes go through a compress in a register. Highway 1.0.3 compresses
+// The lanes that `keep` holds, lowest first: their numbers (int32 lanes, from lane 0 on; the
+// lanes past the count hold any number), how many, and the permutation that moves them to the
+// front of a vector of doubles in that order (hn::TableLookupLanes), so that a pass can store the
+// kept lanes of several vectors one after another without a branch.
+// - 8 lanes (AVX-512): the numbers go through a compress in a register. Highway 1.0.3 compresses
 //   64-bit lanes through a table that GCC copies to the stack at each call, and a compress straight
 //   to memory is slow on some CPUs, so the mask moves to int32 lanes.
-// - 4 lanes or fewer (AVX2, SSE4, scalar): the lane numbers are one load from kLaneTable, indexed
-//   by the mask's bits. Highway's compress of four int32 lanes also copies its table (256 bytes,
-//   a call to memcpy) to the stack at each call: on an AVX2 machine that was a fifth of the pair
+// - 4 lanes or fewer (AVX2, SSE4, scalar): the numbers are one load from kLaneTable, indexed by
+//   the mask's bits. Highway's compress of four int32 lanes also copies its table (256 bytes, a
+//   call to memcpy) to the stack at each call: on an AVX2 machine that was a fifth of the pair
 //   search's time.
-inline std::size_t append_lanes(Keep keep, std::int32_t first, std::int32_t* out) {
+struct Survivors {
+  hn::Vec<Ints> lanes;
+  std::size_t count;
+  // The permutation, built on demand (append_lanes needs none).
+  auto order() const { return hn::IndicesFromVec(Doubles(), hn::PromoteTo(Longs(), lanes)); }
+};
+inline Survivors survivors(Keep keep) {
   const Doubles dd;
   const Ints di;
   std::uint8_t bits[8] = {};
   hn::StoreMaskBits(dd, keep, bits);
-  // first + (0, 1, …): Iota with a variable start is built lane by lane from scalars (about 15
-  // instructions with GCC 12); a broadcast added to constant lanes is two.
-  const auto start = hn::Set(di, first);
   if constexpr (kLanes <= 4) {
     const unsigned m = bits[0] & ((1u << kLanes) - 1);
-    hn::StoreU(hn::Add(start, hn::LoadU(di, kLaneTable.lane[m])), di, out);
-    return static_cast<std::size_t>(std::popcount(m));
+    return {hn::LoadU(di, kLaneTable.lane[m]), static_cast<std::size_t>(std::popcount(m))};
   } else {
-    hn::StoreU(hn::Compress(hn::Add(start, hn::Iota(di, 0)), hn::LoadMaskBits(di, bits)), di, out);
-    return hn::CountTrue(dd, keep);
+    return {hn::Compress(hn::Iota(di, 0), hn::LoadMaskBits(di, bits)), hn::CountTrue(dd, keep)};
   }
+}
+
+// Writes first + k for every lane k that `keep` holds, in order, at out[0 …], and returns how
+// many. The whole vector is stored (out needs room for Lanes(Doubles()) entries); the entries past
+// the count are overwritten by the next call.
+inline std::size_t append_lanes(Keep keep, std::int32_t first, std::int32_t* out) {
+  const Ints di;
+  const Survivors kept = survivors(keep);
+  // first + (0, 1, …): Iota with a variable start is built lane by lane from scalars (about 15
+  // instructions with GCC 12); a broadcast added to constant lanes is two.
+  hn::StoreU(hn::Add(hn::Set(di, first), kept.lanes), di, out);
+  return kept.count;
 }
 
 // trunc(v) clamped to [0, hi] lane by lane, as int32 lanes (clamped_index32) or int64 lanes

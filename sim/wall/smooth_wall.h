@@ -31,6 +31,7 @@
 
 #include "sim/scene/scene.h"
 #include "sim/simd/padding.h"
+#include "sim/wall/wall_contacts.h"
 #include "sim/wall/wall_frame.h"
 
 namespace perigran {
@@ -170,34 +171,39 @@ public:
     return {z + delta, s, c};
   }
 
-  // Calls visit(0, dx, r2, sigma, v_wall) if the sphere touches the surface. Measured, as the
-  // lattice's contacts are, from the surface its wall spheres' centres span, S + d_w/2 (parallel
-  // to S, same normal n): dx = (δ + d_w/2) n, σ = (d_i + d_w)/2, so the overlap ξ = σ − |dx| =
-  // d_i/2 − δ is the sphere's depth below S, and the overlap share ξ/σ the guards read is the
-  // lattice's. |dx| is clamped at 1e-9 for a centre beyond the wall centres (the escape guard
-  // reports it).
-  // Every sphere's contact, sphere by sphere: visit(i, 0, dx, r2, sigma, v_wall). The spheres
-  // are measured several at a time (find_contacts, smooth_wall.cpp: Highway vectors, lane by lane
-  // the operations of for_each_contact in its order, so the same bits), then visited in order.
-  template <class Diameter, class Reserve, class Visit>
-  [[gnu::always_inline]] void for_each_contact_of_all(const Eigen::Matrix3Xd& position,
-                                                      Diameter&& diameter_of, Reserve&& reserve,
-                                                      Visit&& visit) const {
+  // Every sphere's contact, sphere by sphere, as rows (WallContactColumns; key 0), as the
+  // lattice's write_contacts writes them: reserve(most, out) once, then the rows; returns how many.
+  // The spheres are measured several at a time (find_contacts, smooth_wall.cpp: Highway vectors,
+  // lane by lane the operations of for_each_contact in its order, so the same bits), then written
+  // in order.
+  template <class Diameter, class Reserve>
+  [[gnu::always_inline]] std::int32_t write_contacts(const Eigen::Matrix3Xd& position,
+                                                     Diameter&& diameter_of,
+                                                     Reserve&& reserve) const {
     const auto n = static_cast<std::int32_t>(position.cols());
     Batch& b = batch_;
     b.diameter.resize(static_cast<std::size_t>(n) + simd::kPad);
     for (std::int32_t i = 0; i < n; ++i)
       b.diameter[i] = diameter_of(i);
     const std::int32_t touching = find_contacts(position.data(), n);
-    reserve(static_cast<std::size_t>(touching));
+    WallContactColumns out;
+    reserve(static_cast<std::size_t>(touching), out);
     for (std::int32_t t = 0; t < touching; ++t) {
       const std::int32_t u = b.sphere[t], i = b.near[u]; // u: the place in find_contacts' list
-      const double dx[3] = {b.dx[u], b.dy[u], b.dz[u]};
-      const double v_wall[3] = {b.vx[u], b.vy[u], 0.0};
-      visit(i, std::int64_t{0}, dx, b.r2[u], 0.5 * (b.diameter[i] + wall_diameter_), v_wall);
+      out.sphere[t] = i, out.key[t] = 0;
+      out.dx[t] = b.dx[u], out.dy[t] = b.dy[u], out.dz[t] = b.dz[u], out.r2[t] = b.r2[u];
+      out.sigma[t] = 0.5 * (b.diameter[i] + wall_diameter_);
+      out.vx[t] = b.vx[u], out.vy[t] = b.vy[u], out.vz[t] = 0.0;
     }
+    return touching;
   }
 
+  // Calls visit(0, dx, r2, sigma, v_wall) if the sphere touches the surface. Measured, as the
+  // lattice's contacts are, from the surface its wall spheres' centres span, S + d_w/2 (parallel
+  // to S, same normal n): dx = (δ + d_w/2) n, σ = (d_i + d_w)/2, so the overlap ξ = σ − |dx| =
+  // d_i/2 − δ is the sphere's depth below S, and the overlap share ξ/σ the guards read is the
+  // lattice's. |dx| is clamped at 1e-9 for a centre beyond the wall centres (the escape guard
+  // reports it).
   template <class Visit>
   void for_each_contact(double x, double y, double z, double d_i, Visit&& visit) const {
     const double reach = 0.5 * d_i; // a contact needs δ < d_i/2

@@ -115,7 +115,7 @@ Eigen::Vector3d WallLattice::velocity(std::int64_t index) const {
 }
 
 namespace hn = simd::hn;
-using simd::Doubles, simd::Ints;
+using simd::Doubles, simd::Ints, simd::Longs;
 
 std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
   const Doubles dd;
@@ -159,7 +159,7 @@ std::int32_t WallLattice::find_near(const double* X, std::int32_t n) const {
   return near;
 }
 
-std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
+std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const {
   const Doubles dd;
   const Ints di;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
@@ -167,11 +167,6 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
   const double dz = layer_spacing_;
   const int w =
       static_cast<int>(lift_.size()); // padded_radius_[k + w] is R_k for k in [−w, N_l + w]
-  auto room = [&](std::vector<std::int32_t>& first, std::vector<std::int32_t>& second,
-                  std::int32_t needed) {
-    if (first.size() < static_cast<std::size_t>(needed))
-      first.resize(2 * needed), second.resize(2 * needed);
-  };
   // 2. Each sphere's layers k_lo … k_hi (unwrapped) with σ² − Δz² − (R_k − r)² > 0, in order.
   std::int32_t live = 0;
   for (std::int32_t s = 0; s < near; ++s) {
@@ -179,7 +174,9 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
     const double cut2 = sigma * sigma;
     const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
     const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
-    room(b.entry_sphere, b.entry_layer, live + k_hi - k_lo + 1 + lanes);
+    const auto needed = static_cast<std::size_t>(live + k_hi - k_lo + 1 + lanes);
+    if (b.entry_sphere.size() < needed) b.entry_sphere.resize(2 * needed);
+    if (b.entry_layer.size() < needed) b.entry_layer.resize(2 * needed);
     if (k_lo < -w || k_hi > layers_ + w) { // a centre outside [0, L): layer by layer
       for (int kk = k_lo; kk <= k_hi; ++kk) {
         const int layer = wrap_layer(kk);
@@ -201,9 +198,10 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
       live += static_cast<std::int32_t>(simd::append_lanes(keep, k0, &b.entry_layer[live]));
     }
   }
-  // 3. Each live layer's window (for_each_contact_near), and its spheres that touch, in order.
-  std::int32_t hits = 0;
+  // Each live layer's window (for_each_contact_near), and a bound on its touching spheres.
+  b.live = live;
   if (b.window.size() < static_cast<std::size_t>(live)) b.window.resize(2 * live);
+  std::int32_t bound = 0;
   for (std::int32_t e = 0; e < live; ++e) {
     const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
     const int layer = wrap_layer(kk);
@@ -212,10 +210,8 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
     const double cut2 = sigma * sigma, remaining = cut2 - delta_z * delta_z - dr * dr;
     int j_lo, j_hi;
     azimuth_window(r > 1e-12 ? remaining / (4 * r * R) : 2.0, b.theta[s], layer, j_lo, j_hi);
-    room(b.hit_entry, b.hit_j, hits + j_hi - j_lo + 1 + lanes);
+    bound += (j_hi - j_lo + lanes) / lanes * lanes;
     const int parity = layer & 1;
-    const double* cos_table = padded_cos_[parity].data() + per_layer_;
-    const double* sin_table = padded_sin_[parity].data() + per_layer_;
     b.window[e] = {x,
                    y,
                    R,
@@ -223,20 +219,71 @@ std::int32_t WallLattice::find_hits(const double* X, std::int32_t near) const {
                    delta_z,
                    sigma,
                    static_cast<std::int64_t>(layer) * per_layer_,
-                   cos_table,
-                   sin_table,
-                   i};
-    const auto dz2 = hn::Set(dd, delta_z * delta_z);
-    for (int j0 = j_lo; j0 <= j_hi; j0 += lanes) {
-      const auto ex =
-          hn::Sub(hn::Set(dd, x), hn::Mul(hn::Set(dd, R), hn::LoadU(dd, cos_table + j0)));
-      const auto ey =
-          hn::Sub(hn::Set(dd, y), hn::Mul(hn::Set(dd, R), hn::LoadU(dd, sin_table + j0)));
+                   padded_cos_[parity].data() + per_layer_,
+                   padded_sin_[parity].data() + per_layer_,
+                   i,
+                   j_lo,
+                   j_hi};
+  }
+  return bound;
+}
+
+std::int32_t WallLattice::write_hits(const WallContactColumns& out) const {
+  const Doubles dd;
+  const Ints di;
+  const Longs dl;
+  const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
+  const BatchScratch& b = batch_;
+  // Through local pointers: the stores to the rows would otherwise make the compiler reload the
+  // columns' addresses in every vector.
+  std::int32_t* __restrict sphere_out = out.sphere;
+  std::int64_t* __restrict key_out = out.key;
+  double* __restrict dx_out = out.dx;
+  double* __restrict dy_out = out.dy;
+  double* __restrict dz_out = out.dz;
+  double* __restrict r2_out = out.r2;
+  double* __restrict sigma_out = out.sigma;
+  double* __restrict vx_out = out.vx;
+  double* __restrict vy_out = out.vy;
+  double* __restrict vz_out = out.vz;
+  const auto ring = hn::Set(di, per_layer_);
+  std::int32_t hits = 0;
+  // 3. The spheres of each window that touch, in order: each row from the lanes that measured it,
+  // the arithmetic of for_each_contact_near (dx = (x − R cos θ_j, y − R sin θ_j, Δz),
+  // r² = (dx² + dy²) + Δz², v_wall = Ṙ (cos θ_j, sin θ_j, 0)), the kept lanes moved to the front
+  // of each vector and stored one vector after another.
+  for (std::int32_t e = 0; e < b.live; ++e) {
+    const BatchScratch::Window& w = b.window[e];
+    const auto x = hn::Set(dd, w.x), y = hn::Set(dd, w.y), R = hn::Set(dd, w.R);
+    const auto R_dot = hn::Set(dd, w.R_dot), delta_z = hn::Set(dd, w.delta_z);
+    const auto sigma = hn::Set(dd, w.sigma), cut2 = hn::Set(dd, w.sigma * w.sigma);
+    const auto dz2 = hn::Set(dd, w.delta_z * w.delta_z);
+    const auto sphere = hn::Set(di, w.sphere);
+    const auto key = hn::Set(dl, w.key);
+    for (int j0 = w.j_lo; j0 <= w.j_hi; j0 += lanes) {
+      const auto c = hn::LoadU(dd, w.cos + j0), sn = hn::LoadU(dd, w.sin + j0);
+      const auto ex = hn::Sub(x, hn::Mul(R, c));
+      const auto ey = hn::Sub(y, hn::Mul(R, sn));
       const auto r2 = hn::Add(hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), dz2);
-      const auto keep = hn::And(hn::Lt(r2, hn::Set(dd, cut2)),
-                                hn::FirstN(dd, static_cast<std::size_t>(j_hi - j0 + 1)));
-      hn::StoreU(hn::Set(di, e), di, &b.hit_entry[hits]);
-      hits += static_cast<std::int32_t>(simd::append_lanes(keep, j0, &b.hit_j[hits]));
+      const auto keep =
+          hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(w.j_hi - j0 + 1)));
+      const simd::Survivors kept = simd::survivors(keep);
+      const auto order = kept.order();
+      hn::StoreU(hn::TableLookupLanes(ex, order), dd, dx_out + hits);
+      hn::StoreU(hn::TableLookupLanes(ey, order), dd, dy_out + hits);
+      hn::StoreU(hn::TableLookupLanes(r2, order), dd, r2_out + hits);
+      hn::StoreU(hn::TableLookupLanes(hn::Mul(R_dot, c), order), dd, vx_out + hits);
+      hn::StoreU(hn::TableLookupLanes(hn::Mul(R_dot, sn), order), dd, vy_out + hits);
+      hn::StoreU(delta_z, dd, dz_out + hits);
+      hn::StoreU(sigma, dd, sigma_out + hits);
+      hn::StoreU(hn::Zero(dd), dd, vz_out + hits);
+      hn::StoreU(sphere, di, sphere_out + hits);
+      // The key: layer × N'_w + j folded into [0, N'_w) (j in [−N'_w, 2N'_w), wrap_azimuth).
+      auto j = hn::Add(hn::Set(di, j0), kept.lanes);
+      j = hn::IfThenElse(hn::Lt(j, hn::Zero(di)), hn::Add(j, ring), j);
+      j = hn::IfThenElse(hn::Lt(j, ring), j, hn::Sub(j, ring));
+      hn::StoreU(hn::Add(key, hn::PromoteTo(dl, j)), dl, key_out + hits);
+      hits += static_cast<std::int32_t>(kept.count);
     }
   }
   return hits;

@@ -12,6 +12,7 @@
 
 #include "sim/scene/scene.h"
 #include "sim/simd/padding.h"
+#include "sim/wall/wall_contacts.h"
 #include "sim/wall/wall_frame.h"
 
 namespace perigran {
@@ -73,16 +74,18 @@ public:
   void for_each_contact_near(double x, double y, double z, double theta, double d_i,
                              Visit&& visit) const;
   // The same contacts for every sphere at once, in the same order (sphere by sphere, each as
-  // for_each_contact visits them): visit(i, wall_key, dx, r2, sigma, v_wall) for the centres in
-  // the columns of `position` (z in [0, L)) of diameters diameter_of(i), after one call of
-  // reserve(most) with a bound on the visits. In stages, each a pass in vectors over arrays (the
-  // spheres within reach, their live layers, the touching spheres of the layers' windows) that
-  // keeps the survivors of its test without a branch: which layers and candidates survive is not
-  // predictable, and a mispredicted branch per candidate stalls the search.
-  template <class Diameter, class Reserve, class Visit>
-  [[gnu::always_inline]] inline void
-  for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
-                          Reserve&& reserve, Visit&& visit) const;
+  // for_each_contact visits them), written as rows (WallContactColumns: i, wall_key, dx, r2,
+  // sigma, v_wall) for the centres in the columns of `position` (z in [0, L)) of diameters
+  // diameter_of(i). reserve(most, out) is called once, with a bound on the rows, and points `out`
+  // at where the first row goes (with room for simd::kPad rows past the bound); returns how many
+  // rows it wrote. In stages, each a pass in vectors over arrays (the spheres within reach, their
+  // live layers, the touching spheres of the layers' windows) that keeps the survivors of its
+  // test without a branch: which layers and candidates survive is not predictable, and a
+  // mispredicted branch per candidate stalls the search. The last pass writes the rows of the
+  // touching spheres from the lanes that measured them.
+  template <class Diameter, class Reserve>
+  [[gnu::always_inline]] inline std::int32_t
+  write_contacts(const Eigen::Matrix3Xd& position, Diameter&& diameter_of, Reserve&& reserve) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
@@ -149,31 +152,34 @@ private:
     if (c - a + 1 < per_layer_) j_lo = a, j_hi = c;
   }
 
-  // for_each_contact_of_all's stages (wall_lattice.cpp), each a pass in Highway vectors that lists
-  // its survivors without a branch: which spheres, layers and candidates survive is not
-  // predictable, and a mispredicted branch per candidate stalls the search.
-  //   find_near: the centres within reach (sphere), with r and θ (approximate_atan2);
-  //   find_hits: for each of those (with its σ in sigma) the layers k (unwrapped, entry_layer)
-  //     with σ² − Δz² − (R_k − r)² > 0, then the spheres j of each such layer's window with
-  //     |r_i − r_w|² < σ² (hit_entry, hit_j).
-  // Each returns how many it listed.
+  // write_contacts' stages (wall_lattice.cpp), each a pass in Highway vectors that lists its
+  // survivors without a branch: which spheres, layers and candidates survive is not predictable,
+  // and a mispredicted branch per candidate stalls the search.
+  //   find_near: the centres within reach (sphere), with r and θ (approximate_atan2); returns
+  //     how many;
+  //   find_windows: for each of those (with its σ in sigma) the layers k (unwrapped) with
+  //     σ² − Δz² − (R_k − r)² > 0, and each such live layer's window (window); returns a bound on
+  //     the rows: the windows' lengths, each rounded up to whole vectors;
+  //   write_hits: the spheres j of each window with |r_i − r_w|² < σ², as rows; returns how many.
   std::int32_t find_near(const double* X, std::int32_t n) const;
-  std::int32_t find_hits(const double* X, std::int32_t near) const;
+  std::int32_t find_windows(const double* X, std::int32_t near) const;
+  std::int32_t write_hits(const WallContactColumns& out) const;
   struct BatchScratch {
     std::vector<double> x, y, z, r_all, theta_all;       // every sphere, padded to whole vectors
     std::vector<std::int32_t> sphere;                    // the spheres within reach …
     std::vector<double> r, sigma, theta;                 // … and theirs
     std::vector<std::int32_t> entry_sphere, entry_layer; // live layers: (near index, k)
-    std::vector<std::int32_t> hit_entry, hit_j;          // touching: (entry, j in [−N'_w, 2N'_w))
-    // What find_hits measured of each live layer, for writing its touching spheres' rows: one
-    // load of a record a hit instead of a chain of index loads and the parity's table choice.
+    // What find_windows measured of each live layer, for write_hits: the centre, the layer's
+    // radius and speed, Δz, σ, the wall key of the layer's sphere 0 (layer × N'_w), the layer's
+    // parity's tables (indexed by j in [−N'_w, 2N'_w)), the sphere, and the window j_lo … j_hi.
     struct Window {
-      double x, y, R, R_dot, delta_z, sigma; // the centre, the layer's radius and speed, Δz, σ
-      std::int64_t key;                      // layer × N'_w: wall key of the layer's sphere 0
-      const double *cos, *sin;               // the layer's parity's tables, indexed by j
-      std::int32_t sphere;
+      double x, y, R, R_dot, delta_z, sigma;
+      std::int64_t key;
+      const double *cos, *sin;
+      std::int32_t sphere, j_lo, j_hi;
     };
-    std::vector<Window> window; // per live layer (entry)
+    std::vector<Window> window; // per live layer
+    std::int32_t live = 0;      // how many find_windows listed
   };
   mutable BatchScratch batch_;
 };
@@ -217,9 +223,9 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
   }
 }
 
-template <class Diameter, class Reserve, class Visit>
-void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
-                                          Reserve&& reserve, Visit&& visit) const {
+template <class Diameter, class Reserve>
+std::int32_t WallLattice::write_contacts(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
+                                         Reserve&& reserve) const {
   BatchScratch& b = batch_;
   const auto n = static_cast<std::int32_t>(position.cols());
   const double* X = position.data();
@@ -228,22 +234,11 @@ void WallLattice::for_each_contact_of_all(const Eigen::Matrix3Xd& position, Diam
   b.sigma.resize(near);
   for (std::int32_t s = 0; s < near; ++s)
     b.sigma[s] = 0.5 * (diameter_of(b.sphere[s]) + wall_diameter_);
-  // 2. and 3. Their live layers and the touching spheres of the layers' windows, in order.
-  const std::int32_t hits = find_hits(X, near);
-  reserve(static_cast<std::size_t>(hits));
-  // 4. The touching ones, in order, each measured again by the arithmetic that found it (from
-  // its layer's record: the same values, so the same bits).
-  const BatchScratch::Window* windows = b.window.data();
-  for (std::int32_t t = 0; t < hits; ++t) {
-    const BatchScratch::Window& w = windows[b.hit_entry[t]];
-    const std::int32_t j = b.hit_j[t];
-    const double c = w.cos[j], sn = w.sin[j];
-    const double ex = w.x - w.R * c, ey = w.y - w.R * sn;
-    const double dx[3] = {ex, ey, w.delta_z}; // Δz to the unwrapped layer: no minimum image
-    const double v_wall[3] = {w.R_dot * c, w.R_dot * sn, 0.0};
-    visit(w.sphere, w.key + wrap_azimuth(j), dx, ex * ex + ey * ey + w.delta_z * w.delta_z, w.sigma,
-          v_wall);
-  }
+  // 2. Their live layers and the layers' windows; 3. the touching spheres of the windows, in
+  // order, as rows.
+  WallContactColumns out;
+  reserve(static_cast<std::size_t>(find_windows(X, near)), out);
+  return write_hits(out);
 }
 
 } // namespace perigran

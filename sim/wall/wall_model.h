@@ -3,9 +3,10 @@
 // a constructor from the Scene and these members:
 // - update(t): sets the wall to time t;
 // - for_each_contact(x, y, z, d_i, visit): visit(key, dx, r2, σ, v_wall) per touching element;
-// - for_each_contact_of_all(position, diameter_of, reserve, visit): reserve(most) once with a
-//   bound on the visits to come, then visit(i, key, dx, r2, σ, v_wall), the same contacts for
-//   every sphere, sphere by sphere in increasing i (what the neighbour loop calls);
+// - write_contacts(position, diameter_of, reserve): reserve(most, out) once with a bound on the
+//   rows to come (WallContactColumns out: where they go, with room for simd::kPad more), then the
+//   same contacts for every sphere as rows (i, key, dx, r2, σ, v_wall), sphere by sphere in
+//   increasing i; returns how many (what the neighbour loop calls);
 // - escape_radius(z): beyond it a centre at height z has left the tube;
 // - escape_free_radius(): below it no centre can have left;
 // - frame(WallFrame&): what wall.pvd shows (spheres or a surface);

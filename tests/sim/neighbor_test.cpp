@@ -12,6 +12,7 @@
 #include "sim/contact/spring_dashpot.h"
 #include "sim/run/simulation.h"
 #include "sim/setup/random.h"
+#include "sim/simd/padding.h"
 #include "sim/wall/smooth_wall.h"
 #include "sim/wall/wall_lattice.h"
 #include "test_scenes.h"
@@ -104,23 +105,42 @@ struct WallVisit {
   }
 };
 
-// for_each_contact_of_all (the neighbour loop's batched search) against for_each_contact sphere
-// by sphere (the reference): the same visits in the same order, the same bytes.
+// write_contacts (the neighbour loop's batched search, rows in columns) against for_each_contact
+// sphere by sphere (the reference): the same contacts in the same order, the same bytes; and no
+// row written past the bound plus the padding the caller gives.
 template <class WallModel>
 void expect_same_visits(const WallModel& wall, const ParticleState& s, const std::string& what) {
   std::vector<WallVisit> batched, reference;
   std::size_t bound = 0;
   int reserves = 0;
-  wall.for_each_contact_of_all(
+  // Columns as the neighbour loop gives them: after some rows already there (7), with room for
+  // the bound and simd::kPad more, and a canary past that.
+  constexpr std::size_t kBefore = 7;
+  constexpr double kCanary = -12345.5;
+  const std::size_t room = 4 * static_cast<std::size_t>(s.size()) * 64 + kBefore;
+  std::vector<std::int32_t> sphere(room, -1);
+  std::vector<std::int64_t> key(room, -1);
+  std::vector<double> dx(room, kCanary), dy(room, kCanary), dz(room, kCanary), r2(room, kCanary),
+      sigma(room, kCanary), vx(room, kCanary), vy(room, kCanary), vz(room, kCanary);
+  const std::int32_t rows = wall.write_contacts(
       s.position, [&](std::int32_t i) { return s.diameter[i]; },
-      [&](std::size_t most) {
-        EXPECT_TRUE(batched.empty()) << what; // before any visit
+      [&](std::size_t most, auto& out) {
         bound = most, ++reserves;
-      },
-      [&](std::int32_t i, std::int64_t key, const double dx[3], double r2, double sigma,
-          const double v[3]) {
-        batched.push_back({i, key, {dx[0], dx[1], dx[2]}, r2, sigma, {v[0], v[1], v[2]}});
+        ASSERT_LE(kBefore + most + simd::kPad, room) << what;
+        out.sphere = sphere.data() + kBefore, out.key = key.data() + kBefore;
+        out.dx = dx.data() + kBefore, out.dy = dy.data() + kBefore, out.dz = dz.data() + kBefore;
+        out.r2 = r2.data() + kBefore, out.sigma = sigma.data() + kBefore;
+        out.vx = vx.data() + kBefore, out.vy = vy.data() + kBefore, out.vz = vz.data() + kBefore;
       });
+  for (std::size_t m = kBefore; m < kBefore + static_cast<std::size_t>(rows); ++m)
+    batched.push_back(
+        {sphere[m], key[m], {dx[m], dy[m], dz[m]}, r2[m], sigma[m], {vx[m], vy[m], vz[m]}});
+  for (std::size_t m = 0; m < room; ++m) {
+    if (m >= kBefore && m < kBefore + bound + simd::kPad) continue;
+    ASSERT_EQ(sphere[m], -1) << what << ": row " << m << " written outside the room given";
+    ASSERT_EQ(dx[m], kCanary) << what << ": row " << m << " written outside the room given";
+    ASSERT_EQ(vz[m], kCanary) << what << ": row " << m << " written outside the room given";
+  }
   for (std::int64_t i = 0; i < s.size(); ++i)
     wall.for_each_contact(
         s.position(0, i), s.position(1, i), s.position(2, i), s.diameter[i],
@@ -130,6 +150,7 @@ void expect_same_visits(const WallModel& wall, const ParticleState& s, const std
   EXPECT_GT(reference.size(), 10u) << what;
   EXPECT_EQ(reserves, 1) << what;
   EXPECT_GE(bound, batched.size()) << what; // the bound the rows are reserved for holds
+  EXPECT_EQ(static_cast<std::size_t>(rows), batched.size()) << what;
   ASSERT_EQ(batched.size(), reference.size()) << what;
   for (std::size_t k = 0; k < reference.size(); ++k)
     ASSERT_TRUE(batched[k] == reference[k])
