@@ -177,11 +177,15 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
     const auto needed = static_cast<std::size_t>(live + k_hi - k_lo + 1 + lanes);
     if (b.entry_sphere.size() < needed) b.entry_sphere.resize(2 * needed);
     if (b.entry_layer.size() < needed) b.entry_layer.resize(2 * needed);
+    // Through local pointers: a vector store may alias anything, so the compiler would otherwise
+    // reload the lists' addresses after every one.
+    std::int32_t* __restrict entry_sphere = b.entry_sphere.data();
+    std::int32_t* __restrict entry_layer = b.entry_layer.data();
     if (k_lo < -w || k_hi > layers_ + w) { // a centre outside [0, L): layer by layer
       for (int kk = k_lo; kk <= k_hi; ++kk) {
         const int layer = wrap_layer(kk);
         const double delta_z = z - kk * dz, dr = radius_[layer] - r;
-        b.entry_sphere[live] = s, b.entry_layer[live] = kk;
+        entry_sphere[live] = s, entry_layer[live] = kk;
         live += cut2 - delta_z * delta_z - dr * dr > 0;
       }
       continue;
@@ -194,8 +198,8 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
           hn::Sub(hn::Sub(hn::Set(dd, cut2), hn::Mul(delta_z, delta_z)), hn::Mul(dr, dr));
       const auto keep = hn::And(hn::Gt(remaining, hn::Zero(dd)),
                                 hn::FirstN(dd, static_cast<std::size_t>(k_hi - k0 + 1)));
-      hn::StoreU(hn::Set(di, s), di, &b.entry_sphere[live]);
-      live += static_cast<std::int32_t>(simd::append_lanes(keep, k0, &b.entry_layer[live]));
+      hn::StoreU(hn::Set(di, s), di, entry_sphere + live);
+      live += static_cast<std::int32_t>(simd::append_lanes(keep, k0, entry_layer + live));
     }
   }
   // Each live layer's window (for_each_contact_near), and a bound on its touching spheres.
@@ -210,7 +214,8 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
     const double cut2 = sigma * sigma, remaining = cut2 - delta_z * delta_z - dr * dr;
     int j_lo, j_hi;
     azimuth_window(r > 1e-12 ? remaining / (4 * r * R) : 2.0, b.theta[s], layer, j_lo, j_hi);
-    bound += (j_hi - j_lo + lanes) / lanes * lanes;
+    // Whole vectors: lanes is a power of two, and j_hi − j_lo + lanes ≥ 0 (j_hi ≥ j_lo − 1).
+    bound += (j_hi - j_lo + lanes) & -lanes;
     const int parity = layer & 1;
     b.window[e] = {x,
                    y,
