@@ -175,45 +175,97 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
     const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
     const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
     const auto needed = static_cast<std::size_t>(live + k_hi - k_lo + 1 + lanes);
-    if (b.entry_sphere.size() < needed) b.entry_sphere.resize(2 * needed);
-    if (b.entry_layer.size() < needed) b.entry_layer.resize(2 * needed);
+    if (b.entry_sphere.size() < needed) {
+      for (auto* list : {&b.entry_sphere, &b.entry_layer})
+        list->resize(2 * needed);
+      for (auto* column : {&b.entry_remaining, &b.entry_R, &b.entry_r, &b.entry_theta})
+        column->resize(2 * needed);
+    }
     // Through local pointers: a vector store may alias anything, so the compiler would otherwise
     // reload the lists' addresses after every one.
     std::int32_t* __restrict entry_sphere = b.entry_sphere.data();
     std::int32_t* __restrict entry_layer = b.entry_layer.data();
+    double* __restrict entry_remaining = b.entry_remaining.data();
+    double* __restrict entry_R = b.entry_R.data();
+    double* __restrict entry_r = b.entry_r.data();
+    double* __restrict entry_theta = b.entry_theta.data();
+    const double theta = b.theta[s];
     if (k_lo < -w || k_hi > layers_ + w) { // a centre outside [0, L): layer by layer
       for (int kk = k_lo; kk <= k_hi; ++kk) {
         const int layer = wrap_layer(kk);
         const double delta_z = z - kk * dz, dr = radius_[layer] - r;
+        const double remaining = cut2 - delta_z * delta_z - dr * dr;
         entry_sphere[live] = s, entry_layer[live] = kk;
-        live += cut2 - delta_z * delta_z - dr * dr > 0;
+        entry_remaining[live] = remaining, entry_R[live] = radius_[layer];
+        entry_r[live] = r, entry_theta[live] = theta;
+        live += remaining > 0;
       }
       continue;
     }
     for (int k0 = k_lo; k0 <= k_hi; k0 += lanes) {
       const auto kk = hn::Add(hn::Set(di, k0), hn::Iota(di, 0)); // not Iota(di, k0): see lanes.h
       const auto delta_z = hn::Sub(hn::Set(dd, z), hn::Mul(hn::PromoteTo(dd, kk), hn::Set(dd, dz)));
-      const auto dr = hn::Sub(hn::LoadU(dd, &padded_radius_[k0 + w]), hn::Set(dd, r));
+      const auto R = hn::LoadU(dd, &padded_radius_[k0 + w]);
+      const auto dr = hn::Sub(R, hn::Set(dd, r));
       const auto remaining =
           hn::Sub(hn::Sub(hn::Set(dd, cut2), hn::Mul(delta_z, delta_z)), hn::Mul(dr, dr));
       const auto keep = hn::And(hn::Gt(remaining, hn::Zero(dd)),
                                 hn::FirstN(dd, static_cast<std::size_t>(k_hi - k0 + 1)));
+      // The live layers, and what their windows need (placed in lanes below).
+      const simd::Survivors kept = simd::survivors(keep);
+      const auto order = kept.order();
       hn::StoreU(hn::Set(di, s), di, entry_sphere + live);
-      live += static_cast<std::int32_t>(simd::append_lanes(keep, k0, entry_layer + live));
+      hn::StoreU(hn::Add(hn::Set(di, k0), kept.lanes), di, entry_layer + live);
+      hn::StoreU(hn::TableLookupLanes(remaining, order), dd, entry_remaining + live);
+      hn::StoreU(hn::TableLookupLanes(R, order), dd, entry_R + live);
+      hn::StoreU(hn::Set(dd, r), dd, entry_r + live);
+      hn::StoreU(hn::Set(dd, theta), dd, entry_theta + live);
+      live += static_cast<std::int32_t>(kept.count);
     }
   }
-  // Each live layer's window (for_each_contact_near), and a bound on its touching spheres.
+  // Each live layer's window (azimuth_window, lane by lane its operations), and a bound on its
+  // touching spheres.
   b.live = live;
   if (b.window.size() < static_cast<std::size_t>(live)) b.window.resize(2 * live);
+  b.entry_j_lo.resize(static_cast<std::size_t>(live) + lanes);
+  b.entry_j_hi.resize(static_cast<std::size_t>(live) + lanes);
+  for (std::int32_t e = 0; e < live; e += lanes) {
+    const auto remaining = hn::LoadU(dd, &b.entry_remaining[e]);
+    const auto R = hn::LoadU(dd, &b.entry_R[e]), r = hn::LoadU(dd, &b.entry_r[e]);
+    const auto theta = hn::LoadU(dd, &b.entry_theta[e]);
+    const auto kk = hn::LoadU(di, &b.entry_layer[e]);
+    const auto s2 = hn::IfThenElse(hn::Gt(r, hn::Set(dd, 1e-12)),
+                                   hn::Div(remaining, hn::Mul(hn::Mul(hn::Set(dd, 4.0), r), R)),
+                                   hn::Set(dd, 2.0));
+    const auto u = hn::Sqrt(hn::Min(s2, hn::Set(dd, 1.0))); // lanes with s2 ≥ 1 take the ring
+    const auto cubic = hn::Mul(hn::Mul(hn::Mul(hn::Set(dd, M_PI / 2 - 1), u), u), u);
+    const auto half_window =
+        hn::Add(hn::Mul(hn::Set(dd, 2.0), hn::Add(u, cubic)), hn::Set(dd, kAzimuthSlack));
+    // The layer k folded into [0, N_l) (wrap_layer), and its parity's offset (layer_angle_offset).
+    const auto below = hn::Lt(kk, hn::Zero(di));
+    const auto layer = hn::IfThenElse(
+        below, hn::Add(kk, hn::Set(di, layers_)),
+        hn::IfThenElse(hn::Lt(kk, hn::Set(di, layers_)), kk, hn::Sub(kk, hn::Set(di, layers_))));
+    const auto odd = hn::Eq(hn::PromoteTo(dd, hn::And(layer, hn::Set(di, 1))), hn::Set(dd, 1.0));
+    const auto offset = hn::IfThenElseZero(odd, hn::Set(dd, 0.5 * angle_step_));
+    const auto inv = hn::Set(dd, inv_angle_step_);
+    const auto a = hn::Ceil(hn::Mul(hn::Sub(hn::Sub(theta, half_window), offset), inv));
+    const auto c = hn::Floor(hn::Mul(hn::Sub(hn::Add(theta, half_window), offset), inv));
+    // In doubles: a and c are small whole numbers, so c − a + 1 is exact.
+    const auto ring = hn::Set(dd, static_cast<double>(per_layer_));
+    const auto narrow = hn::And(hn::Lt(s2, hn::Set(dd, 1.0)),
+                                hn::Lt(hn::Add(hn::Sub(c, a), hn::Set(dd, 1.0)), ring));
+    hn::StoreU(hn::DemoteTo(di, hn::IfThenElseZero(narrow, a)), di, &b.entry_j_lo[e]);
+    hn::StoreU(hn::DemoteTo(di, hn::IfThenElse(narrow, c, hn::Sub(ring, hn::Set(dd, 1.0)))), di,
+               &b.entry_j_hi[e]);
+  }
   std::int32_t bound = 0;
   for (std::int32_t e = 0; e < live; ++e) {
     const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
     const int layer = wrap_layer(kk);
-    const double x = X[3 * i], y = X[3 * i + 1], r = b.r[s], sigma = b.sigma[s];
-    const double R = radius_[layer], delta_z = X[3 * i + 2] - kk * dz, dr = R - r;
-    const double cut2 = sigma * sigma, remaining = cut2 - delta_z * delta_z - dr * dr;
-    int j_lo, j_hi;
-    azimuth_window(r > 1e-12 ? remaining / (4 * r * R) : 2.0, b.theta[s], layer, j_lo, j_hi);
+    const double x = X[3 * i], y = X[3 * i + 1], sigma = b.sigma[s];
+    const double R = b.entry_R[e], delta_z = X[3 * i + 2] - kk * dz;
+    const int j_lo = b.entry_j_lo[e], j_hi = b.entry_j_hi[e];
     // Whole vectors: lanes is a power of two, and j_hi − j_lo + lanes ≥ 0 (j_hi ≥ j_lo − 1).
     bound += (j_hi - j_lo + lanes) & -lanes;
     const int parity = layer & 1;

@@ -134,7 +134,8 @@ private:
 
   // The azimuths j_lo … j_hi a layer's search visits for a centre at azimuth theta whose
   // contacts need sin²(Δθ/2) < s2 (the header's window; the whole ring when s2 ≥ 1 or the window
-  // covers it). Both searches place their windows here, so they visit the same spheres.
+  // covers it). for_each_contact_near places its windows here, and find_windows lane by lane with
+  // the same operations, so both searches visit the same spheres.
   // A layer index k in [−N_l, 2N_l) and an azimuth index j in [−N'_w, 2N'_w), folded into one
   // ring (the searches' unwrapped indices: no division).
   int wrap_layer(int k) const { return k < 0 ? k + layers_ : (k >= layers_ ? k - layers_ : k); }
@@ -168,7 +169,9 @@ private:
     std::vector<double> x, y, z, r_all, theta_all;       // every sphere, padded to whole vectors
     std::vector<std::int32_t> sphere;                    // the spheres within reach …
     std::vector<double> r, sigma, theta;                 // … and theirs
-    std::vector<std::int32_t> entry_sphere, entry_layer; // live layers: (near index, k)
+    std::vector<std::int32_t> entry_sphere, entry_layer; // live layers: (near index, k) …
+    std::vector<double> entry_remaining, entry_R, entry_r, entry_theta; // … σ² − Δz² − Δr², R, r, θ
+    std::vector<std::int32_t> entry_j_lo, entry_j_hi;                   // … and its window
     // What find_windows measured of each live layer, for write_hits: the centre, the layer's
     // radius and speed, Δz, σ, the wall key of the layer's sphere 0 (layer × N'_w), the layer's
     // parity's tables (indexed by j in [−N'_w, 2N'_w)), the sphere, and the window j_lo … j_hi.
