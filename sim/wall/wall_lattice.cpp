@@ -226,7 +226,6 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
   // Each live layer's window (azimuth_window, lane by lane its operations), and a bound on its
   // touching spheres.
   b.live = live;
-  if (b.window.size() < static_cast<std::size_t>(live)) b.window.resize(2 * live);
   b.entry_j_lo.resize(static_cast<std::size_t>(live) + lanes);
   b.entry_j_hi.resize(static_cast<std::size_t>(live) + lanes);
   for (std::int32_t e = 0; e < live; e += lanes) {
@@ -259,33 +258,14 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
     hn::StoreU(hn::DemoteTo(di, hn::IfThenElse(narrow, c, hn::Sub(ring, hn::Set(dd, 1.0)))), di,
                &b.entry_j_hi[e]);
   }
+  // Whole vectors: lanes is a power of two, and j_hi − j_lo + lanes ≥ 0 (j_hi ≥ j_lo − 1).
   std::int32_t bound = 0;
-  for (std::int32_t e = 0; e < live; ++e) {
-    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
-    const int layer = wrap_layer(kk);
-    const double x = X[3 * i], y = X[3 * i + 1], sigma = b.sigma[s];
-    const double R = b.entry_R[e], delta_z = X[3 * i + 2] - kk * dz;
-    const int j_lo = b.entry_j_lo[e], j_hi = b.entry_j_hi[e];
-    // Whole vectors: lanes is a power of two, and j_hi − j_lo + lanes ≥ 0 (j_hi ≥ j_lo − 1).
-    bound += (j_hi - j_lo + lanes) & -lanes;
-    const int parity = layer & 1;
-    b.window[e] = {x,
-                   y,
-                   R,
-                   radial_velocity_[layer],
-                   delta_z,
-                   sigma,
-                   static_cast<std::int64_t>(layer) * per_layer_,
-                   padded_cos_[parity].data() + per_layer_,
-                   padded_sin_[parity].data() + per_layer_,
-                   i,
-                   j_lo,
-                   j_hi};
-  }
+  for (std::int32_t e = 0; e < live; ++e)
+    bound += (b.entry_j_hi[e] - b.entry_j_lo[e] + lanes) & -lanes;
   return bound;
 }
 
-std::int32_t WallLattice::write_hits(const WallContactColumns& out) const {
+std::int32_t WallLattice::write_hits(const double* X, const WallContactColumns& out) const {
   const Doubles dd;
   const Ints di;
   const Longs dl;
@@ -310,20 +290,25 @@ std::int32_t WallLattice::write_hits(const WallContactColumns& out) const {
   // r² = (dx² + dy²) + Δz², v_wall = Ṙ (cos θ_j, sin θ_j, 0)), the kept lanes moved to the front
   // of each vector and stored one vector after another.
   for (std::int32_t e = 0; e < b.live; ++e) {
-    const BatchScratch::Window& w = b.window[e];
-    const auto x = hn::Set(dd, w.x), y = hn::Set(dd, w.y), R = hn::Set(dd, w.R);
-    const auto R_dot = hn::Set(dd, w.R_dot), delta_z = hn::Set(dd, w.delta_z);
-    const auto sigma = hn::Set(dd, w.sigma), cut2 = hn::Set(dd, w.sigma * w.sigma);
-    const auto dz2 = hn::Set(dd, w.delta_z * w.delta_z);
-    const auto sphere = hn::Set(di, w.sphere);
-    const auto key = hn::Set(dl, w.key);
-    for (int j0 = w.j_lo; j0 <= w.j_hi; j0 += lanes) {
-      const auto c = hn::LoadU(dd, w.cos + j0), sn = hn::LoadU(dd, w.sin + j0);
+    const std::int32_t s = b.entry_sphere[e], i = b.sphere[s], kk = b.entry_layer[e];
+    const int layer = wrap_layer(kk), parity = layer & 1;
+    const double* cos_table = padded_cos_[parity].data() + per_layer_; // j in [−N'_w, 2N'_w)
+    const double* sin_table = padded_sin_[parity].data() + per_layer_;
+    const double delta_z_e = X[3 * i + 2] - kk * layer_spacing_, sigma_e = b.sigma[s];
+    const int j_lo = b.entry_j_lo[e], j_hi = b.entry_j_hi[e];
+    const auto x = hn::Set(dd, X[3 * i]), y = hn::Set(dd, X[3 * i + 1]);
+    const auto R = hn::Set(dd, b.entry_R[e]), R_dot = hn::Set(dd, radial_velocity_[layer]);
+    const auto delta_z = hn::Set(dd, delta_z_e), dz2 = hn::Set(dd, delta_z_e * delta_z_e);
+    const auto sigma = hn::Set(dd, sigma_e), cut2 = hn::Set(dd, sigma_e * sigma_e);
+    const auto sphere = hn::Set(di, i);
+    const auto key = hn::Set(dl, static_cast<std::int64_t>(layer) * per_layer_);
+    for (int j0 = j_lo; j0 <= j_hi; j0 += lanes) {
+      const auto c = hn::LoadU(dd, cos_table + j0), sn = hn::LoadU(dd, sin_table + j0);
       const auto ex = hn::Sub(x, hn::Mul(R, c));
       const auto ey = hn::Sub(y, hn::Mul(R, sn));
       const auto r2 = hn::Add(hn::Add(hn::Mul(ex, ex), hn::Mul(ey, ey)), dz2);
       const auto keep =
-          hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(w.j_hi - j0 + 1)));
+          hn::And(hn::Lt(r2, cut2), hn::FirstN(dd, static_cast<std::size_t>(j_hi - j0 + 1)));
       const simd::Survivors kept = simd::survivors(keep);
       const auto order = kept.order();
       hn::StoreU(hn::TableLookupLanes(ex, order), dd, dx_out + hits);

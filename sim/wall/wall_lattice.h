@@ -159,12 +159,12 @@ private:
   //   find_near: the centres within reach (sphere), with r and θ (approximate_atan2); returns
   //     how many;
   //   find_windows: for each of those (with its σ in sigma) the layers k (unwrapped) with
-  //     σ² − Δz² − (R_k − r)² > 0, and each such live layer's window (window); returns a bound on
-  //     the rows: the windows' lengths, each rounded up to whole vectors;
+  //     σ² − Δz² − (R_k − r)² > 0 (entry_*), and each such live layer's window j_lo … j_hi;
+  //     returns a bound on the rows: the windows' lengths, each rounded up to whole vectors;
   //   write_hits: the spheres j of each window with |r_i − r_w|² < σ², as rows; returns how many.
   std::int32_t find_near(const double* X, std::int32_t n) const;
   std::int32_t find_windows(const double* X, std::int32_t near) const;
-  std::int32_t write_hits(const WallContactColumns& out) const;
+  std::int32_t write_hits(const double* X, const WallContactColumns& out) const;
   struct BatchScratch {
     std::vector<double> x, y, z, r_all, theta_all;       // every sphere, padded to whole vectors
     std::vector<std::int32_t> sphere;                    // the spheres within reach …
@@ -172,17 +172,7 @@ private:
     std::vector<std::int32_t> entry_sphere, entry_layer; // live layers: (near index, k) …
     std::vector<double> entry_remaining, entry_R, entry_r, entry_theta; // … σ² − Δz² − Δr², R, r, θ
     std::vector<std::int32_t> entry_j_lo, entry_j_hi;                   // … and its window
-    // What find_windows measured of each live layer, for write_hits: the centre, the layer's
-    // radius and speed, Δz, σ, the wall key of the layer's sphere 0 (layer × N'_w), the layer's
-    // parity's tables (indexed by j in [−N'_w, 2N'_w)), the sphere, and the window j_lo … j_hi.
-    struct Window {
-      double x, y, R, R_dot, delta_z, sigma;
-      std::int64_t key;
-      const double *cos, *sin;
-      std::int32_t sphere, j_lo, j_hi;
-    };
-    std::vector<Window> window; // per live layer
-    std::int32_t live = 0;      // how many find_windows listed
+    std::int32_t live = 0; // how many find_windows listed
   };
   mutable BatchScratch batch_;
 };
@@ -241,7 +231,7 @@ std::int32_t WallLattice::write_contacts(const Eigen::Matrix3Xd& position, Diame
   // order, as rows.
   WallContactColumns out;
   reserve(static_cast<std::size_t>(find_windows(X, near)), out);
-  return write_hits(out);
+  return write_hits(X, out);
 }
 
 } // namespace perigran
