@@ -1,8 +1,8 @@
 // What the vector passes of the neighbour search share (sim/contact/pair_search.cpp,
 // sim/wall/*.cpp): Highway's types for as many doubles as the build's instruction set holds (static
 // dispatch, HWY_COMPILE_ONLY_STATIC: 8 lanes with AVX-512, 4 with AVX2, in a native build;
-// Highway's scalar target, 1 lane, in a portable build), and the way each pass lists the lanes that
-// survive its test without a branch.
+// Highway's scalar target, 1 lane, in a portable build), the way each pass lists the lanes that
+// survive its test without a branch, and the neighbour loop's largest overlap in lanes.
 //
 // Every pass computes lane by lane the operations of its scalar reference in the same order, with
 // no fused multiply-add (-ffp-contract=off), so its results are the scalar code's to the bit.
@@ -93,10 +93,6 @@ inline hn::Vec<Longs> clamped_index(hn::Vec<Doubles> v, std::int32_t hi) {
   return hn::PromoteTo(Longs(), clamped_index32(v, hi));
 }
 
-} // namespace perigran::simd
-
-namespace perigran::simd {
-
 // The largest of 0 and a[m] / b[m] over m < n (b null: of a[m]), as the scalar loop
 //   best = 0; for m: best = std::max(best, a[m] / b[m]);
 // gives it: lane by lane the same division (exactly rounded), and a lane keeps its value unless
@@ -107,20 +103,17 @@ inline double largest_ratio(const double* a, const double* b, std::size_t n) {
   const Doubles dd;
   const std::size_t lanes = hn::Lanes(dd);
   auto best = hn::Zero(dd);
-  auto take = [&](auto v, auto mask) {
-    best = hn::IfThenElse(hn::And(mask, hn::Lt(best, v)), v, best);
-  };
   std::size_t m = 0;
   for (; m + lanes <= n; m += lanes) {
     auto v = hn::LoadU(dd, a + m);
     if (b) v = hn::Div(v, hn::LoadU(dd, b + m));
-    take(v, hn::FirstN(dd, lanes));
+    best = hn::IfThenElse(hn::Lt(best, v), v, best);
   }
   if (m < n) { // the tail, through a masked load (no read past the arrays)
     const auto mask = hn::FirstN(dd, n - m);
     auto v = hn::MaskedLoad(mask, dd, a + m);
     if (b) v = hn::Div(v, hn::IfThenElse(mask, hn::MaskedLoad(mask, dd, b + m), hn::Set(dd, 1.0)));
-    take(v, mask);
+    best = hn::IfThenElse(hn::And(mask, hn::Lt(best, v)), v, best);
   }
   alignas(64) double lane[kLanes];
   hn::Store(best, dd, lane);
