@@ -242,12 +242,11 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
     F[3 * i] += fx, F[3 * i + 1] += fy, F[3 * i + 2] += fz;
   }
   // The largest overlaps (in lanes: a maximum is the same in any order).
-  const double max_overlap = simd::largest_ratio(rows.xi.data(), nullptr, total);
-  const double max_share = simd::largest_ratio(rows.xi.data(), rows.sigma.data(), total);
+  const simd::Largest overlap = simd::largest(rows.xi.data(), rows.sigma.data(), total);
   if constexpr (Law::kHistory) history->end_evaluation();
   stats.contacts = static_cast<std::int64_t>(total);
-  stats.max_overlap = max_overlap;
-  stats.max_overlap_share = max_share;
+  stats.max_overlap = overlap.value;
+  stats.max_overlap_share = overlap.ratio;
 }
 
 } // namespace perigran

@@ -93,33 +93,41 @@ inline hn::Vec<Longs> clamped_index(hn::Vec<Doubles> v, std::int32_t hi) {
   return hn::PromoteTo(Longs(), clamped_index32(v, hi));
 }
 
-// The largest of 0 and a[m] / b[m] over m < n (b null: of a[m]), as the scalar loop
-//   best = 0; for m: best = std::max(best, a[m] / b[m]);
-// gives it: lane by lane the same division (exactly rounded), and a lane keeps its value unless
+// The largest of 0 and a[m], and of 0 and a[m] / b[m], over m < n, in one pass, as the scalar loop
+//   value = ratio = 0; for m: value = std::max(value, a[m]), ratio = std::max(ratio, a[m] / b[m]);
+// gives them: lane by lane the same division (exactly rounded), and a lane keeps its value unless
 // the new one is larger, so a NaN is skipped as std::max skips it. A maximum is the same in any
 // order, so the lanes may each take every Lanes-th entry. (GCC does not run that loop in lanes
 // even under `omp simd reduction(max)`: a division a row, one at a time.)
-inline double largest_ratio(const double* a, const double* b, std::size_t n) {
+struct Largest {
+  double value, ratio;
+};
+inline Largest largest(const double* a, const double* b, std::size_t n) {
   const Doubles dd;
   const std::size_t lanes = hn::Lanes(dd);
-  auto best = hn::Zero(dd);
+  auto value = hn::Zero(dd), ratio = hn::Zero(dd);
   std::size_t m = 0;
   for (; m + lanes <= n; m += lanes) {
-    auto v = hn::LoadU(dd, a + m);
-    if (b) v = hn::Div(v, hn::LoadU(dd, b + m));
-    best = hn::IfThenElse(hn::Lt(best, v), v, best);
+    const auto v = hn::LoadU(dd, a + m), q = hn::Div(v, hn::LoadU(dd, b + m));
+    value = hn::IfThenElse(hn::Lt(value, v), v, value);
+    ratio = hn::IfThenElse(hn::Lt(ratio, q), q, ratio);
   }
-  if (m < n) { // the tail, through a masked load (no read past the arrays)
+  if (m < n) { // the tail, through masked loads (no read past the arrays)
     const auto mask = hn::FirstN(dd, n - m);
-    auto v = hn::MaskedLoad(mask, dd, a + m);
-    if (b) v = hn::Div(v, hn::IfThenElse(mask, hn::MaskedLoad(mask, dd, b + m), hn::Set(dd, 1.0)));
-    best = hn::IfThenElse(hn::And(mask, hn::Lt(best, v)), v, best);
+    const auto v = hn::MaskedLoad(mask, dd, a + m);
+    const auto q =
+        hn::Div(v, hn::IfThenElse(mask, hn::MaskedLoad(mask, dd, b + m), hn::Set(dd, 1.0)));
+    value = hn::IfThenElse(hn::And(mask, hn::Lt(value, v)), v, value);
+    ratio = hn::IfThenElse(hn::And(mask, hn::Lt(ratio, q)), q, ratio);
   }
-  alignas(64) double lane[kLanes];
-  hn::Store(best, dd, lane);
-  double out = 0;
-  for (std::size_t k = 0; k < lanes; ++k)
-    out = out < lane[k] ? lane[k] : out;
+  alignas(64) double lane_value[kLanes], lane_ratio[kLanes];
+  hn::Store(value, dd, lane_value);
+  hn::Store(ratio, dd, lane_ratio);
+  Largest out{0, 0};
+  for (std::size_t k = 0; k < lanes; ++k) {
+    out.value = out.value < lane_value[k] ? lane_value[k] : out.value;
+    out.ratio = out.ratio < lane_ratio[k] ? lane_ratio[k] : out.ratio;
+  }
   return out;
 }
 

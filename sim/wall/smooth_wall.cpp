@@ -37,7 +37,7 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   const std::size_t padded = static_cast<std::size_t>(n) + simd::kPad;
   // The lists of step 2 and 3 run to a whole group of vectors past their last entry.
   const std::size_t grouped = static_cast<std::size_t>(n) + kGroup * simd::kLanes;
-  for (auto* column : {&b.x, &b.y, &b.z, &b.r, &b.sA, &b.cA})
+  for (auto* column : {&b.x, &b.y, &b.z})
     column->resize(padded);
   for (auto* column : {&b.near_x, &b.near_y, &b.near_z, &b.near_reach, &b.near_r, &b.near_sA,
                        &b.near_cA, &b.dx, &b.dy, &b.dz, &b.r2, &b.vx, &b.vy})
@@ -52,8 +52,10 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   const V minus_bkk = hn::Set(d, -b_ * k_ * k_), bkc = hn::Set(d, b_ * k_ * c_);
   const V half_wall = hn::Set(d, 0.5 * wall_diameter_), spacing = hn::Set(d, spacing_);
   // 1. The spheres the surface may reach (for_each_contact's two early returns), listed in order
-  // with r and (sin, cos) of phase + k z. Vectors whose lanes are all out of reach are left there:
-  // most of them once the flow has left the wall.
+  // with their inputs side by side (near_*: moved to the front of each vector, simd::survivors), so
+  // that the costly part, nearest(), runs in full vectors: about 45–80 of the paper's 200 spheres
+  // pass, spread over most vectors (1 or 2 lanes of 4 a vector). Vectors whose lanes are all out
+  // of reach are left there: most of them once the flow has left the wall.
   std::int32_t near = 0;
   for (std::int32_t i = 0; i < n; i += lanes) {
     const V x = hn::LoadU(d, &b.x[i]), y = hn::LoadU(d, &b.y[i]), z = hn::LoadU(d, &b.z[i]);
@@ -73,21 +75,26 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
     const V bound = hn::Mul(hn::Mul(hn::Mul(reach, reach), hn::Add(one, hn::Mul(slope, slope))),
                             hn::Set(d, kCone));
     keep = hn::AndNot(hn::And(hn::Gt(h, zero), hn::Ge(hn::Mul(h, h), bound)), keep);
-    hn::StoreU(r, d, &b.r[i]);
-    hn::StoreU(sA, d, &b.sA[i]);
-    hn::StoreU(cA, d, &b.cA[i]);
-    near += static_cast<std::int32_t>(simd::append_lanes(keep, i, &b.near[near]));
+    const simd::Survivors kept = simd::survivors(keep);
+    const auto order = kept.order();
+    hn::StoreU(hn::Add(hn::Set(simd::Ints(), i), kept.lanes), simd::Ints(), &b.near[near]);
+    for (auto [v, column] : {std::pair{x, &b.near_x},
+                             {y, &b.near_y},
+                             {z, &b.near_z},
+                             {reach, &b.near_reach},
+                             {r, &b.near_r},
+                             {sA, &b.near_sA},
+                             {cA, &b.near_cA}})
+      hn::StoreU(hn::TableLookupLanes(v, order), d, column->data() + near);
+    near += static_cast<std::int32_t>(kept.count);
   }
-  // 2. Their inputs side by side, so that the costly part, nearest(), runs in full vectors: about
-  // 45–80 of the paper's 200 spheres pass step 1, spread over most vectors (1 or 2 lanes of 4 a
-  // vector). The padding lanes, to a whole group of step 3, copy the last one's inputs (finite
+  // 2. The padding lanes, to a whole group of step 3, copy the last listed sphere's inputs (finite
   // values, never kept).
-  for (std::int32_t t = 0; near > 0 && t < near + kGroup * lanes; ++t) {
-    const std::int32_t i = b.near[std::min(t, near - 1)];
-    b.near_x[t] = b.x[i], b.near_y[t] = b.y[i], b.near_z[t] = b.z[i];
-    b.near_reach[t] = 0.5 * b.diameter[i], b.near_r[t] = b.r[i];
-    b.near_sA[t] = b.sA[i], b.near_cA[t] = b.cA[i];
-  }
+  for (auto* column :
+       {&b.near_x, &b.near_y, &b.near_z, &b.near_reach, &b.near_r, &b.near_sA, &b.near_cA})
+    if (near > 0)
+      std::fill(column->begin() + near, column->begin() + near + kGroup * lanes,
+                (*column)[near - 1]);
   // 3. nearest(r, z, sA, cA) and the contact of each, in vectors of the listed spheres; the
   // touching ones listed (by their place t in the list) in order. kGroup vectors go through each
   // step together: one vector's iterations are a chain of dependent operations (a division and

@@ -238,12 +238,12 @@ public:
 
 private:
   static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
-  // find_contacts' work, from the centres (x, y, z) and diameters it is given: per sphere (index
-  // i) r and (sin, cos) of phase + k z; the spheres the surface may reach (near, in order) and
-  // their inputs side by side (near_*); per place u in that list the contact's dx, r2 and the
-  // wall's velocity there; and the places of the touching ones, in order (sphere).
+  // find_contacts' work, from the centres (x, y, z) and diameters it is given: the spheres the
+  // surface may reach (near, in order) and their inputs side by side (near_*: centre, reach, r and
+  // (sin, cos) of phase + k z); per place u in that list the contact's dx, r2 and the wall's
+  // velocity there; and the places of the touching ones, in order (sphere).
   struct Batch {
-    std::vector<double> x, y, z, diameter, r, sA, cA;
+    std::vector<double> x, y, z, diameter;
     std::vector<double> near_x, near_y, near_z, near_reach, near_r, near_sA, near_cA;
     std::vector<double> dx, dy, dz, r2, vx, vy;
     std::vector<std::int32_t> near, sphere;

@@ -1,6 +1,6 @@
 // simd::append_lanes lists the kept lanes of a vector in order, whichever way the build's
 // instruction set takes (a compress with 8 lanes, a table with 4 or fewer); clamped_index and
-// largest_ratio give their scalar references' results.
+// largest give their scalar references' results.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -71,7 +71,7 @@ TEST(ClampedIndex, TruncatesAndClampsEveryLane) {
 namespace perigran {
 namespace {
 
-// simd::largest_ratio: the scalar loop's maximum to the bit, for every length around the lanes
+// simd::largest: the scalar loop's maxima to the bit, for every length around the lanes
 // (whole vectors and tails), with NaN entries skipped as std::max skips them, and 0 when every
 // entry is negative.
 TEST(LargestRatio, EqualsTheScalarMaximumForEveryLength) {
@@ -90,12 +90,15 @@ TEST(LargestRatio, EqualsTheScalarMaximumForEveryLength) {
       best_a = std::max(best_a, a[m]);
       best_ratio = std::max(best_ratio, a[m] / b[m]);
     }
-    EXPECT_EQ(simd::largest_ratio(a.data(), nullptr, n), best_a) << "n " << n;
-    EXPECT_EQ(simd::largest_ratio(a.data(), b.data(), n), best_ratio) << "n " << n;
+    const simd::Largest got = simd::largest(a.data(), b.data(), n);
+    EXPECT_EQ(got.value, best_a) << "n " << n;
+    EXPECT_EQ(got.ratio, best_ratio) << "n " << n;
   }
   const std::vector<double> negative(11, -1.0);
-  EXPECT_EQ(simd::largest_ratio(negative.data(), nullptr, negative.size()), 0.0);
-  EXPECT_GT(simd::largest_ratio(a.data(), b.data(), a.size()), 0.05); // not trivially 0
+  const simd::Largest none = simd::largest(negative.data(), b.data(), negative.size());
+  EXPECT_EQ(none.value, 0.0);
+  EXPECT_EQ(none.ratio, 0.0);
+  EXPECT_GT(simd::largest(a.data(), b.data(), a.size()).ratio, 0.05); // not trivially 0
 }
 
 } // namespace
