@@ -1,6 +1,7 @@
 #include "sim/contact/pair_search.h"
 
 #include <algorithm>
+#include <type_traits>
 
 #include "sim/simd/lanes.h"
 
@@ -65,7 +66,10 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
   const double* __restrict ds = d_.data();
   std::int32_t* __restrict hit_p = hit_p_.data();
   std::int32_t* __restrict hit_q = hit_q_.data();
-  auto run = [&](std::size_t p, std::int32_t q0, std::int32_t q1) {
+  // The candidates q in [q0, q1) of the sphere at cell position p (spheres of several sizes:
+  // `polydisperse`, a compile-time choice, so that the loop does not test `diameter` in every
+  // vector).
+  auto run = [&](auto polydisperse, std::size_t p, std::int32_t q0, std::int32_t q1) {
     const auto xp = hn::Set(dd, xs[p]), yp = hn::Set(dd, ys[p]), zp = hn::Set(dd, zs[p]);
     for (std::int32_t q = q0; q < q1; q += static_cast<std::int32_t>(lanes)) {
       const auto dx = hn::Sub(xp, hn::LoadU(dd, xs + q));
@@ -75,7 +79,7 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
                           hn::IfThenElse(hn::Lt(dz, minus_half), hn::Add(dz, L), dz));
       const auto r2 = hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
       auto cut2 = uniform_cut2;
-      if (diameter) {
+      if constexpr (polydisperse) {
         const auto sigma = hn::Mul(one_half, hn::Add(hn::Set(dd, ds[p]), hn::LoadU(dd, ds + q)));
         cut2 = hn::Mul(sigma, sigma);
       }
@@ -92,14 +96,20 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
   // A sphere's candidates are the spheres after it in its slab, then those of the next slab: in
   // cell order one run [p + 1, end of the next slab), except in the last slab, whose next is the
   // first.
-  const int last = cells.cells() - 1;
-  for (int c = 0; c < last; ++c)
-    for (std::int32_t p = cells.begin(c); p < cells.begin(c + 1); ++p)
-      run(p, p + 1, cells.begin(c + 2));
-  for (std::int32_t p = cells.begin(last); p < cells.begin(last + 1); ++p) {
-    run(p, p + 1, cells.begin(last + 1));
-    run(p, cells.begin(0), cells.begin(1));
-  }
+  auto all_runs = [&](auto polydisperse) {
+    const int last = cells.cells() - 1;
+    for (int c = 0; c < last; ++c)
+      for (std::int32_t p = cells.begin(c); p < cells.begin(c + 1); ++p)
+        run(polydisperse, p, p + 1, cells.begin(c + 2));
+    for (std::int32_t p = cells.begin(last); p < cells.begin(last + 1); ++p) {
+      run(polydisperse, p, p + 1, cells.begin(last + 1));
+      run(polydisperse, p, cells.begin(0), cells.begin(1));
+    }
+  };
+  if (diameter)
+    all_runs(std::true_type{});
+  else
+    all_runs(std::false_type{});
   for (std::size_t t = 0; t < found; ++t)
     write_row(hit_p_[t], hit_q_[t]);
   rows.extend(kept);
