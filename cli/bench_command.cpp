@@ -149,10 +149,10 @@ int bench(const BenchArgs& args) {
             : std::string(wall_frames ? "+ particle and wall frames" : "+ particle frames") +
                   (!thread       ? " (in the step loop)"
                    : on_a_thread ? " (writer thread)"
-                                 : " (writer thread: off on 1 CPU)");
+                                 : " (writer thread asked: 1 CPU, so in the loop)");
     const double rate = args.steps / on_s, off_rate = args.steps / off_s;
     // The share depends on how fast the loop runs; the time a step the layer adds does not.
-    std::printf("%-56s %10.0f steps/s  %5.1f%% slower (+%.2f us a step)  %6.1f MB written  "
+    std::printf("%-71s %10.0f steps/s  %5.1f%% slower (+%.2f us a step)  %6.1f MB written  "
                 "(outputs off alongside: %.0f)\n",
                 what.c_str(), rate, 100.0 * (1 - off_s / on_s), 1e6 * (on_s - off_s) / args.steps,
                 bytes / 1e6, off_rate);

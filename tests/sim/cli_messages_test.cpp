@@ -221,7 +221,8 @@ TEST(BenchCommand, PrintsTheBareRateAndEachOutputLayerOrOnlyTheBareRate) {
   // Each layer is measured beside an outputs-off run, in alternating blocks (the last one shorter).
   EXPECT_NE(out.find("in alternating blocks of 64 steps"), std::string::npos) << out;
   for (const char* layer : {"time series every step, fields every 10, crossings",
-                            "+ particle and wall frames (writer thread)", "us a step)",
+                            // "(writer thread)", or on one CPU "(writer thread asked: 1 CPU, …)"
+                            "+ particle and wall frames (writer thread", "us a step)",
                             "(outputs off alongside: ", "peak memory"})
     EXPECT_NE(out.find(layer), std::string::npos) << layer << "\n" << out;
 }
