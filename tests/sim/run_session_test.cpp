@@ -5,6 +5,8 @@
 
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <sched.h>
 #include <string>
 #include <vector>
@@ -147,4 +149,52 @@ TEST(RunSession, OnOneCpuFramesAreWrittenInTheStepLoopAndTheRunSaysSo) {
   run_with(all, "all-cpus", threaded, warnings);
   EXPECT_TRUE(threaded);
   EXPECT_FALSE(says_so(warnings));
+}
+
+// A writer thread writes the frames a run would write in its step loop, byte for byte: the golden
+// outputs (golden_outputs/cases.txt) are made in the loop (output.frame_thread = false), so that
+// their run.h5 is the same on a machine of one CPU, where the default logs why it writes in the
+// loop; this test covers the thread's frames and collections instead.
+TEST(RunSession, AWriterThreadWritesTheFramesTheStepLoopWrites) {
+  cpu_set_t all;
+  ASSERT_EQ(sched_getaffinity(0, sizeof all, &all), 0);
+  if (CPU_COUNT(&all) < 2) GTEST_SKIP() << "a writer thread needs two CPUs";
+  auto run_with = [](bool thread, const char* name, bool& threaded) {
+    const Scene scene = perigran::testing::paper_scene(
+        {"run.steps=300", "output.frame_every=50", "output.flush_seconds=0",
+         std::string("output.frame_thread=") + (thread ? "true" : "false")});
+    const fs::path dir = perigran::testing::fresh_dir("session", name);
+    fs::create_directories(dir);
+    auto session = RunSession::start(scene, dir);
+    threaded = session->frames_on_a_thread();
+    EXPECT_FALSE(session->simulation().run(300));
+    session->finish();
+    session->close();
+    return dir;
+  };
+  bool threaded = false, in_loop = true;
+  const fs::path a = run_with(true, "thread", threaded), b = run_with(false, "loop", in_loop);
+  EXPECT_TRUE(threaded);
+  EXPECT_FALSE(in_loop);
+  auto bytes = [](const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  int particle_frames = 0, wall_files = 0, collections = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(b)) {
+    if (!entry.is_regular_file() || entry.path().extension() == ".h5") continue;
+    const fs::path relative = fs::relative(entry.path(), b);
+    SCOPED_TRACE(relative.string());
+    ASSERT_TRUE(fs::exists(a / relative));
+    EXPECT_EQ(bytes(a / relative), bytes(entry.path()));
+    const std::string file = relative.filename().string();
+    particle_frames += file.rfind("particles_", 0) == 0;
+    wall_files += file.rfind("wall_", 0) == 0;
+    collections += relative.extension() == ".pvd";
+  }
+  EXPECT_EQ(particle_frames, 7); // steps 0, 50, …, 300
+  EXPECT_GE(wall_files, 1);      // fewer than 7 when a phase repeats (output.reuse_wall_frames)
+  EXPECT_EQ(collections, 2);     // particles.pvd, wall.pvd
+  fs::remove_all(a);
+  fs::remove_all(b);
 }
