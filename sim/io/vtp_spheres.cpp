@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <type_traits>
@@ -25,7 +25,7 @@ void attribute(std::string& out, const char* name, const char* value) {
 
 void attribute(std::string& out, const char* name, std::uint64_t value) {
   char text[32];
-  std::snprintf(text, sizeof text, "%llu", static_cast<unsigned long long>(value));
+  *std::to_chars(text, text + sizeof text - 1, value).ptr = '\0';
   attribute(out, name, text);
 }
 
@@ -56,10 +56,13 @@ void header_line(std::string& out, const char* indent, const Block& b, std::uint
   if (b.tuples > 0) out += " NumberOfTuples=\"" + std::to_string(b.tuples) + '"';
   if (b.components > 0) out += " NumberOfComponents=\"" + std::to_string(b.components) + '"';
   out += " format=\"appended\"";
+  // As printf's "%.11g" (VTK's writer prints 11 digits), by std::to_chars, which the standard
+  // defines as that conversion: glibc's printf takes each double through multiple-precision
+  // arithmetic, about a fifth of a particle frame's encoding.
   char lo[32] = "", hi[32] = "";
   if (!b.range.empty) {
-    std::snprintf(lo, sizeof lo, "%.11g", b.range.min);
-    std::snprintf(hi, sizeof hi, "%.11g", b.range.max);
+    *std::to_chars(lo, lo + sizeof lo - 1, b.range.min, std::chars_format::general, 11).ptr = '\0';
+    *std::to_chars(hi, hi + sizeof hi - 1, b.range.max, std::chars_format::general, 11).ptr = '\0';
   }
   attribute(out, "RangeMin", lo);
   attribute(out, "RangeMax", hi);

@@ -4,7 +4,10 @@
 // reader reads from them is exactly what was written.
 #include <gtest/gtest.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -21,6 +24,7 @@
 
 #include "sim/io/frame_writer.h"
 #include "sim/run/simulation.h"
+#include "sim/setup/random.h"
 #include "sim/wall/wall_frame.h"
 #include "test_scenes.h"
 
@@ -210,3 +214,25 @@ TEST(VtpSpheres, AnExistingFrameOrListingIsReplacedWholeANewOneWrittenInPlace) {
 
 } // namespace
 } // namespace perigran
+
+// The thin encoder prints a header's extremes with std::to_chars (general, 11 digits), which the
+// standard defines as printf's "%.11g", VTK's format: the same characters, here checked on
+// doubles of every magnitude and sign, whole numbers, halfway cases of the 11th digit, zeros.
+TEST(VtpSpheres, ExtremesPrintAsPrintfsElevenDigits) {
+  perigran::SplitMix64 rng(11);
+  std::vector<double> values = {0.0,           -0.0,          0.5,    1.0,   -1.0,
+                                49.427434123,  0.55418870062, 1e-300, 1e300, 123456789012.5,
+                                1.00000000005, 9.99999999995, 2.5e-5};
+  for (int k = 0; k < 20000; ++k) {
+    const double mantissa = rng.uniform() * 2 - 1;
+    const int exponent = static_cast<int>(rng.uniform() * 80) - 40;
+    values.push_back(std::ldexp(mantissa, exponent));
+    values.push_back(std::round(mantissa * 1e6)); // whole numbers
+  }
+  for (const double v : values) {
+    char expected[40], got[40];
+    std::snprintf(expected, sizeof expected, "%.11g", v);
+    *std::to_chars(got, got + sizeof got - 1, v, std::chars_format::general, 11).ptr = '\0';
+    ASSERT_STREQ(got, expected) << v;
+  }
+}
