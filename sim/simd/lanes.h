@@ -54,6 +54,10 @@ struct Survivors {
   std::size_t count;
   // The permutation, built on demand (append_lanes needs none).
   auto order() const { return hn::IndicesFromVec(Doubles(), hn::PromoteTo(Longs(), lanes)); }
+  // first + the kept lanes' numbers: the indices of the kept entries of a vector that starts at
+  // entry `first`. (Iota with a variable start is built lane by lane from scalars, about 15
+  // instructions with GCC 12; a broadcast added to the numbers is two.)
+  hn::Vec<Ints> from(std::int32_t first) const { return hn::Add(hn::Set(Ints(), first), lanes); }
 };
 inline Survivors survivors(Keep keep) {
   const Doubles dd;
@@ -72,11 +76,8 @@ inline Survivors survivors(Keep keep) {
 // many. The whole vector is stored (out needs room for Lanes(Doubles()) entries); the entries past
 // the count are overwritten by the next call.
 inline std::size_t append_lanes(Keep keep, std::int32_t first, std::int32_t* out) {
-  const Ints di;
   const Survivors kept = survivors(keep);
-  // first + (0, 1, …): Iota with a variable start is built lane by lane from scalars (about 15
-  // instructions with GCC 12); a broadcast added to constant lanes is two.
-  hn::StoreU(hn::Add(hn::Set(di, first), kept.lanes), di, out);
+  hn::StoreU(kept.from(first), Ints(), out);
   return kept.count;
 }
 

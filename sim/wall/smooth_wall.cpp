@@ -77,7 +77,7 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
     keep = hn::AndNot(hn::And(hn::Gt(h, zero), hn::Ge(hn::Mul(h, h), bound)), keep);
     const simd::Survivors kept = simd::survivors(keep);
     const auto order = kept.order();
-    hn::StoreU(hn::Add(hn::Set(simd::Ints(), i), kept.lanes), simd::Ints(), &b.near[near]);
+    hn::StoreU(kept.from(i), simd::Ints(), &b.near[near]);
     for (auto [v, column] : {std::pair{x, &b.near_x},
                              {y, &b.near_y},
                              {z, &b.near_z},

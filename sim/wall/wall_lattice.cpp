@@ -168,27 +168,33 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
   const int w =
       static_cast<int>(lift_.size()); // padded_radius_[k + w] is R_k for k in [−w, N_l + w]
   // 2. Each sphere's layers k_lo … k_hi (unwrapped) with σ² − Δz² − (R_k − r)² > 0, in order.
+  // Room for all of them (k_hi − k_lo + 1 ≤ ⌊2σ/l_z⌋ + 2, rounding included) and for a whole vector
+  // past the last.
+  double widest = 0;
+  for (std::int32_t s = 0; s < near; ++s)
+    widest = std::max(widest, b.sigma[s]);
+  const std::size_t most =
+      static_cast<std::size_t>(near) * (static_cast<std::size_t>(2 * widest / dz) + 2) + lanes;
+  if (b.entry_sphere.size() < most) {
+    for (auto* list : {&b.entry_sphere, &b.entry_layer})
+      list->resize(most);
+    for (auto* column : {&b.entry_remaining, &b.entry_R, &b.entry_r, &b.entry_theta})
+      column->resize(most);
+  }
+  // Through local pointers: a vector store may alias anything, so the compiler would otherwise
+  // reload the lists' addresses after every one.
+  std::int32_t* __restrict entry_sphere = b.entry_sphere.data();
+  std::int32_t* __restrict entry_layer = b.entry_layer.data();
+  double* __restrict entry_remaining = b.entry_remaining.data();
+  double* __restrict entry_R = b.entry_R.data();
+  double* __restrict entry_r = b.entry_r.data();
+  double* __restrict entry_theta = b.entry_theta.data();
   std::int32_t live = 0;
   for (std::int32_t s = 0; s < near; ++s) {
     const double z = X[3 * b.sphere[s] + 2], r = b.r[s], sigma = b.sigma[s];
     const double cut2 = sigma * sigma;
     const int k_lo = static_cast<int>(std::ceil((z - sigma) / dz));
     const int k_hi = static_cast<int>(std::floor((z + sigma) / dz));
-    const auto needed = static_cast<std::size_t>(live + k_hi - k_lo + 1 + lanes);
-    if (b.entry_sphere.size() < needed) {
-      for (auto* list : {&b.entry_sphere, &b.entry_layer})
-        list->resize(2 * needed);
-      for (auto* column : {&b.entry_remaining, &b.entry_R, &b.entry_r, &b.entry_theta})
-        column->resize(2 * needed);
-    }
-    // Through local pointers: a vector store may alias anything, so the compiler would otherwise
-    // reload the lists' addresses after every one.
-    std::int32_t* __restrict entry_sphere = b.entry_sphere.data();
-    std::int32_t* __restrict entry_layer = b.entry_layer.data();
-    double* __restrict entry_remaining = b.entry_remaining.data();
-    double* __restrict entry_R = b.entry_R.data();
-    double* __restrict entry_r = b.entry_r.data();
-    double* __restrict entry_theta = b.entry_theta.data();
     const double theta = b.theta[s];
     if (k_lo < -w || k_hi > layers_ + w) { // a centre outside [0, L): layer by layer
       for (int kk = k_lo; kk <= k_hi; ++kk) {
@@ -215,7 +221,7 @@ std::int32_t WallLattice::find_windows(const double* X, std::int32_t near) const
       const simd::Survivors kept = simd::survivors(keep);
       const auto order = kept.order();
       hn::StoreU(hn::Set(di, s), di, entry_sphere + live);
-      hn::StoreU(hn::Add(hn::Set(di, k0), kept.lanes), di, entry_layer + live);
+      hn::StoreU(kept.from(k0), di, entry_layer + live);
       hn::StoreU(hn::TableLookupLanes(remaining, order), dd, entry_remaining + live);
       hn::StoreU(hn::TableLookupLanes(R, order), dd, entry_R + live);
       hn::StoreU(hn::Set(dd, r), dd, entry_r + live);
@@ -321,7 +327,7 @@ std::int32_t WallLattice::write_hits(const double* X, const WallContactColumns& 
       hn::StoreU(hn::Zero(dd), dd, vz_out + hits);
       hn::StoreU(sphere, di, sphere_out + hits);
       // The key: layer × N'_w + j folded into [0, N'_w) (j in [−N'_w, 2N'_w), wrap_azimuth).
-      auto j = hn::Add(hn::Set(di, j0), kept.lanes);
+      auto j = kept.from(j0);
       j = hn::IfThenElse(hn::Lt(j, hn::Zero(di)), hn::Add(j, ring), j);
       j = hn::IfThenElse(hn::Lt(j, ring), j, hn::Sub(j, ring));
       hn::StoreU(hn::Add(key, hn::PromoteTo(dl, j)), dl, key_out + hits);
