@@ -20,8 +20,10 @@ add_library(perigran_sim
 target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(perigran_sim
   PUBLIC Eigen3::Eigen HDF5::HDF5
-  PRIVATE hwy::hwy
+  PUBLIC hwy::hwy
   PRIVATE tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 # Highway's static dispatch: the vector passes use the instruction set the build targets
 # (-march=native by default, the x86-64 baseline with PERIGRAN_NATIVE=OFF), with no runtime choice.
-target_compile_definitions(perigran_sim PRIVATE HWY_COMPILE_ONLY_STATIC=1)
+# PUBLIC, so that every target linking perigran_sim (tests, benchmarks, a user's project) compiles
+# sim/simd/lanes.h in the same mode; lanes.h also sets it itself.
+target_compile_definitions(perigran_sim PUBLIC HWY_COMPILE_ONLY_STATIC=1)

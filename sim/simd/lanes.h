@@ -11,6 +11,16 @@
 #include <cstddef>
 #include <cstdint>
 
+// Highway's mode travels with this header: static dispatch (one target, the build's -march), in
+// every target that includes it, so no translation unit can compile the vector code another way.
+// (Highway 1.0.3's dynamic mode also refuses -march values whose best target it does not list,
+// e.g. -march=sapphirerapids or native on an AVX-512 CPU with VP2INTERSECT.)
+#if defined(HIGHWAY_HWY_DETECT_TARGETS_H_) && !defined(HWY_COMPILE_ONLY_STATIC)
+#error "sim/simd/lanes.h must be included before any other Highway header"
+#endif
+#ifndef HWY_COMPILE_ONLY_STATIC
+#define HWY_COMPILE_ONLY_STATIC 1
+#endif
 #include <hwy/highway.h>
 
 #include "sim/simd/padding.h"
