@@ -1,12 +1,10 @@
 add_library(perigran_sim
   scene/scene.cpp
   wall/wall_lattice.cpp
-  wall/smooth_wall.cpp
   neighbor/cell_list.cpp
-  contact/pair_search.cpp
-  simd/vector_target.cpp
   setup/placement.cpp
   run/simulation.cpp
+  run/force_kernels.cpp
   run/preflight.cpp
   io/run_file.cpp
   io/frame_writer.cpp
@@ -22,8 +20,11 @@ target_link_libraries(perigran_sim
   PUBLIC Eigen3::Eigen HDF5::HDF5
   PUBLIC hwy::hwy
   PRIVATE tomlplusplus::tomlplusplus VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
-# Highway's static dispatch: the vector passes use the instruction set the build targets
-# (-march=native by default, the x86-64 baseline with PERIGRAN_NATIVE=OFF), with no runtime choice.
-# PUBLIC, so that every target linking perigran_sim (tests, benchmarks, a user's project) compiles
-# sim/simd/lanes.h in the same mode; lanes.h also sets it itself.
-target_compile_definitions(perigran_sim PUBLIC HWY_COMPILE_ONLY_STATIC=1)
+# Highway's mode (sim/simd/targets.h) travels with perigran_sim, PUBLIC, so that every target that
+# links it (tests, benchmarks, a user's project) compiles the per-target headers the same way:
+# - native: one target, the build's -march (static dispatch);
+# - portable: every target of targets.h, the CPU's widest chosen at run time.
+if(PERIGRAN_NATIVE)
+  target_compile_definitions(perigran_sim PUBLIC HWY_COMPILE_ONLY_STATIC=1)
+endif()
+target_compile_definitions(perigran_sim PUBLIC HWY_WANT_AVX3_DL=1 HWY_DISABLED_TARGETS=HWY_SSSE3)

@@ -1,5 +1,5 @@
 // The touching mobile pairs among the slab cell list's candidates, found several candidates at a
-// time (Highway vectors, hwy::HWY_NAMESPACE: the instruction set the build targets).
+// time (Highway vectors of each target the build compiles: pair_search-inl.h).
 //
 // For each sphere p of a slab, in cell order, its candidates are the spheres after it in the
 // slab and the spheres of the next slab: two contiguous runs of the cell-ordered copies of the
@@ -27,7 +27,9 @@ public:
   // Appends a row (i, other = j, dx, dy, dz, r2) for each touching pair after the rows already
   // in `rows`, and returns how many. `diameter` is null when every sphere has diameter d.
   // `cells` must have been built from `position`.
-  std::size_t gather(const SlabCellList& cells, const Eigen::Matrix3Xd& position,
+  // In Highway vectors of D's target: one definition for every target, in pair_search-inl.h.
+  template <class D>
+  std::size_t gather(D, const SlabCellList& cells, const Eigen::Matrix3Xd& position,
                      const double* diameter, double d, double length, ContactRows& rows);
 
 private:

@@ -48,8 +48,8 @@ namespace {
 // it, and the .pvd is rewritten (flush()) only after its frames are complete. A name that is
 // already there (a resumed run writing again a frame that the .pvd on disk may list), and a .pvd
 // always (`listing`: readers open it by name), is written to PATH.tmp and renamed, so that a reader
-// sees the old file or the whole new one. The rename cost about 11 µs a frame on this project's
-// machine, a quarter of a sphere frame.
+// sees the old file or the whole new one (a rename is a metadata write a frame, so new names
+// are written in place).
 void write_file(const fs::path& path, std::vector<iovec> pieces, bool listing = false) {
   fs::path written = path;
   int fd = listing ? -1 : ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);

@@ -85,11 +85,9 @@ RunFile::TableChunks chunks_of(hid_t ds) {
 
 // As append_block, for rows that are exactly one whole chunk at a chunk boundary of an unfiltered
 // dataset (a table, or a series with columns = 0): that chunk goes straight to the file
-// (H5Dwrite_chunk), without the selection machinery and without the chunk cache. The cache
-// would copy each new chunk into memory it has just allocated: on this project's machine a page
-// touched for the first time costs about 10 µs (a virtual machine's page fault), and a
-// /timeseries chunk written through the cache cost 190 µs against 95 µs straight. The dataset
-// holds the same values either way.
+// (H5Dwrite_chunk), without the selection machinery and without the chunk cache, which would
+// copy each new chunk into memory it has just allocated (each new page a page fault). The dataset
+// holds the same values either way (docs/speed-history.md has the measurements).
 void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
                   std::size_t value_size, const void* data, hsize_t rows, hsize_t columns,
                   hsize_t already) {
@@ -104,13 +102,13 @@ void append_table(hid_t ds, const RunFile::TableChunks& chunks, hid_t mem_type,
 
 // rows × columns, extendible in rows, chunked; shuffled and deflated if asked. The fields' counts
 // (small integers) then shrink 16 to 1 and their mean velocities (noisy floats) less than 2 to 1,
-// at a cost of 4 and 10 µs a row on the paper's scene: together about a tenth of a run's time with
-// a row every 10 steps, so output.compress_fields is off unless a scene asks.
+// at a cost a run notices with a row every 10 steps (docs/speed-history.md), so
+// output.compress_fields is off unless a scene asks.
 hid_t create_table(hid_t group, const char* name, hid_t type, hsize_t columns, bool deflate) {
   const hsize_t dims[2] = {0, columns}, max_dims[2] = {H5S_UNLIMITED, columns};
   // Up to 512 rows a chunk, and at most 128 Ki values (512 kB of 4-byte values; 512 rows of the
-  // paper's 200 bins): each chunk written costs an extent change of three datasets (about 60 µs
-  // each on this project's machine, SWMR), and at 64 rows a chunk that was most of a row's cost.
+  // paper's 200 bins): each chunk written costs an extent change of three datasets (SWMR), so
+  // fewer, larger chunks keep that change a small part of a row's cost.
   const hsize_t chunk_rows = std::max<hsize_t>(1, std::min<hsize_t>(512, 131072 / columns));
   const hsize_t chunk_dims[2] = {chunk_rows, columns};
   const hid_t space = H5Screate_simple(2, dims, max_dims);

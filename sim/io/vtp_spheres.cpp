@@ -58,7 +58,7 @@ void header_line(std::string& out, const char* indent, const Block& b, std::uint
   out += " format=\"appended\"";
   // As printf's "%.11g" (VTK's writer prints 11 digits), by std::to_chars, which the standard
   // defines as that conversion: glibc's printf takes each double through multiple-precision
-  // arithmetic, about a fifth of a particle frame's encoding.
+  // arithmetic.
   char lo[32] = "", hi[32] = "";
   if (!b.range.empty) {
     *std::to_chars(lo, lo + sizeof lo - 1, b.range.min, std::chars_format::general, 11).ptr = '\0';
@@ -82,9 +82,8 @@ template <class Scalar> const char* type_name() {
 
 // min and max of the values, or (3 components) of the norms sqrt(x² + y² + z²), in double; false
 // if a value is not finite. The extremes do not depend on the order they are taken in, so the
-// loops run in lanes (one running minimum and maximum waited for each other: about 3 cycles a
-// value, 40 µs for a wall frame's 30,000); a value that is not finite makes the result false
-// whatever it did to them.
+// loops run in lanes (one running minimum and maximum would wait for each other at every value);
+// a value that is not finite makes the result false whatever it did to them.
 template <class Scalar> bool range_of(const Scalar* v, std::int64_t n, int components, Range& r) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   int finite = 1;

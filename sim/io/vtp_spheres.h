@@ -1,7 +1,7 @@
 // A thin encoder of sphere frames in VTK's XML PolyData format (.vtp): the bytes that
 // vtkXMLPolyDataWriter writes for them as perigran drives it (appended raw binary, UInt64 block
-// headers, no compressor), without VTK's pipeline, which costs about 0.4 ms a frame of 200
-// spheres, most of the frame. tests/sim/vtp_spheres_test.cpp writes frames both ways and compares
+// headers, no compressor), without VTK's pipeline, which costs most of a 200-sphere frame's time
+// (docs/speed-history.md). tests/sim/vtp_spheres_test.cpp writes frames both ways and compares
 // them byte for byte, and reads them back with vtkXMLPolyDataReader.
 //
 // The file, in the order VTK writes it:

@@ -33,8 +33,7 @@ struct FluxAndEnergy {
 // is kept in 8 partial sums, sphere i in sum i mod 8, added at the end as
 // ((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)): the order is written out, so every build on
 // every machine gives the same bits, and the partial sums are independent, so they run side by
-// side (one running sum waits 4 cycles an addition: 0.7 µs for N = 200, against 0.06 µs).
-// Earlier versions summed in index order with one accumulator: the values differ in the last bits.
+// side (one running sum would wait for every addition before the next).
 struct MomentumAndEnergySums {
   double p_z, m_v2; // Σ m_i v_z,i and Σ m_i |v_i|²
 };

@@ -48,8 +48,8 @@ public:
     // vectorised pass that marks them; in a step where one did (a third of the steps on the paper's
     // scene), a scan of the marks, taken only at a mark, reports its crossings. The unwrapped
     // heights come first, the images going to double through exact_double(): a plain conversion
-    // of int64 to double in lanes takes AVX-512, and without it GCC left the pass scalar (about 5
-    // cycles a sphere on a Zen 3, the dearest of the outputs there). Both loops run in lanes.
+    // of int64 to double in lanes takes AVX-512, and without it GCC leaves the pass scalar. Both
+    // loops run in lanes.
     now_.resize(n);
     gone_.resize(n);
     const double* z = s.position.data() + 2; // z of sphere i at z[3 i]
@@ -76,8 +76,7 @@ public:
     }
     // The marks are read 8 at a time: a word of eight 0/1 bytes is zero for eight spheres that
     // stayed, and otherwise its set bits (one a marked sphere) are taken lowest first, so the
-    // crossings come in the order of the spheres. A byte-by-byte scan with a branch each cost
-    // about 870 cycles in a step with a crossing.
+    // crossings come in the order of the spheres, without a branch a byte.
     static_assert(std::endian::native == std::endian::little); // byte k is bits 8k … 8k + 7
     if (left)
       for (std::int64_t base = 0; base < n; base += 8) {

@@ -40,10 +40,12 @@ void Simulation::bind_kernel(const Law* law, Sizes sizes, Model* wall) {
                           scene_.effects.gravity[2]);
   const bool gravity = scene_.effects.has_gravity();
   const bool masses = scene_.particles.distribution == SizeDistribution::Uniform; // m_i ≠ m
-  evaluate_ = [this, law, sizes, wall, L, g, gravity, masses](ParticleState& s) {
+  // The neighbour loop of the widest vector target this CPU runs, chosen once for the run.
+  const ForceKernel<Law, Sizes, Model> forces = force_kernel<Law, Sizes, Model>();
+  evaluate_ = [this, forces, law, sizes, wall, L, g, gravity, masses](ParticleState& s) {
     wrap_periodic(s, L);
     wall->update(s.time);
-    compute_contact_forces(s, *wall, neighbors_, *law, sizes, L, stats_, history_.get());
+    forces(s, *wall, neighbors_, *law, sizes, L, stats_, history_.get());
     if (masses) s.force.array().rowwise() /= s.mass.transpose().array();
     if (gravity) s.force.colwise() += g;
   };

@@ -351,7 +351,7 @@ void read_table(Scene& scene, const toml::table& root, const std::string& origin
       if (!binding)
         throw SceneError(
             origin + ": unknown key '" + full + "' (sections: " + known_sections() +
-            "; the README's key table, or perigran run SCENE --print-scene, lists every key)");
+            "; docs/scene-keys.md, or perigran run SCENE --print-scene, lists every key)");
       binding->read(scene, node);
     }
   }

@@ -1,33 +1,40 @@
-// What the vector passes of the neighbour search share (sim/contact/pair_search.cpp,
-// sim/wall/*.cpp): Highway's types for as many doubles as the build's instruction set holds (static
-// dispatch, HWY_COMPILE_ONLY_STATIC: 8 lanes with AVX-512, 4 with AVX2, in a native build;
-// Highway's scalar target, 1 lane, in a portable build), the way each pass lists the lanes that
-// survive its test without a branch, and the neighbour loop's largest overlap in lanes.
+// What the vector passes of the neighbour search share (sim/contact/pair_search-inl.h,
+// sim/wall/*-inl.h, sim/contact/contact_forces-inl.h): Highway's types for as many doubles as the
+// target holds, the way each pass lists the lanes that survive its test without a branch, and the
+// neighbour loop's largest overlap in lanes.
+//
+// A per-target header in Highway's sense: it is included once for every target a translation unit
+// compiles (hwy/foreach_target.h, as sim/run/force_kernels.cpp does) and its contents live in
+// perigran::HWY_NAMESPACE::simd, compiled for that target. Which targets: sim/simd/targets.h. A
+// file that includes it without foreach_target.h gets the build's baseline target alone, in
+// either mode.
 //
 // Every pass computes lane by lane the operations of its scalar reference in the same order, with
-// no fused multiply-add (-ffp-contract=off), so its results are the scalar code's to the bit.
-#pragma once
+// no fused multiply-add (-ffp-contract=off), so its results are the scalar code's to the bit, on
+// every target.
+
+// Toggled include guard (a per-target header is included again for each target).
+#if defined(PERIGRAN_SIM_SIMD_LANES_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef PERIGRAN_SIM_SIMD_LANES_H_
+#undef PERIGRAN_SIM_SIMD_LANES_H_
+#else
+#define PERIGRAN_SIM_SIMD_LANES_H_
+#endif
+
 #include <bit>
 #include <cstddef>
 #include <cstdint>
 
-// Highway's mode travels with this header: static dispatch (one target, the build's -march), in
-// every target that includes it, so no translation unit can compile the vector code another way.
-// (Highway 1.0.3's dynamic mode also refuses -march values whose best target it does not list,
-// e.g. -march=sapphirerapids or native on an AVX-512 CPU with VP2INTERSECT.)
-#if defined(HIGHWAY_HWY_DETECT_TARGETS_H_) && !defined(HWY_COMPILE_ONLY_STATIC)
-#error "sim/simd/lanes.h must be included before any other Highway header"
-#endif
-#ifndef HWY_COMPILE_ONLY_STATIC
-#define HWY_COMPILE_ONLY_STATIC 1
-#endif
+#include "sim/simd/padding.h"
+#include "sim/simd/targets.h"
+
 #include <hwy/highway.h>
 
-#include "sim/simd/padding.h"
-
-namespace perigran::simd {
+HWY_BEFORE_NAMESPACE();
+namespace perigran::HWY_NAMESPACE::simd {
 
 namespace hn = hwy::HWY_NAMESPACE;
+using ::perigran::simd::kPad;
 using Doubles = hn::ScalableTag<double>;
 using Longs = hn::Rebind<std::int64_t, Doubles>;
 using Ints = hn::Rebind<std::int32_t, Doubles>; // as many lanes as Doubles
@@ -57,8 +64,7 @@ inline constexpr LaneTable<(kLanes <= 4 ? kLanes : 1)> kLaneTable{};
 //   to memory is slow on some CPUs, so the mask moves to int32 lanes.
 // - 4 lanes or fewer (AVX2, SSE4, scalar): the numbers are one load from kLaneTable, indexed by
 //   the mask's bits. Highway's compress of four int32 lanes also copies its table (256 bytes, a
-//   call to memcpy) to the stack at each call: on an AVX2 machine that was a fifth of the pair
-//   search's time.
+//   call to memcpy) to the stack at each call.
 struct Survivors {
   hn::Vec<Ints> lanes;
   std::size_t count;
@@ -142,4 +148,7 @@ inline Largest largest(const double* a, const double* b, std::size_t n) {
   return out;
 }
 
-} // namespace perigran::simd
+} // namespace perigran::HWY_NAMESPACE::simd
+HWY_AFTER_NAMESPACE();
+
+#endif // per-target include guard

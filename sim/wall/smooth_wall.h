@@ -173,11 +173,11 @@ public:
 
   // Every sphere's contact, sphere by sphere, as rows (WallContactColumns; key 0), as the
   // lattice's write_contacts writes them: reserve(most, out) once, then the rows; returns how many.
-  // The spheres are measured several at a time (find_contacts, smooth_wall.cpp: Highway vectors,
-  // lane by lane the operations of for_each_contact in its order, so the same bits), then written
-  // in order.
-  template <class Diameter, class Reserve>
-  [[gnu::always_inline]] std::int32_t write_contacts(const Eigen::Matrix3Xd& position,
+  // The spheres are measured several at a time (find_contacts, smooth_wall-inl.h: Highway vectors
+  // of d's target, lane by lane the operations of for_each_contact in its order, so the same bits),
+  // then written in order.
+  template <class D, class Diameter, class Reserve>
+  [[gnu::always_inline]] std::int32_t write_contacts(D d, const Eigen::Matrix3Xd& position,
                                                      Diameter&& diameter_of,
                                                      Reserve&& reserve) const {
     const auto n = static_cast<std::int32_t>(position.cols());
@@ -185,7 +185,7 @@ public:
     b.diameter.resize(static_cast<std::size_t>(n) + simd::kPad);
     for (std::int32_t i = 0; i < n; ++i)
       b.diameter[i] = diameter_of(i);
-    const std::int32_t touching = find_contacts(position.data(), n);
+    const std::int32_t touching = find_contacts(d, position.data(), n);
     WallContactColumns out;
     reserve(static_cast<std::size_t>(touching), out);
     for (std::int32_t t = 0; t < touching; ++t) {
@@ -251,7 +251,8 @@ private:
   mutable Batch batch_;
   static constexpr int kGroup = 4; // vectors find_contacts' nearest-point step takes together
   static constexpr double kCone = 1 + 1e-6; // for_each_contact's reach test: see there
-  std::int32_t find_contacts(const double* X, std::int32_t n) const;
+  // In Highway vectors of D's target (one definition a target: smooth_wall-inl.h).
+  template <class D> std::int32_t find_contacts(D, const double* X, std::int32_t n) const;
   static constexpr int kFrameAround = 48;
   double a_, b_, c_, lambda_, k_, length_, wall_diameter_, pi_nu_radius_, spacing_;
   double time_ = 0, phase_ = 0;

@@ -20,7 +20,7 @@ namespace perigran {
 // atan2 to within 2.1e-4 rad (a 7th-order polynomial on [0, 1] and octant folding), about
 // four times cheaper than std::atan2. It only places the azimuth window, which is widened by
 // kAzimuthSlack; the contacts themselves use exact distances.
-// The polynomial's coefficients, also used by the search's vector pass (wall_lattice.cpp).
+// The polynomial's coefficients, also used by the search's vector pass (wall_lattice-inl.h).
 inline constexpr double kAtan2Poly[3] = {-0.0464964749, 0.15931422, 0.327622764};
 inline double approximate_atan2(double y, double x) {
   const double ax = std::fabs(x), ay = std::fabs(y);
@@ -82,10 +82,12 @@ public:
   // live layers, the touching spheres of the layers' windows) that keeps the survivors of its
   // test without a branch: which layers and candidates survive is not predictable, and a
   // mispredicted branch per candidate stalls the search. The last pass writes the rows of the
-  // touching spheres from the lanes that measured them.
-  template <class Diameter, class Reserve>
-  [[gnu::always_inline]] inline std::int32_t
-  write_contacts(const Eigen::Matrix3Xd& position, Diameter&& diameter_of, Reserve&& reserve) const;
+  // touching spheres from the lanes that measured them. The passes run in Highway vectors of the
+  // tag d's target (sim/simd/lanes.h).
+  template <class D, class Diameter, class Reserve>
+  [[gnu::always_inline]] inline std::int32_t write_contacts(D d, const Eigen::Matrix3Xd& position,
+                                                            Diameter&& diameter_of,
+                                                            Reserve&& reserve) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
@@ -153,7 +155,7 @@ private:
     if (c - a + 1 < per_layer_) j_lo = a, j_hi = c;
   }
 
-  // write_contacts' stages (wall_lattice.cpp), each a pass in Highway vectors that lists its
+  // write_contacts' stages (wall_lattice-inl.h), each a pass in Highway vectors that lists its
   // survivors without a branch: which spheres, layers and candidates survive is not predictable,
   // and a mispredicted branch per candidate stalls the search.
   //   find_near: the centres within reach (sphere), with r and θ (approximate_atan2); returns
@@ -162,9 +164,11 @@ private:
   //     σ² − Δz² − (R_k − r)² > 0 (entry_*), and each such live layer's window j_lo … j_hi;
   //     returns a bound on the rows: the windows' lengths, each rounded up to whole vectors;
   //   write_hits: the spheres j of each window with |r_i − r_w|² < σ², as rows; returns how many.
-  std::int32_t find_near(const double* X, std::int32_t n) const;
-  std::int32_t find_windows(const double* X, std::int32_t near) const;
-  std::int32_t write_hits(const double* X, const WallContactColumns& out) const;
+  // Each in Highway vectors of D's target (one definition a target: wall_lattice-inl.h).
+  template <class D> std::int32_t find_near(D, const double* X, std::int32_t n) const;
+  template <class D> std::int32_t find_windows(D, const double* X, std::int32_t near) const;
+  template <class D>
+  std::int32_t write_hits(D, const double* X, const WallContactColumns& out) const;
   struct BatchScratch {
     std::vector<double> x, y, z, r_all, theta_all;       // every sphere, padded to whole vectors
     std::vector<std::int32_t> sphere;                    // the spheres within reach …
@@ -216,22 +220,22 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
   }
 }
 
-template <class Diameter, class Reserve>
-std::int32_t WallLattice::write_contacts(const Eigen::Matrix3Xd& position, Diameter&& diameter_of,
-                                         Reserve&& reserve) const {
+template <class D, class Diameter, class Reserve>
+std::int32_t WallLattice::write_contacts(D d, const Eigen::Matrix3Xd& position,
+                                         Diameter&& diameter_of, Reserve&& reserve) const {
   BatchScratch& b = batch_;
   const auto n = static_cast<std::int32_t>(position.cols());
   const double* X = position.data();
   // 1. The spheres within the wall's reach, with their contact distances.
-  const std::int32_t near = find_near(X, n);
+  const std::int32_t near = find_near(d, X, n);
   b.sigma.resize(near);
   for (std::int32_t s = 0; s < near; ++s)
     b.sigma[s] = 0.5 * (diameter_of(b.sphere[s]) + wall_diameter_);
   // 2. Their live layers and the layers' windows; 3. the touching spheres of the windows, in
   // order, as rows.
   WallContactColumns out;
-  reserve(static_cast<std::size_t>(find_windows(X, near)), out);
-  return write_hits(X, out);
+  reserve(static_cast<std::size_t>(find_windows(d, X, near)), out);
+  return write_hits(d, X, out);
 }
 
 } // namespace perigran

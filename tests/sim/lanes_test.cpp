@@ -1,20 +1,31 @@
-// simd::append_lanes lists the kept lanes of a vector in order, whichever way the build's
-// instruction set takes (a compress with 8 lanes, a table with 4 or fewer); clamped_index and
-// largest give their scalar references' results.
+// simd::append_lanes lists the kept lanes of a vector in order, whichever way the target takes (a
+// compress with 8 lanes, a table with 4 or fewer); clamped_index and largest give their scalar
+// references' results. Each test runs for every target of the build that this CPU runs
+// (hwy/tests/hwy_gtest.h: a native build has one, a portable build up to five).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
+#include "sim/simd/targets.h"
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "tests/sim/lanes_test.cpp"
+#include <hwy/foreach_target.h> // IWYU pragma: keep
+
 #include "sim/simd/lanes.h"
 
-namespace perigran {
+HWY_BEFORE_NAMESPACE();
+// Outside namespace perigran: hwy_gtest.h's macros name ::testing unqualified.
+namespace perigran_tests::HWY_NAMESPACE {
+using namespace perigran;
+namespace simd = perigran::HWY_NAMESPACE::simd;
 namespace {
 
-namespace hn = simd::hn;
+namespace hn = hwy::HWY_NAMESPACE;
 
-TEST(AppendLanes, ListsEveryMaskOfAVectorInOrder) {
+void ListsEveryMaskOfAVectorInOrder() {
   const simd::Doubles dd;
   const std::size_t lanes = hn::Lanes(dd);
   ASSERT_EQ(lanes, simd::kLanes);
@@ -35,14 +46,8 @@ TEST(AppendLanes, ListsEveryMaskOfAVectorInOrder) {
   }
 }
 
-} // namespace
-} // namespace perigran
-
-namespace perigran {
-namespace {
-
 // simd::clamped_index: trunc(v) clamped to [0, hi] in every lane, also far outside int32's range.
-TEST(ClampedIndex, TruncatesAndClampsEveryLane) {
+void TruncatesAndClampsEveryLane() {
   const simd::Doubles dd;
   const std::size_t lanes = hn::Lanes(dd);
   const std::int32_t hi = 191;
@@ -65,16 +70,10 @@ TEST(ClampedIndex, TruncatesAndClampsEveryLane) {
   }
 }
 
-} // namespace
-} // namespace perigran
-
-namespace perigran {
-namespace {
-
 // simd::largest: the scalar loop's maxima to the bit, for every length around the lanes
 // (whole vectors and tails), with NaN entries skipped as std::max skips them, and 0 when every
 // entry is negative.
-TEST(LargestRatio, EqualsTheScalarMaximumForEveryLength) {
+void EqualsTheScalarMaximumForEveryLength() {
   std::vector<double> a, b;
   std::uint64_t state = 12345;
   auto uniform = [&] { // a fixed sequence (xorshift), the same on every machine
@@ -102,4 +101,18 @@ TEST(LargestRatio, EqualsTheScalarMaximumForEveryLength) {
 }
 
 } // namespace
-} // namespace perigran
+} // namespace perigran_tests::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include <hwy/tests/hwy_gtest.h>
+
+namespace perigran_tests {
+HWY_BEFORE_TEST(AppendLanes);
+HWY_EXPORT_AND_TEST_P(AppendLanes, ListsEveryMaskOfAVectorInOrder);
+HWY_BEFORE_TEST(ClampedIndex);
+HWY_EXPORT_AND_TEST_P(ClampedIndex, TruncatesAndClampsEveryLane);
+HWY_BEFORE_TEST(LargestRatio);
+HWY_EXPORT_AND_TEST_P(LargestRatio, EqualsTheScalarMaximumForEveryLength);
+} // namespace perigran_tests
+#endif // HWY_ONCE

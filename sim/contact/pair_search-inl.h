@@ -1,25 +1,35 @@
-#include "sim/contact/pair_search.h"
+// PairSearch::gather for one Highway target (a per-target header: sim/simd/lanes.h says
+// how it is included; sim/contact/pair_search.h says what the pass computes).
+
+#if defined(PERIGRAN_SIM_CONTACT_PAIR_SEARCH_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef PERIGRAN_SIM_CONTACT_PAIR_SEARCH_INL_H_
+#undef PERIGRAN_SIM_CONTACT_PAIR_SEARCH_INL_H_
+#else
+#define PERIGRAN_SIM_CONTACT_PAIR_SEARCH_INL_H_
+#endif
 
 #include <algorithm>
 #include <type_traits>
 
+#include "sim/contact/pair_search.h"
 #include "sim/simd/lanes.h"
 
+HWY_BEFORE_NAMESPACE();
 namespace perigran {
 
-namespace hn = simd::hn;
-using simd::Doubles;
-using simd::Ints;
-
-std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd& position,
-                               const double* diameter, double d, double length, ContactRows& rows) {
-  const Doubles dd;
-  const Ints di;
+template <>
+inline std::size_t PairSearch::gather(HWY_NAMESPACE::simd::Doubles dd, const SlabCellList& cells,
+                                      const Eigen::Matrix3Xd& position, const double* diameter,
+                                      double d, double length, ContactRows& rows) {
+  namespace hn = hwy::HWY_NAMESPACE;
+  namespace simd = HWY_NAMESPACE::simd;
+  const simd::Ints di;
   const std::size_t lanes = hn::Lanes(dd);
   const auto n = static_cast<std::size_t>(position.cols());
   const std::vector<std::int32_t>& order = cells.order();
   // The cell-ordered copies; the padding lanes hold values that are loaded and never kept. Only
-  // the padding is cleared: the rest is written below (clearing all of it was a memset a column).
+  // the padding is cleared: the rest is written below (clearing whole columns would be a memset a
+  // column every step).
   for (std::vector<double>* column : {&x_, &y_, &z_, &d_}) {
     column->resize(n + lanes);
     std::fill(column->begin() + static_cast<std::ptrdiff_t>(n), column->end(), 0.0);
@@ -117,3 +127,6 @@ std::size_t PairSearch::gather(const SlabCellList& cells, const Eigen::Matrix3Xd
 }
 
 } // namespace perigran
+HWY_AFTER_NAMESPACE();
+
+#endif // per-target include guard

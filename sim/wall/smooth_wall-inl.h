@@ -1,20 +1,30 @@
-#include "sim/wall/smooth_wall.h"
+// SmoothWall's batched search (find_contacts: sim/wall/smooth_wall.h says what it lists) for one
+// Highway target; a per-target header (sim/simd/lanes.h).
+
+#if defined(PERIGRAN_SIM_WALL_SMOOTH_WALL_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef PERIGRAN_SIM_WALL_SMOOTH_WALL_INL_H_
+#undef PERIGRAN_SIM_WALL_SMOOTH_WALL_INL_H_
+#else
+#define PERIGRAN_SIM_WALL_SMOOTH_WALL_INL_H_
+#endif
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim/simd/lanes.h"
+#include "sim/wall/smooth_wall.h"
 
+HWY_BEFORE_NAMESPACE();
 namespace perigran {
 
-namespace hn = simd::hn;
-using simd::Doubles, simd::Longs;
-
-namespace {
-using V = hn::Vec<Doubles>;
-
+namespace HWY_NAMESPACE {
 // SmoothWall::rotate, lane by lane.
-HWY_INLINE void rotate_lanes(V& s, V& c, V x) {
-  const Doubles d;
+HWY_INLINE void rotate_lanes(hwy::HWY_NAMESPACE::Vec<simd::Doubles>& s,
+                             hwy::HWY_NAMESPACE::Vec<simd::Doubles>& c,
+                             hwy::HWY_NAMESPACE::Vec<simd::Doubles> x) {
+  namespace hn = hwy::HWY_NAMESPACE;
+  using V = hn::Vec<simd::Doubles>;
+  const simd::Doubles d;
   const V one = hn::Set(d, 1.0);
   const V x2 = hn::Mul(x, x);
   V sx = one, cx = one;
@@ -27,11 +37,16 @@ HWY_INLINE void rotate_lanes(V& s, V& c, V x) {
   s = hn::Add(hn::Mul(s0, cx), hn::Mul(c, sx));
   c = hn::Sub(hn::Mul(c, cx), hn::Mul(s0, sx));
 }
-} // namespace
+} // namespace HWY_NAMESPACE
 
-std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
-  const Doubles d;
-  const Longs dl;
+template <>
+inline std::int32_t SmoothWall::find_contacts(HWY_NAMESPACE::simd::Doubles d, const double* X,
+                                              std::int32_t n) const {
+  namespace hn = hwy::HWY_NAMESPACE;
+  namespace simd = HWY_NAMESPACE::simd;
+  using V = hn::Vec<simd::Doubles>;
+  using HWY_NAMESPACE::rotate_lanes;
+  const simd::Longs dl;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(d));
   Batch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + simd::kPad;
@@ -98,8 +113,8 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
   // 3. nearest(r, z, sA, cA) and the contact of each, in vectors of the listed spheres; the
   // touching ones listed (by their place t in the list) in order. kGroup vectors go through each
   // step together: one vector's iterations are a chain of dependent operations (a division and
-  // the Taylor series each time, about 300 cycles on a Zen 3), and the group gives the CPU
-  // independent work to overlap with it.
+  // the Taylor series each time), and the group gives the CPU independent work to overlap with
+  // it.
   std::int32_t touching = 0;
   const std::int32_t group = kGroup * lanes;
   for (std::int32_t t0 = 0; t0 < near; t0 += group) {
@@ -153,3 +168,6 @@ std::int32_t SmoothWall::find_contacts(const double* X, std::int32_t n) const {
 }
 
 } // namespace perigran
+HWY_AFTER_NAMESPACE();
+
+#endif // per-target include guard
