@@ -42,7 +42,7 @@ int bench(const BenchArgs& args) {
               scene.source.c_str(), static_cast<long long>(scene.derived.N),
               static_cast<long long>(scene.derived.N_wall), to_string(scene.run.integrator),
               scene.run.dt, static_cast<long long>(args.steps));
-  std::printf("vector passes: %s (the build's instruction set; README, Speed and memory)\n",
+  std::printf("vector passes: %s (docs/speed.md, Instruction set)\n",
               simd::vector_target().c_str());
 
   // Both measurements start from the same placed state after a short warm-up into the flow.
@@ -96,8 +96,8 @@ int bench(const BenchArgs& args) {
   if (args.outputs_off_only) return 0;
 
   // Outputs on, in layers, so that the cost of each shows. Each layer runs beside an outputs-off
-  // run from the same state, in alternating blocks of steps: this machine's speed drifts by tens of
-  // percent within minutes, and the drift then falls on both alike.
+  // run from the same state, in alternating blocks of steps: a shared or virtual machine's speed
+  // may drift by tens of percent within minutes, and the drift then falls on both alike.
   const fs::path dir = fs::temp_directory_path() / ("perigran-bench-" + std::to_string(::getpid()));
   const std::int64_t block =
       std::max<std::int64_t>(1, std::min<std::int64_t>(args.block, args.steps));

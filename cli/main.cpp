@@ -12,12 +12,12 @@
 
 int main(int argc, char** argv) {
   // Memory that the run frees is kept for its next allocations instead of going back to the
-  // kernel: glibc otherwise maps blocks of 128 kB and more afresh and trims the heap's top, and
-  // on a virtual machine a page touched for the first time costs about 10 µs (22,000 cycles on
-  // this project's machine, against 60 for one touched before). HDF5's chunk and metadata
-  // buffers, the frame writer's and the event buffers were faulted in again and again: half the
-  // page faults of `perigran bench`. The resident memory stays at its peak. A GLIBC_TUNABLES in
-  // the environment is the user's word on the allocator: then none of this.
+  // kernel: glibc otherwise maps blocks of 128 kB and more afresh and trims the heap's top, so
+  // HDF5's chunk and metadata buffers, the frame writer's and the event buffers would be faulted
+  // in again and again (about half the page faults of `perigran bench`), and on a virtual machine
+  // a page touched for the first time costs hundreds of times one touched before
+  // (docs/speed-history.md has the figures). The resident memory stays at its peak. A
+  // GLIBC_TUNABLES in the environment is the user's word on the allocator: then none of this.
   if (!std::getenv("GLIBC_TUNABLES")) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest: blocks up to 32 MB from the heap
     mallopt(M_TRIM_THRESHOLD, 256 << 20);

@@ -1,4 +1,5 @@
-// The one contract every writing command keeps with its --out folder (README, "Output folders"):
+// The one contract every writing command keeps with its --out folder (docs/outputs.md, "Output
+// folders"):
 //   - a path that exists and is not a folder is refused (exit 2);
 //   - a folder holding anything the command did not write itself is refused unless --force is
 //     given (then the foreign entries are left alone and only the command's own are replaced);

@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The script; its settings are those of README's "Opening the outputs in ParaView" and of
+// The script; its settings are those of docs/outputs.md's "Opening the outputs in ParaView" and of
 // perigran render's side view (eye on +x, up = −z so the wave travels upward, the half of the
 // wall with x > 0 removed).
 const char* kScript =

@@ -146,9 +146,10 @@ struct OpenRun {
   int c0, c1, y0;
 };
 
-// Each piece costs llvmpipe about as much as shading kPiecePixels more pixels (measured: 0.4 µs
-// a quad against 12 ns a pixel), so a sphere's pieces become one rectangle around them when
-// that shades fewer than kPiecePixels more pixels per piece saved.
+// Each piece costs llvmpipe about as much as shading kPiecePixels more pixels (the ratio of a
+// quad's cost to a shaded pixel's, measured on llvmpipe: docs/rendering.md), so a sphere's pieces
+// become one rectangle around them when that shades fewer than kPiecePixels more pixels per piece
+// saved.
 constexpr double kPiecePixels = 32;
 
 void merge_small_gaps(std::vector<SpherePiece>& pieces, std::size_t first) {

@@ -62,10 +62,11 @@ struct CompressorCache {
 
 } // namespace
 
-// Written by hand around libdeflate rather than through libpng and zlib: an 800 × 800 frame
-// then costs ~9 ms instead of ~17 (zlib's Huffman stage alone is ~10 ms), and the file is a
-// tenth smaller at the same level. A PNG is the 8-byte signature and three chunks (IHDR, one
-// IDAT holding the zlib stream of the filtered rows, IEND), each length + type + data + CRC-32.
+// Written by hand around libdeflate rather than through libpng and zlib: libdeflate compresses a
+// frame in about half zlib's time (zlib's Huffman stage alone takes longer than libdeflate's
+// whole stream; docs/rendering.md has the timings), and the file is a tenth smaller at the same
+// level. A PNG is the 8-byte signature and three chunks (IHDR, one IDAT holding the zlib stream
+// of the filtered rows, IEND), each length + type + data + CRC-32.
 void write_png(const std::filesystem::path& path, const Image& image, int compression_level) {
   if (image.width <= 0 || image.height <= 0)
     throw std::runtime_error("cannot write an empty image to " + path.string());

@@ -190,8 +190,8 @@ struct SphereRenderer::Impl {
             const SceneStyle& style, bool id_pass) {
     check_size(width, height);
     ensure_framebuffers(width, height);
-    // Kept in file order (rings along the axis): sorting by depth was measured to be slower on
-    // llvmpipe, which tests depth after shading anyway and prefers screen-coherent order. Each
+    // Kept in file order (rings along the axis): sorting by depth is slower on llvmpipe, which
+    // tests depth after shading anyway and prefers screen-coherent order. Each
     // sphere is drawn only over the tiles where it may show (occlusion_cull.h: the end view's
     // hidden rings), as one rectangle per piece.
     const std::vector<PieceInstance> instances =

@@ -38,3 +38,13 @@ add_subdirectory(fuzz)
 # The include rules of ARCHITECTURE.md's layer table, checked against every source file.
 add_test(NAME Architecture.IncludeLayers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py
          ${PROJECT_SOURCE_DIR})
+
+# tests/probe.h on a pvbatch that is on PATH but cannot import paraview.simple: the ParaView test
+# is skipped with the probe's reason (77: /usr/bin/python3, which plays that pvbatch, does not run).
+add_test(NAME Probe.BrokenPvbatchSkipsTheParaviewTest
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/broken_pvbatch_test.sh $<TARGET_FILE:sim_tests>)
+set_tests_properties(Probe.BrokenPvbatchSkipsTheParaviewTest PROPERTIES SKIP_RETURN_CODE 77)
+# scripts/install-deps against fake dpkg-query, apt-get and sudo (nothing is installed): the
+# python3-paraview conflict is named before apt-get runs, apt's failures are named after its output.
+add_test(NAME InstallDeps.NamesTheParaviewConflictAndAptFailures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_deps_test.sh ${PROJECT_SOURCE_DIR}/scripts/install-deps)

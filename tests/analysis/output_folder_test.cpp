@@ -1,7 +1,8 @@
-// The --out contract of every writing command (README, "Output folders"): a path that is not a
-// folder, a folder holding someone else's files, another study's folder and a folder that cannot
-// be created are refused with exit 2 and a message naming the path; the command's own resumable
-// work resumes; --force replaces the command's own outputs and leaves foreign files alone.
+// The --out contract of every writing command (docs/outputs.md, "Output folders"): a path that is
+// not a folder, a folder holding someone else's files, another study's folder and a folder that
+// cannot be created are refused with exit 2 and a message naming the path; the command's own
+// resumable work resumes; --force replaces the command's own outputs and leaves foreign files
+// alone.
 #include <gtest/gtest.h>
 
 #include <filesystem>

@@ -18,6 +18,7 @@
 #include "analysis/ensemble.h"
 #include "analysis/sweep_store.h"
 #include "shell.h"
+#include "tests/probe.h"
 
 namespace fs = std::filesystem;
 using namespace perigran::analysis;
@@ -270,15 +271,17 @@ TEST(Sweep, GridBlocksAreTheUnionOfTheirProducts) {
 
 #ifdef PERIGRAN_MPIRUN
 TEST(Sweep, MpiSweepGivesTheSameResults) {
+  // Root in containers and CI: OpenMPI refuses root unless told. The launcher is probed first
+  // (two processes running `true`): an mpirun that cannot start processes here skips the test.
+  const std::string mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
+                             std::string(PERIGRAN_MPIRUN) + " --oversubscribe -np 2";
+  if (const std::string why = perigran::testing::mpirun_unusable(PERIGRAN_MPIRUN, mpirun);
+      !why.empty())
+    GTEST_SKIP() << why;
   const fs::path dir = scratch("mpi");
   const std::string sweep = write_sweep(dir.parent_path() / "defs", 2, 3000);
   std::string out;
-  // Root in containers and CI: OpenMPI refuses root unless told.
-  ASSERT_EQ(shell("OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
-                      std::string(PERIGRAN_MPIRUN) + " --oversubscribe -np 2 " + kExe + " sweep " +
-                      sweep + " --out " + dir.string(),
-                  &out),
-            0)
+  ASSERT_EQ(shell(mpirun + " " + kExe + " sweep " + sweep + " --out " + dir.string(), &out), 0)
       << out;
   EXPECT_NE(out.find("MPI sweep"), std::string::npos) << out;
   expect_same_results((whole_sweep() / "sweep.h5").string(), (dir / "sweep.h5").string());

@@ -1,6 +1,7 @@
 // The perigran render / compare commands end to end: outputs and exit statuses.
 #include "fixture_run.h"
 #include "render/png_io.h"
+#include "tests/probe.h"
 
 #include <gtest/gtest.h>
 
@@ -81,8 +82,8 @@ TEST(RenderCommand, BadInputGivesExitStatusTwo) {
   EXPECT_EQ(perigran("render " + run + out + " --size 32x32"), 2);
 }
 
-// The --out contract (README, "Output folders"): a frame sequence goes into a folder, an earlier
-// render's images that this one does not rewrite are removed, foreign files need --force.
+// The --out contract (docs/outputs.md, "Output folders"): a frame sequence goes into a folder, an
+// earlier render's images that this one does not rewrite are removed, foreign files need --force.
 TEST(RenderCommand, KeepsTheOutputFolderContract) {
   const fs::path dir = fixture("out_contract");
   const std::string run = "render " + (dir / "run").string() + " --size 32x32";
@@ -170,8 +171,11 @@ std::string probe(const fs::path& movie) {
 }
 
 TEST(RenderCommand, MovieHasTheFramesSizeAndRateAskedFor) {
-  if (std::system("command -v ffprobe >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "ffprobe is not installed (Debian: ffmpeg; scripts/install-deps installs it)";
+  // ffprobe counts the frames, ffmpeg decodes the first one.
+  if (const std::string why = perigran::testing::ffprobe_unusable(); !why.empty())
+    GTEST_SKIP() << why;
+  if (const std::string why = perigran::testing::ffmpeg_unusable(); !why.empty())
+    GTEST_SKIP() << why;
   const fs::path dir = fixture("movie");
   ASSERT_EQ(perigran("render " + (dir / "run").string() + " --movie " +
                      (dir / "out/run.mp4").string() + " --fps 7 --size 64x48"),

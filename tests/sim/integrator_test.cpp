@@ -1,6 +1,6 @@
 // The integrators on their own: rotation follows the same scheme as translation, so velocity Verlet
-// integrates the spin to second order (it was first order when rotation was a separate Euler kick
-// after the step), and the Euler schemes to first order.
+// integrates the spin to second order (a separate Euler kick after the step would make it first
+// order), and the Euler schemes to first order.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,9 @@
 // perigran paraview DIR writes DIR/view.py. Without ParaView (on Debian 12 python3-paraview and
 // libvtk9-dev exclude each other) the test checks that the script is valid Python holding the
-// settings the README used to list by hand; where pvbatch exists (PATH, or PERIGRAN_PVBATCH, run
-// under xvfb-run when there is one) it renders a screenshot and checks that it shows something.
+// settings the README used to list by hand; where pvbatch works (PATH, or PERIGRAN_PVBATCH, run
+// under xvfb-run when that works; tests/probe.h runs a tiny render with it first) it renders a
+// screenshot and checks that it shows something. A pvbatch that is there but cannot render (one
+// that cannot import paraview.simple) skips the test with the probe's reason.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -11,9 +13,11 @@
 
 #include "cli_runner.h"
 #include "test_scenes.h"
+#include "tests/probe.h"
 
 namespace fs = std::filesystem;
 using perigran::testing::run_cli;
+using perigran::testing::shell_quoted;
 
 namespace {
 std::string read_text(const fs::path& p) {
@@ -24,7 +28,7 @@ std::string read_text(const fs::path& p) {
 }
 std::string pvbatch() {
   if (const char* e = std::getenv("PERIGRAN_PVBATCH")) return e;
-  return std::system("command -v pvbatch >/dev/null 2>&1") == 0 ? "pvbatch" : "";
+  return "pvbatch";
 }
 } // namespace
 
@@ -38,7 +42,6 @@ TEST(ParaviewView, WritesAScriptThatOpensTheFramesAsRenderShowsThem) {
   ASSERT_EQ(run_cli("paraview " + dir.string(), &out), 0) << out;
   const fs::path script = dir / "view.py";
   ASSERT_TRUE(fs::exists(script));
-  EXPECT_EQ(std::system(("/usr/bin/python3 -m py_compile " + script.string()).c_str()), 0);
   const std::string text = read_text(script);
   for (const char* setting :
        {"\"particles.pvd\"", "\"wall.pvd\"", "SetRepresentationType(\"Point Gaussian\")",
@@ -48,14 +51,22 @@ TEST(ParaviewView, WritesAScriptThatOpensTheFramesAsRenderShowsThem) {
         "WALL = \"lattice\"", "--screenshot", "--time"})
     EXPECT_NE(text.find(setting), std::string::npos) << setting;
 
+  if (const std::string why = perigran::testing::python_unusable("/usr/bin/python3", "py_compile");
+      !why.empty()) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << why << "; the script was checked as text only";
+  }
+  EXPECT_EQ(
+      std::system(("/usr/bin/python3 -m py_compile " + shell_quoted(script.string())).c_str()), 0);
+
+  const std::string launcher = perigran::testing::xvfb_run_unusable().empty() ? "xvfb-run -a " : "";
   const std::string pv = pvbatch();
-  if (pv.empty())
-    GTEST_SKIP() << "pvbatch is not installed (Debian 12: python3-paraview cannot be installed "
-                    "beside libvtk9-dev); the script was checked as text only. Set "
-                    "PERIGRAN_PVBATCH to a pvbatch to render it.";
-  const bool xvfb = std::system("command -v xvfb-run >/dev/null 2>&1") == 0;
+  if (const std::string why = perigran::testing::pvbatch_unusable(pv, launcher); !why.empty()) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << why << "; the script was checked as text only";
+  }
   const fs::path png = dir / "view.png";
-  const std::string command = std::string(xvfb ? "xvfb-run -a " : "") + pv + " " + script.string() +
+  const std::string command = launcher + shell_quoted(pv) + " " + script.string() +
                               " --screenshot " + png.string() + " --size 400x400 >" +
                               (dir / "pvbatch.log").string() + " 2>&1";
   ASSERT_EQ(std::system(command.c_str()), 0) << read_text(dir / "pvbatch.log");

@@ -216,9 +216,9 @@ bool same_value(const std::string& readme, const std::string& code) {
 }
 } // namespace
 
-TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
-  std::ifstream in(std::string(PERIGRAN_SOURCE_DIR) + "/README.md");
-  ASSERT_TRUE(in) << "README.md";
+TEST(Scene, TheKeyTableOfTheDocsMatchesTheBuiltInDefaults) {
+  std::ifstream in(std::string(PERIGRAN_SOURCE_DIR) + "/docs/scene-keys.md");
+  ASSERT_TRUE(in) << "docs/scene-keys.md";
   const Scene defaults = load_scene_string("", {}, "defaults");
   const auto resolved = defaults.resolved();
   std::map<std::string, std::string> code(resolved.begin(), resolved.end());
@@ -241,17 +241,18 @@ TEST(Scene, TheReadmeKeyTableMatchesTheBuiltInDefaults) {
     for (std::size_t i = 0; i < keys.size(); ++i) {
       listed.insert(keys[i]);
       ASSERT_TRUE(code.count(keys[i]))
-          << "README lists " << keys[i] << ", which is not a scene key";
+          << "docs/scene-keys.md lists " << keys[i] << ", which is not a scene key";
       if (values[i] == "–") continue; // no default (e.g. control.N: derived from the density)
       EXPECT_TRUE(same_value(values[i], code[keys[i]]))
-          << keys[i] << ": README says " << values[i] << ", the code's default is "
+          << keys[i] << ": docs/scene-keys.md says " << values[i] << ", the code's default is "
           << code[keys[i]];
       ++checked;
     }
   }
   EXPECT_GT(checked, 30);
-  for (const auto& [key, value] : resolved) // the README says the table lists every key
-    EXPECT_TRUE(listed.count(key)) << key << " is a scene key missing from the README's table";
+  for (const auto& [key, value] : resolved) // the page says the table lists every key
+    EXPECT_TRUE(listed.count(key))
+        << key << " is a scene key missing from docs/scene-keys.md's table";
 }
 
 // The paper as simulated (docs/paper-notes.md §12) is the paper's scene with one change.

@@ -248,7 +248,7 @@ TEST(Preflight, WarningsReachStderrOffATerminal) {
 
 TEST(Checkpoints, ExtendingAFinishedRunContinuesFromItsEnd) {
   // The run ends with a checkpoint of its own: extending it gives, bit for bit, one longer run
-  // (before, a run shorter than output.checkpoint_every was recomputed from step 0).
+  // (so a run shorter than output.checkpoint_every is not recomputed from step 0).
   const fs::path whole = fresh_dir("long"), extended = fresh_dir("extended");
   const std::string common = " --set output.frame_every=0";
   ASSERT_EQ(
