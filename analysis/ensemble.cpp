@@ -377,9 +377,15 @@ EnsembleSummary summarize_run_folders(const std::vector<std::string>& run_dirs) 
   return s;
 }
 
+// Written to PATH.tmp and renamed (as sweep.h5 is): a kill or a full disk while it is written
+// leaves the previous file or none, never half of one.
 void write_ensemble_file(const std::string& path, const EnsembleSummary& summary) {
-  h5::Handle file = h5::create_file(path);
-  write_ensemble(file, summary);
+  const std::string temporary = path + ".tmp";
+  {
+    h5::Handle file = h5::create_file(temporary);
+    write_ensemble(file, summary);
+  }
+  std::filesystem::rename(temporary, path);
 }
 
 EnsembleSummary read_ensemble_file(const std::string& path) {

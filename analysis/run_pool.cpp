@@ -41,16 +41,28 @@ struct SignalGuard { // installs remember_signal for SIGINT/SIGTERM, restores th
   }
 };
 
-pid_t spawn(const std::string& executable, const RunJob& job) {
+// Whether a run that did not finish left a checkpoint to continue from.
+bool resumable(const RunJob& job) {
+  std::error_code ec;
+  const fs::path dir(job.directory);
+  return fs::exists(dir / "checkpoint.h5", ec) && fs::exists(dir / "run.h5", ec);
+}
+
+// Starts the job's run: continued from its checkpoint (`run --resume`, its log appended) when it
+// has one and `fresh` is false, else from the start (`run --out DIR --force`, a new log).
+pid_t spawn(const std::string& executable, const RunJob& job, bool fresh = false) {
   std::error_code ec;
   fs::remove(fs::path(job.directory) / "done", ec);
   fs::create_directories(job.directory, ec);
   if (ec)
     throw std::runtime_error(job.directory + ": cannot create the run directory: " + ec.message());
-  std::vector<std::string> args = {executable, "run",         job.scene_path,
-                                   "--out",    job.directory, "--force"};
-  for (const auto& o : job.overrides)
-    args.push_back("--set"), args.push_back(o);
+  const bool resume = !fresh && resumable(job);
+  std::vector<std::string> args = {executable, "run", "--resume", job.directory};
+  if (!resume) {
+    args = {executable, "run", job.scene_path, "--out", job.directory, "--force"};
+    for (const auto& o : job.overrides)
+      args.push_back("--set"), args.push_back(o);
+  }
   std::vector<char*> argv;
   for (auto& a : args)
     argv.push_back(a.data());
@@ -59,7 +71,7 @@ pid_t spawn(const std::string& executable, const RunJob& job) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+                                   O_WRONLY | O_CREAT | (resume ? O_APPEND : O_TRUNC), 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   pid_t pid = -1;
@@ -128,21 +140,30 @@ bool interrupted() {
 
 int run_job(const std::string& executable, const RunJob& job) {
   SignalGuard guard;
-  const pid_t pid = spawn(executable, job);
-  int wait_status = 0;
-  while (waitpid(pid, &wait_status, 0) < 0) {
-    if (errno != EINTR) return 1;
-    if (g_signal) kill(pid, g_signal); // pass the signal on; the child writes what it has and stops
+  const bool resumed = resumable(job);
+  for (bool fresh = false;; fresh = true) {
+    const pid_t pid = spawn(executable, job, fresh);
+    int wait_status = 0;
+    while (waitpid(pid, &wait_status, 0) < 0) {
+      if (errno != EINTR) return 1;
+      if (g_signal) kill(pid, g_signal); // pass the signal on; the child writes what it has
+    }
+    const int status = status_of(wait_status);
+    // A checkpoint that --resume refuses (exit 2, its reason in run.log): the run starts over.
+    if (resumed && !fresh && status == 2 && !g_signal) continue;
+    mark_done(job, status);
+    return status;
   }
-  const int status = status_of(wait_status);
-  mark_done(job, status);
-  return status;
 }
 
 int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int parallel,
              const std::function<void(std::size_t, int)>& on_exit) {
   SignalGuard guard;
-  std::map<pid_t, std::size_t> running;
+  struct Running {
+    std::size_t index;
+    bool resumed; // continued from its checkpoint (a refusal then starts it over)
+  };
+  std::map<pid_t, Running> running;
   std::size_t next = 0;
   int failures = 0;
   bool forwarded = false;
@@ -151,7 +172,8 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     while (!g_signal && running.size() < static_cast<std::size_t>(parallel) && next < jobs.size()) {
       const std::size_t index = next++;
       if (run_finished(jobs[index].directory)) continue; // resume: never run a finished run again
-      running[spawn(executable, jobs[index])] = index;
+      const bool resume = resumable(jobs[index]);
+      running[spawn(executable, jobs[index])] = {index, resume};
     }
     if (running.empty()) break;
     int wait_status = 0;
@@ -159,7 +181,7 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     if (pid < 0) {
       if (errno == EINTR) {
         if (g_signal && !forwarded) {
-          for (const auto& [child, index] : running)
+          for (const auto& [child, job] : running)
             kill(child, g_signal);
           forwarded = true;
         }
@@ -169,9 +191,13 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
-    const std::size_t index = it->second;
+    const auto [index, resumed] = it->second;
     running.erase(it);
     const int status = status_of(wait_status);
+    if (resumed && status == 2 && !g_signal) {
+      running[spawn(executable, jobs[index], true)] = {index, false};
+      continue;
+    }
     if (!mark_done(jobs[index], status)) ++failures;
     if (on_exit) on_exit(index, status);
   }

@@ -1,7 +1,9 @@
 // Runs of `perigran run` as child processes, a few at a time. Each run writes its own directory
 // (run.h5, run.log with the child's output) and, once the child has exited with status 0, an
 // empty file `done`: a run is finished exactly when `done` exists, so an interrupted run (killed,
-// crashed, machine lost) is recognised and redone from scratch.
+// crashed, machine lost) is recognised and continued from its last checkpoint (`run --resume`,
+// bit for bit the run made in one go), or redone from the start when it has none or --resume
+// refuses it (the reason stays in run.log).
 #pragma once
 #include <functional>
 #include <string>
@@ -19,6 +21,9 @@ struct RunJob {
 
 // The exit status of `perigran run` when a guard stopped the run (run_command.cpp returns it).
 constexpr int kGuardStopStatus = 3;
+// Exit status of a run whose outputs could not be written (a full disk, an I/O error): everything
+// up to its last checkpoint is on disk, and it continues with --resume once the cause is removed.
+constexpr int kOutputErrorStatus = 4;
 
 bool run_finished(const std::string& directory);
 // A finished run that a guard stopped, to be left out of its ensemble

@@ -49,7 +49,7 @@ int run_ensemble(const EnsembleArgs& args) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 2;
   }
-  if (!adopt_study_folder(args.out_dir, plan, args.force, "ensemble")) return 2;
+  if (!adopt_study_folder(args.out_dir, plan, args.force, "ensemble", true)) return 2;
   if (!plan.frames_requested())
     std::cerr << "perigran: note: the runs of an ensemble write no VTK frames (they are for "
                  "statistics); --set output.frames_per_period=N (or frame_every) to have them\n";
@@ -59,6 +59,7 @@ int run_ensemble(const EnsembleArgs& args) {
     job.directory = run_directory(args.out_dir, k);
     jobs.push_back(std::move(job));
   }
+  if (!study_fits_on_disk(jobs, args.out_dir, args.force, "ensemble")) return 2;
   try {
     int done = 0;
     for (const auto& j : jobs)

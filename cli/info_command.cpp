@@ -18,6 +18,8 @@
 #include "cli/run_follower.h"
 #include "sim/hdf5/file_diagnosis.h"
 #include "sim/io/run_file.h"
+#include "sim/session/folder_lock.h"
+#include "sim/session/run_session.h"
 
 namespace perigran::cli {
 
@@ -123,8 +125,44 @@ int plot_flux(const std::string& path, const std::string& png) {
   return 0;
 }
 
+// Whether the run ended, was stopped, or was cut off, and how to go on.
+std::string run_state(const std::string& path, const RunFileContents& c) {
+  const fs::path dir = fs::path(path).parent_path();
+  const std::string where = dir.empty() ? "." : dir.string();
+  const std::int64_t last_step = c.step.empty() ? 0 : c.step.back();
+  for (auto it = c.log.rbegin(); it != c.log.rend(); ++it) {
+    if (it->kind == "error") return "stopped by a guard at step " + std::to_string(it->step);
+    if (it->kind == "end") {
+      if (it->message.rfind("interrupted", 0) == 0)
+        return "interrupted at step " + std::to_string(it->step) +
+               "; continue with: perigran run --resume " + where;
+      return "finished at step " + std::to_string(it->step);
+    }
+  }
+  std::string holder;
+  if (FolderLock::held_elsewhere(dir.empty() ? fs::path(".") : dir, &holder))
+    return "running: being written by " + holder;
+  std::string checkpoint = "it wrote no checkpoint: run it again";
+  try {
+    const Checkpoint k = read_checkpoint((fs::path(where) / "checkpoint.h5").string());
+    checkpoint = "its last checkpoint is at step " + std::to_string(k.state.step) +
+                 "; continue with: perigran run --resume " + where;
+  } catch (const std::exception&) {
+  }
+  return "cut off after step " + std::to_string(last_step) +
+         " (its process ended without finishing: killed, out of memory, or its node failed); " +
+         checkpoint;
+}
+
 int run_info(const std::string& path) {
   RunFileContents c;
+  try {
+    // A dead writer's open-for-writing mark is cleared, so that every reader opens the file.
+    const std::string cleared = clear_stale_write_flag(path);
+    if (!cleared.empty()) std::cerr << "perigran info: " << cleared << "\n";
+  } catch (const std::exception&) {
+    // A live writer holds it (read below through SWMR), or it cannot be written: read as it is.
+  }
   try {
     c = read_run_file(path);
   } catch (const std::exception& e) {
@@ -145,6 +183,7 @@ int run_info(const std::string& path) {
   std::printf("  run          %s, dt = %s, seed = %s, initial = %s, J_tilde = %s\n",
               a("integrator").c_str(), a("dt").c_str(), a("seed").c_str(), a("initial").c_str(),
               a("J_tilde").c_str());
+  std::printf("  state        %s\n", run_state(path, c).c_str());
   if (c.t.empty()) {
     std::printf("  time series  empty\n");
   } else {

@@ -1,6 +1,7 @@
 // perigran: DEM of granular matter in a peristaltic tube. One executable, one file per subcommand.
 #include "build_info.h"
 #include "cli/commands.h"
+#include "sim/hdf5/h5_error.h"
 #include "sim/version.h"
 
 #include <algorithm>
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20); // glibc's largest: blocks up to 32 MB from the heap
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
   }
+  perigran::h5::no_cleanup_at_exit();
   CLI::App app{"perigran: discrete-element simulation of granular peristaltic transport"};
   app.set_version_flag("--version", std::string(perigran::kVersion) + " (commit " +
                                         PERIGRAN_GIT_COMMIT + ", " + PERIGRAN_BUILD_TYPE +

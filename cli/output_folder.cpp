@@ -1,5 +1,7 @@
 #include "cli/output_folder.h"
 
+#include "sim/session/folder_lock.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -64,8 +66,17 @@ FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& out
       return check;
     }
     check.existed = true;
+    // One writer a folder (sim/session/folder_lock.h), whatever the command and --force.
+    std::string holder;
+    if (FolderLock::held_elsewhere(path, &holder)) {
+      std::cerr << who << "being written by " << holder
+                << "; a second writer is refused (--force included): wait for it to end, or "
+                   "stop it\n";
+      return check;
+    }
     for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
       const std::string name = it->path().filename().string();
+      if (name == kLockName) continue; // the lock file: every writer's, never removed
       (matches_own(outputs, name) ? check.own : check.other).push_back(name);
     }
     if (ec) {

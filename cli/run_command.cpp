@@ -12,7 +12,10 @@
 #include "cli/commands.h"
 #include "cli/output_folder.h"
 #include "cli/run_options.h"
+#include "sim/hdf5/h5_error.h"
 #include "sim/observe/diagnostics.h"
+#include "sim/session/folder_lock.h"
+#include "sim/session/output_estimate.h"
 #include "sim/session/run_session.h"
 
 namespace perigran::cli {
@@ -123,7 +126,9 @@ int report_end(RunSession& session, const Scene& scene, const fs::path& dir, con
   return 0;
 }
 
-int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t halt_after) {
+// `again`: the command that starts the run over, for a fault before its first checkpoint.
+int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t halt_after,
+            const std::string& again = "") {
   const bool terminal = isatty(STDERR_FILENO);
   try {
     std::unique_ptr<RunSession> session =
@@ -155,9 +160,69 @@ int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t h
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     return report_end(*session, scene, dir, trip, halted, terminal, elapsed, first);
+  } catch (const RunFileDamaged& e) {
+    // Continued from step 0 instead: the same bytes, at the cost of the steps done.
+    std::error_code ec;
+    fs::rename(dir / "run.h5", dir / "run.h5.damaged", ec);
+    std::cerr << "perigran: " << e.what()
+              << "\n  the run is deterministic, so it is run again from step 0 to the same bytes ("
+              << (ec ? "run.h5 replaced" : "the damaged file kept as run.h5.damaged") << ")\n";
+    return execute(scene, dir, false, halt_after, again);
+  } catch (const FolderBusy& e) {
+    std::cerr << "perigran: " << e.what() << "\n";
+    return 2;
+  } catch (const OutputError& e) {
+    if (terminal) std::fprintf(stderr, "\n");
+    const std::string what = std::string(e.what()).rfind("run.h5:", 0) == 0
+                                 ? (dir / e.what()).string()
+                                 : std::string(e.what());
+    std::error_code ec;
+    if (fs::exists(dir / "checkpoint.h5", ec))
+      std::cerr
+          << "perigran: " << what
+          << "\n  everything up to the last checkpoint is on disk; once the cause is removed, "
+             "continue with: perigran run --resume "
+          << dir.string() << "\n";
+    else
+      std::cerr << "perigran: " << what
+                << "\n  no checkpoint was written yet; once the cause is removed, start it again: "
+                << again << "\n";
+    return analysis::kOutputErrorStatus;
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 1;
+  }
+}
+
+// What the run will write against the free space of its file system: said on stderr when it is
+// large (1 GB and more), refused (false) when it exceeds the free space, unless `force`.
+bool space_for(const Scene& scene, const fs::path& dir, std::int64_t first_step, bool force,
+               const std::string& how_to_force) {
+  const OutputEstimate estimate = estimate_outputs(scene, first_step);
+  const double free = free_bytes(dir);
+  const bool too_big = free >= 0 && estimate.total() > free;
+  if (estimate.total() >= 1e9 || too_big)
+    std::cerr << "perigran: " << dir.string() << ": the run will write about "
+              << estimate.describe()
+              << (free >= 0 ? "; " + human_bytes(free) + " are free there" : std::string()) << "\n";
+  if (too_big && !force) {
+    std::cerr << "perigran: " << dir.string()
+              << ": refused: more than the free space; shorten the run (run.steps), write less "
+                 "(output.frame_every, frames_per_period, fields_every, timeseries_every), choose "
+                 "another folder, or "
+              << how_to_force << "\n";
+    return false;
+  }
+  return true;
+}
+
+// Takes the folder for this process (one writer a folder), or says who holds it.
+std::shared_ptr<FolderLock> hold_or_report(const fs::path& dir, const std::string& what) {
+  try {
+    return FolderLock::hold(dir, what);
+  } catch (const std::exception& e) {
+    std::cerr << "perigran: " << e.what() << "\n  nothing was changed\n";
+    return nullptr;
   }
 }
 
@@ -166,6 +231,13 @@ int run(const RunArgs& args) {
     const fs::path dir = args.resume_dir;
     Checkpoint checkpoint;
     Scene scene;
+    std::shared_ptr<FolderLock> lock;
+    {
+      std::error_code ec;
+      if (fs::is_directory(dir, ec) &&
+          !(lock = hold_or_report(dir, "perigran run --resume " + dir.string())))
+        return 2;
+    }
     try {
       std::error_code ec;
       if (!fs::is_directory(dir, ec))
@@ -196,6 +268,7 @@ int run(const RunArgs& args) {
                 << " is below the " << done << " steps already done; nothing was changed\n";
       return 2;
     }
+    if (!space_for(scene, dir, done, false, "free space and resume again")) return 2;
     const bool stopped = checkpoint.stopped_jammed;
     if (scene.run.steps == done || stopped) {
       std::cerr << "perigran: --resume " << dir.string() << ": nothing more to do: the run "
@@ -225,9 +298,13 @@ int run(const RunArgs& args) {
   if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
 
   const OwnOutputs own{"run",
-                       {"run.h5", "particles.pvd*", "wall.pvd*", "checkpoint.h5*", "frames"}};
+                       {"run.h5*", "particles.pvd*", "wall.pvd*", "checkpoint.h5*", "frames"}};
+  if (!space_for(scene, args.out_dir, 0, args.force, "pass --force to start anyway")) return 2;
   const FolderCheck folder = prepare_output_folder(args.out_dir, own, args.force);
   if (!folder.ok) return 2;
+  const std::shared_ptr<FolderLock> lock =
+      hold_or_report(args.out_dir, "perigran run --out " + args.out_dir);
+  if (!lock) return 2;
   if (!folder.own.empty()) {
     if (!args.force) {
       std::cerr << "perigran run: --out " << args.out_dir
@@ -241,7 +318,10 @@ int run(const RunArgs& args) {
     if (!remove_entries(args.out_dir, folder.own))
       return 2; // what an earlier run wrote, nothing else
   }
-  return execute(scene, args.out_dir, false, args.halt_after);
+  std::string again = "perigran run " + args.scene_path + " --out " + args.out_dir + " --force";
+  for (const auto& o : args.overrides)
+    again += " --set " + o;
+  return execute(scene, args.out_dir, false, args.halt_after, again);
 }
 
 } // namespace

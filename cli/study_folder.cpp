@@ -2,20 +2,33 @@
 
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "analysis/sweep_store.h"
 #include "cli/output_folder.h"
+#include "cli/run_options.h"
+#include "sim/session/folder_lock.h"
+#include "sim/session/output_estimate.h"
 
 namespace perigran::cli {
 
 bool adopt_study_folder(const std::string& out_dir, const analysis::SweepPlan& plan, bool force,
-                        const std::string& command) {
+                        const std::string& command, bool exclusive) {
   // What ensemble, sweep, collect and analyze write into a study's folder.
   const OwnOutputs own{
       command,
-      {"plan.txt", "run-*", "points", "shards", "ensemble.h5", "sweep.h5", "report.md", "plots"}};
+      {"plan.txt", "run-*", "points", "shards", "ensemble.h5*", "sweep.h5*", "report.md", "plots"}};
   const FolderCheck folder = prepare_output_folder(out_dir, own, force);
   if (!folder.ok) return false;
+  if (exclusive) {
+    static std::shared_ptr<FolderLock> held; // until the process exits
+    try {
+      held = FolderLock::hold(out_dir, "perigran " + command + " --out " + out_dir);
+    } catch (const std::exception& e) {
+      std::cerr << "perigran " << command << ": " << e.what() << "\n";
+      return false;
+    }
+  }
   const bool has_plan = std::filesystem::exists(std::filesystem::path(out_dir) / "plan.txt");
   if (!folder.own.empty() && !has_plan) {
     // Outputs of a study without its plan: nothing says what they belong to.
@@ -50,6 +63,30 @@ bool adopt_study_folder(const std::string& out_dir, const analysis::SweepPlan& p
   why = adopt();
   if (!why.empty()) {
     std::cerr << "perigran " << command << ": " << why << "\n";
+    return false;
+  }
+  return true;
+}
+
+bool study_fits_on_disk(const std::vector<analysis::RunJob>& jobs, const std::string& out_dir,
+                        bool force, const std::string& command) {
+  std::int64_t left = 0;
+  for (const auto& j : jobs)
+    left += !analysis::run_finished(j.directory);
+  Scene scene;
+  if (left == 0 || !load_scene_or_report(jobs.front().scene_path, jobs.front().overrides, scene))
+    return true; // nothing to run, or the runs report their scene themselves
+  const double each = estimate_outputs(scene).total(), free = free_bytes(out_dir);
+  const double all = each * static_cast<double>(left);
+  if (all >= 1e9 || (free >= 0 && all > free))
+    std::cerr << "perigran " << command << ": " << out_dir << ": the " << left
+              << " runs to go will write about " << human_bytes(all) << " (" << human_bytes(each)
+              << " each)"
+              << (free >= 0 ? "; " + human_bytes(free) + " are free there" : std::string()) << "\n";
+  if (free >= 0 && all > free && !force) {
+    std::cerr << "perigran " << command << ": " << out_dir
+              << ": refused: more than the free space; write less, choose another folder, or pass "
+                 "--force to start anyway\n";
     return false;
   }
   return true;

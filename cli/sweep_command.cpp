@@ -52,7 +52,8 @@ int prepare(const SweepArgs& args, Prepared& p, bool adopt) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 2;
   }
-  if (adopt && !adopt_study_folder(args.out_dir, p.plan, args.force, "sweep")) return 2;
+  if (adopt && !adopt_study_folder(args.out_dir, p.plan, args.force, "sweep", p.shards == 1))
+    return 2;
   if (adopt && !p.plan.frames_requested())
     std::cerr << "perigran: note: the runs of a sweep write no VTK frames (they are for "
                  "statistics); --set output.frames_per_period=N (or frame_every) to have them\n";
@@ -94,6 +95,7 @@ int run_local(const SweepArgs& args) {
   std::vector<RunJob> jobs;
   for (std::size_t u : p.units)
     jobs.push_back(p.plan.job(args.out_dir, u));
+  if (!study_fits_on_disk(jobs, args.out_dir, args.force, "sweep")) return 2;
   std::size_t finished_before = 0;
   for (const auto& j : jobs)
     finished_before += run_finished(j.directory);

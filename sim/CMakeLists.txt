@@ -10,9 +10,13 @@ add_library(perigran_sim
   io/frame_writer.cpp
   io/vtp_spheres.cpp
   session/run_session.cpp
+  session/folder_lock.cpp
+  session/output_estimate.cpp
   hdf5/file_diagnosis.cpp
   hdf5/checkpoint_group.cpp
   hdf5/h5_checks.cpp
+  hdf5/h5_error.cpp
+  hdf5/write_flag.cpp
 )
 # One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
 target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})

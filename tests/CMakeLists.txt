@@ -9,6 +9,7 @@ add_executable(sim_tests
   sim/lanes_test.cpp
   sim/neighbor_test.cpp
   sim/vector_passes_test.cpp
+  sim/print_scene_test.cpp
   sim/effects_test.cpp
   sim/stability_test.cpp
   sim/stop_when_test.cpp
@@ -34,6 +35,7 @@ endif()
 add_subdirectory(analysis)
 add_subdirectory(accuracy)
 add_subdirectory(fuzz)
+add_subdirectory(faults)
 
 # The include rules of ARCHITECTURE.md's layer table, checked against every source file.
 add_test(NAME Architecture.IncludeLayers COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layers.py

@@ -1,5 +1,7 @@
 #include "sim/io/frame_writer.h"
 
+#include "sim/hdf5/h5_error.h"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -58,8 +60,7 @@ void write_file(const fs::path& path, std::vector<iovec> pieces, bool listing = 
     fd = ::open(written.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   }
   if (fd < 0)
-    throw std::runtime_error(written.string() + ": cannot create the file (" +
-                             std::strerror(errno) + ")");
+    throw OutputError(written.string() + ": cannot create the file (" + std::strerror(errno) + ")");
   std::size_t first = 0;
   int failure = 0;
   while (first < pieces.size()) {
@@ -81,8 +82,12 @@ void write_file(const fs::path& path, std::vector<iovec> pieces, bool listing = 
   }
   if (::close(fd) != 0 && !failure) failure = errno;
   if (failure)
-    throw std::runtime_error(written.string() + ": write failed (" + std::strerror(failure) + ")");
-  if (written != path) fs::rename(written, path);
+    throw OutputError(written.string() + ": write failed (" + std::strerror(failure) + ")");
+  if (written != path) {
+    std::error_code ec;
+    fs::rename(written, path, ec);
+    if (ec) throw OutputError(path.string() + ": replacing it failed (" + ec.message() + ")");
+  }
 }
 
 } // namespace
@@ -143,7 +148,8 @@ void FrameSeriesWriter::write(std::int64_t step, double time, double J_over_Jtil
   if (c.size != n || c.radius != radius || diameters) {
     c.size = n;
     c.radius = radius;
-    c.written = false;
+    c.written = continues_ && !diameters; // a resumed series' arrays were written before
+    continues_ = false;
     c.ids = nullptr; // VTK's arrays follow when needed
     c.counting.resize(static_cast<std::size_t>(n) + 1);
     std::iota(c.counting.begin(), c.counting.end(), std::int32_t{0});

@@ -56,7 +56,12 @@ public:
   std::size_t frames() const { return entries_.size(); }
   using Entries = std::vector<std::pair<double, std::string>>; // time, relative file name
   const Entries& entries() const { return entries_; }
-  void restore(Entries entries) { entries_ = std::move(entries); }
+  // A resumed series: its next frame is written as the one-go run writes it, as a frame after
+  // others with the same arrays (vtp_spheres.h, arrays_written_before).
+  void restore(Entries entries) {
+    continues_ = !entries.empty();
+    entries_ = std::move(entries);
+  }
 
 private:
   void write_polydata(vtkPolyData* poly, std::int64_t step, double time, double J_over_Jtilde);
@@ -66,6 +71,7 @@ private:
   std::string directory_, name_;
   std::unique_ptr<Cache> cache_;
   Entries entries_;
+  bool continues_ = false; // restored with frames, none written by this process yet
 };
 
 // Writes a particles frame (and a wall frame if the scene asks) each time it observes. With

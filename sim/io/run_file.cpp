@@ -1,8 +1,12 @@
 #include "sim/io/run_file.h"
 
+#include "sim/hdf5/h5_error.h"
+
 #include <type_traits>
 
 #include "sim/hdf5/h5_checks.h"
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -18,6 +22,7 @@ namespace perigran {
 namespace {
 
 constexpr hsize_t kChunkRows = RunFile::kRowsPerWrite;
+constexpr unsigned kSwmrReadAttempts = 12;
 
 struct CrossingRecord {
   double t;
@@ -25,12 +30,13 @@ struct CrossingRecord {
   std::int8_t direction;
 };
 
+// A failed HDF5 call, as an OutputError with the system's reason (h5_error.h).
 void check(herr_t status, const std::string& what) {
-  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (status < 0) throw OutputError("run.h5: " + h5::failure(what));
 }
 
 hid_t checked(hid_t id, const std::string& what) {
-  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  if (id < 0) throw OutputError("run.h5: " + h5::failure(what));
   return id;
 }
 
@@ -220,6 +226,14 @@ std::array<std::pair<hid_t*, const char*>, 12> RunFile::datasets() {
 }
 
 void RunFile::release() {
+  if (failed_) {
+    // A file a write failed on is left to the kernel: HDF5 1.10.8 can crash closing it (it
+    // flushes again), and nothing more can reach the disk. Its mark is the guardian's to clear.
+    for (auto [ds, name] : datasets())
+      *ds = -1;
+    crossing_type_ = log_type_ = file_ = -1;
+    return;
+  }
   for (auto [ds, name] : datasets())
     if (*ds >= 0) H5Dclose(*ds), *ds = -1;
   for (hid_t* type : {&crossing_type_, &log_type_})
@@ -234,10 +248,14 @@ void RunFile::create(const std::string& path, const Scene& scene) {
   const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
   H5Pset_obj_track_times(fcpl, 0);
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, fapl);
+  // The reason before the next HDF5 call clears the error stack (errno if the stack has none).
+  const int why = errno;
+  std::string failed = file_ < 0 ? h5::failure("creating the HDF5 file") : "";
+  if (failed == "creating the HDF5 file failed")
+    failed += " (" + std::string(std::strerror(why)) + ")";
   H5Pclose(fcpl);
   H5Pclose(fapl);
-  if (file_ < 0)
-    throw std::runtime_error(path + ": cannot create the HDF5 file (" + std::strerror(errno) + ")");
+  if (file_ < 0) throw OutputError(path + ": " + failed);
 
   const hid_t scene_group = create_group(file_, "scene");
   for (const auto& [key, value] : scene.resolved())
@@ -387,17 +405,27 @@ void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& 
   const hid_t fapl = swmr_access();
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl);
   H5Pclose(fapl);
-  if (file_ < 0) throw std::runtime_error(path + ": cannot open the run file to continue it");
+  if (file_ < 0)
+    throw std::runtime_error(path + ": cannot open the run file to continue it (" +
+                             why_hdf5_unreadable(path) + ")");
   auto open = [&](const char* name, std::int64_t length) {
     const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
     if (ds < 0) throw std::runtime_error(path + ": missing dataset " + name);
     try { // the dataset is closed on every way out but success (release() only knows members)
-      const hsize_t n = h5check::extent(ds, 1, H5T_NO_CLASS, 1, path + ": " + name)[0];
+      // Cut back to the checkpoint's length first, then check what is left: rows past the
+      // checkpoint may never have reached the disk (a full disk, a kill), and are written again.
+      hsize_t n = 0;
+      const hid_t space = H5Dget_space(ds);
+      const bool one_dimension = space >= 0 && H5Sget_simple_extent_ndims(space) == 1 &&
+                                 H5Sget_simple_extent_dims(space, &n, nullptr) == 1;
+      if (space >= 0) H5Sclose(space);
+      if (!one_dimension) throw std::runtime_error(path + ": " + name + " is not a list of rows");
       if (static_cast<std::int64_t>(n) < length)
         throw std::runtime_error(path + ": " + name + " holds " + std::to_string(n) +
                                  " rows, fewer than the checkpoint's " + std::to_string(length));
       const hsize_t cut[1] = {static_cast<hsize_t>(length)};
       check(H5Dset_extent(ds, cut), std::string("cutting back ") + name);
+      h5check::extent(ds, 1, H5T_NO_CLASS, 1, path + ": " + name);
     } catch (...) {
       H5Dclose(ds);
       throw;
@@ -425,12 +453,14 @@ void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& 
       auto open_table = [&](const char* name) {
         const hid_t ds = H5Dopen2(file_, name, H5P_DEFAULT);
         if (ds < 0) throw std::runtime_error(path + ": missing dataset " + name);
-        std::vector<hsize_t> dims;
-        try {
-          dims = h5check::extent(ds, 2, H5T_NO_CLASS, 1, path + ": " + name);
-        } catch (...) {
+        std::vector<hsize_t> dims(2, 0);
+        const hid_t space = H5Dget_space(ds);
+        const bool two_dimensions = space >= 0 && H5Sget_simple_extent_ndims(space) == 2 &&
+                                    H5Sget_simple_extent_dims(space, dims.data(), nullptr) == 2;
+        if (space >= 0) H5Sclose(space);
+        if (!two_dimensions) {
           H5Dclose(ds);
-          throw;
+          throw std::runtime_error(path + ": " + name + " is not a table");
         }
         if (dims[1] != static_cast<hsize_t>(field_bins_) ||
             dims[0] < static_cast<hsize_t>(keep.fields)) {
@@ -441,7 +471,13 @@ void RunFile::reopen(const std::string& path, const Lengths& keep, const Scene& 
         const hsize_t cut[2] = {static_cast<hsize_t>(keep.fields), dims[1]};
         if (H5Dset_extent(ds, cut) < 0) {
           H5Dclose(ds);
-          throw std::runtime_error(std::string("HDF5: cutting back ") + name + " failed");
+          throw OutputError(path + ": " + h5::failure(std::string("cutting back ") + name));
+        }
+        try {
+          h5check::extent(ds, 2, H5T_NO_CLASS, 1, path + ": " + name);
+        } catch (...) {
+          H5Dclose(ds);
+          throw;
         }
         return ds;
       };
@@ -515,6 +551,15 @@ void RunFile::write_rows() {
 
 void RunFile::flush() {
   if (file_ < 0) return;
+  try {
+    write_all();
+  } catch (...) {
+    failed_ = true;
+    throw;
+  }
+}
+
+void RunFile::write_all() {
   write_rows();
   if (!crossings_.empty()) {
     std::vector<CrossingRecord> records;
@@ -534,6 +579,14 @@ void RunFile::flush() {
   check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "flushing run.h5");
 }
 
+void RunFile::sync() {
+  void* handle = nullptr;
+  check(H5Fget_vfd_handle(file_, H5P_DEFAULT, &handle), "getting run.h5's file descriptor");
+  if (handle == nullptr || ::fsync(*static_cast<int*>(handle)) != 0)
+    throw OutputError("run.h5: syncing it to disk failed (" + std::string(std::strerror(errno)) +
+                      ")");
+}
+
 void RunFile::close() {
   if (file_ < 0) return;
   try {
@@ -542,7 +595,15 @@ void RunFile::close() {
     release();
     throw;
   }
+  // The file last: closing it writes the superblock that marks it closed, and that write can fail
+  // too (then the file is marked open, and the run's guardian clears the mark).
+  const hid_t file = file_;
+  file_ = -1;
   release();
+  if (H5Fclose(file) < 0) {
+    failed_ = true;
+    throw OutputError("run.h5: " + h5::failure("closing it"));
+  }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -624,7 +685,13 @@ std::string RunFileContents::attribute(const std::string& name) const {
 
 hid_t open_run_file_for_reading(const std::string& path) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  // A SWMR reader retries a piece of metadata whose checksum fails (the writer may be rewriting
+  // it): a few times, not HDF5's 100 with a growing wait, which on a file that a fault left
+  // damaged (a write that failed half way through a flush) waits for many minutes.
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  H5Pset_metadata_read_attempts(fapl, kSwmrReadAttempts);
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl);
+  H5Pclose(fapl);
   return file >= 0 ? file : H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
 }
 
@@ -746,6 +813,7 @@ RunFileContents read_run_file(const std::string& path) {
 
 void RunFile::save_checkpoint(CheckpointGroup& group) {
   flush();
+  sync(); // every row the checkpoint counts is on disk before the checkpoint is
   group.put("rows", rows_total_);
   group.put("crossings", crossings_total_);
   group.put("logs", logs_total_);

@@ -75,7 +75,14 @@ public:
   // kind: "start", "setup", "warning", "error", "end", …; message is cut to 239 bytes.
   void log(double t, std::int64_t step, const std::string& kind, const std::string& message);
   void flush();
+
+private:
+  void write_all(); // flush() but for marking the file failed
+
+public:
   void close();
+  // fsync(2) of run.h5 (after flush()): what the file holds survives a power cut.
+  void sync();
 
   // False only for a continued file begun by a perigran before SWMR (readers cannot follow it).
   bool followable() const { return swmr_; }
@@ -101,6 +108,7 @@ private:
   TableChunks series_chunks_;            // the same for /timeseries (each column alike)
   void start_swmr(const std::string& path);
   hid_t file_ = -1;
+  bool failed_ = false; // a write failed: the file is abandoned, not closed (release())
   hid_t crossing_type_ = -1, log_type_ = -1;
   hid_t t_ = -1, step_ = -1, J_ = -1, Jn_ = -1, ke_ = -1, overlap_ = -1, contacts_ = -1;
   hid_t crossings_ds_ = -1, log_ds_ = -1;

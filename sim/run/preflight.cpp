@@ -27,6 +27,7 @@ Preflight preflight(const Scene& scene) {
   Scene pair = scene;
   pair.control.w = 2 * scene.tube.a - 0.01;
   pair.control.N = 2;
+  pair.density_and_N_in_file = false; // N replaces the scene's density here, whatever its file gave
   pair.effects = EffectsParams{};
   pair.particles.distribution = SizeDistribution::Monodisperse;
   pair.tube.length = 50;

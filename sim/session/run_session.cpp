@@ -1,11 +1,16 @@
 #include "sim/session/run_session.h"
 
+#include <fcntl.h>
 #include <hdf5.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "sim/hdf5/file_diagnosis.h"
+#include "sim/hdf5/h5_error.h"
 #include "sim/io/fields_writer.h"
 #include "sim/io/frame_layout.h"
 #include "sim/io/timeseries_writer.h"
@@ -15,6 +20,22 @@
 namespace perigran {
 
 namespace fs = std::filesystem;
+
+namespace {
+// fsync(2) of a file or folder, or an OutputError naming it and the reason.
+void sync_path(const std::string& path, const std::string& what) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  const bool synced = fd >= 0 && ::fsync(fd) == 0;
+  const int why = errno;
+  if (fd >= 0) ::close(fd);
+  if (!synced) throw OutputError(path + ": " + what + " failed (" + std::strerror(why) + ")");
+}
+
+// A fault of run.h5 found while resuming (not of the checkpoint).
+struct RunFileFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+} // namespace
 
 namespace {
 
@@ -130,8 +151,16 @@ RunSession::RunSession(const Scene& scene, fs::path dir)
 
 RunSession::~RunSession() = default;
 
+// The guardian starts with the lock, before run.h5 is created or opened: a kill at any moment
+// after that finds it watching.
+void RunSession::hold_folder() {
+  lock_ = FolderLock::hold(dir_, "perigran run --out " + dir_.string());
+  lock_->watch_for_crash(dir_ / "run.h5", "Continue with: perigran run --resume " + dir_.string());
+}
+
 std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path& dir) {
   std::unique_ptr<RunSession> session(new RunSession(scene, dir));
+  session->hold_folder();
   session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
   RunFile& file = *session->file_;
   file.log(0, 0, "start",
@@ -163,6 +192,7 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
 std::unique_ptr<RunSession> RunSession::from_state(const Scene& scene, const fs::path& dir,
                                                    const ParticleState& state) {
   std::unique_ptr<RunSession> session(new RunSession(scene, dir));
+  session->hold_folder();
   session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
   session->simulation_ = std::make_unique<Simulation>(scene, state);
   session->attach_observers();
@@ -171,6 +201,7 @@ std::unique_ptr<RunSession> RunSession::from_state(const Scene& scene, const fs:
 
 std::unique_ptr<RunSession> RunSession::resume(const Scene& scene, const fs::path& dir) {
   std::unique_ptr<RunSession> session(new RunSession(scene, dir));
+  session->hold_folder();
   session->restore(session->checkpoint_path_);
   return session;
 }
@@ -180,9 +211,21 @@ void RunSession::restore(const fs::path& path) {
   try {
     checked_version(f.id, path.string());
     const CheckpointGroup simulation = CheckpointGroup::open(f.id, "simulation");
-    file_ = std::make_unique<RunFile>(
-        (dir_ / "run.h5").string(),
-        RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file")), scene_);
+    const RunFile::Lengths lengths =
+        RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file"));
+    // run.h5's own faults are said as such, not as the checkpoint's: a writer killed before it
+    // closed the file left HDF5's mark (cleared here: this session holds the folder), a full
+    // disk left rows past the checkpoint (cut back by RunFile).
+    const fs::path run_file = dir_ / "run.h5";
+    try {
+      const std::string cleared = clear_stale_write_flag(run_file);
+      if (!cleared.empty()) warnings_.push_back(cleared);
+      file_ = std::make_unique<RunFile>(run_file.string(), lengths, scene_);
+    } catch (const std::exception& e) {
+      throw RunFileDamaged(e.what());
+    }
+    for (const auto& warning : warnings_)
+      file_->log(simulation.get_double("time"), simulation.get_int("step"), "warning", warning);
     ParticleState state = Simulation::checkpointed_state(simulation);
     check_state_fits_scene(state, scene_);
     simulation_ = std::make_unique<Simulation>(scene_, std::move(state));
@@ -200,6 +243,8 @@ void RunSession::restore(const fs::path& path) {
     if (jam_watch_ && CheckpointGroup::exists(f.id, "jam_watch"))
       jam_watch_->restore_checkpoint(CheckpointGroup::open(f.id, "jam_watch"));
     if (frames_) frames_->restore_checkpoint(CheckpointGroup::open(f.id, "frames"));
+  } catch (const RunFileDamaged&) {
+    throw;
   } catch (const std::exception& e) {
     throw std::runtime_error(path.string() + ": damaged checkpoint: " + e.what());
   }
@@ -240,26 +285,50 @@ void RunSession::write_checkpoint() {
   const std::string temporary = checkpoint_path_.string() + ".tmp";
   {
     H5File f{H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)};
-    if (f.id < 0) throw std::runtime_error(temporary + ": cannot create the checkpoint");
-    {
-      CheckpointGroup root = CheckpointGroup::open(f.id, "/");
-      root.put("checkpoint_version", kCheckpointVersion);
-      root.put("scene_toml", scene_.to_toml());
-      root.put("perigran_version", std::string(kVersion));
+    if (f.id < 0) throw OutputError(temporary + ": " + h5::failure("creating the checkpoint"));
+    try {
+      {
+        CheckpointGroup root = CheckpointGroup::open(f.id, "/");
+        root.put("checkpoint_version", kCheckpointVersion);
+        root.put("scene_toml", scene_.to_toml());
+        root.put("perigran_version", std::string(kVersion));
+      }
+      auto slice = [&](const char* name, const auto& save) {
+        CheckpointGroup group = CheckpointGroup::create(f.id, name);
+        save(group);
+      };
+      slice("simulation", [&](CheckpointGroup& g) { simulation_->save_checkpoint(g); });
+      slice("run_file", [&](CheckpointGroup& g) { file_->save_checkpoint(g); });
+      slice("section_crossings", [&](CheckpointGroup& g) { crossings_->save_checkpoint(g); });
+      if (jam_watch_)
+        slice("jam_watch", [&](CheckpointGroup& g) { jam_watch_->save_checkpoint(g); });
+      if (frames_) slice("frames", [&](CheckpointGroup& g) { frames_->save_checkpoint(g); });
+      if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0) {
+        f.id = -1; // left to the kernel: HDF5 1.10.8 can crash closing a file whose flush failed
+        throw OutputError(temporary + ": " + h5::failure("writing the checkpoint"));
+      }
+      const hid_t id = f.id;
+      f.id = -1;
+      if (H5Fclose(id) < 0)
+        throw OutputError(temporary + ": " + h5::failure("closing the checkpoint"));
+
+    } catch (const OutputError&) {
+      f.id = -1; // left to the kernel: HDF5 1.10.8 can crash closing a file a write failed on
+      throw;
+    } catch (const std::exception& e) {
+      f.id = -1;
+      throw OutputError(temporary + ": " +
+                        h5::failure(std::string("writing the checkpoint (") + e.what() + ")"));
     }
-    auto slice = [&](const char* name, const auto& save) {
-      CheckpointGroup group = CheckpointGroup::create(f.id, name);
-      save(group);
-    };
-    slice("simulation", [&](CheckpointGroup& g) { simulation_->save_checkpoint(g); });
-    slice("run_file", [&](CheckpointGroup& g) { file_->save_checkpoint(g); });
-    slice("section_crossings", [&](CheckpointGroup& g) { crossings_->save_checkpoint(g); });
-    if (jam_watch_) slice("jam_watch", [&](CheckpointGroup& g) { jam_watch_->save_checkpoint(g); });
-    if (frames_) slice("frames", [&](CheckpointGroup& g) { frames_->save_checkpoint(g); });
-    if (H5Fflush(f.id, H5F_SCOPE_GLOBAL) < 0)
-      throw std::runtime_error(temporary + ": flush failed");
   }
-  fs::rename(temporary, checkpoint_path_);
+  // On disk before it replaces the previous one, and the rename on disk before the run goes on.
+  sync_path(temporary, "syncing the checkpoint");
+  std::error_code ec;
+  fs::rename(temporary, checkpoint_path_, ec);
+  if (ec)
+    throw OutputError(checkpoint_path_.string() + ": replacing the checkpoint failed (" +
+                      ec.message() + ")");
+  sync_path(dir_.string(), "syncing the folder after the checkpoint");
 }
 
 } // namespace perigran

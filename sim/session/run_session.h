@@ -10,7 +10,11 @@
 //   /jam_watch           the last period's J/J̃ samples and the hold count       (JamWatch, if any)
 //   /frames              the frames listed so far in particles.pvd and wall.pvd (FrameWriter, if
 //   any)
-// It is written to checkpoint.h5.tmp and renamed, so a crash while writing leaves the previous one.
+// It is written to checkpoint.h5.tmp, synced and renamed, after run.h5 is flushed and synced, so
+// a crash or a full disk while writing leaves the previous one, and every row it counts is on disk.
+//
+// A session holds its folder (FolderLock: a second writer is refused) and a guardian process that
+// clears run.h5's open-for-writing mark if the run's process is killed (folder_lock.h).
 #pragma once
 #include <filesystem>
 #include <functional>
@@ -23,8 +27,16 @@
 #include "sim/observe/jam_watch.h"
 #include "sim/observe/section_crossings.h"
 #include "sim/run/simulation.h"
+#include "sim/session/folder_lock.h"
 
 namespace perigran {
+
+// run.h5 cannot be continued (a fault left it damaged past what its writer's guardian repairs);
+// the checkpoint is sound. The run is deterministic, so running it again from step 0 gives the
+// same bytes (what `perigran run --resume` then does).
+struct RunFileDamaged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // What `run --resume` needs to know before it continues a run.
 struct Checkpoint {
@@ -61,15 +73,22 @@ public:
   // Writes checkpoint.h5 from every component's slice (after flushing run.h5 and the frames).
   void write_checkpoint();
   void finish() { simulation_->finish_observers(); }
-  void close() { file_->close(); }
+  // Closes run.h5; the folder's guardian then has nothing to do (folder_lock.h).
+  void close() {
+    file_->close();
+    lock_->file_closed();
+  }
 
 private:
   RunSession(const Scene& scene, std::filesystem::path dir);
+  // Takes the folder (one writer a folder) and starts the guardian of its run.h5.
+  void hold_folder();
   void attach_observers();
   void restore(const std::filesystem::path& checkpoint);
 
   Scene scene_;
   std::filesystem::path dir_, checkpoint_path_;
+  std::shared_ptr<FolderLock> lock_;
   std::unique_ptr<RunFile> file_;
   std::unique_ptr<Simulation> simulation_;
   std::shared_ptr<SectionCrossings> crossings_;

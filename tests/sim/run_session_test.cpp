@@ -13,6 +13,7 @@
 
 #include "cli_runner.h"
 #include "sim/io/frame_writer.h"
+#include "sim/session/folder_lock.h"
 #include "sim/session/run_session.h"
 #include "test_scenes.h"
 
@@ -183,6 +184,7 @@ TEST(RunSession, AWriterThreadWritesTheFramesTheStepLoopWrites) {
   int particle_frames = 0, wall_files = 0, collections = 0;
   for (const auto& entry : fs::recursive_directory_iterator(b)) {
     if (!entry.is_regular_file() || entry.path().extension() == ".h5") continue;
+    if (entry.path().filename() == perigran::kLockName) continue; // names its holder, not output
     const fs::path relative = fs::relative(entry.path(), b);
     SCOPED_TRACE(relative.string());
     ASSERT_TRUE(fs::exists(a / relative));
