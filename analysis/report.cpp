@@ -799,15 +799,35 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
   return path;
 }
 
-std::string write_report(const std::string& dir) {
+std::string write_report(const std::string& given) {
+  // The folder, or its sweep.h5 or ensemble.h5 itself (as perigran info takes them).
+  const std::string name = fs::path(given).filename().string();
+  const std::string dir =
+      fs::is_regular_file(given) && (name == "sweep.h5" || name == "ensemble.h5")
+          ? fs::path(given).parent_path().string()
+          : given;
   const fs::path sweep = fs::path(dir) / "sweep.h5", ensemble = fs::path(dir) / "ensemble.h5";
   SweepResults r;
   std::string source;
-  if (fs::exists(sweep)) {
-    r = read_sweep_file(sweep.string());
+  // A file that cannot be read is bad input (exit 2), as it is to perigran info.
+  auto read = [](const fs::path& path, auto reader) {
+    try {
+      return reader(path.string());
+    } catch (const SweepError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw SweepError(std::string(e.what()).rfind(path.string(), 0) == 0
+                           ? std::string(e.what())
+                           : path.string() + ": " + e.what());
+    }
+  };
+  if (fs::exists(sweep) && (name != "ensemble.h5" || !fs::exists(ensemble))) {
+    r = read(sweep, [](const std::string& p) { return read_sweep_file(p); });
     source = sweep.string();
   } else if (fs::exists(ensemble)) {
-    return write_ensemble_report(dir, read_ensemble_file(ensemble.string()), ensemble.string());
+    return write_ensemble_report(
+        dir, read(ensemble, [](const std::string& p) { return read_ensemble_file(p); }),
+        ensemble.string());
   } else {
     throw SweepError(
         dir +

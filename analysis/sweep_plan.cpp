@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -42,10 +43,23 @@ std::string scalar_text(const toml::node& node, const std::string& where) {
 
 } // namespace
 
-std::string plan_fingerprint(const SweepPlan& plan) {
+namespace {
+// The --set overrides as the scene sees them: the last value of each key, keys in order (so that
+// the same settings given in another order are the same plan).
+std::vector<std::string> settings_of(const std::vector<std::string>& fixed) {
+  std::map<std::string, std::string> last;
+  for (const auto& o : fixed)
+    last[o.substr(0, o.find('='))] = o;
+  std::vector<std::string> out;
+  for (const auto& [key, o] : last)
+    out.push_back(o);
+  return out;
+}
+
+std::string fingerprint_of(const SweepPlan& plan, const std::vector<std::string>& fixed) {
   std::ostringstream text;
   text << read_text(plan.scene_path, "scene file") << "\n--\n";
-  for (const auto& o : plan.fixed)
+  for (const auto& o : fixed)
     text << "set " << o << "\n";
   for (const auto& k : plan.grid_keys)
     text << "key " << k << "\n";
@@ -58,6 +72,15 @@ std::string plan_fingerprint(const SweepPlan& plan) {
   text << "runs " << plan.runs << "\nseed " << plan.base_seed << "\n";
   if (plan.exclude_guard_stops) text << "guard_stops exclude\n"; // absent: the plans made before it
   return fnv1a_hex(text.str());
+}
+} // namespace
+
+std::string plan_fingerprint(const SweepPlan& plan) {
+  return fingerprint_of(plan, settings_of(plan.fixed));
+}
+
+std::string plan_fingerprint_as_given(const SweepPlan& plan) {
+  return fingerprint_of(plan, plan.fixed);
 }
 
 namespace {

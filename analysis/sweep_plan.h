@@ -80,6 +80,9 @@ std::pair<int, int> parse_shard(const std::string& text);
 
 // The fingerprint of a plan: its scene text, overrides, grid, runs and seed (what plan.txt keeps).
 std::string plan_fingerprint(const SweepPlan& plan);
+// The fingerprint plans had before it ignored the order of different --set keys (their settings
+// in the order given), which adopting an existing folder still accepts.
+std::string plan_fingerprint_as_given(const SweepPlan& plan);
 
 // Hex FNV-1a 64 of a text (the fingerprint of a plan).
 std::string fnv1a_hex(const std::string& text);

@@ -81,10 +81,17 @@ void adopt_plan(const std::string& out_dir, const SweepPlan& plan) {
         return;
       }
     }
-    if (existing.fingerprint != plan.fingerprint)
-      throw SweepError("--out " + out_dir + ": holds a different sweep (plan.txt fingerprint " +
-                       existing.fingerprint + ", this sweep " + plan.fingerprint +
-                       "; the scene file, the grid, runs or --set differ): use another --out");
+    // Plans written before the fingerprint ignored the order of --set carry the fingerprint of
+    // their settings as given.
+    if (existing.fingerprint != plan.fingerprint &&
+        existing.fingerprint != plan_fingerprint_as_given(plan)) {
+      const std::string kind = plan.grid_keys.empty() ? "ensemble" : "sweep";
+      throw SweepError("--out " + out_dir + ": holds a different " + kind +
+                       " (plan.txt fingerprint " + existing.fingerprint + ", this " + kind + " " +
+                       plan.fingerprint +
+                       "; the scene file, the grid, runs or --set values differ): use another "
+                       "--out");
+    }
     return;
   }
   write_plan_file(path, plan);

@@ -9,6 +9,8 @@ if(PERIGRAN_RENDER)
   target_link_libraries(perigran PRIVATE perigran_render)
   target_compile_definitions(perigran PRIVATE PERIGRAN_HAVE_RENDER)
 endif()
+# bench's default scene: the paper's, in this source tree.
+target_compile_definitions(perigran PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The executable lives at build/perigran, where the scripts and README point.
 set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 # Ensembles, sweeps and their analysis (analysis/), the accuracy study (accuracy/); MPI for

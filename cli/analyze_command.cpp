@@ -12,7 +12,8 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
   auto dir = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand(
       "analyze", "Estimate w_c, w_c', alpha; write DIR/report.md and DIR/plots/*.png");
-  cmd->add_option("dir", *dir, "Directory holding sweep.h5 or ensemble.h5")->required();
+  cmd->add_option("dir", *dir, "Directory holding sweep.h5 or ensemble.h5 (or that file)")
+      ->required();
   cmd->callback([dir, &exit_status] {
     try {
       const std::string report = analysis::write_report(*dir);

@@ -21,8 +21,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The paper's scene of the source tree this perigran was built from, so that bench runs from any
+// folder (a relative default worked only at the repository's root).
+const std::string kDefaultScene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+
 struct BenchArgs {
-  std::string scene_path = "examples/scenes/paper.toml";
+  std::string scene_path = kDefaultScene;
   std::vector<std::string> overrides;
   std::int64_t steps = 100000;
   std::int64_t frame_every = 100;
@@ -177,7 +181,7 @@ int bench(const BenchArgs& args) {
 void add_bench_command(CLI::App& app, int& exit_status) {
   auto args = std::make_shared<BenchArgs>();
   auto* cmd = app.add_subcommand("bench", "Measure steps/s on one core, with outputs off and on");
-  cmd->add_option("scene", args->scene_path, "Scene file (default examples/scenes/paper.toml)");
+  cmd->add_option("scene", args->scene_path, "Scene file (default " + kDefaultScene + ")");
   cmd->add_option("--set", args->overrides, "Override a scene key: section.key=value");
   cmd->add_option("--steps", args->steps, "Steps per measurement")->check(CLI::PositiveNumber);
   cmd->add_option("--frame-every", args->frame_every, "Steps between frames in the outputs-on run")

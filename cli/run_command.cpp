@@ -340,8 +340,10 @@ void add_run_command(CLI::App& app, int& exit_status) {
                   "Continue the run in this directory from its checkpoint.h5 (bit-identical)")
       ->excludes("--out")
       ->excludes("--force");
+  // For tests, so not in --help (an empty group hides an option).
   cmd->add_option("--halt-after", args->halt_after,
-                  "Stop as if interrupted after this many steps, writing a checkpoint (for tests)");
+                  "Stop as if interrupted after this many steps, writing a checkpoint (for tests)")
+      ->group("");
   cmd->callback([args, &exit_status] { exit_status = run(*args); });
 }
 

@@ -9,7 +9,7 @@ add_executable(sim_tests
   sim/lanes_test.cpp
   sim/neighbor_test.cpp
   sim/vector_passes_test.cpp
-  sim/print_scene_test.cpp
+  sim/run_messages_test.cpp
   sim/effects_test.cpp
   sim/stability_test.cpp
   sim/stop_when_test.cpp

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -22,6 +23,13 @@ namespace perigran {
 namespace fs = std::filesystem;
 
 namespace {
+// A number in its shortest round-trip form ("1074", "5.48"), for messages.
+std::string shortest(double v) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
+  return std::string(text, end);
+}
+
 // fsync(2) of a file or folder, or an OutputError naming it and the reason.
 void sync_path(const std::string& path, const std::string& what) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -178,9 +186,9 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
   }
   const double end_time = static_cast<double>(scene.run.steps) * scene.run.dt;
   if (scene.output.frames_per_period > 0 && scene.output.frames_from > end_time)
-    warnings.push_back("output.frames_from = " + std::to_string(scene.output.frames_from) +
-                       " is after the run's end (t = " + std::to_string(end_time) +
-                       "): no frames will be written (--set output.frames_from=T to have them)");
+    warnings.push_back("this run writes no frames: it ends at t = " + shortest(end_time) +
+                       ", before output.frames_from = " + shortest(scene.output.frames_from) +
+                       " (--set output.frames_from=0 to have frames from the start)");
   for (const auto& warning : warnings) {
     file.log(0, 0, "warning", warning);
     session->warnings_.push_back(warning);

@@ -1,4 +1,5 @@
 add_executable(analysis_tests statistics_test.cpp sweep_cli_test.cpp transition_real_test.cpp
+  analyze_input_test.cpp
   output_folder_test.cpp kymograph_test.cpp)
 target_link_libraries(analysis_tests PRIVATE perigran_analysis GTest::gtest_main)
 find_program(PERIGRAN_MPIRUN NAMES mpirun mpiexec)

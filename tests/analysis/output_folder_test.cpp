@@ -91,7 +91,7 @@ TEST(OutputFolder, EnsembleAndSweepResumeTheirOwnWorkAndRefuseAnothers) {
   EXPECT_EQ(shell(ensemble, &out), 0);
   EXPECT_NE(out.find("1 of 1 runs already finished"), std::string::npos) << out;
   EXPECT_EQ(shell(ensemble + " --set control.w=2.1", &out), 2);
-  EXPECT_NE(out.find("holds a different sweep"), std::string::npos) << out;
+  EXPECT_NE(out.find("holds a different ensemble"), std::string::npos) << out;
   EXPECT_NE(out.find("--force"), std::string::npos) << out;
   EXPECT_EQ(shell(ensemble + " --set control.w=2.1 --force", &out), 0) << out;
   EXPECT_NE(out.find("replacing the earlier study"), std::string::npos) << out;

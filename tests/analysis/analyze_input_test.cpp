@@ -1,0 +1,49 @@
+// perigran analyze on input it cannot read: a damaged or garbage sweep.h5 or ensemble.h5 is bad
+// input (exit 2, the file named), as it is to perigran info; the file itself is accepted where the
+// folder is.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "shell.h"
+
+namespace fs = std::filesystem;
+using perigran::analysis::testing::shell;
+
+namespace {
+const std::string kExe = PERIGRAN_EXECUTABLE;
+const perigran::analysis::testing::ScratchRoot scratch("analyze-input-test");
+} // namespace
+
+TEST(AnalyzeInput, AGarbageStudyFileIsBadInputLikeInfoSaysIt) {
+  for (const std::string name : {"sweep.h5", "ensemble.h5"}) {
+    SCOPED_TRACE(name);
+    const fs::path dir = scratch(name);
+    fs::create_directories(dir);
+    std::ofstream(dir / name) << "not an HDF5 file at all\n";
+    std::string info, by_folder, by_file;
+    EXPECT_EQ(shell(kExe + " info " + dir.string(), &info), 2) << info;
+    EXPECT_EQ(shell(kExe + " analyze " + dir.string(), &by_folder), 2) << by_folder;
+    EXPECT_NE(by_folder.find((dir / name).string()), std::string::npos) << by_folder;
+    EXPECT_EQ(shell(kExe + " analyze " + (dir / name).string(), &by_file), 2) << by_file;
+    EXPECT_EQ(by_file.find("holds neither"), std::string::npos) << by_file;
+    EXPECT_NE(by_file.find((dir / name).string()), std::string::npos) << by_file;
+  }
+}
+
+// The same ensemble with its --set flags in another order is the same ensemble: run again, it is
+// adopted (nothing to do), not refused as another study.
+TEST(StudyPlan, TheOrderOfDifferentSetKeysDoesNotMakeAnotherEnsemble) {
+  const fs::path dir = scratch("set-order");
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  const std::string base = kExe + " ensemble " + scene + " --runs 1 --out " + dir.string();
+  std::string first, again, other;
+  ASSERT_EQ(shell(base + " --set run.steps=300 --set control.w=2.5", &first), 0) << first;
+  EXPECT_EQ(shell(base + " --set control.w=2.5 --set run.steps=300", &again), 0) << again;
+  EXPECT_NE(again.find("1 of 1 runs already finished"), std::string::npos) << again;
+  // Another value is another ensemble, and the message calls it one.
+  EXPECT_EQ(shell(base + " --set control.w=2.6 --set run.steps=300", &other), 2) << other;
+  EXPECT_NE(other.find("holds a different ensemble"), std::string::npos) << other;
+}
