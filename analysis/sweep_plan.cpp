@@ -241,9 +241,21 @@ SweepPlan load_sweep_file(const std::string& path, const std::vector<std::string
       const toml::node& node = *grid[key].node();
       std::vector<std::string> values;
       const std::string where = path + ": " + where_block + " \"" + key + "\"";
+      if (const auto* table = node.as_table()) {
+        // `control.w = [...]` unquoted: TOML reads a table "control" holding "w".
+        std::string inner = table->empty() ? "key" : std::string(table->begin()->first.str());
+        throw SweepError(path + ": " + where_block + " " + key + "." + inner +
+                         ": a key with a dot must be quoted there (\"" + key + "." + inner +
+                         "\" = [...]), or TOML reads it as a table \"" + key + "\"");
+      }
       if (const auto* list = node.as_array()) {
-        for (const auto& v : *list)
+        for (const auto& v : *list) {
           values.push_back(scalar_text(v, where));
+          // The same value twice would run the same point twice.
+          if (std::find(values.begin(), values.end() - 1, values.back()) != values.end() - 1)
+            throw SweepError(where + ": " + values.back() +
+                             " is listed twice (each value makes a point; give it once)");
+        }
         if (values.empty()) throw SweepError(where + " = []: expected at least one value");
       } else {
         values.push_back(scalar_text(node, where));

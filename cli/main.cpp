@@ -2,6 +2,7 @@
 #include "build_info.h"
 #include "cli/commands.h"
 #include "sim/hdf5/h5_error.h"
+#include "sim/scene/nearest_name.h"
 #include "sim/version.h"
 
 #include <algorithm>
@@ -56,27 +57,9 @@ int main(int argc, char** argv) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
       names.push_back(sub->get_name());
     if (std::find(names.begin(), names.end(), word) == names.end()) {
-      auto distance = [](const std::string& a, const std::string& b) { // Levenshtein
-        std::vector<std::size_t> row(b.size() + 1);
-        for (std::size_t j = 0; j <= b.size(); ++j)
-          row[j] = j;
-        for (std::size_t i = 1; i <= a.size(); ++i) {
-          std::size_t diagonal = row[0];
-          row[0] = i;
-          for (std::size_t j = 1; j <= b.size(); ++j) {
-            const std::size_t up = row[j];
-            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1])});
-            diagonal = up;
-          }
-        }
-        return row[b.size()];
-      };
-      std::string nearest;
-      std::size_t best = 1000;
-      for (const auto& name : names)
-        if (distance(word, name) < best) best = distance(word, name), nearest = name;
+      const std::string nearest = perigran::nearest_name(word, names);
       std::cerr << "perigran: unknown command '" << word << "'";
-      if (best <= 2) std::cerr << "; did you mean '" << nearest << "'?";
+      if (!nearest.empty()) std::cerr << "; did you mean '" << nearest << "'?";
       std::cerr << "\n  commands:";
       for (const auto& name : names)
         std::cerr << " " << name;

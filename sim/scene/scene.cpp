@@ -1,5 +1,7 @@
 #include "sim/scene/scene.h"
 
+#include "sim/scene/nearest_name.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -86,7 +88,7 @@ std::string as_string(const std::string& key, const toml::node& node) {
 }
 
 bool as_bool(const std::string& key, const toml::node& node) {
-  if (auto b = node.value<bool>()) return *b;
+  if (node.is_boolean()) return *node.value<bool>(); // not 1 or "yes": toml++ converts those
   fail(key, node, "true or false");
 }
 
@@ -337,6 +339,15 @@ std::string known_sections() {
   return "tube, particles, contact, effects, guards, control, run, setup, output";
 }
 
+// "; did you mean 'control.strain_rate'?" for a key a few edits from a known one, else "".
+std::string did_you_mean(const std::string& key) {
+  std::vector<std::string> keys;
+  for (const auto& b : bindings())
+    keys.push_back(b.key);
+  const std::string nearest = nearest_name(key, keys, 3);
+  return nearest.empty() ? "" : "; did you mean '" + nearest + "'?";
+}
+
 // Walks the parsed document; every leaf must be a known "section.key".
 void read_table(Scene& scene, const toml::table& root, const std::string& origin) {
   for (const auto& [section_key, section_node] : root) {
@@ -349,9 +360,10 @@ void read_table(Scene& scene, const toml::table& root, const std::string& origin
       const std::string full = section + "." + std::string(key.str());
       const auto* binding = find_binding(full);
       if (!binding)
-        throw SceneError(
-            origin + ": unknown key '" + full + "' (sections: " + known_sections() +
-            "; docs/scene-keys.md, or perigran run SCENE --print-scene, lists every key)");
+        throw SceneError(origin + ": unknown key '" + full + "'" + did_you_mean(full) +
+                         " (sections: " + known_sections() +
+                         "; docs/scene-keys.md, or perigran run SCENE --print-scene, lists every "
+                         "key)");
       binding->read(scene, node);
     }
   }
@@ -367,7 +379,8 @@ void apply_override(Scene& scene, const std::string& assignment) {
   const std::string value = assignment.substr(eq + 1);
   const auto* binding = find_binding(key);
   if (!binding)
-    throw SceneError("--set " + key + ": unknown key (sections: " + known_sections() + ")");
+    throw SceneError("--set " + key + ": unknown key" + did_you_mean(key) +
+                     " (sections: " + known_sections() + ")");
   // The value is read as TOML so that numbers and booleans keep their type; a bare word is a
   // string (so --set run.initial=comoving works without quotes).
   toml::table parsed;

@@ -47,3 +47,27 @@ TEST(StudyPlan, TheOrderOfDifferentSetKeysDoesNotMakeAnotherEnsemble) {
   EXPECT_EQ(shell(base + " --set control.w=2.6 --set run.steps=300", &other), 2) << other;
   EXPECT_NE(other.find("holds a different ensemble"), std::string::npos) << other;
 }
+
+// A sweep file's grid: an unquoted dotted key is named with how to quote it; a value listed twice
+// is refused (it would run the same point twice).
+TEST(StudyPlan, AGridSaysHowToQuoteADottedKeyAndRefusesAValueTwice) {
+  const fs::path dir = scratch("grid-messages");
+  fs::create_directories(dir);
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  auto sweep = [&](const std::string& grid) {
+    const fs::path path = dir / "sweep.toml";
+    std::ofstream(path) << "scene = \"" << scene << "\"\n[grid]\n"
+                        << grid << "\n[ensemble]\nruns = 1\n";
+    std::string out;
+    const int status =
+        shell(kExe + " sweep " + path.string() + " --out " + (dir / "out").string(), &out);
+    return std::make_pair(status, out);
+  };
+  const auto [unquoted, why] = sweep("control.w = [2.2, 2.4]");
+  EXPECT_EQ(unquoted, 2) << why;
+  EXPECT_NE(why.find("control.w: a key with a dot must be quoted"), std::string::npos) << why;
+  EXPECT_NE(why.find("\"control.w\" = [...]"), std::string::npos) << why;
+  const auto [twice, said] = sweep("\"control.w\" = [2.2, 2.4, 2.2]");
+  EXPECT_EQ(twice, 2) << said;
+  EXPECT_NE(said.find("2.2 is listed twice"), std::string::npos) << said;
+}

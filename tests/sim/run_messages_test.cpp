@@ -88,3 +88,29 @@ TEST(Bench, RunsItsDefaultSceneFromAnyFolder) {
   EXPECT_NE(output.find("steps/s"), std::string::npos) << output;
   fs::remove_all(dir);
 }
+
+// A misspelt scene key is named with the nearest known one, in a file and in --set; a boolean key
+// takes true or false, not 1.
+TEST(SceneKeys, AMisspeltKeyGetsADidYouMeanAndABooleanTakesOnlyABoolean) {
+  try {
+    perigran::load_scene_string("[control]\nstrainrate = 0.2\n", {}, "s.toml");
+    ADD_FAILURE() << "a misspelt key was accepted";
+  } catch (const perigran::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'control.strain_rate'?"), std::string::npos)
+        << e.what();
+  }
+  try {
+    perigran::load_scene_string("", {"run.stpes=10"}, "s.toml");
+    ADD_FAILURE() << "a misspelt --set key was accepted";
+  } catch (const perigran::SceneError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'run.steps'?"), std::string::npos)
+        << e.what();
+  }
+  for (const std::string value : {"1", "0", "\"yes\""}) {
+    SCOPED_TRACE(value);
+    EXPECT_THROW(perigran::load_scene_string("[effects]\nfriction = " + value + "\n", {}, "s.toml"),
+                 perigran::SceneError);
+  }
+  EXPECT_TRUE(
+      perigran::load_scene_string("[effects]\nfriction = true\n", {}, "s.toml").effects.friction);
+}
