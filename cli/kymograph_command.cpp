@@ -81,6 +81,27 @@ int draw(const KymographArgs& a) {
               << runs.size() << " tiles show the diagrams\n";
   if (a.events && runs.size() > 1) o.events = false;
   const std::string out = a.out.empty() ? (dir / "kymograph.png").string() : a.out;
+  // --out names a PNG file; a folder, or a file in a folder that is not there, is refused before
+  // anything is drawn (PLplot would stop the process).
+  {
+    std::error_code ec;
+    const fs::path parent = fs::path(out).parent_path();
+    if (fs::is_directory(out, ec)) {
+      std::cerr << "perigran kymograph: --out " << out
+                << ": is a folder; expected a PNG file to write (e.g. "
+                << (fs::path(out) / "kymograph.png").string() << ")\n";
+      return 2;
+    }
+    if (fs::path(out).extension() != ".png") {
+      std::cerr << "perigran kymograph: --out " << out << ": expected a file name ending in .png\n";
+      return 2;
+    }
+    if (!parent.empty() && !fs::is_directory(parent, ec)) {
+      std::cerr << "perigran kymograph: --out " << out << ": the folder " << parent.string()
+                << " does not exist\n";
+      return 2;
+    }
+  }
   std::vector<analysis::KymographPanel> panels;
   try {
     for (const auto& run : runs)

@@ -152,3 +152,21 @@ TEST(Kymograph, TheCommandDrawsARunAndTilesAnEnsembleOrSaysWhyNot) {
   EXPECT_EQ(shell(perigran_cmd() + " kymograph " + off.string(), &log), 2);
   EXPECT_NE(log.find("output.fields_every = 0"), std::string::npos) << log;
 }
+
+// --out that does not name a PNG it can write (a folder, another extension, a missing folder) is
+// refused with exit 2 before anything is drawn, and writes nothing.
+TEST(Kymograph, AnOutThatIsNotAWritablePngIsRefused) {
+  const fs::path out = scratch("bad-out");
+  fs::create_directories(out);
+  for (const std::string& bad :
+       {out.string(), (out / "k.gif").string(), (out / "missing" / "k.png").string()}) {
+    SCOPED_TRACE(bad);
+    std::string log;
+    EXPECT_EQ(shell(perigran_cmd() + " kymograph " + jammed_run().string() + " --out " + bad, &log),
+              2)
+        << log;
+    EXPECT_NE(log.find("--out " + bad), std::string::npos) << log;
+    EXPECT_EQ(log.find("PLPLOT"), std::string::npos) << log;
+  }
+  EXPECT_TRUE(fs::is_empty(out));
+}
