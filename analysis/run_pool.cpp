@@ -48,15 +48,14 @@ bool resumable(const RunJob& job) {
   return fs::exists(dir / "checkpoint.h5", ec) && fs::exists(dir / "run.h5", ec);
 }
 
-// Starts the job's run: continued from its checkpoint (`run --resume`, its log appended) when it
-// has one and `fresh` is false, else from the start (`run --out DIR --force`, a new log).
-pid_t spawn(const std::string& executable, const RunJob& job, bool fresh = false) {
+// Starts the job's run: continued from its checkpoint (`run --resume`, its log appended) when
+// `resume`, else from the start (`run --out DIR --force`, a new log).
+pid_t spawn(const std::string& executable, const RunJob& job, bool resume) {
   std::error_code ec;
   fs::remove(fs::path(job.directory) / "done", ec);
   fs::create_directories(job.directory, ec);
   if (ec)
     throw std::runtime_error(job.directory + ": cannot create the run directory: " + ec.message());
-  const bool resume = !fresh && resumable(job);
   std::vector<std::string> args = {executable, "run", "--resume", job.directory};
   if (!resume) {
     args = {executable, "run", job.scene_path, "--out", job.directory, "--force"};
@@ -142,7 +141,7 @@ int run_job(const std::string& executable, const RunJob& job) {
   SignalGuard guard;
   const bool resumed = resumable(job);
   for (bool fresh = false;; fresh = true) {
-    const pid_t pid = spawn(executable, job, fresh);
+    const pid_t pid = spawn(executable, job, resumed && !fresh);
     int wait_status = 0;
     while (waitpid(pid, &wait_status, 0) < 0) {
       if (errno != EINTR) return 1;
@@ -173,7 +172,7 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
       const std::size_t index = next++;
       if (run_finished(jobs[index].directory)) continue; // resume: never run a finished run again
       const bool resume = resumable(jobs[index]);
-      running[spawn(executable, jobs[index])] = {index, resume};
+      running[spawn(executable, jobs[index], resume)] = {index, resume};
     }
     if (running.empty()) break;
     int wait_status = 0;
@@ -195,7 +194,7 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
     running.erase(it);
     const int status = status_of(wait_status);
     if (resumed && status == 2 && !g_signal) {
-      running[spawn(executable, jobs[index], true)] = {index, false};
+      running[spawn(executable, jobs[index], false)] = {index, false};
       continue;
     }
     if (!mark_done(jobs[index], status)) ++failures;

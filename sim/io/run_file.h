@@ -75,11 +75,6 @@ public:
   // kind: "start", "setup", "warning", "error", "end", …; message is cut to 239 bytes.
   void log(double t, std::int64_t step, const std::string& kind, const std::string& message);
   void flush();
-
-private:
-  void write_all(); // flush() but for marking the file failed
-
-public:
   void close();
   // fsync(2) of run.h5 (after flush()): what the file holds survives a power cut.
   void sync();
@@ -92,6 +87,7 @@ public:
   static Lengths checkpointed_lengths(const CheckpointGroup& group);
 
 private:
+  void write_all(); // what flush() writes; flush() marks the file failed if it throws
   void create(const std::string& path, const Scene& scene);
   void reopen(const std::string& path, const Lengths& keep, const Scene& scene);
   void release(); // closes whatever is open, without a flush
