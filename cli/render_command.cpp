@@ -57,11 +57,14 @@ render::RenderRequest to_request(const RenderOptions& o) {
   if (o.from_option->count()) r.selection.from = o.from;
   if (o.to_option->count()) r.selection.to = o.to;
   const auto colour_by = parse_colour_by(o.colour_by);
+  if (o.colour_by == "vz")
+    throw InputError("--color-by vz: perigran colours by u = -v_z, the velocity along the wave, "
+                     "with the sign J, the kymograph and view.py use: give --color-by u");
   if (!colour_by)
-    throw InputError("unknown --color-by \"" + o.colour_by + "\" (expected speed, vz or none)");
+    throw InputError("unknown --color-by \"" + o.colour_by + "\" (expected speed, u or none)");
   r.colour_by = *colour_by;
   if (!o.range.empty() && r.colour_by == ColourBy::none)
-    throw InputError("--range " + o.range + " colours nothing without --color-by speed or vz");
+    throw InputError("--range " + o.range + " colours nothing without --color-by speed or u");
   if (!o.range.empty()) {
     const auto v = parse_number_list(o.range, ',', "--range");
     if (v.size() != 2 || !(v[0] < v[1]))
@@ -160,7 +163,7 @@ void warn_if_aliased(const RenderOptions& options) {
   if (!warning.empty()) std::cerr << "perigran render: warning: " << warning << "\n";
 }
 
-int render_run(const RenderOptions& options) {
+int render_and_write(const RenderOptions& options) {
   try {
     const render::RenderRequest request = to_request(options);
     const auto earlier = check_out(options);
@@ -180,6 +183,18 @@ int render_run(const RenderOptions& options) {
     std::cerr << "perigran render: failed: " << e.what() << "\n";
     return 1;
   }
+}
+
+// A refused or failed render leaves no folder it created itself: an empty --out folder would
+// read as a render that drew nothing.
+int render_run(const RenderOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const bool existed = options.out.empty() || fs::exists(options.out, ec);
+  const int status = render_and_write(options);
+  if (status != 0 && !existed && fs::is_directory(options.out, ec) && fs::is_empty(options.out, ec))
+    fs::remove(options.out, ec);
+  return status;
 }
 
 } // namespace
@@ -206,7 +221,8 @@ void add_render_command(CLI::App& app, int& exit_status) {
   o->from_option = cmd->add_option("--from", o->from, "first time to render");
   o->to_option = cmd->add_option("--to", o->to, "last time to render");
   cmd->add_option("--color-by", o->colour_by,
-                  "colour transported spheres by speed, vz or none (viridis, with a bar)")
+                  "colour transported spheres by speed, u (= -v_z, the velocity along the wave) or "
+                  "none (viridis, with a bar)")
       ->capture_default_str();
   cmd->add_option("--range", o->range,
                   "colour-map range LOW,HIGH (default: over the selected frames)");

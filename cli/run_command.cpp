@@ -94,7 +94,8 @@ int report_end(RunSession& session, const Scene& scene, const fs::path& dir, con
     std::cerr << "perigran: interrupted at step " << s.step
               << "; checkpoint written. Continue with: "
               << "perigran run --resume " << dir.string() << "\n";
-    return halted ? 0 : 128 + static_cast<int>(g_signal);
+    return 128 +
+           (halted ? SIGINT : static_cast<int>(g_signal)); // --halt-after stands in for SIGINT
   }
   if (!sim.stop_reason().empty()) {
     // The run's question is answered: recorded for the analysis, which treats the rest of the
@@ -297,8 +298,11 @@ int run(const RunArgs& args) {
   Scene scene;
   if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
 
+  // kymograph.png and view.py are what `perigran kymograph` and `perigran paraview` write into a
+  // run's folder by default: made from the earlier run, they go with it.
   const OwnOutputs own{"run",
-                       {"run.h5*", "particles.pvd*", "wall.pvd*", "checkpoint.h5*", "frames"}};
+                       {"run.h5*", "particles.pvd*", "wall.pvd*", "checkpoint.h5*", "frames",
+                        "kymograph.png", "view.py"}};
   if (!space_for(scene, args.out_dir, 0, args.force, "pass --force to start anyway")) return 2;
   const FolderCheck folder = prepare_output_folder(args.out_dir, own, args.force);
   if (!folder.ok) return 2;
@@ -317,6 +321,12 @@ int run(const RunArgs& args) {
     }
     if (!remove_entries(args.out_dir, folder.own))
       return 2; // what an earlier run wrote, nothing else
+    std::string derived;
+    for (const std::string& name : folder.own)
+      if (name == "kymograph.png" || name == "view.py")
+        derived += (derived.empty() ? "" : " and ") + name;
+    if (!derived.empty())
+      std::cerr << "perigran run: removed " << derived << ", made from the earlier run\n";
   }
   std::string again = "perigran run " + args.scene_path + " --out " + args.out_dir + " --force";
   for (const auto& o : args.overrides)

@@ -32,8 +32,17 @@ add_library(perigran_render STATIC
   render_job.cpp
   movie_writer.cpp
   occlusion_cull.cpp
-  compare_job.cpp)
+  compare_job.cpp
+  paraview_view.cpp)
 target_include_directories(perigran_render PUBLIC ${PROJECT_SOURCE_DIR})
+# paraview_view.py is kept as a real Python file and embedded as a string at configure time
+# (re-run when it changes): render/paraview_view_script.h in the build tree.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS paraview_view.py)
+file(READ paraview_view.py PERIGRAN_VIEW_SCRIPT)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/generated/render/paraview_view_script.h
+  "// Generated from render/paraview_view.py by render/CMakeLists.txt.\n#pragma once\n"
+  "inline constexpr const char* kParaviewViewScript = R\"PERIGRAN_PY(${PERIGRAN_VIEW_SCRIPT})PERIGRAN_PY\";\n")
+target_include_directories(perigran_render PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_features(perigran_render PUBLIC cxx_std_20)
 target_link_libraries(perigran_render
   PUBLIC VTK::CommonCore VTK::CommonDataModel VTK::IOXML

@@ -50,13 +50,14 @@ inline Rgb viridis(double t) {
   return {float(out[0]), float(out[1]), float(out[2])};
 }
 
-// Which per-particle quantity colours the transported spheres.
-enum class ColourBy { none, speed, vz };
+// Which per-particle quantity colours the transported spheres: |v|, or u = −v_z, the velocity
+// along the wave, with the sign J, the kymograph and ParaView's view.py use (sim/wave_direction.h).
+enum class ColourBy { none, speed, u };
 
 inline std::optional<ColourBy> parse_colour_by(std::string_view name) {
   if (name == "none") return ColourBy::none;
   if (name == "speed") return ColourBy::speed;
-  if (name == "vz") return ColourBy::vz;
+  if (name == "u") return ColourBy::u;
   return std::nullopt;
 }
 

@@ -2,6 +2,7 @@
 // frames spread evenly (first and last included). GL-free.
 #pragma once
 #include "render/input_error.h"
+#include "sim/number_text.h"
 
 #include <cmath>
 #include <optional>
@@ -27,7 +28,13 @@ inline std::vector<std::size_t> select_frames(const std::vector<double>& times,
   std::vector<std::size_t> chosen;
   for (std::size_t k = 0; k < window.size(); k += std::size_t(s.every))
     chosen.push_back(window[k]);
-  if (chosen.empty()) throw InputError("no saved frame lies in the requested time window");
+  if (chosen.empty()) {
+    std::string asked = s.from ? "--from " + shortest(*s.from) : "";
+    if (s.to) asked += (asked.empty() ? "" : " ") + ("--to " + shortest(*s.to));
+    if (times.empty()) throw InputError("the run saved no frames");
+    throw InputError("no saved frame lies in " + asked + " (the frames span t = " +
+                     shortest(times.front()) + " to " + shortest(times.back()) + ")");
+  }
   if (s.montage == 0) return chosen;
   if (std::size_t(s.montage) > chosen.size())
     throw InputError("--montage " + std::to_string(s.montage) +

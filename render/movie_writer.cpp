@@ -22,6 +22,28 @@ bool movies_available() {
   return true;
 }
 
+namespace {
+const AVCodec* movie_encoder() {
+  const AVCodec* encoder = avcodec_find_encoder(AV_CODEC_ID_H264);
+  return encoder ? encoder : avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+}
+} // namespace
+
+void check_movie_name(const std::filesystem::path& path) {
+  const AVOutputFormat* container = av_guess_format(nullptr, path.c_str(), nullptr);
+  const std::string extension = path.extension().string();
+  if (!container)
+    throw InputError("--movie " + path.string() + ": FFmpeg knows no container for " +
+                     (extension.empty() ? std::string("a name without an extension")
+                                        : "the extension " + extension) +
+                     " (expected .mp4, .mkv or .avi)");
+  const AVCodec* encoder = movie_encoder();
+  if (encoder && avformat_query_codec(container, encoder->id, FF_COMPLIANCE_NORMAL) != 1)
+    throw InputError("--movie " + path.string() + ": the " + container->name +
+                     " container cannot hold " + encoder->name +
+                     " video, which perigran writes (expected .mp4, .mkv or .avi)");
+}
+
 struct MovieWriter::State {
   std::filesystem::path path;
   AVFormatContext* format = nullptr;
@@ -72,12 +94,12 @@ MovieWriter::MovieWriter(const std::filesystem::path& path, int width, int heigh
   State& s = *state_;
   s.path = path;
   av_log_set_level(AV_LOG_ERROR);
+  check_movie_name(path);
   int status = avformat_alloc_output_context2(&s.format, nullptr, nullptr, path.c_str());
   if (status < 0 || !s.format)
     throw InputError("--movie " + path.string() +
                      ": FFmpeg knows no container for this name (use .mp4, .mkv or .avi)");
-  const AVCodec* encoder = avcodec_find_encoder(AV_CODEC_ID_H264);
-  if (!encoder) encoder = avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+  const AVCodec* encoder = movie_encoder();
   if (!encoder) s.fail("neither an H.264 nor an MPEG-4 encoder in this FFmpeg");
   codec_ = encoder->name;
   s.stream = avformat_new_stream(s.format, nullptr);
@@ -158,11 +180,14 @@ void MovieWriter::close() {
 bool movies_available() {
   return false;
 }
-struct MovieWriter::State {};
-MovieWriter::MovieWriter(const std::filesystem::path& path, int, int, int) {
+void check_movie_name(const std::filesystem::path& path) {
   throw InputError("--movie " + path.string() +
                    ": this perigran was built without FFmpeg's libraries (Debian: libavcodec-dev "
                    "libavformat-dev libswscale-dev)");
+}
+struct MovieWriter::State {};
+MovieWriter::MovieWriter(const std::filesystem::path& path, int, int, int) {
+  check_movie_name(path);
 }
 MovieWriter::~MovieWriter() = default;
 void MovieWriter::write(const Image&) {}

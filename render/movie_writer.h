@@ -14,6 +14,10 @@ namespace perigran::render {
 // Whether this build can write movies (FFmpeg's development files found at configure time).
 bool movies_available();
 
+// Throws InputError, before anything is drawn, when FFmpeg knows no container for the name's
+// extension or the container cannot hold the encoder's video (a .gif, for one, holds no H.264).
+void check_movie_name(const std::filesystem::path& path);
+
 class MovieWriter {
 public:
   // Throws InputError for a size the encoder cannot take (odd width or height) or a bad fps, and

@@ -62,7 +62,37 @@ void widen(ValueRange& range, const SphereSet& spheres, ColourBy colour_by) {
 }
 
 const char* colour_title(ColourBy c) {
-  return c == ColourBy::speed ? "speed" : c == ColourBy::vz ? "vz" : "";
+  return c == ColourBy::speed ? "speed" : c == ColourBy::u ? "u = -vz" : "";
+}
+
+// A render never stops halfway: every file the chosen frames need is checked before the first
+// is drawn, and all the missing ones are named at once.
+void check_frames_present(const std::vector<FrameFiles>& all,
+                          const std::vector<std::optional<FrameFiles>>& beside,
+                          const std::vector<std::size_t>& chosen) {
+  std::vector<std::string> missing;
+  auto need = [&](const fs::path& file) {
+    std::error_code error;
+    if (!fs::is_regular_file(file, error)) missing.push_back(file.string());
+  };
+  for (std::size_t i : chosen) {
+    for (const FrameFiles* f : {&all[i], beside.empty() || !beside[i] ? nullptr : &*beside[i]}) {
+      if (!f) continue;
+      need(f->particles);
+      if (f->wall) need(*f->wall);
+    }
+  }
+  if (missing.empty()) return;
+  std::string list;
+  const std::size_t shown = std::min<std::size_t>(missing.size(), 10);
+  for (std::size_t k = 0; k < shown; ++k)
+    list += "\n  " + missing[k];
+  if (missing.size() > shown)
+    list += "\n  ... and " + std::to_string(missing.size() - shown) + " more";
+  throw InputError(std::to_string(missing.size()) +
+                   " frame file(s) that the run's .pvd lists are missing, so nothing is drawn "
+                   "(select the frames that are there with --from/--to):" +
+                   list);
 }
 
 } // namespace
@@ -150,7 +180,13 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   if (request.cutaway_degrees < 0.0 || request.cutaway_degrees > 180.0)
     throw InputError("--cutaway must be between 0 and 180 degrees");
 
+  if (request.movie) check_movie_name(*request.movie);
+
   const std::vector<FrameFiles> all = list_run_frames(request.run_dir);
+  if (all.empty())
+    throw InputError(request.run_dir.string() +
+                     "/particles.pvd lists no frames: the run ended before its first frame (see "
+                     "output.frames_from and output.frames_per_period in docs/scene-keys.md)");
   std::vector<std::optional<FrameFiles>> beside_all;
   if (request.beside_run_dir) {
     beside_all = match_beside(all, list_run_frames(*request.beside_run_dir));
@@ -175,6 +211,8 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   std::vector<std::size_t> chosen;
   for (std::size_t k : select_frames(times, request.selection))
     chosen.push_back(usable[k]);
+
+  check_frames_present(all, beside_all, chosen);
 
   // One camera and one colour range for the whole sequence, so frames are comparable.
   const ParticleFrame first = read_frame(all[chosen.front()]);

@@ -1,6 +1,7 @@
 #include "render/sphere_instances.h"
 
 #include "render/ambient_occlusion.h"
+#include "sim/wave_direction.h"
 
 namespace perigran::render {
 
@@ -8,8 +9,8 @@ double colour_value(ColourBy colour_by, Vec3 velocity) {
   switch (colour_by) {
   case ColourBy::speed:
     return length(velocity);
-  case ColourBy::vz:
-    return velocity.z;
+  case ColourBy::u:
+    return along_wave(velocity.z);
   case ColourBy::none:
     break;
   }

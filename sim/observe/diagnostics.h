@@ -7,11 +7,9 @@
 
 #include "sim/scene/scene.h"
 #include "sim/state/particle_state.h"
+#include "sim/wave_direction.h"
 
 namespace perigran {
-
-// Unit vector of the wave's travel along z (−1: toward −z).
-inline constexpr double kWaveDirection = -1.0;
 
 // Rotational kinetic energy, I = m d²/10.
 inline double rotational_kinetic_energy(const ParticleState& s) {

@@ -1,5 +1,7 @@
 #include "sim/session/run_session.h"
 
+#include "sim/number_text.h"
+
 #include <fcntl.h>
 #include <hdf5.h>
 #include <unistd.h>
@@ -23,13 +25,6 @@ namespace perigran {
 namespace fs = std::filesystem;
 
 namespace {
-// A number in its shortest round-trip form ("1074", "5.48"), for messages.
-std::string shortest(double v) {
-  char text[32];
-  const auto end = std::to_chars(text, text + sizeof text, v).ptr;
-  return std::string(text, end);
-}
-
 // fsync(2) of a file or folder, or an OutputError naming it and the reason.
 void sync_path(const std::string& path, const std::string& what) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);

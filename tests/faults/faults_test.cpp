@@ -366,7 +366,7 @@ TEST(Faults, AKilledRunOpensPlainlyAndResumes) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_NE(bytes_of(log).find("ended without closing it"), std::string::npos) << bytes_of(log);
   const Exit resumed = run(kExe + " run --resume " + dir.string() + " --halt-after 500");
-  EXPECT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_EQ(resumed.status, 130) << resumed.output;
   EXPECT_EQ(resumed.output.find("damaged checkpoint"), std::string::npos) << resumed.output;
 }
 
@@ -402,7 +402,7 @@ TEST(Faults, ASecondWriterIsRefusedNamingTheFirst) {
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT) << status;
   EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
   EXPECT_TRUE(opens_plainly(dir / "run.h5"));
-  EXPECT_EQ(run(kExe + " run --resume " + dir.string() + " --halt-after 100").status, 0);
+  EXPECT_EQ(run(kExe + " run --resume " + dir.string() + " --halt-after 100").status, 130);
 }
 
 namespace {

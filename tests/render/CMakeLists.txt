@@ -13,7 +13,8 @@ add_executable(render_tests
   occlusion_cull_test.cpp
   frame_selection_test.cpp
   image_2d_test.cpp
-  frame_reader_test.cpp)
+  frame_reader_test.cpp
+  paraview_view_test.cpp)
 target_link_libraries(render_tests PRIVATE perigran_render perigran_sim GTest::gtest_main)
 gtest_discover_tests(render_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${PERIGRAN_RENDER_TEST_ENV}")
 

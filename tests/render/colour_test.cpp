@@ -43,9 +43,11 @@ TEST(Colour, RangeNormalisationClampsAndHandlesADegenerateRange) {
 
 TEST(Colour, ColourByValues) {
   EXPECT_DOUBLE_EQ(colour_value(ColourBy::speed, {3, 0, 4}), 5.0);
-  EXPECT_DOUBLE_EQ(colour_value(ColourBy::vz, {3, 0, -4}), -4.0);
+  // u = -v_z: a sphere moving toward -z, with the wave, has u > 0, as it adds to J.
+  EXPECT_DOUBLE_EQ(colour_value(ColourBy::u, {3, 0, -4}), 4.0);
   EXPECT_EQ(parse_colour_by("speed"), ColourBy::speed);
-  EXPECT_EQ(parse_colour_by("vz"), ColourBy::vz);
+  EXPECT_EQ(parse_colour_by("u"), ColourBy::u);
+  EXPECT_FALSE(parse_colour_by("vz").has_value()); // refused by the command, naming u
   EXPECT_EQ(parse_colour_by("none"), ColourBy::none);
   EXPECT_FALSE(parse_colour_by("pressure").has_value());
   EXPECT_EQ(to_rgb8(kTransportedRed), (Rgb8{158, 18, 18}));

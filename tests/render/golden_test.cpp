@@ -91,13 +91,13 @@ TEST(Golden, EndOnView) {
   check_against_golden("end_on", single_frame(ViewPreset::end_on, Projection::orthographic));
 }
 
-TEST(Golden, MontageOfThreeFramesColouredByVz) {
+TEST(Golden, MontageOfThreeFramesColouredByU) {
   RenderRequest r;
   r.selection.montage = 3;
-  r.colour_by = ColourBy::vz;
+  r.colour_by = ColourBy::u;
   r.width = 100;
   r.height = 240;
-  check_against_golden("montage_vz", r);
+  check_against_golden("montage_u", r);
 }
 
 } // namespace

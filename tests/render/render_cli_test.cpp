@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <sys/wait.h>
 
 using namespace perigran::render;
@@ -112,6 +114,80 @@ TEST(RenderCommand, KeepsTheOutputFolderContract) {
   EXPECT_TRUE(fs::exists(dir / "mine/notes.txt"));
 }
 
+// What render prints on stderr, and its exit status.
+int perigran_stderr(const std::string& arguments, std::string& err) {
+  // One folder per command line: tests that run at the same time never share a log.
+  const fs::path log =
+      fixtures::fresh_folder("cli_stderr_" + std::to_string(std::hash<std::string>{}(arguments))) /
+      "err.txt";
+  const std::string command =
+      std::string(PERIGRAN_EXECUTABLE) + " " + arguments + " > /dev/null 2> " + log.string();
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  err.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// A series with missing frame files is refused before anything is drawn, every missing file
+// named; no image and no --out folder is left behind.
+TEST(RenderCommand, MissingFramesAreAllNamedBeforeAnythingIsDrawn) {
+  const fs::path dir = fixture("missing");
+  const fs::path first = dir / "run" / fixtures::frame_file_name("particles", 100);
+  const fs::path second = dir / "run" / fixtures::frame_file_name("particles", 200);
+  fs::remove(first);
+  fs::remove(second);
+  std::string err;
+  EXPECT_EQ(perigran_stderr("render " + (dir / "run").string() + " --out " +
+                                (dir / "png").string() + " --size 32x32",
+                            err),
+            2);
+  EXPECT_NE(err.find("2 frame file(s)"), std::string::npos) << err;
+  EXPECT_NE(err.find(first.string()), std::string::npos) << err;
+  EXPECT_NE(err.find(second.string()), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "png")) << "a refused render leaves no folder of its own";
+  // The frames that are there still render, selected by time.
+  EXPECT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "png").string() +
+                     " --size 32x32 --to 0.5"),
+            0);
+  EXPECT_TRUE(fs::exists(dir / "png/frame_000000.png"));
+}
+
+// No window given and no frame saved: the message names the real cause, not a time window.
+TEST(RenderCommand, ARunWithoutFramesIsNamedAsSuch) {
+  const fs::path dir = fixtures::fresh_folder("cli_noframes");
+  fixtures::write_fixture_run(dir / "run", {});
+  std::string err;
+  EXPECT_EQ(
+      perigran_stderr("render " + (dir / "run").string() + " --out " + (dir / "png").string(), err),
+      2);
+  EXPECT_NE(err.find("lists no frames"), std::string::npos) << err;
+  EXPECT_NE(err.find("output.frames_from"), std::string::npos) << err;
+  EXPECT_EQ(err.find("time window"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "png"));
+  // A window that misses every frame names the window and the frames' span.
+  const fs::path three = fixture("window");
+  EXPECT_EQ(perigran_stderr("render " + (three / "run").string() + " --out " +
+                                (three / "png").string() + " --from 5 --to 6",
+                            err),
+            2);
+  EXPECT_NE(err.find("--from 5 --to 6 (the frames span t = 0 to 2)"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(three / "png"));
+}
+
+// --color-by u is u = -v_z, the velocity along the wave; vz is refused and named u.
+TEST(RenderCommand, ColourByVzIsRefusedAndNamesU) {
+  const fs::path dir = fixture("colour_u");
+  std::string err;
+  EXPECT_EQ(perigran_stderr("render " + (dir / "run").string() + " --out " +
+                                (dir / "png").string() + " --color-by vz",
+                            err),
+            2);
+  EXPECT_NE(err.find("--color-by u"), std::string::npos) << err;
+  EXPECT_EQ(perigran("render " + (dir / "run").string() + " --out " + (dir / "png").string() +
+                     " --size 48x48 --color-by u"),
+            0);
+}
+
 TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
   const fs::path dir = fixtures::fresh_folder("cli_compare");
   fs::create_directories(dir / "a");
@@ -216,6 +292,14 @@ TEST(RenderCommand, MovieHasTheFramesSizeAndRateAskedFor) {
             2);
   EXPECT_EQ(
       perigran("render " + (dir / "run").string() + " --movie " + (dir / "z.unknown").string()), 2);
+  // A container FFmpeg knows but that cannot hold the encoder's video: refused before anything
+  // is drawn, and no file is left.
+  std::string err;
+  EXPECT_EQ(perigran_stderr(
+                "render " + (dir / "run").string() + " --movie " + (dir / "m.gif").string(), err),
+            2);
+  EXPECT_NE(err.find("container cannot hold"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir / "m.gif"));
 }
 
 } // namespace

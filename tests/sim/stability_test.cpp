@@ -133,7 +133,7 @@ TEST(Checkpoints, ResumedRunIsBitIdenticalToTheUninterruptedOne) {
         extra;
     ASSERT_EQ(run_cli("run " + paper() + " --out " + a.string() + common), 0);
     ASSERT_EQ(run_cli("run " + paper() + " --out " + b.string() + common + " --halt-after 1500"),
-              0);
+              130);
     EXPECT_LT(read_run_file((b / "run.h5").string()).step.back(), 3000);
     ASSERT_EQ(run_cli("run --resume " + b.string()), 0);
     const RunFileContents x = read_run_file((a / "run.h5").string()),
@@ -188,7 +188,7 @@ TEST(Checkpoints, SigtermWritesACheckpointAndExitsCleanly) {
   EXPECT_GT(c.state.step, 0);
   EXPECT_EQ(r.step.back() <= c.state.step, true);
   EXPECT_NE(r.log.back().message.find("SIGTERM"), std::string::npos);
-  EXPECT_EQ(run_cli("run --resume " + dir.string() + " --halt-after 200"), 0); // and it continues
+  EXPECT_EQ(run_cli("run --resume " + dir.string() + " --halt-after 200"), 130); // and it continues
   fs::remove_all(dir);
 }
 
@@ -196,7 +196,7 @@ TEST(Checkpoints, DamagedCheckpointIsReportedAndNothingIsOverwritten) {
   const fs::path dir = fresh_dir("damaged");
   ASSERT_EQ(run_cli("run " + paper() + " --out " + dir.string() +
                     " --set run.steps=600 --set output.checkpoint_every=300 --halt-after 300"),
-            0);
+            130);
   fs::resize_file(dir / "checkpoint.h5", fs::file_size(dir / "checkpoint.h5") / 3);
   const auto run_bytes = fs::file_size(dir / "run.h5");
   const auto run_time = fs::last_write_time(dir / "run.h5");

@@ -96,7 +96,7 @@ TEST(StopWhenJammed, AResumedRunStopsAtTheSameStep) {
   ASSERT_GT(halt, 1000);
   ASSERT_EQ(run_cli("run " + perigran::testing::paper_scene_path() + " --out " + parts.string() +
                     common + " --halt-after " + std::to_string(halt)),
-            0);
+            130); // as SIGINT: interrupted, with a checkpoint
   ASSERT_EQ(run_cli("run --resume " + parts.string()), 0);
   const RunFileContents p = read_run_file((parts / "run.h5").string());
   EXPECT_EQ(p.step.back(), w.step.back());
