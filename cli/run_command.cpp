@@ -1,5 +1,6 @@
 // perigran run SCENE.toml --out DIR [--set section.key=value ...] [--force]
 // perigran run --resume DIR [--set run.steps=N]
+#include <algorithm>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -322,9 +323,9 @@ int run(const RunArgs& args) {
     if (!remove_entries(args.out_dir, folder.own))
       return 2; // what an earlier run wrote, nothing else
     std::string derived;
-    for (const std::string& name : folder.own)
-      if (name == "kymograph.png" || name == "view.py")
-        derived += (derived.empty() ? "" : " and ") + name;
+    for (const char* name : {"kymograph.png", "view.py"})
+      if (std::find(folder.own.begin(), folder.own.end(), name) != folder.own.end())
+        derived += (derived.empty() ? "" : " and ") + std::string(name);
     if (!derived.empty())
       std::cerr << "perigran run: removed " << derived << ", made from the earlier run\n";
   }

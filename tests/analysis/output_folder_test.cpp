@@ -99,3 +99,27 @@ TEST(OutputFolder, EnsembleAndSweepResumeTheirOwnWorkAndRefuseAnothers) {
   const std::string text((std::istreambuf_iterator<char>(plan)), {});
   EXPECT_NE(text.find("control.w=2.1"), std::string::npos) << text;
 }
+
+// What perigran kymograph and perigran paraview wrote into a run's folder was made from that run:
+// run --force removes them with it and says so; a foreign file stays.
+TEST(OutputFolder, RunForceRemovesWhatWasMadeFromTheEarlierRun) {
+  const fs::path dir = scratch("derived");
+  std::string out;
+  ASSERT_EQ(
+      shell(kExe + " run " + kScene + kTiny + " --set output.frame_every=100 --out " + dir.string(),
+            &out),
+      0)
+      << out;
+  ASSERT_EQ(shell(kExe + " paraview " + dir.string(), &out), 0) << out;
+  std::ofstream(dir / "kymograph.png") << "made from the earlier run";
+  std::ofstream(dir / "notes.txt") << "someone else's";
+  EXPECT_EQ(shell(kExe + " run " + kScene + kTiny + " --out " + dir.string() + " --force", &out), 0)
+      << out;
+  EXPECT_NE(out.find("removed kymograph.png and view.py, made from the earlier run"),
+            std::string::npos)
+      << out;
+  EXPECT_FALSE(fs::exists(dir / "kymograph.png"));
+  EXPECT_FALSE(fs::exists(dir / "view.py"));
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));
+  EXPECT_TRUE(fs::exists(dir / "run.h5"));
+}
