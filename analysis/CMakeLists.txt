@@ -13,6 +13,7 @@ add_library(perigran_analysis
   plots.cpp
   kymograph.cpp
   report.cpp
+  run_analysis.cpp
 )
 target_link_libraries(perigran_analysis
   PUBLIC perigran_sim HDF5::HDF5

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -49,6 +50,16 @@ double stationary_mean(const std::vector<double>& t, const std::vector<double>& 
   const double t_end = t.back();
   return mean_between(t, y, t_end - stationary_fraction * (t_end - t.front()), t_end);
 }
+
+namespace {
+// A number in a reason: four significant digits, enough for a two-line fit on a T/4 grid
+// ("5.265 periods", not "5.264910 periods").
+std::string g4(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+} // namespace
 
 const char* to_string(TransitionStatus status) {
   switch (status) {
@@ -99,18 +110,17 @@ Transition find_transition(const std::vector<double>& t, const std::vector<doubl
         lo = std::min(lo, smooth[i]), hi = std::max(hi, smooth[i]);
     if (hi - lo > 0.5 * o.min_jump)
       return fail(TransitionStatus::unsettled,
-                  "the flow had not settled: J/J~ still moved by " + std::to_string(hi - lo) +
+                  "the flow had not settled: J/J~ still moved by " + g4(hi - lo) +
                       " within the stationary window (last quarter of the run)");
   }
   if (!(std::abs(change) >= o.min_jump))
-    return fail(TransitionStatus::none, "no jump: J/J~ went from " + std::to_string(y0) + " to " +
-                                            std::to_string(result.y_after) + " (less than " +
-                                            std::to_string(o.min_jump) + ")");
+    return fail(TransitionStatus::none, "no jump: J/J~ went from " + g4(y0) + " to " +
+                                            g4(result.y_after) + " (less than " + g4(o.min_jump) +
+                                            ")");
   if ((y0 < o.jammed_level) == (result.y_after < o.jammed_level))
-    return fail(TransitionStatus::none, "no transition: J/J~ ended at " +
-                                            std::to_string(result.y_after) +
+    return fail(TransitionStatus::none, "no transition: J/J~ ended at " + g4(result.y_after) +
                                             ", on the same side of the jammed level " +
-                                            std::to_string(o.jammed_level) + " as it started");
+                                            g4(o.jammed_level) + " as it started");
   const double direction = change > 0 ? 1.0 : -1.0;
   // Progress from y(0) to y_after, after the first period (the smoothing window is full there).
   auto first_reaching = [&](double fraction) {
@@ -188,10 +198,9 @@ Transition find_transition(const std::vector<double>& t, const std::vector<doubl
     result.tau_bound = t[i80];
     return fail(TransitionStatus::startup,
                 "jammed during the start-up: the gentle stretch before the rise lasts " +
-                    std::to_string((tau - t_s) / T) + " periods (needs " +
-                    std::to_string(o.min_plateau_periods) + ") at slope " +
-                    std::to_string(result.gentle.slope) + " against the rise's " +
-                    std::to_string(result.steep.slope) + "; tau < " + std::to_string(t[i80]));
+                    g4((tau - t_s) / T) + " periods (needs " + g4(o.min_plateau_periods) +
+                    ") at slope " + g4(result.gentle.slope) + " against the rise's " +
+                    g4(result.steep.slope) + "; tau < " + g4(t[i80]));
   }
   result.tau = tau;
   result.found = true;

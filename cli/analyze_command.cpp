@@ -1,9 +1,11 @@
-// perigran analyze DIR: DIR/report.md and DIR/plots/*.png from DIR/sweep.h5 (or ensemble.h5).
+// perigran analyze DIR: DIR/report.md and DIR/plots/*.png from DIR/sweep.h5 (or ensemble.h5);
+// on one run's folder (or its run.h5), that run's tau and J_st on stdout, and no files.
 #include <fstream>
 #include <iostream>
 
 #include "analysis/plots.h"
 #include "analysis/report.h"
+#include "analysis/run_analysis.h"
 #include "cli/commands.h"
 
 namespace perigran::cli {
@@ -12,9 +14,21 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
   auto dir = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand(
       "analyze", "Estimate w_c, w_c', alpha; write DIR/report.md and DIR/plots/*.png");
-  cmd->add_option("dir", *dir, "Directory holding sweep.h5 or ensemble.h5 (or that file)")
+  cmd->add_option("dir", *dir,
+                  "Directory holding sweep.h5 or ensemble.h5 (or that file); or one run's folder "
+                  "(or its run.h5): its tau and J_st")
       ->required();
   cmd->callback([dir, &exit_status] {
+    if (const auto run = analysis::single_run_file(*dir)) {
+      try {
+        std::cout << analysis::describe_single_run(*run);
+        exit_status = 0;
+      } catch (const std::exception& e) {
+        std::cerr << "perigran analyze: " << e.what() << "\n";
+        exit_status = 2; // a file that is not a readable run's: bad input
+      }
+      return;
+    }
     try {
       const std::string report = analysis::write_report(*dir);
       std::ifstream in(report);

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -122,6 +123,19 @@ TEST(TransitionOnRealRuns, TauLiesBetweenLeavingThePlateauAndReachingTheJammedLe
     EXPECT_GT(tr.steep.slope, 0.0) << "run " << k;
   }
   EXPECT_EQ(e.tau.transitions, 4);
+  // analyze on one run's folder prints that run's τ and J_st (4 digits), the numbers the
+  // ensemble holds, and τ lies between the run's own markers.
+  for (std::size_t k = 0; k < e.runs.size(); ++k) {
+    char name[16];
+    std::snprintf(name, sizeof name, "run-%03zu", k);
+    ASSERT_EQ(shell(kExe + " analyze " + (dir / name).string(), &out), 0) << out;
+    char tau[64], J_st[64];
+    std::snprintf(tau, sizeof tau, "tau = %.4g ", e.runs[k].transition.tau);
+    std::snprintf(J_st, sizeof J_st, "J_st/J~ = %.4g ", e.runs[k].J_st);
+    EXPECT_NE(out.find(tau), std::string::npos) << tau << " in\n" << out;
+    EXPECT_NE(out.find(J_st), std::string::npos) << J_st << " in\n" << out;
+    EXPECT_FALSE(fs::exists(dir / name / "report.md")) << "one run's analysis writes no files";
+  }
   // χ_J peaks while the runs jump at different times: after ⟨τ⟩, before the last run is jammed.
   EXPECT_GT(e.t_chi_J_max, e.tau.tau_mean);
   double last_jammed = 0;
