@@ -477,19 +477,23 @@ std::string check_toml_text(const std::string& text, const std::string& source) 
   return ascii;
 }
 
-Scene load_scene_string(const std::string& text, const std::vector<std::string>& overrides,
-                        const std::string& source_name) {
+namespace {
+toml::table parse_scene_text(const std::string& text, const std::string& source_name) {
   const std::string ascii = check_toml_text(text, source_name);
-  toml::table root;
   try {
-    root = toml::parse(ascii, source_name);
+    return toml::parse(ascii, source_name);
   } catch (const toml::parse_error& e) {
     std::ostringstream msg;
     msg << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column
         << ": not valid TOML: " << e.description();
     throw SceneError(msg.str());
   }
-  return load(root, overrides, source_name);
+}
+} // namespace
+
+Scene load_scene_string(const std::string& text, const std::vector<std::string>& overrides,
+                        const std::string& source_name) {
+  return load(parse_scene_text(text, source_name), overrides, source_name);
 }
 
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
@@ -509,7 +513,12 @@ Scene load_scene_file(const std::string& path, const std::vector<std::string>& o
   if (!in) throw SceneError(path + ": cannot open the scene file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return load_scene_string(buffer.str(), overrides, path);
+  const toml::table root = parse_scene_text(buffer.str(), path);
+  // Only comments and blank lines: as good as an empty file, and refused like one.
+  if (root.empty())
+    throw SceneError(path + ": the scene file sets no keys (only comments or blank lines); write "
+                            "the keys to change, e.g. [control] w = 2.0");
+  return load(root, overrides, path);
 }
 
 namespace {

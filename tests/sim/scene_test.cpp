@@ -128,10 +128,14 @@ TEST(Scene, ASceneMustBeANonEmptyRegularFile) {
   // A directory, /dev/null or an empty file read as "" and ran the built-in defaults.
   const std::string empty = ::testing::TempDir() + "perigran-empty-scene.toml";
   { std::ofstream(empty).flush(); }
+  // Only comments and blank lines set nothing either.
+  const std::string comments = ::testing::TempDir() + "perigran-comments-scene.toml";
+  { std::ofstream(comments) << "# w = 2.0 was meant\n\n   # [control]\n"; }
   for (const auto& [path, what] : std::vector<std::pair<std::string, std::string>>{
            {::testing::TempDir(), "is a directory"},
            {"/dev/null", "not a regular file"},
            {empty, "is empty"},
+           {comments, "sets no keys (only comments or blank lines)"},
            {"/nonexistent/scene.toml", "no such scene file"}}) {
     try {
       load_scene_file(path);
