@@ -26,7 +26,18 @@ using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 // error callback is unsafe across libpng frames, so record the message and longjmp as designed.
 struct ErrorState {
   std::string message;
+  std::FILE* file = nullptr;
+  bool truncated = false; // the file ended before the image did
 };
+
+// libpng's own reader says "Read Error" at the end of a truncated file; this one says why.
+void read_from_file(png_structp png, png_bytep data, png_size_t length) {
+  auto* state = static_cast<ErrorState*>(png_get_io_ptr(png));
+  if (std::fread(data, 1, length, state->file) != length) {
+    state->truncated = std::feof(state->file) != 0;
+    png_error(png, state->truncated ? "the file ends early" : "an I/O error");
+  }
+}
 
 void on_png_error(png_structp png, png_const_charp message) {
   auto* state = static_cast<ErrorState*>(png_get_error_ptr(png));
@@ -136,9 +147,16 @@ Image read_png(const std::filesystem::path& path) {
   std::vector<png_bytep> rows;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
+    if (state.truncated) {
+      std::error_code ec;
+      throw InputError(path.string() + ": the PNG is truncated (the file ends after " +
+                       std::to_string(std::filesystem::file_size(path, ec)) +
+                       " bytes, before the image does)");
+    }
     throw InputError("reading " + path.string() + " failed: " + state.message);
   }
-  png_init_io(png, file.get());
+  state.file = file.get();
+  png_set_read_fn(png, &state, read_from_file);
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
   // The header's size is checked against the file's before any pixel is allocated: deflate packs

@@ -43,7 +43,16 @@ TEST(Png, ReadingGarbageOrAMissingFileThrows) {
   Image image(40, 30);
   write_png(dir / "ok.png", image);
   std::filesystem::resize_file(dir / "ok.png", 60); // truncated
-  EXPECT_THROW(read_png(dir / "ok.png"), std::runtime_error);
+  try {
+    read_png(dir / "ok.png");
+    ADD_FAILURE() << "a truncated PNG was read";
+  } catch (const std::runtime_error& e) {
+    // Named as what it is, not libpng's "Read Error".
+    EXPECT_NE(std::string(e.what()).find("ok.png: the PNG is truncated (the file ends after 60 "
+                                         "bytes"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(BitmapFont, GlyphsAreDistinctAndTextHasTheAdvertisedSize) {
