@@ -362,8 +362,12 @@ EnsembleSummary summarize_run_folders(const std::vector<std::string>& run_dirs) 
     throw std::runtime_error(
         run_dirs.empty()
             ? "no runs"
-            : run_dirs.front() + " and the other " + std::to_string(run_dirs.size() - 1) +
-                  " runs of its point were all stopped by a guard: nothing to summarize");
+            : "all " + std::to_string(run_dirs.size()) + " runs of " +
+                  std::filesystem::path(run_dirs.front()).parent_path().string() + " (" +
+                  std::filesystem::path(run_dirs.front()).filename().string() +
+                  (run_dirs.size() > 1 ? ", ..." : "") +
+                  ") were stopped by a guard, the first by \"" + excluded.front().reason +
+                  "\": nothing to summarize (perigran info on the folder lists each run's reason)");
   EnsembleSummary s = summarize_runs(files);
   s.excluded = excluded;
   if (!excluded.empty()) {

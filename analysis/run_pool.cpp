@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -107,14 +108,43 @@ bool exit_counts_as_done(const RunJob& job, int status) {
   return status == 0 || (status == kGuardStopStatus && job.guard_stop_excludes);
 }
 
+std::string last_run_message(const std::string& directory) {
+  std::ifstream in(fs::path(directory) / "run.log");
+  std::string line, last;
+  const std::string prefix = "perigran: ";
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) != 0) continue;
+    const std::string message = line.substr(prefix.size());
+    if (message.rfind("note:", 0) == 0 || message.rfind("warning:", 0) == 0) continue;
+    last = message;
+  }
+  return last;
+}
+
 std::string describe_exit(const RunJob& job, int status) {
   const std::string log = (fs::path(job.directory) / "run.log").string();
   if (status == 0) return "finished";
+  std::string why = last_run_message(job.directory);
+  why = why.empty() ? "see " + log : why + " (" + log + ")";
   if (exit_counts_as_done(job, status))
-    return "stopped by a guard, excluded from its point's statistics (guard_stops = \"exclude\"; "
-           "see " +
-           log + ")";
-  return "failed with status " + std::to_string(status) + ", see " + log;
+    return "stopped by a guard, excluded from its point's statistics (guard_stops = "
+           "\"exclude\"): " +
+           why;
+  return "failed with status " + std::to_string(status) + ": " + why;
+}
+
+std::string run_folder_state(const std::string& directory) {
+  std::error_code ec;
+  const fs::path dir(directory);
+  if (run_finished(directory)) {
+    if (!run_excluded(directory)) return "finished";
+    const std::string why = last_run_message(directory);
+    return "excluded: " + (why.empty() ? std::string("stopped by a guard") : why);
+  }
+  if (!fs::exists(dir / "run.log", ec) && !fs::exists(dir / "run.h5", ec)) return "not started";
+  const std::string why = last_run_message(directory);
+  if (!why.empty() && why.rfind("interrupted", 0) != 0) return "failed: " + why;
+  return "started, not finished (continue with --resume)";
 }
 
 bool run_excluded(const std::string& directory) {
@@ -203,6 +233,32 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
   for (std::size_t i = next; i < jobs.size(); ++i)
     if (!run_finished(jobs[i].directory)) ++failures; // not started because of a signal
   return failures;
+}
+
+std::vector<StudyRunState> study_run_states(const std::string& folder) {
+  std::error_code ec;
+  const fs::path root(folder);
+  std::vector<StudyRunState> out;
+  if (!fs::is_regular_file(root / "plan.txt", ec)) return out;
+  auto runs_in = [&](const fs::path& dir) {
+    std::vector<fs::path> found;
+    for (const auto& entry : fs::directory_iterator(dir, ec))
+      if (entry.is_directory(ec) && entry.path().filename().string().rfind("run-", 0) == 0)
+        found.push_back(entry.path());
+    std::sort(found.begin(), found.end());
+    for (const fs::path& run : found)
+      out.push_back({run.lexically_relative(root).string(), run_folder_state(run.string())});
+  };
+  runs_in(root);
+  if (fs::is_directory(root / "points", ec)) {
+    std::vector<fs::path> points;
+    for (const auto& entry : fs::directory_iterator(root / "points", ec))
+      if (entry.is_directory(ec)) points.push_back(entry.path());
+    std::sort(points.begin(), points.end());
+    for (const fs::path& point : points)
+      runs_in(point);
+  }
+  return out;
 }
 
 } // namespace perigran::analysis

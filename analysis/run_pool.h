@@ -43,8 +43,25 @@ int run_jobs(const std::string& executable, const std::vector<RunJob>& jobs, int
              const std::function<void(std::size_t index, int status)>& on_exit = {});
 
 // How a run ended, for the progress lines: "finished", "stopped by a guard, excluded from its
-// point's statistics (see DIR/run.log)" or "failed with status N, see DIR/run.log".
+// point's statistics: REASON" or "failed with status N: REASON", where REASON is the run's own
+// last word in DIR/run.log (a guard's message names the guard, the step and the values).
 std::string describe_exit(const RunJob& job, int status);
+// The last message `perigran run` printed in DIR/run.log ("run stopped at step 1 (t = 0.0548):
+// an overlap ..."), without its "perigran: " prefix; notes and warnings are passed over. Empty
+// when run.log is missing or holds no such line.
+std::string last_run_message(const std::string& directory);
+
+// Where a run of a study stands, from its folder alone: "finished", "excluded: REASON",
+// "failed: REASON", "not started" or "started, not finished (continue with --resume)".
+std::string run_folder_state(const std::string& directory);
+
+// The runs of an ensemble's or a sweep's --out folder (run-NNN, or points/pNNNN/run-NNN), each
+// with its run_folder_state, in order; empty when `folder` holds no plan.txt.
+struct StudyRunState {
+  std::string run; // relative to the folder: "run-000", "points/p0001/run-002"
+  std::string state;
+};
+std::vector<StudyRunState> study_run_states(const std::string& folder);
 // Whether a run that ended with `status` is done (finished, or excluded).
 bool exit_counts_as_done(const RunJob& job, int status);
 

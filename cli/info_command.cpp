@@ -13,6 +13,7 @@
 #include "analysis/ensemble.h"
 #include "analysis/h5_tables.h"
 #include "analysis/plots.h"
+#include "analysis/run_pool.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
 #include "cli/run_follower.h"
@@ -223,6 +224,18 @@ int info(const std::string& given) {
         break;
       }
     if (path.empty()) {
+      if (const auto runs = analysis::study_run_states(given); !runs.empty()) {
+        // A study that wrote no summary yet, or whose every run failed: say what each run did.
+        std::size_t finished = 0;
+        for (const auto& r : runs)
+          finished += r.state == "finished";
+        std::printf("%s: a study folder (plan.txt) without ensemble.h5 or sweep.h5: %zu of %zu "
+                    "runs finished\n",
+                    given.c_str(), finished, runs.size());
+        for (const auto& r : runs)
+          std::printf("  %-22s %s\n", r.run.c_str(), r.state.c_str());
+        return 0;
+      }
       std::cerr << "perigran info: " << given
                 << ": a folder holding no run.h5, ensemble.h5 or sweep.h5 (expected the --out of "
                    "perigran run, ensemble or sweep, or one of those files)\n";

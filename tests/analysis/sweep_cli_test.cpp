@@ -359,8 +359,17 @@ TEST(Ensemble, GuardStoppedRunsFailUnlessExcludedAndAreThenCounted) {
   std::string out;
   const fs::path failing = scratch("guard-fail");
   EXPECT_EQ(shell(kExe + " ensemble " + kScene + common + " --out " + failing.string(), &out), 1);
-  EXPECT_NE(out.find("(seed 3) failed with status 3"), std::string::npos) << out;
+  // The progress line gives the guard's own reason, not only "see run.log".
+  EXPECT_NE(out.find("(seed 3) failed with status 3: run stopped at step"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("exceeds guards.max_overlap = 0.975"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(failing / "ensemble.h5"));
+  // info on the folder without ensemble.h5 says what each run did, and why.
+  ASSERT_EQ(shell(kExe + " info " + failing.string(), &out), 0) << out;
+  EXPECT_NE(out.find("3 of 4 runs finished"), std::string::npos) << out;
+  EXPECT_NE(out.find("run-000                finished"), std::string::npos) << out;
+  EXPECT_NE(out.find("run-002                failed: run stopped at step"), std::string::npos)
+      << out;
 
   const fs::path dir = scratch("guard-exclude");
   const std::string excluding =
