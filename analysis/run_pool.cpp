@@ -1,5 +1,7 @@
 #include "analysis/run_pool.h"
 
+#include "sim/number_text.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -259,6 +261,26 @@ std::vector<StudyRunState> study_run_states(const std::string& folder) {
       runs_in(point);
   }
   return out;
+}
+
+StudyProgress::StudyProgress(std::size_t total, std::size_t finished_before)
+    : total_(total), before_(finished_before), start_(std::chrono::steady_clock::now()) {}
+
+std::string StudyProgress::one_ended() {
+  return one_ended_after(
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+}
+
+std::string StudyProgress::one_ended_after(double seconds) {
+  ++ended_;
+  const std::size_t count = std::min(total_, before_ + ended_);
+  std::string text = "[" + std::to_string(count) + "/" + std::to_string(total_);
+  if (count < total_)
+    text +=
+        ", about " +
+        clock_text(seconds / static_cast<double>(ended_) * static_cast<double>(total_ - count)) +
+        " left";
+  return text + "]";
 }
 
 } // namespace perigran::analysis

@@ -5,6 +5,8 @@
 // bit for bit the run made in one go), or redone from the start when it has none or --resume
 // refuses it (the reason stays in run.log).
 #pragma once
+#include <chrono>
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -64,6 +66,23 @@ struct StudyRunState {
 std::vector<StudyRunState> study_run_states(const std::string& folder);
 // Whether a run that ended with `status` is done (finished, or excluded).
 bool exit_counts_as_done(const RunJob& job, int status);
+
+// Progress of a study across its runs, for the line printed as each run ends: runs are counted
+// from 1 (the k-th of n to end, those finished before this invocation included) and the time
+// left is the wall-clock time per run so far in this invocation times the runs left (parallel
+// jobs included, since it is measured, not assumed).
+class StudyProgress {
+public:
+  StudyProgress(std::size_t total, std::size_t finished_before);
+  // Call as a run ends; returns "[k/n, about H:MM:SS left]" ("[n/n]" for the last).
+  std::string one_ended();
+  // Only for tests: the same, with the seconds since the start given.
+  std::string one_ended_after(double seconds);
+
+private:
+  std::size_t total_, before_, ended_ = 0;
+  std::chrono::steady_clock::time_point start_;
+};
 
 // True once SIGINT or SIGTERM arrived during run_jobs / run_job.
 bool interrupted();

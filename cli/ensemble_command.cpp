@@ -67,9 +67,11 @@ int run_ensemble(const EnsembleArgs& args) {
     if (done)
       std::cerr << "perigran: " << done << " of " << plan.runs << " runs already finished in "
                 << args.out_dir << "\n";
+    StudyProgress progress(jobs.size(), static_cast<std::size_t>(done));
     const int failures =
         run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
-          std::cerr << "perigran: run " << index + 1 << "/" << plan.runs << " (seed "
+          std::cerr << "perigran: " << progress.one_ended() << " "
+                    << fs::path(jobs[index].directory).filename().string() << " (seed "
                     << plan.base_seed + index << ") " << describe_exit(jobs[index], status) << "\n";
         });
     if (interrupted()) {

@@ -14,6 +14,7 @@
 #include "cli/output_folder.h"
 #include "cli/run_options.h"
 #include "sim/hdf5/h5_error.h"
+#include "sim/number_text.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/output_estimate.h"
@@ -39,14 +40,6 @@ namespace {
 volatile std::sig_atomic_t g_signal = 0;
 extern "C" void on_signal(int sig) {
   g_signal = sig;
-}
-
-std::string clock_text(double seconds) {
-  if (!(seconds >= 0) || seconds > 1e7) return "--:--";
-  const long s = static_cast<long>(seconds + 0.5);
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  return buffer;
 }
 
 struct RunArgs {

@@ -12,6 +12,7 @@
 
 #include "sim/hdf5/file_diagnosis.h"
 #include "sim/io/run_file.h"
+#include "sim/number_text.h"
 
 namespace perigran::cli {
 
@@ -45,14 +46,6 @@ struct LogKind {
   char kind[16];
   char message[240];
 };
-
-std::string clock_text(double seconds) {
-  if (!(seconds >= 0) || seconds > 1e8) return "?";
-  char text[32];
-  const auto s = static_cast<long long>(seconds + 0.5);
-  std::snprintf(text, sizeof text, "%lld:%02lld:%02lld", s / 3600, s / 60 % 60, s % 60);
-  return text;
-}
 
 } // namespace
 

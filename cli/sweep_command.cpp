@@ -81,12 +81,16 @@ int finish(const SweepArgs& args, const Prepared& p) {
 }
 
 std::string describe(const SweepPlan& plan, std::size_t unit) {
-  std::string text = "point " + std::to_string(plan.point_of(unit));
+  char point[16];
+  std::snprintf(point, sizeof point, "p%04zu", plan.point_of(unit)); // its folder, points/pNNNN
+  std::string text = point;
   const auto& values = plan.points[plan.point_of(unit)];
   for (std::size_t j = 0; j < values.size(); ++j)
     text += (j ? ", " : " (") + plan.grid_keys[j] + " = " + values[j];
   if (!values.empty()) text += ")";
-  return text + ", run " + std::to_string(plan.run_of(unit));
+  char run[16];
+  std::snprintf(run, sizeof run, "run-%03d", plan.run_of(unit));
+  return text + ", " + run;
 }
 
 int run_local(const SweepArgs& args) {
@@ -103,10 +107,12 @@ int run_local(const SweepArgs& args) {
             << " runs; shard " << p.shard << "/" << p.shards << " has " << jobs.size() << " runs, "
             << finished_before << " already finished\n";
   try {
+    StudyProgress progress(jobs.size(), finished_before);
     const int failures =
         run_jobs(own_executable(), jobs, args.jobs, [&](std::size_t index, int status) {
-          std::cerr << "perigran: " << describe(p.plan, p.units[index]) << " "
-                    << describe_exit(jobs[index], status) << "\n";
+          std::cerr << "perigran: " << progress.one_ended() << " "
+                    << describe(p.plan, p.units[index]) << " " << describe_exit(jobs[index], status)
+                    << "\n";
         });
     if (interrupted()) {
       std::cerr << "perigran: interrupted; run the same command again to resume\n";
@@ -145,6 +151,10 @@ int run_mpi(const SweepArgs& args, int rank, int size) {
     std::cerr << "perigran: MPI sweep of " << p.plan.points.size() << " points x " << p.plan.runs
               << " runs on " << size - 1 << " worker ranks; shard " << p.shard << "/" << p.shards
               << " has " << p.units.size() << " runs\n";
+    std::size_t finished_before = 0;
+    for (std::size_t u : p.units)
+      finished_before += run_finished(p.plan.job(args.out_dir, u).directory);
+    StudyProgress progress(p.units.size(), finished_before);
     while (active > 0) {
       // A worker asks for work and reports the result of its last unit: {unit, status} or {-1, 0}.
       long long report[2];
@@ -159,7 +169,8 @@ int run_mpi(const SweepArgs& args, int rank, int size) {
       if (report[0] >= 0) {
         const RunJob job = p.plan.job(args.out_dir, static_cast<std::size_t>(report[0]));
         const int status = static_cast<int>(report[1]);
-        std::cerr << "perigran: " << describe(p.plan, static_cast<std::size_t>(report[0])) << " "
+        std::cerr << "perigran: " << progress.one_ended() << " "
+                  << describe(p.plan, static_cast<std::size_t>(report[0])) << " "
                   << describe_exit(job, status) << " (rank " << from.MPI_SOURCE << ")\n";
         if (!exit_counts_as_done(job, status)) ++failures;
       }

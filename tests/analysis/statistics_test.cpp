@@ -6,6 +6,7 @@
 
 #include "analysis/critical_width.h"
 #include "analysis/flux_statistics.h"
+#include "analysis/run_pool.h"
 
 using namespace perigran::analysis;
 
@@ -260,4 +261,15 @@ TEST(CriticalWidth, CollapseFindsTheExponentsOfASyntheticScalingForm) {
   const CollapseFit one_rate = fit_collapse(
       {{0.183, 0.1, 5}, {0.183, 0.2, 3}, {0.183, 0.3, 2}, {0.183, 0.4, 1.5}, {0.183, 0.5, 1}});
   EXPECT_FALSE(one_rate.ok);
+}
+
+// The progress line of ensemble and sweep: runs counted from 1, those finished before included;
+// the time left is this invocation's time per ended run times the runs left.
+TEST(StudyProgress, CountsFromOneAndEstimatesTheTimeLeft) {
+  perigran::analysis::StudyProgress resumed(8, 2); // 2 of 8 finished by an earlier invocation
+  EXPECT_EQ(resumed.one_ended_after(30.0), "[3/8, about 0:02:30 left]"); // 30 s a run, 5 left
+  EXPECT_EQ(resumed.one_ended_after(40.0), "[4/8, about 0:01:20 left]"); // 20 s a run, 4 left
+  perigran::analysis::StudyProgress fresh(2, 0);
+  EXPECT_EQ(fresh.one_ended_after(3661.0), "[1/2, about 1:01:01 left]");
+  EXPECT_EQ(fresh.one_ended_after(4000.0), "[2/2]");
 }
