@@ -245,8 +245,10 @@ CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_
     rates.insert(std::llround(p.strain_rate * 1e9));
   }
   if (rates.size() < 2 || points.size() < 5) {
-    fit.note = "needs points from at least two strain rates (has " + std::to_string(rates.size()) +
-               ") and five in all";
+    fit.note = "needs points from at least two strain rates and five in all; has " +
+               std::to_string(points.size()) + " point" + (points.size() == 1 ? "" : "s") +
+               " from " + std::to_string(rates.size()) + " strain rate" +
+               (rates.size() == 1 ? "" : "s");
     return fit;
   }
   // rms of log10(Q ε̇^κ) about the least-squares quadratic in u = log10(d/ε̇^ν).

@@ -43,9 +43,29 @@ const char* glyph(int symbol) {
 double transform(double v, bool log_axis) {
   return log_axis ? std::log10(v) : v;
 }
+
+// One curve's vertices as drawn (axes transformed and scaled), those beyond measured_until apart.
+struct Polyline {
+  std::vector<PLFLT> x, y, extension_x, extension_y;
+};
+
+Polyline vertices(const Curve& c, const Figure& f, double x_scale, double y_scale) {
+  Polyline p;
+  const double until = c.measured_until;
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    if ((f.log_x && !(c.x[i] > 0)) || (f.log_y && !(c.y[i] > 0)) || !std::isfinite(c.x[i]) ||
+        !std::isfinite(c.y[i]))
+      continue;
+    const double x = transform(c.x[i], f.log_x) * x_scale, y = transform(c.y[i], f.log_y) * y_scale;
+    if (c.x[i] <= until) p.x.push_back(x), p.y.push_back(y);
+    if (c.x[i] >= until || (i + 1 < c.x.size() && c.x[i + 1] > until && c.x[i] <= until))
+      p.extension_x.push_back(x), p.extension_y.push_back(y); // from the last measured vertex on
+  }
+  return p;
+}
 } // namespace
 
-void save_png(const Figure& f, const std::string& path) {
+Layout save_png(const Figure& f, const std::string& path) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& c : f.curves)
     for (std::size_t i = 0; i < c.x.size(); ++i) {
@@ -71,50 +91,22 @@ void save_png(const Figure& f, const std::string& path) {
     const double margin = y_hi > y_lo ? 0.06 * (y_hi - y_lo) : 0.5;
     y_lo -= margin, y_hi += margin;
   }
-
-  plsdev("pngcairo");
-  plsfnam(path.c_str());
-  plspage(0, 0, 960, 680, 0, 0);
-  plscmap0(kRed, kGreen, kBlue, 9);
-  plinit();
-  pladv(0);
-  plvsta();
-  plwind(x_lo, x_hi, y_lo, y_hi);
-  plcol0(1);
-  plwidth(1.0);
-  const std::string x_options = std::string("bcnst") + (f.log_x ? "l" : "");
-  const std::string y_options = std::string("bcnstv") + (f.log_y ? "l" : "");
-  plbox(x_options.c_str(), 0, 0, y_options.c_str(), 0, 0);
-  pllab(f.x_label.c_str(), f.y_label.c_str(), f.title.c_str());
+  // A power of ten goes into the axis label; the axis then shows value / 10^exponent.
+  Layout layout;
+  layout.width = 960, layout.height = 680;
+  layout.x_exponent = f.log_x ? 0 : axis_exponent(x_lo, x_hi);
+  layout.y_exponent = f.log_y ? 0 : axis_exponent(y_lo, y_hi);
+  const double x_scale = std::pow(10.0, -layout.x_exponent),
+               y_scale = std::pow(10.0, -layout.y_exponent);
+  x_lo *= x_scale, x_hi *= x_scale, y_lo *= y_scale, y_hi *= y_scale;
+  auto with_exponent = [](const std::string& label, int exponent) {
+    return exponent == 0 ? label : label + "  (×10#u" + std::to_string(exponent) + "#d)";
+  };
 
   std::vector<PLINT> opts, colors, styles, symbol_colors, symbol_numbers;
   std::vector<PLFLT> widths, symbol_scales;
   std::vector<const char*> texts, symbols;
   for (const auto& c : f.curves) {
-    std::vector<PLFLT> xs, ys;
-    for (std::size_t i = 0; i < c.x.size(); ++i) {
-      if ((f.log_x && !(c.x[i] > 0)) || (f.log_y && !(c.y[i] > 0)) || !std::isfinite(c.y[i]))
-        continue;
-      xs.push_back(transform(c.x[i], f.log_x)), ys.push_back(transform(c.y[i], f.log_y));
-    }
-    plcol0(c.color);
-    if (c.line && xs.size() > 1) {
-      pllsty(c.line_style);
-      plwidth(2.0);
-      plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
-      pllsty(1);
-      plwidth(1.0);
-    }
-    if (c.points && !xs.empty())
-      plstring(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), glyph(c.symbol));
-    if (!c.y_error.empty() && !f.log_y) {
-      std::vector<PLFLT> ex, lo, hi;
-      for (std::size_t i = 0; i < c.x.size(); ++i)
-        if (std::isfinite(c.y_error[i]) && std::isfinite(c.y[i]))
-          ex.push_back(transform(c.x[i], f.log_x)), lo.push_back(c.y[i] - c.y_error[i]),
-              hi.push_back(c.y[i] + c.y_error[i]);
-      if (!ex.empty()) plerry(static_cast<PLINT>(ex.size()), ex.data(), lo.data(), hi.data());
-    }
     if (c.label.empty()) continue;
     PLINT opt = 0;
     if (c.line) opt |= PL_LEGEND_LINE;
@@ -124,27 +116,124 @@ void save_png(const Figure& f, const std::string& path) {
     symbol_colors.push_back(c.color), symbol_scales.push_back(1.0), symbol_numbers.push_back(1);
     texts.push_back(c.label.c_str()), symbols.push_back(glyph(c.symbol));
   }
-  if (!texts.empty()) {
-    const auto n = static_cast<PLINT>(texts.size());
+  const auto n = static_cast<PLINT>(texts.size());
+  const PLFLT text_scale = 0.8, text_spacing = 1.8, plot_width = 0.05;
+
+  plsdev("pngcairo");
+  plsfnam(path.c_str());
+  plspage(0, 0, layout.width, layout.height, 0, 0);
+  plscmap0(kRed, kGreen, kBlue, 9);
+  plinit();
+  pladv(0);
+  // The legend's width, measured by drawing it in the background colour over the empty page
+  // (PLplot reports a legend's size only once drawn; everything else is drawn over it).
+  PLFLT legend_page_width = 0;
+  if (n > 0) {
+    plvpor(0, 1, 0, 1);
+    plwind(0, 1, 0, 1);
+    std::vector<PLINT> background(texts.size(), 0);
+    PLFLT w = 0, h = 0;
+    pllegend(&w, &h, 0, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0, 0, plot_width,
+             0, 0, 1, 0, 0, n, opts.data(), 1.0, text_scale, text_spacing, 0.0, background.data(),
+             texts.data(), nullptr, nullptr, nullptr, nullptr, background.data(), styles.data(),
+             widths.data(), background.data(), symbol_scales.data(), symbol_numbers.data(),
+             symbols.data());
+    legend_page_width = w;
+  }
+  plvsta();
+  PLFLT vx0 = 0, vx1 = 1, vy0 = 0, vy1 = 1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  // The title over the axes and the legend together (it is often the wider of the two).
+  plvpor(vx0, n > 0 ? 0.99 : vx1, vy0, vy1);
+  plcol0(1);
+  plmtex("t", 2.0, 0.5, 0.5, f.title.c_str());
+  const PLFLT legend_gap = 0.02; // between the axes and the legend, page fractions
+  if (n > 0) vx1 = std::max(vx0 + 0.3, 1.0 - 0.01 - legend_page_width - legend_gap);
+  plvpor(vx0, vx1, vy0, vy1);
+  plwind(x_lo, x_hi, y_lo, y_hi);
+  layout.data = {vx0 * layout.width, (1 - vy1) * layout.height, vx1 * layout.width,
+                 (1 - vy0) * layout.height};
+  auto to_pixel = [&](double x, double y) {
+    return std::make_pair(
+        layout.data.left + (x - x_lo) / (x_hi - x_lo) * (layout.data.right - layout.data.left),
+        layout.data.bottom - (y - y_lo) / (y_hi - y_lo) * (layout.data.bottom - layout.data.top));
+  };
+  plcol0(1);
+  plwidth(1.0);
+  const std::string x_options = std::string("bcnst") + (f.log_x ? "l" : "");
+  const std::string y_options = std::string("bcnstv") + (f.log_y ? "l" : "");
+  plbox(x_options.c_str(), 0, 0, y_options.c_str(), 0, 0);
+  pllab(with_exponent(f.x_label, layout.x_exponent).c_str(),
+        with_exponent(f.y_label, layout.y_exponent).c_str(), "");
+
+  for (const auto& c : f.curves) {
+    const Polyline p = vertices(c, f, x_scale, y_scale);
+    for (const auto* xs : {&p.x, &p.extension_x}) {
+      const auto& ys = xs == &p.x ? p.y : p.extension_y;
+      for (std::size_t i = 0; i < xs->size(); ++i)
+        if ((*xs)[i] >= x_lo && (*xs)[i] <= x_hi && ys[i] >= y_lo && ys[i] <= y_hi)
+          layout.points.push_back(to_pixel((*xs)[i], ys[i]));
+    }
+    plcol0(c.color);
+    if (c.line) {
+      plwidth(2.0);
+      if (p.x.size() > 1) {
+        pllsty(c.line_style);
+        plline(static_cast<PLINT>(p.x.size()), p.x.data(), p.y.data());
+      }
+      if (p.extension_x.size() > 1) {
+        // Long dashes (4 mm on, 2.5 mm off): PLplot's style 2 reads as solid at print size.
+        const PLINT mark[] = {4000}, space[] = {2500};
+        plstyl(1, mark, space);
+        plline(static_cast<PLINT>(p.extension_x.size()), p.extension_x.data(),
+               p.extension_y.data());
+      }
+      pllsty(1);
+      plwidth(1.0);
+    }
+    if (c.points && !p.x.empty())
+      plstring(static_cast<PLINT>(p.x.size()), p.x.data(), p.y.data(), glyph(c.symbol));
+    if (!c.y_error.empty() && !f.log_y) {
+      std::vector<PLFLT> ex, lo, hi;
+      for (std::size_t i = 0; i < c.x.size(); ++i)
+        if (std::isfinite(c.y_error[i]) && std::isfinite(c.y[i]))
+          ex.push_back(transform(c.x[i], f.log_x) * x_scale),
+              lo.push_back((c.y[i] - c.y_error[i]) * y_scale),
+              hi.push_back((c.y[i] + c.y_error[i]) * y_scale);
+      if (!ex.empty()) plerry(static_cast<PLINT>(ex.size()), ex.data(), lo.data(), hi.data());
+    }
+  }
+  if (n > 0) {
     std::vector<PLINT> text_colors(texts.size(), 1);
     PLFLT legend_width = 0, legend_height = 0;
     plcol0(1);
-    pllegend(&legend_width, &legend_height, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-             PL_POSITION_TOP | PL_POSITION_INSIDE |
-                 (f.legend_top_left ? PL_POSITION_LEFT : PL_POSITION_RIGHT),
-             0.02, 0.02, 0.08, 0, 1, 1, 0, 0, n, opts.data(), 1.0, 0.8, 1.8, 0.0,
-             text_colors.data(), texts.data(), nullptr, nullptr, nullptr, nullptr, colors.data(),
-             styles.data(), widths.data(), symbol_colors.data(), symbol_scales.data(),
-             symbol_numbers.data(), symbols.data());
+    // Placed on the page (one subpage): its top-left corner beside the axes' top-right one.
+    pllegend(&legend_width, &legend_height, 0,
+             PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_SUBPAGE,
+             vx1 + legend_gap, 1 - vy1, plot_width, 0, 0, 1, 0, 0, n, opts.data(), 1.0, text_scale,
+             text_spacing, 0.0, text_colors.data(), texts.data(), nullptr, nullptr, nullptr,
+             nullptr, colors.data(), styles.data(), widths.data(), symbol_colors.data(),
+             symbol_scales.data(), symbol_numbers.data(), symbols.data());
+    layout.legend.left = layout.data.right + legend_gap * layout.width;
+    layout.legend.top = layout.data.top;
+    layout.legend.right = layout.legend.left + legend_width * layout.width;
+    layout.legend.bottom = layout.legend.top + legend_height * layout.height;
   }
   plend();
+  return layout;
 }
 
 #else
-void save_png(const Figure&, const std::string& path) {
+Layout save_png(const Figure&, const std::string& path) {
   throw std::runtime_error(std::string(kPlotsMissing) + ": " + path + " was not drawn");
 }
 #endif
+
+int axis_exponent(double lo, double hi) {
+  const double largest = std::max(std::fabs(lo), std::fabs(hi));
+  if (!(largest > 0) || !std::isfinite(largest) || (largest >= 0.1 && largest < 1e5)) return 0;
+  return static_cast<int>(std::floor(std::log10(largest)));
+}
 
 int palette_color(std::size_t k) {
   return 2 + static_cast<int>(k % 7);

@@ -1,6 +1,9 @@
 // Line and point plots written as PNG with PLplot's pngcairo device (no display needed): real
-// axes with ticks and numeric labels, axis titles and a legend, drawn by PLplot.
+// axes with ticks and numeric labels, axis titles and a legend, drawn by PLplot. The legend sits
+// in a column right of the axes, never over the data; an axis whose numbers would need a power of
+// ten carries it in its label ("χ_J (×10^−2)") instead of PLplot's factor beside the title.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -16,6 +19,9 @@ struct Curve {
   int line_style = 1; // PLplot styles: 1 solid, 2 dashed, 3 long dashed, ...
   bool points = false;
   int symbol = 1; // 1 circle, 2 square, 3 triangle, 4 diamond
+  // Points at x beyond this were not measured (a run stopped by run.stop_when = "jammed" and
+  // continued at its hold level): the line goes on dashed there.
+  double measured_until = HUGE_VAL;
 };
 
 struct Figure {
@@ -24,7 +30,29 @@ struct Figure {
   std::vector<Curve> curves;
   // Axis ranges; computed from the data (with a margin) where min >= max.
   double x_min = 0, x_max = 0, y_min = 0, y_max = 0;
-  bool legend_top_left = false; // otherwise top right
+};
+
+// A rectangle in the PNG's pixels: x to the right, y downward from the top-left corner.
+struct PixelBox {
+  double left = 0, top = 0, right = 0, bottom = 0;
+  bool empty() const { return !(right > left && bottom > top); }
+  bool contains(double x, double y) const {
+    return x >= left && x <= right && y >= top && y <= bottom;
+  }
+  bool intersects(const PixelBox& o) const {
+    return !empty() && !o.empty() && left < o.right && o.left < right && top < o.bottom &&
+           o.top < bottom;
+  }
+};
+
+// Where save_png put things, for checks of the figure's layout.
+struct Layout {
+  int width = 0, height = 0;
+  PixelBox data;   // the axes' box
+  PixelBox legend; // empty without a legend
+  // The powers of ten written into the axis labels (0: none); the axis shows value / 10^exponent.
+  int x_exponent = 0, y_exponent = 0;
+  std::vector<std::pair<double, double>> points; // every plotted vertex, in pixels
 };
 
 int palette_color(std::size_t k); // the k-th curve colour (cycles through 2..8)
@@ -36,8 +64,12 @@ inline constexpr const char* kPlotsMissing =
     "this perigran was built without PLplot (Debian: libplplot-dev; cmake "
     "-DPERIGRAN_PLOTS=ON)";
 
-// Writes the figure to path (PNG, 960 × 680). Throws std::runtime_error naming the path if the
-// figure has no data to plot.
-void save_png(const Figure& figure, const std::string& path);
+// Writes the figure to path (PNG, 960 × 680) and returns its layout. Throws std::runtime_error
+// naming the path if the figure has no data to plot.
+Layout save_png(const Figure& figure, const std::string& path);
+
+// The power of ten an axis over [lo, hi] is labelled in: 0 while its largest |value| lies in
+// [0.1, 10^5), else floor(log10) of it (its tick numbers then run from 1 to 10).
+int axis_exponent(double lo, double hi);
 
 } // namespace perigran::analysis

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "analysis/kymograph.h"
@@ -24,8 +25,15 @@ std::string format(const char* pattern, double v) {
   return buffer;
 }
 
+// A table cell: the number, or "—" where it was not measured (NaN: no transition, one run, ...).
+std::string cell(const char* pattern, double v) {
+  return std::isfinite(v) ? format(pattern, v) : "—";
+}
+
 // "2.25 ± 0.05": the value to the uncertainty's second decimal at least.
 std::string with_error(double value, double error) {
+  if (!std::isfinite(value)) return "—";
+  if (!std::isfinite(error)) return format("%.3f", value) + " ± —"; // no spread to estimate it
   int decimals = 2;
   if (error > 0 && std::isfinite(error))
     decimals = std::clamp(static_cast<int>(std::ceil(-std::log10(error))) + 1, 2, 5);
@@ -41,6 +49,14 @@ std::string series_name(const Series& s) {
 std::string series_plot_name(const Series& s) {
   return "strain rate " + format("%g", s.strain_rate) + ", density " + format("%.3g", s.density) +
          ", " + s.initial;
+}
+
+// The legend's key to the dashed stretch after a run's jammed stop (no data of its own).
+Curve stopped_jammed_key() {
+  Curve key;
+  key.color = 1, key.line_style = 2;
+  key.label = "after a jammed stop: hold level";
+  return key;
 }
 
 // Up to `count` indices spread evenly over a series' points.
@@ -338,6 +354,19 @@ void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& 
     const double nu = a.tau_collapse.ok ? a.tau_collapse.nu : PaperExponents::nu;
     a.chi_tau_collapse = fit_collapse(chi_tau_points, nu);
     a.chi_J_collapse = fit_collapse(chi_J_points, nu);
+    // A sweep of one strain rate cannot fix a strain-rate exponent, whatever its points: say so
+    // rather than count the points that a missing τ-divergence fit left out.
+    std::set<long long> rates;
+    for (const auto& s : a.series)
+      if (s.initial == "rest" && std::abs(s.density - primary.density) <= 1e-9)
+        rates.insert(std::llround(s.strain_rate * 1e9));
+    if (rates.size() < 2) {
+      const std::string why = "the strain-rate exponents need at least two strain rates; "
+                              "this sweep has one (ε̇ = " +
+                              format("%g", primary.strain_rate) + ")";
+      for (CollapseFit* c : {&a.tau_collapse, &a.chi_tau_collapse, &a.chi_J_collapse})
+        if (!c->ok) c->note = why;
+    }
   }
 }
 
@@ -383,12 +412,15 @@ struct ReportPlots {
     f.title = "Flow rate, first run per width (" + series_plot_name(*primary) + ")";
     f.x_label = "t  [(m/k)#u1/2#d]";
     f.y_label = "J / J̃";
+    bool any_stopped = false;
     for (std::size_t k = 0; k < shown.size(); ++k) {
       const auto& e = r.points[shown[k]];
       if (e.J_runs.empty()) continue;
       Curve c;
       c.x = e.t, c.y = e.J_runs[0], c.color = palette_color(k);
       c.label = "w = " + format("%g", e.parameters.w);
+      if (!e.runs.empty() && std::isfinite(e.runs[0].t_stop))
+        c.measured_until = e.runs[0].t_stop, any_stopped = true;
       f.curves.push_back(c);
       const auto& tr = e.runs[0].transition;
       if (!tr.found) continue;
@@ -402,8 +434,8 @@ struct ReportPlots {
         f.curves.push_back(l);
       }
     }
+    if (any_stopped) f.curves.push_back(stopped_jammed_key());
     f.y_min = -0.2, f.y_max = 1.3;
-    f.legend_top_left = true;
     save(f, "flux_vs_time.png");
   }
 
@@ -738,11 +770,15 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
       hi.x.push_back(e.t[i]), hi.y.push_back(e.J_mean[i] + spread);
     }
     mean.color = 2, mean.label = "⟨J⟩ / J̃";
-    lo.color = hi.color = 8, lo.line_style = hi.line_style = 2,
-    lo.label = "± one standard deviation over runs";
+    lo.color = hi.color = 8, lo.label = "± one standard deviation over runs";
+    // From the first jammed stop on, some runs enter at their hold level instead of a measurement.
+    double first_stop = HUGE_VAL;
+    for (const auto& run : e.runs)
+      if (std::isfinite(run.t_stop)) first_stop = std::min(first_stop, run.t_stop);
+    mean.measured_until = lo.measured_until = hi.measured_until = first_stop;
     f.curves = {lo, hi, mean};
+    if (std::isfinite(first_stop)) f.curves.push_back(stopped_jammed_key());
     f.y_min = -0.2, f.y_max = 1.3;
-    f.legend_top_left = true;
     save(f, "flux_vs_time.png");
   }
   {
@@ -768,14 +804,14 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
   md << "    <tau> = "
      << (e.tau.transitions ? with_error(e.tau.tau_mean, tau_error) : std::string("—")) << "  (over "
      << e.tau.transitions << " of " << e.runs.size()
-     << " runs; chi_tau = " << format("%.4g", e.tau.chi_tau) << ")\n"
+     << " runs; chi_tau = " << cell("%.4g", e.tau.chi_tau) << ")\n"
      << "    runs: " << counts[1] << " with a transition, " << counts[2]
      << " jammed during the start-up, " << counts[0] << " without a transition, " << counts[3]
      << " unsettled\n"
      << "    J_st/J~ = " << with_error(e.J_st_mean, std::isfinite(e.J_st_sem) ? e.J_st_sem : 0.0)
      << "\n"
-     << "    chi_J max = " << format("%.4g", e.chi_J_max)
-     << " at t = " << format("%.4g", e.t_chi_J_max) << "\n";
+     << "    chi_J max = " << cell("%.4g", e.chi_J_max) << " at t = " << cell("%.4g", e.t_chi_J_max)
+     << "\n";
   if (!e.excluded.empty()) {
     md << "    excluded: " << e.excluded.size()
        << " runs stopped by a guard, not in any number above:\n";
@@ -786,8 +822,10 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
         "|\n|---|---|---|---|---|---|\n";
   for (const auto& run : e.runs)
     md << "| " << run.seed << " | " << to_string(run.transition.status) << " | "
-       << format("%.4g", run.transition.tau) << " | " << format("%.4g", run.transition.tau_bound)
-       << " | " << format("%.4f", run.J_st) << " | " << format("%.4g", run.t_stop) << " |\n";
+       << cell("%.4g", run.transition.tau) << " | " << cell("%.4g", run.transition.tau_bound)
+       << " | " << cell("%.4f", run.J_st) << " | " << cell("%.4g", run.t_stop) << " |\n";
+  md << "\n—: not measured (τ: the run had no transition; τ bound: it did not jam in the start-up; "
+        "stopped at: it ran to its end).\n";
   md << "\n## Plots\n\n";
   for (const auto& p : written)
     md << "- [plots/" << p << "](plots/" << p << ")\n";
@@ -908,12 +946,14 @@ std::string write_report(const std::string& given) {
       }
       md << "| " << series_name(s) << " | " << format("%g", e.parameters.w) << " | "
          << e.runs.size() << " | " << e.excluded.size() << " | " << e.tau.transitions << " | "
-         << startup << " | " << stopped << " | " << format("%.4g", e.tau.tau_mean) << " | "
-         << format("%.4g", e.tau.chi_tau) << " | " << format("%.4f", e.J_st_mean) << " | "
-         << format("%.4f", e.J_st_sem) << " | "
-         << format("%.4f", stokes_flux(e.parameters.w, e.parameters.a)) << " | "
-         << format("%.4g", e.chi_J_max) << " | " << format("%.4g", e.t_chi_J_max) << " |\n";
+         << startup << " | " << stopped << " | " << cell("%.4g", e.tau.tau_mean) << " | "
+         << cell("%.4g", e.tau.chi_tau) << " | " << cell("%.4f", e.J_st_mean) << " | "
+         << cell("%.4f", e.J_st_sem) << " | "
+         << cell("%.4f", stokes_flux(e.parameters.w, e.parameters.a)) << " | "
+         << cell("%.4g", e.chi_J_max) << " | " << cell("%.4g", e.t_chi_J_max) << " |\n";
     }
+  md << "\n—: not measured (⟨τ⟩, χ_τ: no run at that width had a transition, χ_τ also with one; "
+        "±: one run).\n";
   write_excluded_runs(md, r);
   md << "\n## Plots\n\n";
   for (const auto& p : plots)
