@@ -1,6 +1,7 @@
 // perigran kymograph DIR: the space–time diagram of a run's /fields (analysis/kymograph.h); on an
 // ensemble folder, one tile per run (small multiples on one colour scale).
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -19,6 +20,9 @@ struct KymographArgs {
   std::string dir, field = "count", frame = "lab", out;
   double from = -HUGE_VAL, to = HUGE_VAL;
   bool events = false;
+  double bin_width = 1.0;
+  std::int64_t bins = 0;
+  int smooth = 1;
 };
 
 // A run folder (run.h5), or an ensemble or sweep point folder of run-NNN/ folders.
@@ -63,7 +67,23 @@ int draw(const KymographArgs& a) {
               << ": expected from < to\n";
     return 2;
   }
+  if (!(a.bin_width > 0) || !std::isfinite(a.bin_width)) {
+    std::cerr << "perigran kymograph: --bin-width " << a.bin_width
+              << ": expected a positive length in sphere diameters (e.g. 0.5)\n";
+    return 2;
+  }
+  if (a.bins < 0) {
+    std::cerr << "perigran kymograph: --bins " << a.bins
+              << ": expected a positive count (0: from --bin-width)\n";
+    return 2;
+  }
+  if (a.smooth < 1) {
+    std::cerr << "perigran kymograph: --smooth " << a.smooth
+              << ": expected a width of 1 (none) or more bins\n";
+    return 2;
+  }
   o.t_from = a.from, o.t_to = a.to, o.events = a.events;
+  o.bin_width = a.bin_width, o.bins = a.bins, o.smooth = a.smooth;
   const fs::path dir(a.dir);
   if (!fs::is_directory(dir)) {
     std::cerr << "perigran kymograph: " << a.dir << ": no such folder\n";
@@ -112,6 +132,15 @@ int draw(const KymographArgs& a) {
     std::cerr << "perigran kymograph: " << e.what() << "\n";
     return 2;
   }
+  // Fewer bins stored than asked for: the diagram has the stored ones, said so.
+  const auto& first = panels.front();
+  const std::int64_t wanted =
+      a.bins > 0 ? a.bins : std::max<std::int64_t>(1, std::llround(first.L / a.bin_width));
+  if (wanted > first.stored_bins)
+    std::cerr << "perigran kymograph: note: " << (a.bins > 0 ? "--bins " : "--bin-width ")
+              << (a.bins > 0 ? std::to_string(a.bins) : std::to_string(a.bin_width)) << " asks for "
+              << wanted << " bins over L = " << first.L << ", but /fields has " << first.stored_bins
+              << " (output.field_bins): drawing those\n";
   try {
     analysis::save_kymograph(panels, o, out);
   } catch (const std::exception& e) {
@@ -139,6 +168,14 @@ void add_kymograph_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--from", a->from, "first time shown");
   cmd->add_option("--to", a->to, "last time shown");
   cmd->add_option("--out", a->out, "PNG to write (default DIR/kymograph.png)");
+  cmd->add_option("--bin-width", a->bin_width,
+                  "width of the diagram's bins along z in sphere diameters d (stored bins are "
+                  "merged; at most output.field_bins)")
+      ->capture_default_str();
+  cmd->add_option("--bins", a->bins, "number of bins along z instead of --bin-width");
+  cmd->add_option("--smooth", a->smooth,
+                  "box average over this many bins along z and rows along t (1: none)")
+      ->capture_default_str();
   cmd->add_flag("--events", a->events,
                 "the section's crossings as ticks on the time axis, and beside the diagram their "
                 "cumulative count against the integral of J dt");
