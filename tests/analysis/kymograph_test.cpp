@@ -124,7 +124,7 @@ TEST(Kymograph, TheCommandDrawsARunAndTilesAnEnsembleOrSaysWhyNot) {
   ASSERT_EQ(shell(perigran_cmd() + " kymograph " + ensemble.string() + " --events", &log), 0)
       << log;
   EXPECT_NE(log.find("--events draws the crossings of single runs only"), std::string::npos);
-  EXPECT_EQ(png_size(ensemble / "kymograph.png"), std::make_pair(360 * 2 + 240, 300 * 2 + 120));
+  EXPECT_EQ(png_size(ensemble / "kymograph.png"), std::make_pair(400 * 2 + 260, 340 * 2 + 120));
   // J/J~(t) of one run, as the demo draws it.
   ASSERT_EQ(shell(perigran_cmd() + " info " + jammed_run().string() + " --plot " +
                       (out / "flux.png").string(),

@@ -1,0 +1,305 @@
+// Figures at the size they are printed: no legend over the data, no text cut off at the image's
+// edge, an axis's power of ten in its label (not beside the title), a run's unmeasured stretch
+// dashed, and the kymograph's tiles, numbers and panels apart. Checked on the written PNG where
+// the pixels tell, and on the layout the drawing reports where they do not.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "analysis/kymograph.h"
+#include "analysis/plots.h"
+#include "render/png_io.h"
+#include "shell.h"
+
+namespace fs = std::filesystem;
+using namespace perigran::analysis;
+using perigran::render::Image;
+
+namespace {
+perigran::analysis::testing::ScratchRoot scratch("figures");
+
+// A PNG path in a fresh scratch folder of its own.
+fs::path png_in(const std::string& folder, const std::string& name) {
+  const fs::path dir = scratch(folder);
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+bool is_background(const Image& im, int x, int y) {
+  const auto c = im.at(x, y);
+  return c.r > 245 && c.g > 245 && c.b > 245;
+}
+
+// Pixels within `band` of the image's edge that are not background.
+int pixels_at_the_edge(const Image& im, int band = 2) {
+  int n = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if ((x < band || y < band || x >= im.width - band || y >= im.height - band) &&
+          !is_background(im, x, y))
+        ++n;
+  return n;
+}
+
+// The axes' frame: the longest runs of black pixels across (top and bottom edges) and down.
+PixelBox frame(const Image& im) {
+  auto black = [&](int x, int y) {
+    const auto c = im.at(x, y);
+    // Black or its anti-aliased grey (a one-pixel line between pixel centres).
+    const int hi = std::max({c.r, c.g, c.b}), lo = std::min({c.r, c.g, c.b});
+    return hi < 170 && hi - lo < 20;
+  };
+  std::vector<int> rows(im.height), cols(im.width);
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x)
+      if (black(x, y)) ++rows[y], ++cols[x];
+  auto two_largest = [](const std::vector<int>& v) {
+    int a = 0;
+    for (int i = 0; i < static_cast<int>(v.size()); ++i)
+      if (v[i] > v[a]) a = i;
+    int b = a == 0 ? 1 : 0;
+    for (int i = 0; i < static_cast<int>(v.size()); ++i)
+      if (std::abs(i - a) > 5 && v[i] > v[b]) b = i;
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  const auto [top, bottom] = two_largest(rows);
+  const auto [left, right] = two_largest(cols);
+  return {double(left), double(top), double(right), double(bottom)};
+}
+
+// Six curves over the whole data area of a flux-like figure, two of them along its top.
+Figure crowded() {
+  Figure f;
+  f.title = "Flow rate";
+  f.x_label = "t";
+  f.y_label = "J / J̃";
+  for (int k = 0; k < 6; ++k) {
+    Curve c;
+    for (int i = 0; i <= 200; ++i) {
+      const double x = i / 200.0;
+      c.x.push_back(x);
+      c.y.push_back(k < 2 ? 1.2 - 0.05 * k : (k - 1) * 0.25 * x);
+    }
+    c.color = palette_color(k);
+    c.label = "w = " + std::to_string(2.0 + 0.2 * k);
+    f.curves.push_back(c);
+  }
+  f.x_min = 0, f.x_max = 1, f.y_min = -0.2, f.y_max = 1.3;
+  return f;
+}
+} // namespace
+
+// The palette of analysis/plots.cpp (index 0 the background).
+const int kPalette[9][3] = {{255, 255, 255}, {0, 0, 0},      {215, 48, 39},
+                            {31, 119, 180},  {44, 160, 44},  {255, 127, 14},
+                            {148, 103, 189}, {23, 190, 207}, {127, 127, 127}};
+
+bool colour_near(const Image& im, double px, double py, int colour, int radius = 2) {
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const int x = static_cast<int>(std::lround(px)) + dx,
+                y = static_cast<int>(std::lround(py)) + dy;
+      if (!im.contains(x, y)) continue;
+      const auto c = im.at(x, y);
+      if (std::abs(c.r - kPalette[colour][0]) + std::abs(c.g - kPalette[colour][1]) +
+              std::abs(c.b - kPalette[colour][2]) <
+          90)
+        return true;
+    }
+  return false;
+}
+
+TEST(Figure, TheLegendCoversNoCurve) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  const fs::path png = png_in("legend", "flux.png");
+  const Figure f = crowded();
+  save_png(f, png.string());
+  const Image im = perigran::render::read_png(png);
+  // Each curve's colour is found at (or beside) every one of its vertices: nothing is drawn over
+  // them. The vertices' pixels come from the frame found in the image and the fixed ranges.
+  const PixelBox box = frame(im);
+  int hidden = 0, total = 0;
+  for (const auto& c : f.curves)
+    for (std::size_t i = 0; i < c.x.size(); i += 5) {
+      const double px = box.left + c.x[i] * (box.right - box.left),
+                   py = box.bottom - (c.y[i] + 0.2) / 1.5 * (box.bottom - box.top);
+      if (px < box.left + 3 || px > box.right - 3) continue; // the frame's own black line
+      ++total;
+      hidden += !colour_near(im, px, py, c.color);
+    }
+  EXPECT_GT(total, 200);
+  EXPECT_EQ(hidden, 0) << "of " << total << " vertices, in the frame " << box.left << ", "
+                       << box.top << " – " << box.right << ", " << box.bottom;
+}
+
+TEST(Figure, TheLayoutPutsTheLegendBesideTheDataInsideTheImage) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  const Layout l = save_png(crowded(), png_in("layout", "flux.png").string());
+  ASSERT_FALSE(l.legend.empty());
+  EXPECT_FALSE(l.legend.intersects(l.data));
+  EXPECT_GT(l.points.size(), 1000u);
+  for (const auto& [x, y] : l.points)
+    ASSERT_FALSE(l.legend.contains(x, y)) << x << ", " << y;
+  EXPECT_GE(l.legend.left, 0);
+  EXPECT_LE(l.legend.right, l.width);
+  EXPECT_LE(l.legend.bottom, l.height);
+}
+
+TEST(Figure, NoTextReachesTheImageEdge) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  Figure wide = crowded();
+  wide.title = "Second moment of the flow rate (strain rate 0.183, density 0.296, rest)";
+  wide.curves[0].label = "strain rate 0.183, density 0.296, comoving";
+  const fs::path png = png_in("edge", "wide.png");
+  save_png(wide, png.string());
+  EXPECT_EQ(pixels_at_the_edge(perigran::render::read_png(png)), 0);
+}
+
+// χ_J is of order 10^−2: the power of ten belongs in the axis label. PLplot's own factor,
+// "(x10^-2)", sits above the y axis's top-left, on the title's line.
+TEST(Figure, AnAxisPowerOfTenIsInTheLabelNotBesideTheTitle) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  Figure f;
+  f.title = "T";
+  f.x_label = "t";
+  f.y_label = "χ#dJ#u";
+  Curve c;
+  for (int i = 0; i <= 100; ++i)
+    c.x.push_back(i), c.y.push_back(0.01 + 0.02 * std::sin(i / 10.0) * std::sin(i / 10.0));
+  c.color = 2;
+  f.curves = {c};
+  const fs::path png = png_in("factor", "chi.png");
+  const Layout l = save_png(f, png.string());
+  EXPECT_EQ(l.y_exponent, -2);
+  const Image im = perigran::render::read_png(png);
+  const PixelBox box = frame(im);
+  int ink = 0;
+  for (int y = std::max(0, static_cast<int>(box.top) - 45); y < box.top - 12; ++y)
+    for (int x = 0; x < box.left - 2; ++x)
+      ink += !is_background(im, x, y);
+  EXPECT_EQ(ink, 0) << "something drawn above the y axis, left of the frame at " << box.left;
+}
+
+TEST(Figure, AStoppedRunIsDashedAfterItsStop) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  Figure f;
+  f.title = "J";
+  Curve c;
+  c.x = {0, 1, 2}, c.y = {1, 1, 1}, c.color = 3, c.measured_until = 1;
+  f.curves = {c};
+  f.x_min = 0, f.x_max = 2, f.y_min = 0, f.y_max = 2;
+  const fs::path png = png_in("dashed", "j.png");
+  save_png(f, png.string());
+  const Image im = perigran::render::read_png(png);
+  const PixelBox box = frame(im);
+  const int y = static_cast<int>(std::lround(0.5 * (box.top + box.bottom)));
+  auto inked = [&](double from, double to) { // fraction of columns with the curve's colour
+    int n = 0, on = 0;
+    for (int x = static_cast<int>(from); x < to; ++x, ++n)
+      on += colour_near(im, x, y, 3, 0);
+    return static_cast<double>(on) / n;
+  };
+  const double mid = 0.5 * (box.left + box.right);
+  EXPECT_GT(inked(box.left + 5, mid - 5), 0.98) << "measured: solid";
+  EXPECT_LT(inked(mid + 5, box.right - 5), 0.8) << "after the stop: dashed";
+  EXPECT_GT(inked(mid + 5, box.right - 5), 0.3) << "after the stop: drawn";
+}
+
+namespace {
+// A made-up run: a long one (t to 20000, five-digit numbers) in a short tube with a thousand
+// and more crossings of its section.
+KymographPanel long_panel(const std::string& title) {
+  KymographPanel p;
+  p.title = title, p.L = 20, p.c = 1.8, p.bins = 20;
+  for (int r = 0; r < 200; ++r) {
+    p.t.push_back(100.0 * r);
+    for (int j = 0; j < p.bins; ++j)
+      p.value.push_back(4 + std::sin(0.3 * j + 0.01 * r));
+  }
+  for (int i = 0; i < 1500; ++i)
+    p.crossing_t.push_back(13.0 * i), p.crossing_direction.push_back(1);
+  for (int r = 0; r < 200; ++r)
+    p.series_t.push_back(100.0 * r), p.series_J.push_back(0.077);
+  return p;
+}
+} // namespace
+
+TEST(Kymograph, NoNumberOrTitleReachesTheImageEdge) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  KymographOptions o;
+  o.events = true;
+  const fs::path png = png_in("kymo-edge", "events.png");
+  save_kymograph({long_panel("a run")}, o, png.string());
+  EXPECT_EQ(pixels_at_the_edge(perigran::render::read_png(png)), 0);
+  o.events = false;
+  const fs::path tiles = png_in("kymo-edge-tiles", "tiles.png");
+  save_kymograph({long_panel("run-000"), long_panel("run-001"), long_panel("run-002")}, o,
+                 tiles.string());
+  EXPECT_EQ(pixels_at_the_edge(perigran::render::read_png(tiles)), 0);
+}
+
+TEST(Kymograph, TheCrossingsPanelsNumbersStandApart) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  KymographOptions o;
+  o.events = true;
+  const KymographLayout l =
+      save_kymograph({long_panel("a run")}, o, (png_in("kymo-ticks", "k.png")).string());
+  ASSERT_GE(l.crossings_ticks, 2);
+  // Numbers centred on their ticks: neighbours need a number's width and a gap between them.
+  const double spacing = (l.crossings.right - l.crossings.left) / (l.crossings_ticks - 1);
+  EXPECT_GT(spacing, l.crossings_number_width + 10)
+      << l.crossings_ticks << " ticks over " << l.crossings.right - l.crossings.left << " px";
+  EXPECT_FALSE(l.crossings_texts.intersects(l.colour_bar));
+  EXPECT_LE(l.crossings_texts.right, l.width);
+  EXPECT_LE(l.crossings_texts.bottom, l.height);
+}
+
+TEST(Kymograph, AnEnsemblesTilesKeepTheirTitlesAndNumbersApart) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  KymographOptions o;
+  std::vector<KymographPanel> panels;
+  for (int k = 0; k < 5; ++k)
+    panels.push_back(long_panel("run-00" + std::to_string(k)));
+  const KymographLayout l = save_kymograph(panels, o, (png_in("kymo-tiles", "k.png")).string());
+  ASSERT_EQ(l.diagrams.size(), 5u);
+  std::vector<std::pair<std::string, PixelBox>> boxes;
+  for (std::size_t k = 0; k < 5; ++k) {
+    boxes.push_back({"diagram " + std::to_string(k), l.diagrams[k]});
+    boxes.push_back({"title " + std::to_string(k), l.titles[k]});
+    boxes.push_back({"z numbers " + std::to_string(k), l.x_numbers[k]});
+    boxes.push_back({"t numbers " + std::to_string(k), l.y_numbers[k]});
+  }
+  boxes.push_back({"colour bar", l.colour_bar});
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const PixelBox& b = boxes[i].second;
+    EXPECT_TRUE(b.left >= 0 && b.top >= 0 && b.right <= l.width && b.bottom <= l.height)
+        << boxes[i].first;
+    for (std::size_t j = i + 1; j < boxes.size(); ++j)
+      EXPECT_FALSE(b.intersects(boxes[j].second)) << boxes[i].first << " / " << boxes[j].first;
+  }
+}
+
+TEST(Kymograph, BinsComeFromTheTubeAndSmoothingAverages) {
+  KymographOptions o; // 1 d bins
+  EXPECT_EQ(kymograph_bins(20, 200, o), 20);
+  EXPECT_EQ(kymograph_bins(50, 200, o), 50);
+  EXPECT_EQ(kymograph_bins(50, 30, o), 30) << "never more than stored";
+  o.bins = 7;
+  EXPECT_EQ(kymograph_bins(50, 200, o), 7);
+  // 200 stored bins of one sphere each, merged into 20: ten per bin, the total kept.
+  const std::vector<double> merged = merge_bins(std::vector<double>(200, 1.0), 1, 200, 20);
+  ASSERT_EQ(merged.size(), 20u);
+  for (double v : merged)
+    EXPECT_EQ(v, 10.0);
+  // A single spike smoothed over 3 bins and 3 rows spreads into a 3 × 3 square of 1/9.
+  std::vector<double> spike(5 * 6, 0.0);
+  spike[2 * 6 + 0] = 9;
+  const std::vector<double> s = box_smooth(spike, 5, 6, 3);
+  EXPECT_DOUBLE_EQ(s[2 * 6 + 0], 1);
+  EXPECT_DOUBLE_EQ(s[1 * 6 + 5], 1) << "periodic along z";
+  EXPECT_DOUBLE_EQ(s[3 * 6 + 1], 1);
+  EXPECT_DOUBLE_EQ(s[0 * 6 + 0], 0);
+  EXPECT_DOUBLE_EQ(s[2 * 6 + 3], 0);
+}
