@@ -163,8 +163,10 @@ Layout save_png(const Figure& f, const std::string& path) {
   const std::string x_options = std::string("bcnst") + (f.log_x ? "l" : "");
   const std::string y_options = std::string("bcnstv") + (f.log_y ? "l" : "");
   plbox(x_options.c_str(), 0, 0, y_options.c_str(), 0, 0);
-  pllab(with_exponent(f.x_label, layout.x_exponent).c_str(),
-        with_exponent(f.y_label, layout.y_exponent).c_str(), "");
+  // The x label 3.8 character heights below the axis (pllab's 3.2 lets a superscript such as
+  // (m/k)^1/2 touch the tick numbers).
+  plmtex("b", 3.8, 0.5, 0.5, with_exponent(f.x_label, layout.x_exponent).c_str());
+  pllab("", with_exponent(f.y_label, layout.y_exponent).c_str(), "");
 
   for (const auto& c : f.curves) {
     const Polyline p = vertices(c, f, x_scale, y_scale);

@@ -54,7 +54,8 @@ std::string series_plot_name(const Series& s) {
 // The legend's key to the dashed stretch after a run's jammed stop (no data of its own).
 Curve stopped_jammed_key() {
   Curve key;
-  key.color = 1, key.line_style = 2;
+  // Grey long dashes: the τ fit lines are black short dashes, and must not read alike.
+  key.color = 8, key.line_style = 3;
   key.label = "after a jammed stop: hold level";
   return key;
 }
