@@ -72,7 +72,8 @@ int finish(const SweepArgs& args, const Prepared& p) {
     return 0;
   }
   try {
-    std::cerr << "perigran: " << collect_sweep(args.out_dir) << "\n";
+    const std::string written = collect_sweep(args.out_dir); // its notes print before the path
+    std::cerr << "perigran: " << written << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
