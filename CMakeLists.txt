@@ -1,5 +1,16 @@
 cmake_minimum_required(VERSION 3.20)
-project(perigran VERSION 0.1.0 LANGUAGES C CXX)
+# The version is written once, in sim/version.h; kVersion there must spell the same numbers.
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/sim/version.h PERIGRAN_VERSION_LINES
+     REGEX "^#define PERIGRAN_VERSION_(MAJOR|MINOR|PATCH) [0-9]+$|kVersion = ")
+foreach(part MAJOR MINOR PATCH)
+  string(REGEX MATCH "PERIGRAN_VERSION_${part} ([0-9]+)" _ "${PERIGRAN_VERSION_LINES}")
+  set(PERIGRAN_VERSION_${part} ${CMAKE_MATCH_1})
+endforeach()
+set(PERIGRAN_VERSION ${PERIGRAN_VERSION_MAJOR}.${PERIGRAN_VERSION_MINOR}.${PERIGRAN_VERSION_PATCH})
+if(NOT PERIGRAN_VERSION_LINES MATCHES "kVersion = \"${PERIGRAN_VERSION}\"")
+  message(FATAL_ERROR "sim/version.h: kVersion does not read ${PERIGRAN_VERSION}, as its PERIGRAN_VERSION_* macros do")
+endif()
+project(perigran VERSION ${PERIGRAN_VERSION} LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -74,6 +85,8 @@ if(PERIGRAN_RENDER)
   add_subdirectory(render)
 endif()
 add_subdirectory(cli)
+
+include(cmake/install.cmake) # cmake --install: perigran, the headers, perigranConfig.cmake
 
 if(PERIGRAN_TESTS)
   enable_testing()

@@ -34,7 +34,8 @@ add_library(perigran_render STATIC
   occlusion_cull.cpp
   compare_job.cpp
   paraview_view.cpp)
-target_include_directories(perigran_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(perigran_render PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                          $<INSTALL_INTERFACE:include/perigran>)
 # paraview_view.py is kept as a real Python file and embedded as a string at configure time
 # (re-run when it changes): render/paraview_view_script.h in the build tree.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS paraview_view.py)
@@ -53,6 +54,7 @@ target_include_directories(perigran_render PRIVATE ${LIBDEFLATE_INCLUDE_DIR})
 if(PkgConfig_FOUND)
   pkg_check_modules(LIBAV QUIET IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 endif()
+set(PERIGRAN_MOVIES ${LIBAV_FOUND} PARENT_SCOPE) # for perigranConfig.cmake
 if(LIBAV_FOUND)
   target_link_libraries(perigran_render PRIVATE PkgConfig::LIBAV)
   target_compile_definitions(perigran_render PRIVATE PERIGRAN_HAVE_MOVIES)

@@ -19,7 +19,8 @@ add_library(perigran_sim
   hdf5/write_flag.cpp
 )
 # One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
-target_include_directories(perigran_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(perigran_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                          $<INSTALL_INTERFACE:include/perigran>)
 target_link_libraries(perigran_sim
   PUBLIC Eigen3::Eigen HDF5::HDF5
   PUBLIC hwy::hwy
@@ -30,5 +31,10 @@ target_link_libraries(perigran_sim
 # - portable: every target of targets.h, the CPU's widest chosen at run time.
 if(PERIGRAN_NATIVE)
   target_compile_definitions(perigran_sim PUBLIC HWY_COMPILE_ONLY_STATIC=1)
+  # A project that links an installed native build compiles perigran's headers for the same
+  # instruction set (Highway's static target must be the library's).
+  if(PERIGRAN_HAS_MARCH_NATIVE)
+    target_compile_options(perigran_sim INTERFACE $<INSTALL_INTERFACE:-march=native>)
+  endif()
 endif()
 target_compile_definitions(perigran_sim PUBLIC HWY_WANT_AVX3_DL=1 HWY_DISABLED_TARGETS=HWY_SSSE3)
