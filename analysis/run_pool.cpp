@@ -107,7 +107,7 @@ bool run_finished(const std::string& directory) {
 }
 
 bool exit_counts_as_done(const RunJob& job, int status) {
-  return status == 0 || (status == kGuardStopStatus && job.guard_stop_excludes);
+  return status == 0 || (status == kExitGuardStop && job.guard_stop_excludes);
 }
 
 std::string last_run_message(const std::string& directory) {

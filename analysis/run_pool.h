@@ -5,6 +5,8 @@
 // bit for bit the run made in one go), or redone from the start when it has none or --resume
 // refuses it (the reason stays in run.log).
 #pragma once
+#include "sim/session/exit_status.h"
+
 #include <chrono>
 #include <cstddef>
 #include <functional>
@@ -20,12 +22,6 @@ struct RunJob {
   // A stop by a guard (exit status 3) finishes the run as "excluded" instead of failing it.
   bool guard_stop_excludes = false;
 };
-
-// The exit status of `perigran run` when a guard stopped the run (run_command.cpp returns it).
-constexpr int kGuardStopStatus = 3;
-// Exit status of a run whose outputs could not be written (a full disk, an I/O error): everything
-// up to its last checkpoint is on disk, and it continues with --resume once the cause is removed.
-constexpr int kOutputErrorStatus = 4;
 
 bool run_finished(const std::string& directory);
 // A finished run that a guard stopped, to be left out of its ensemble

@@ -18,6 +18,7 @@
 #include "sim/observe/diagnostics.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/output_estimate.h"
+#include "sim/session/run_end.h"
 #include "sim/session/run_session.h"
 
 namespace perigran::cli {
@@ -59,55 +60,25 @@ void print_progress(const Scene& scene, const ParticleState& s, std::int64_t fir
                flux(scene, s) / scene.derived.J_tilde, clock_text((total - s.step) / rate).c_str());
 }
 
-// How the step loop ended, logged in run.h5 and said on stderr; returns the exit status.
+// How the step loop ended (end_run records it), said on stderr; returns the exit status.
 int report_end(RunSession& session, const Scene& scene, const fs::path& dir, const GuardTrip& trip,
                bool halted, bool terminal, double elapsed, std::int64_t first) {
-  Simulation& sim = session.simulation();
-  RunFile& file = session.file();
-  const auto& s = sim.state();
-  const std::int64_t total = scene.run.steps;
-  if (trip) {
-    file.log(s.time, s.step, "error",
-             "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
-    session.close();
+  // --halt-after stands in for SIGINT.
+  const std::string interrupted_by = halted     ? std::string("--halt-after")
+                                     : g_signal ? (g_signal == SIGINT ? "SIGINT" : "SIGTERM")
+                                                : std::string();
+  const RunEnd end =
+      end_run(session, dir, trip, interrupted_by, halted ? SIGINT : static_cast<int>(g_signal));
+  const ParticleState& s = session.simulation().state();
+  if (end.kind == RunEndKind::guard || end.kind == RunEndKind::interrupted) {
     if (terminal) std::fprintf(stderr, "\n");
-    std::cerr << "perigran: run stopped at step " << trip.step << " (t = " << s.time
-              << "): " << trip.what << "\n  outputs in " << dir.string()
-              << " hold everything up to that step\n";
-    return analysis::kGuardStopStatus;
+    std::cerr << "perigran: " << end.message << "\n";
+    return end.exit_status;
   }
-  if (g_signal || halted) {
-    const std::string why =
-        halted ? std::string("--halt-after") : (g_signal == SIGINT ? "SIGINT" : "SIGTERM");
-    file.log(s.time, s.step, "end",
-             "interrupted by " + why + " at step " + std::to_string(s.step) +
-                 "; checkpoint written, continue with --resume");
-    session.write_checkpoint();
-    session.close();
-    if (terminal) std::fprintf(stderr, "\n");
-    std::cerr << "perigran: interrupted at step " << s.step
-              << "; checkpoint written. Continue with: "
-              << "perigran run --resume " << dir.string() << "\n";
-    return 128 +
-           (halted ? SIGINT : static_cast<int>(g_signal)); // --halt-after stands in for SIGINT
-  }
-  if (!sim.stop_reason().empty()) {
-    // The run's question is answered: recorded for the analysis, which treats the rest of the
-    // planned run as jammed.
-    file.log(s.time, s.step, "stop",
-             "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " +
-                 sim.stop_reason());
+  if (end.kind == RunEndKind::stopped) {
     if (terminal) std::fprintf(stderr, "\r%100s\r", "");
-    std::cerr << "perigran: stopped at step " << s.step << " (t = " << s.time << ") of " << total
-              << ": " << sim.stop_reason() << "\n";
+    std::cerr << "perigran: " << end.message << "\n";
   }
-  file.log(s.time, s.step, "end",
-           "finished " + std::to_string(s.step) +
-               " steps"); // no wall-clock time: same run, same bytes
-  // A final checkpoint: `--resume DIR --set run.steps=M` then continues from the end, not from
-  // the last periodic checkpoint (step 0 for a run shorter than output.checkpoint_every).
-  session.write_checkpoint();
-  session.close();
   if (terminal) {
     std::fprintf(stderr, "\r%100s\r", "");
     std::cerr << "perigran: " << s.step << " steps in " << clock_text(elapsed) << " ("
@@ -118,7 +89,7 @@ int report_end(RunSession& session, const Scene& scene, const fs::path& dir, con
       std::cerr << "  " << (dir / "particles.pvd").string()
                 << (scene.output.wall_frames ? " and wall.pvd" : "") << " (open in ParaView)\n";
   }
-  return 0;
+  return end.exit_status;
 }
 
 // `again`: the command that starts the run over, for a fault before its first checkpoint.
@@ -182,7 +153,7 @@ int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t h
       std::cerr << "perigran: " << what
                 << "\n  no checkpoint was written yet; once the cause is removed, start it again: "
                 << again << "\n";
-    return analysis::kOutputErrorStatus;
+    return kExitOutputError;
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return 1;

@@ -10,6 +10,7 @@ add_library(perigran_sim
   io/frame_writer.cpp
   io/vtp_spheres.cpp
   session/run_session.cpp
+  session/run_end.cpp
   session/folder_lock.cpp
   session/output_estimate.cpp
   hdf5/file_diagnosis.cpp
