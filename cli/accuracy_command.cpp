@@ -14,7 +14,7 @@
 #include "accuracy/accuracy_report.h"
 #include "accuracy/accuracy_study.h"
 #include "cli/commands.h"
-#include "cli/output_folder.h"
+#include "sim/session/output_folder.h"
 
 namespace perigran::cli {
 

@@ -1,7 +1,7 @@
 // perigran compare A B: the image comparison CI uses (same metric as the golden-image tests).
 // Exit status 0 within tolerance, 1 beyond it, 2 on bad input.
 #include "cli/commands.h"
-#include "cli/output_folder.h"
+#include "sim/session/output_folder.h"
 
 #include "render/compare_job.h"
 #include "render/input_error.h"

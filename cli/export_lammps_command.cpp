@@ -24,10 +24,10 @@
 #include <iostream>
 
 #include "cli/commands.h"
-#include "cli/output_folder.h"
 #include "cli/run_options.h"
 #include "sim/run/simulation.h"
 #include "sim/scene/scene.h"
+#include "sim/session/output_folder.h"
 #include "sim/wall/wall_lattice.h"
 
 namespace perigran::cli {

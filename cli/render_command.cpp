@@ -1,7 +1,7 @@
 // perigran render DIR --out FRAMES: draws the frames a run saved (particles.pvd / wall.pvd
 // and their .vtp files) into numbered PNGs or one montage, off-screen through OSMesa.
 #include "cli/commands.h"
-#include "cli/output_folder.h"
+#include "sim/session/output_folder.h"
 
 #include "render/frame_reader.h"
 #include "render/input_error.h"

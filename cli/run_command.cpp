@@ -11,13 +11,13 @@
 
 #include "analysis/run_pool.h"
 #include "cli/commands.h"
-#include "cli/output_folder.h"
 #include "cli/run_options.h"
 #include "sim/hdf5/h5_error.h"
 #include "sim/number_text.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/output_estimate.h"
+#include "sim/session/output_folder.h"
 #include "sim/session/run_end.h"
 #include "sim/session/run_session.h"
 

@@ -5,10 +5,10 @@
 #include <memory>
 
 #include "analysis/sweep_store.h"
-#include "cli/output_folder.h"
 #include "cli/run_options.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/output_estimate.h"
+#include "sim/session/output_folder.h"
 
 namespace perigran::cli {
 

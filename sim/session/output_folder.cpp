@@ -1,4 +1,4 @@
-#include "cli/output_folder.h"
+#include "sim/session/output_folder.h"
 
 #include "sim/session/folder_lock.h"
 
@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <iostream>
 
-namespace perigran::cli {
+namespace perigran {
 
 namespace fs = std::filesystem;
 
@@ -134,4 +134,4 @@ bool remove_entries(const std::string& folder, const std::vector<std::string>& e
   return true;
 }
 
-} // namespace perigran::cli
+} // namespace perigran

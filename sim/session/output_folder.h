@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace perigran::cli {
+namespace perigran {
 
 // What one command writes into its folder: entry names, where a trailing '*' matches any rest
 // ("run-*", "frame_*.png").
@@ -43,4 +43,4 @@ bool remove_stale(const std::string& folder, const std::vector<std::string>& ear
 // for the first that cannot be removed.
 bool remove_entries(const std::string& folder, const std::vector<std::string>& entries);
 
-} // namespace perigran::cli
+} // namespace perigran
