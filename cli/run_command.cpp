@@ -17,9 +17,9 @@
 #include "sim/observe/diagnostics.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/output_estimate.h"
-#include "sim/session/output_folder.h"
 #include "sim/session/run_end.h"
 #include "sim/session/run_session.h"
+#include "sim/session/run_start.h"
 
 namespace perigran::cli {
 
@@ -182,69 +182,22 @@ bool space_for(const Scene& scene, const fs::path& dir, std::int64_t first_step,
   return true;
 }
 
-// Takes the folder for this process (one writer a folder), or says who holds it.
-std::shared_ptr<FolderLock> hold_or_report(const fs::path& dir, const std::string& what) {
-  try {
-    return FolderLock::hold(dir, what);
-  } catch (const std::exception& e) {
-    std::cerr << "perigran: " << e.what() << "\n  nothing was changed\n";
-    return nullptr;
-  }
-}
-
 int run(const RunArgs& args) {
   if (!args.resume_dir.empty()) {
     const fs::path dir = args.resume_dir;
-    Checkpoint checkpoint;
-    Scene scene;
-    std::shared_ptr<FolderLock> lock;
-    {
-      std::error_code ec;
-      if (fs::is_directory(dir, ec) &&
-          !(lock = hold_or_report(dir, "perigran run --resume " + dir.string())))
-        return 2;
-    }
+    ResumePlan plan;
     try {
-      std::error_code ec;
-      if (!fs::is_directory(dir, ec))
-        throw std::runtime_error(fs::exists(dir, ec) ? "not a folder" : "no such folder");
-      checkpoint = read_checkpoint((dir / "checkpoint.h5").string());
-      // Only the length of the run may change on resume; anything else would not continue it.
-      for (const auto& o : args.overrides)
-        if (o.rfind("run.steps=", 0) != 0)
-          throw SceneError("--set " + o + ": only run.steps may be changed with --resume");
-      scene = load_scene_string(checkpoint.scene_toml, args.overrides,
-                                (dir / "checkpoint.h5").string());
-      const RunFileContents before = read_run_file((dir / "run.h5").string()); // damaged: clear
-      // A guard stopped it: its last state is not a solution, and its checkpoint is older than
-      // the stop; continuing would rerun into the same stop and drop the error from the log.
-      for (const auto& entry : before.log)
-        if (entry.kind == "error")
-          throw std::runtime_error("the run was " + entry.message +
-                                   "; a run stopped by a guard cannot be continued (run it again "
-                                   "with other parameters, e.g. a smaller run.dt)");
-    } catch (const std::exception& e) {
-      std::cerr << "perigran: --resume " << dir.string() << ": " << e.what()
-                << "\n  nothing was changed\n";
+      plan = plan_resume(dir, args.overrides);
+    } catch (const RunRefused& e) {
+      std::cerr << e.what() << "\n";
       return 2;
     }
-    const std::int64_t done = checkpoint.state.step;
-    if (scene.run.steps < done) {
-      std::cerr << "perigran: --resume " << dir.string() << ": run.steps = " << scene.run.steps
-                << " is below the " << done << " steps already done; nothing was changed\n";
-      return 2;
-    }
-    if (!space_for(scene, dir, done, false, "free space and resume again")) return 2;
-    const bool stopped = checkpoint.stopped_jammed;
-    if (scene.run.steps == done || stopped) {
-      std::cerr << "perigran: --resume " << dir.string() << ": nothing more to do: the run "
-                << (stopped ? "stopped jammed (run.stop_when)" : "is finished") << " at step "
-                << done << (stopped ? "" : " of run.steps = " + std::to_string(scene.run.steps))
-                << "; no file was changed" << (stopped ? "" : " (extend it with --set run.steps=N)")
-                << "\n";
+    if (!space_for(plan.scene, dir, plan.done, false, "free space and resume again")) return 2;
+    if (!plan.nothing_to_do.empty()) {
+      std::cerr << plan.nothing_to_do << "\n";
       return 0;
     }
-    return execute(scene, dir, true, args.halt_after);
+    return execute(plan.scene, dir, true, args.halt_after);
   }
   if (args.print_scene) { // the resolved scene, and nothing run
     if (args.scene_path.empty()) {
@@ -263,35 +216,16 @@ int run(const RunArgs& args) {
   Scene scene;
   if (!load_scene_or_report(args.scene_path, args.overrides, scene)) return 2;
 
-  // kymograph.png and view.py are what `perigran kymograph` and `perigran paraview` write into a
-  // run's folder by default: made from the earlier run, they go with it.
-  const OwnOutputs own{"run",
-                       {"run.h5*", "particles.pvd*", "wall.pvd*", "checkpoint.h5*", "frames",
-                        "kymograph.png", "view.py"}};
   if (!space_for(scene, args.out_dir, 0, args.force, "pass --force to start anyway")) return 2;
-  const FolderCheck folder = prepare_output_folder(args.out_dir, own, args.force);
-  if (!folder.ok) return 2;
-  const std::shared_ptr<FolderLock> lock =
-      hold_or_report(args.out_dir, "perigran run --out " + args.out_dir);
-  if (!lock) return 2;
-  if (!folder.own.empty()) {
-    if (!args.force) {
-      std::cerr << "perigran run: --out " << args.out_dir
-                << ": holds an earlier run; pass --force to replace it"
-                << (fs::exists(fs::path(args.out_dir) / "checkpoint.h5")
-                        ? " or --resume " + args.out_dir + " to continue it"
-                        : std::string())
-                << "\n";
-      return 2;
-    }
-    if (!remove_entries(args.out_dir, folder.own))
-      return 2; // what an earlier run wrote, nothing else
-    std::string derived;
-    for (const char* name : {"kymograph.png", "view.py"})
-      if (std::find(folder.own.begin(), folder.own.end(), name) != folder.own.end())
-        derived += (derived.empty() ? "" : " and ") + std::string(name);
-    if (!derived.empty())
-      std::cerr << "perigran run: removed " << derived << ", made from the earlier run\n";
+  std::shared_ptr<FolderLock> lock;
+  try {
+    std::vector<std::string> notes;
+    lock = prepare_run_folder(args.out_dir, args.force, notes);
+    for (const auto& note : notes)
+      std::cerr << "perigran run: " << note << "\n";
+  } catch (const RunRefused& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
   }
   std::string again = "perigran run " + args.scene_path + " --out " + args.out_dir + " --force";
   for (const auto& o : args.overrides)

@@ -11,6 +11,7 @@ add_library(perigran_sim
   io/vtp_spheres.cpp
   session/run_session.cpp
   session/run_end.cpp
+  session/run_start.cpp
   session/output_folder.cpp
   session/folder_lock.cpp
   session/output_estimate.cpp

@@ -54,24 +54,25 @@ std::string why_not_writable(const fs::path& folder) {
 } // namespace
 
 FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& outputs, bool force,
-                                  const std::string& option) {
+                                  const std::string& option, std::ostream* messages) {
+  std::ostream& say = messages ? *messages : std::cerr;
   FolderCheck check;
   const std::string who = "perigran " + outputs.command + ": " + option + " " + path + ": ";
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (fs::exists(status)) {
     if (!fs::is_directory(status)) {
-      std::cerr << who << "exists and is not a folder (expected a folder, new or holding earlier "
-                << outputs.command << " outputs)\n";
+      say << who << "exists and is not a folder (expected a folder, new or holding earlier "
+          << outputs.command << " outputs)\n";
       return check;
     }
     check.existed = true;
     // One writer a folder (sim/session/folder_lock.h), whatever the command and --force.
     std::string holder;
     if (FolderLock::held_elsewhere(path, &holder)) {
-      std::cerr << who << "being written by " << holder
-                << "; a second writer is refused (--force included): wait for it to end, or "
-                   "stop it\n";
+      say << who << "being written by " << holder
+          << "; a second writer is refused (--force included): wait for it to end, or "
+             "stop it\n";
       return check;
     }
     for (fs::directory_iterator it(path, ec), end; !ec && it != end; it.increment(ec)) {
@@ -80,29 +81,29 @@ FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& out
       (matches_own(outputs, name) ? check.own : check.other).push_back(name);
     }
     if (ec) {
-      std::cerr << who << "cannot list the folder: " << ec.message() << "\n";
+      say << who << "cannot list the folder: " << ec.message() << "\n";
       return check;
     }
     std::sort(check.own.begin(), check.own.end());
     std::sort(check.other.begin(), check.other.end());
     if (!check.other.empty() && !force) {
-      std::cerr << who << "holds " << check.other.size() << " entr"
-                << (check.other.size() == 1 ? "y" : "ies") << " that perigran " << outputs.command
-                << " did not write (" << listing(check.other)
-                << "); choose another folder, or pass --force to write beside them (they are left "
-                   "alone)\n";
+      say << who << "holds " << check.other.size() << " entr"
+          << (check.other.size() == 1 ? "y" : "ies") << " that perigran " << outputs.command
+          << " did not write (" << listing(check.other)
+          << "); choose another folder, or pass --force to write beside them (they are left "
+             "alone)\n";
       return check;
     }
   } else {
     fs::create_directories(path, ec);
     if (ec) {
-      std::cerr << who << "cannot create the folder: " << ec.message() << "\n";
+      say << who << "cannot create the folder: " << ec.message() << "\n";
       return check;
     }
   }
   const std::string reason = why_not_writable(path);
   if (!reason.empty()) {
-    std::cerr << who << "cannot write into the folder: " << reason << "\n";
+    say << who << "cannot write into the folder: " << reason << "\n";
     return check;
   }
   check.ok = true;

@@ -7,6 +7,7 @@
 //     without --force (run, whose continuation is --resume), or replaced (render, accuracy);
 //   - a folder that cannot be created or written is refused with the system's reason.
 #pragma once
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,10 @@ bool matches_own(const OwnOutputs& outputs, const std::string& name);
 
 // Checks `path` against the contract, creates it if needed and checks that it is writable.
 // `option` names the option in messages ("--out").
+// A refusal's message goes to `messages` (std::cerr when null), one line ending in '\n'.
 FolderCheck prepare_output_folder(const std::string& path, const OwnOutputs& outputs, bool force,
-                                  const std::string& option = "--out");
+                                  const std::string& option = "--out",
+                                  std::ostream* messages = nullptr);
 
 // Removes the entries of an earlier run of `command` (`earlier`, from FolderCheck::own) that this
 // one did not write (`written`, entry names), and says how many on stderr: left in place, they
