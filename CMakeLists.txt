@@ -23,6 +23,7 @@ option(PERIGRAN_RENDER "Build the OSMesa renderer (render/)" ON)
 option(PERIGRAN_TESTS "Build the GoogleTest suite" ON)
 option(PERIGRAN_PLOTS "Draw the figures of analyze and accuracy with PLplot (when found)" ON)
 option(PERIGRAN_MPI "Let perigran sweep run under mpirun (when MPI is found)" ON)
+option(PERIGRAN_PYTHON "Build the Python module perigran (when pybind11 and Python's headers are found)" ON)
 option(PERIGRAN_NATIVE "Compile for this machine's instruction set (-march=native); OFF for binaries that run on any x86-64" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -73,6 +74,12 @@ if(PERIGRAN_NATIVE)
   endif()
 endif()
 
+# The Python module links the static libraries into a shared object: they are compiled as
+# position-independent code (on x86-64 the step loop runs as fast; docs/speed-history.md).
+if(PERIGRAN_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 # The layers, each a folder and a library (ARCHITECTURE.md): the engine, the studies that drive
 # it, the renderer that reads its outputs, and the command line over all of them.
 add_subdirectory(sim)
@@ -85,6 +92,10 @@ if(PERIGRAN_RENDER)
   add_subdirectory(render)
 endif()
 add_subdirectory(cli)
+include(GNUInstallDirs)
+if(PERIGRAN_PYTHON)
+  add_subdirectory(python)
+endif()
 
 include(cmake/install.cmake) # cmake --install: perigran, the headers, perigranConfig.cmake
 

@@ -50,3 +50,4 @@ set_tests_properties(Probe.BrokenPvbatchSkipsTheParaviewTest PROPERTIES SKIP_RET
 # python3-paraview conflict is named before apt-get runs, apt's failures are named after its output.
 add_test(NAME InstallDeps.NamesTheParaviewConflictAndAptFailures
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/install_deps_test.sh ${PROJECT_SOURCE_DIR}/scripts/install-deps)
+add_subdirectory(python)

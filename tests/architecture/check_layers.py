@@ -36,7 +36,7 @@ def permits(source, target):
     return any(target == t or target.startswith(t + "/") for t in allowed[source])
 
 problems = []
-files = [p for top in ("sim", "analysis", "accuracy", "render", "cli") for p in (root / top).rglob("*")
+files = [p for top in ("sim", "analysis", "accuracy", "render", "cli", "python") for p in (root / top).rglob("*")
          if p.suffix in (".h", ".cpp")]
 for path in sorted(files):
     relative = path.relative_to(root).as_posix()
