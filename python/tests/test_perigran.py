@@ -2,6 +2,7 @@
 refusals, the same numbers."""
 import os
 import signal
+import time
 
 import numpy as np
 import pytest
@@ -35,6 +36,7 @@ def test_a_run_from_python_writes_the_commands_files_byte_for_byte(tmp_path):
     scene = perigran.Scene.load(PAPER, set=overrides)
     result = perigran.run(scene, tmp_path / "py", steps=2000)
     assert result["exit_status"] == 0 and result["kind"] == "finished"
+    time.sleep(1.1)  # HDF5 would record creation times in seconds: none may be in the files
     perigran_cli("run", PAPER, "--out", str(tmp_path / "cli"), "--set", "output.frame_every=500",
                  "--set", "run.steps=2000")
     files = folder_files(tmp_path / "cli")

@@ -31,7 +31,9 @@ void write_dataset(hid_t where, const char* name, hid_t type, const void* data, 
                    std::size_t cols) {
   const hsize_t dims[2] = {rows, cols};
   const hid_t space = H5Screate_simple(cols == 0 ? 1 : 2, dims, nullptr);
-  const hid_t ds = H5Dcreate2(where, name, type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t dcpl = untimed_creation(H5P_DATASET_CREATE);
+  const hid_t ds = H5Dcreate2(where, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  H5Pclose(dcpl);
   const herr_t status =
       ds < 0 ? -1 : (rows == 0 ? 0 : H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
   if (ds >= 0) H5Dclose(ds);
@@ -41,8 +43,16 @@ void write_dataset(hid_t where, const char* name, hid_t type, const void* data, 
 
 } // namespace
 
+hid_t untimed_creation(hid_t property_class) {
+  const hid_t plist = H5Pcreate(property_class);
+  H5Pset_obj_track_times(plist, 0); // no creation times: the same run, the same bytes
+  return plist;
+}
+
 CheckpointGroup CheckpointGroup::create(hid_t parent, const std::string& name) {
-  const hid_t id = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  const hid_t gcpl = untimed_creation(H5P_GROUP_CREATE);
+  const hid_t id = H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, gcpl, H5P_DEFAULT);
+  H5Pclose(gcpl);
   if (id < 0) throw std::runtime_error("cannot create checkpoint group " + name);
   return CheckpointGroup(id, name);
 }

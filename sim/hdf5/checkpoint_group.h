@@ -14,6 +14,11 @@
 
 namespace perigran {
 
+// A creation property list of `property_class` (H5P_FILE_CREATE, H5P_GROUP_CREATE,
+// H5P_DATASET_CREATE) that records no creation or modification times, so that the same run
+// writes the same checkpoint bytes at any hour. The caller closes it (H5Pclose).
+hid_t untimed_creation(hid_t property_class);
+
 class CheckpointGroup {
 public:
   // Creates the group `name` under `parent` (a file or group) for writing, or opens it for reading.

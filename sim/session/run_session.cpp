@@ -287,7 +287,9 @@ void RunSession::write_checkpoint() {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
   const std::string temporary = checkpoint_path_.string() + ".tmp";
   {
-    H5File f{H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT)};
+    const hid_t fcpl = untimed_creation(H5P_FILE_CREATE); // the root group: no times either
+    H5File f{H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT)};
+    H5Pclose(fcpl);
     if (f.id < 0) throw OutputError(temporary + ": " + h5::failure("creating the checkpoint"));
     try {
       {
