@@ -1,7 +1,9 @@
 #include "analysis/ensemble.h"
 
+#include <cstdio>
 #include <cstdlib>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -14,6 +16,15 @@
 #include "sim/io/run_file.h"
 
 namespace perigran::analysis {
+
+namespace {
+// A time in a note: six significant digits (a sum of steps is 32825.20000047608, not 32825.2).
+std::string six_digits(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", v);
+  return text;
+}
+} // namespace
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -128,10 +139,17 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
     s.notes.push_back(
         "a run ended early without a jammed stop (a guard or an interruption): every run is cut to "
         "t = " +
-        std::to_string(times[longest][length - 1]) + ", where the shortest such run ends");
+        six_digits(times[longest][length - 1]) + ", where the shortest such run ends");
   s.t.assign(times[longest].begin(), times[longest].begin() + static_cast<std::ptrdiff_t>(length));
-  if (length == times[longest].size() && planned_rows > static_cast<std::int64_t>(length) &&
-      length >= 2) {
+  const bool every_run_stopped_jammed = std::all_of(
+      s.runs.begin(), s.runs.end(), [](const RunSummary& r) { return std::isfinite(r.t_stop); });
+  if (!every_run_stopped_jammed && planned_rows > static_cast<std::int64_t>(length))
+    s.notes.push_back("the run" + std::string(s.runs.size() > 1 ? "s end" : " ends") + " at t = " +
+                      six_digits(s.t.back()) + ", before the " + std::to_string(planned_rows) +
+                      " rows run.steps plans (interrupted, or still running): every number is "
+                      "over the time they ran");
+  if (every_run_stopped_jammed && length == times[longest].size() &&
+      planned_rows > static_cast<std::int64_t>(length) && length >= 2) {
     // Every run stopped jammed before its last step: the grid goes on to the planned end.
     const double spacing = s.t[1] - s.t[0];
     const double t_last = s.t.back();

@@ -43,6 +43,8 @@ std::string describe_single_run(const std::string& run_file) {
   out << "run " << run_file << ": w = " << shortest(p.w) << ", strain rate "
       << shortest(p.strain_rate) << ", N = " << p.N << ", seed " << r.seed
       << ", t = " << digits4(s.t.front()) << " to " << digits4(s.t.back()) << "\n";
+  for (const std::string& note : s.notes)
+    out << "  note: " << note << "\n";
   if (std::isfinite(r.t_stop))
     out << "  stopped jammed at t = " << shortest(r.t_stop)
         << " (run.stop_when): from there J/J~ is taken as its level over the hold window\n";

@@ -71,3 +71,21 @@ TEST(StudyPlan, AGridSaysHowToQuoteADottedKeyAndRefusesAValueTwice) {
   EXPECT_EQ(twice, 2) << said;
   EXPECT_NE(said.find("2.2 is listed twice"), std::string::npos) << said;
 }
+
+// A run that was interrupted (or is still running) is analysed over the time it ran, and says
+// so: its grid is not extended to run.steps as that of runs stopped jammed is.
+TEST(AnalyzeInput, AnInterruptedRunIsAnalysedOverTheTimeItRan) {
+  const fs::path dir = scratch("interrupted");
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  std::string out;
+  ASSERT_EQ(shell(kExe + " run " + scene + " --out " + dir.string() +
+                      " --set run.steps=4000 --halt-after 1000",
+                  &out),
+            130)
+      << out;
+  ASSERT_EQ(shell(kExe + " analyze " + dir.string(), &out), 0) << out;
+  EXPECT_NE(out.find("t = 0 to 54.8\n"), std::string::npos) << out; // 1000 steps of dt = 0.0548
+  EXPECT_NE(out.find("the run ends at t = 54.8, before the 401 rows run.steps plans"),
+            std::string::npos)
+      << out;
+}
