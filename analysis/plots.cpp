@@ -146,7 +146,14 @@ Layout save_png(const Figure& f, const std::string& path) {
   // The title over the axes and the legend together (it is often the wider of the two).
   plvpor(vx0, n > 0 ? 0.99 : vx1, vy0, vy1);
   plcol0(1);
-  plmtex("t", 2.0, 0.5, 0.5, f.title.c_str());
+  if (f.subtitle.empty()) {
+    plmtex("t", 2.0, 0.5, 0.5, f.title.c_str());
+  } else {
+    plmtex("t", 2.9, 0.5, 0.5, f.title.c_str());
+    plschr(0, 0.8);
+    plmtex("t", 1.3, 0.5, 0.5, f.subtitle.c_str());
+    plschr(0, 1.0);
+  }
   const PLFLT legend_gap = 0.02; // between the axes and the legend, page fractions
   if (n > 0) vx1 = std::max(vx0 + 0.3, 1.0 - 0.01 - legend_page_width - legend_gap);
   plvpor(vx0, vx1, vy0, vy1);

@@ -26,6 +26,9 @@ struct Curve {
 
 struct Figure {
   std::string title, x_label, y_label;
+  // A second, smaller line under the title (the series: strain rate, density, start), so that
+  // neither line runs off a figure as narrow as a journal's column.
+  std::string subtitle;
   bool log_x = false, log_y = false; // base-10 logarithmic axes (data must be > 0)
   std::vector<Curve> curves;
   // Axis ranges; computed from the data (with a margin) where min >= max.

@@ -408,9 +408,17 @@ struct ReportPlots {
   }
 
   // Fig. 3c: J/J̃(t) of the first run at several w, with its τ lines
+  // "per width", or "at 6 of 11 widths" when the figure draws an even spread of them only.
+  std::string widths_shown() const {
+    if (shown.size() == primary->points.size()) return "per width";
+    return "at " + std::to_string(shown.size()) + " of " + std::to_string(primary->points.size()) +
+           " widths";
+  }
+
   void flux_vs_time() {
     Figure f;
-    f.title = "Flow rate, first run per width (" + series_plot_name(*primary) + ")";
+    f.title = "Flow rate, first run " + widths_shown();
+    f.subtitle = series_plot_name(*primary);
     f.x_label = "t  [(m/k)#u1/2#d]";
     f.y_label = "J / J̃";
     bool any_stopped = false;
@@ -625,7 +633,8 @@ struct ReportPlots {
   // Fig. 8a: χ_J(t) for several w
   void chi_J_vs_time() {
     Figure f;
-    f.title = "Second moment of the flow rate (" + series_plot_name(*primary) + ")";
+    f.title = "Second moment of the flow rate " + widths_shown();
+    f.subtitle = series_plot_name(*primary);
     f.x_label = "t  [(m/k)#u1/2#d]";
     f.y_label = "χ#dJ#u = (⟨J#u2#d⟩ − ⟨J⟩#u2#d) / J̃#u2#d";
     for (std::size_t k = 0; k < shown.size(); ++k) {
@@ -760,7 +769,8 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
                            format("%.3g", par.density) + ", " + par.initial;
   {
     Figure f;
-    f.title = "Flow rate over " + std::to_string(e.runs.size()) + " runs (" + what + ")";
+    f.title = "Flow rate over " + std::to_string(e.runs.size()) + " runs";
+    f.subtitle = what;
     f.x_label = "t  [(m/k)#u1/2#d]";
     f.y_label = "J / J̃";
     Curve mean, lo, hi;
@@ -784,7 +794,8 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
   }
   {
     Figure f;
-    f.title = "Second moment of the flow rate (" + what + ")";
+    f.title = "Second moment of the flow rate";
+    f.subtitle = what;
     f.x_label = "t  [(m/k)#u1/2#d]";
     f.y_label = "χ#dJ#u = (⟨J#u2#d⟩ − ⟨J⟩#u2#d) / J̃#u2#d";
     Curve c;
