@@ -427,6 +427,7 @@ KymographLayout save_kymograph(const std::vector<KymographPanel>& panels, const 
   KymographLayout layout;
   layout.width = single ? (o.events ? 1300 : 1000) : 400 * cols + 260;
   layout.height = single ? 800 : 340 * rows + 120;
+  check_png_path(png);
   plsdev("pngcairo");
   plsfnam(png.c_str());
   plspage(0, 0, layout.width, layout.height, 0, 0);

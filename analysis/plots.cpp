@@ -5,11 +5,33 @@
 #endif
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <limits>
 #include <stdexcept>
 
 namespace perigran::analysis {
+
+void check_png_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(path);
+  if (fs::is_directory(p, ec))
+    throw PlotPathError(path + ": is a folder; expected a PNG file to write");
+  if (p.extension() != ".png") throw PlotPathError(path + ": expected a file name ending in .png");
+  const fs::path parent = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec))
+    throw PlotPathError(path + ": the folder " + parent.string() + " does not exist");
+  const bool existed = fs::exists(p, ec);
+  errno = 0;
+  std::FILE* f = std::fopen(path.c_str(), "ab"); // creates it, or opens it for writing
+  if (!f) throw PlotPathError(path + ": cannot be written (" + std::strerror(errno) + ")");
+  std::fclose(f);
+  if (!existed) fs::remove(p, ec);
+}
 
 bool plots_available() {
 #ifdef PERIGRAN_HAVE_PLPLOT
@@ -66,6 +88,7 @@ Polyline vertices(const Curve& c, const Figure& f, double x_scale, double y_scal
 } // namespace
 
 Layout save_png(const Figure& f, const std::string& path) {
+  check_png_path(path);
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
   for (const auto& c : f.curves)
     for (std::size_t i = 0; i < c.x.size(); ++i) {

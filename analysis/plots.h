@@ -4,6 +4,7 @@
 // ten carries it in its label ("χ_J (×10^−2)") instead of PLplot's factor beside the title.
 #pragma once
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,15 @@ inline constexpr const char* kPlotsMissing =
 // Writes the figure to path (PNG, 960 × 680) and returns its layout. Throws std::runtime_error
 // naming the path if the figure has no data to plot.
 Layout save_png(const Figure& figure, const std::string& path);
+
+// A figure's file that cannot be written: refused before PLplot opens it (PLplot would print
+// "Can't open" ten times and end the process). The message names the path and the reason.
+struct PlotPathError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+// Throws PlotPathError unless `path` ends in .png, is not a folder, and a file can be created
+// there (its folder exists and takes new files).
+void check_png_path(const std::string& path);
 
 // The power of ten an axis over [lo, hi] is labelled in: 0 while its largest |value| lies in
 // [0.1, 10^5), else floor(log10) of it (its tick numbers then run from 1 to 10).

@@ -24,8 +24,8 @@ struct AccuracyArgs {
   bool quick = false;
   bool tiny = false; // hidden: runs short enough for the test suite
   bool force = false;
-  std::string out = "accuracy";
-  std::string scene_path; // empty: the built-in paper scene
+  std::string out = "accuracy-study"; // not accuracy/: that is a source folder at the root
+  std::string scene_path;             // empty: the built-in paper scene
   std::vector<std::string> overrides;
 };
 

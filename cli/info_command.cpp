@@ -118,6 +118,9 @@ int plot_flux(const std::string& path, const std::string& png) {
     level.color = 8, level.line_style = 2, level.label = "run.jammed_level";
     f.curves = {flux, level};
     analysis::save_png(f, png);
+  } catch (const analysis::PlotPathError& e) {
+    std::cerr << "perigran info: --plot " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "perigran info: --plot " << png << ": " << e.what() << "\n";
     return analysis::plots_available() ? 1 : 2;
@@ -284,6 +287,15 @@ void add_info_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--plot", a->plot, "for a run: also draw J/J~(t) into this PNG");
   cmd->callback([a, &exit_status] {
     if (!a->follow) {
+      if (!a->plot.empty()) { // a figure that cannot be written: refused before anything prints
+        try {
+          analysis::check_png_path(a->plot);
+        } catch (const analysis::PlotPathError& e) {
+          std::cerr << "perigran info: --plot " << e.what() << "\n";
+          exit_status = 2;
+          return;
+        }
+      }
       exit_status = info(a->path);
       if (exit_status == 0 && !a->plot.empty()) {
         std::string path = a->path;

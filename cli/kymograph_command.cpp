@@ -143,6 +143,9 @@ int draw(const KymographArgs& a) {
               << " (output.field_bins): drawing those\n";
   try {
     analysis::save_kymograph(panels, o, out);
+  } catch (const analysis::PlotPathError& e) {
+    std::cerr << "perigran kymograph: --out " << e.what() << "\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "perigran kymograph: " << e.what() << "\n";
     return analysis::plots_available() ? 1 : 2;

@@ -161,13 +161,13 @@ int execute(const Scene& scene, const fs::path& dir, bool resume, std::int64_t h
 }
 
 // What the run will write against the free space of its file system: said on stderr when it is
-// large (1 GB and more), refused (false) when it exceeds the free space, unless `force`.
+// large (100 MB and more), refused (false) when it exceeds the free space, unless `force`.
 bool space_for(const Scene& scene, const fs::path& dir, std::int64_t first_step, bool force,
                const std::string& how_to_force) {
   const OutputEstimate estimate = estimate_outputs(scene, first_step);
   const double free = free_bytes(dir);
   const bool too_big = free >= 0 && estimate.total() > free;
-  if (estimate.total() >= 1e9 || too_big)
+  if (estimate.total() >= 1e8 || too_big)
     std::cerr << "perigran: " << dir.string() << ": the run will write about "
               << estimate.describe()
               << (free >= 0 ? "; " + human_bytes(free) + " are free there" : std::string()) << "\n";

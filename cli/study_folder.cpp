@@ -78,7 +78,7 @@ bool study_fits_on_disk(const std::vector<analysis::RunJob>& jobs, const std::st
     return true; // nothing to run, or the runs report their scene themselves
   const double each = estimate_outputs(scene).total(), free = free_bytes(out_dir);
   const double all = each * static_cast<double>(left);
-  if (all >= 1e9 || (free >= 0 && all > free))
+  if (all >= 1e8 || (free >= 0 && all > free))
     std::cerr << "perigran " << command << ": " << out_dir << ": the " << left
               << " runs to go will write about " << human_bytes(all) << " (" << human_bytes(each)
               << " each)"

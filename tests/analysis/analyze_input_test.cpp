@@ -89,3 +89,25 @@ TEST(AnalyzeInput, AnInterruptedRunIsAnalysedOverTheTimeItRan) {
             std::string::npos)
       << out;
 }
+
+// A figure's file that cannot be written (no such folder; /proc takes no new files) is refused
+// with exit 2 and the reason before PLplot opens it (PLplot printed "Can't open" ten times and
+// ended the process with exit 1).
+TEST(AnalyzeInput, AFigureThatCannotBeWrittenIsRefusedBeforeDrawing) {
+  const fs::path dir = scratch("plot-paths");
+  const std::string scene = std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml";
+  std::string out;
+  ASSERT_EQ(shell(kExe + " run " + scene + " --out " + dir.string() + " --set run.steps=200", &out),
+            0)
+      << out;
+  for (const std::string& command :
+       {" info " + dir.string() + " --plot ", " kymograph " + dir.string() + " --out "}) {
+    for (const std::string& png :
+         {(dir / "no-such-folder" / "x.png").string(), std::string("/proc/perigran-test.png")}) {
+      EXPECT_EQ(shell(kExe + command + png, &out), 2) << command << png << "\n" << out;
+      EXPECT_NE(out.find(png + ": "), std::string::npos) << out;
+      EXPECT_EQ(out.find("Can't open"), std::string::npos) << out;
+      EXPECT_EQ(out.find("PLPLOT ERROR"), std::string::npos) << out;
+    }
+  }
+}
