@@ -375,8 +375,15 @@ void apply_override(Scene& scene, const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw SceneError("--set " + assignment + ": expected section.key=value");
-  const std::string key = assignment.substr(0, eq);
-  const std::string value = assignment.substr(eq + 1);
+  // Spaces around the key and the value are the shell's, not the scene's:
+  // --set "control.w = 2.2" is control.w=2.2.
+  auto trimmed = [](std::string text) {
+    const auto first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
+    return first == std::string::npos ? std::string() : text.substr(first, last - first + 1);
+  };
+  const std::string key = trimmed(assignment.substr(0, eq));
+  const std::string value = trimmed(assignment.substr(eq + 1));
+  if (key.empty()) throw SceneError("--set " + assignment + ": expected section.key=value");
   const auto* binding = find_binding(key);
   if (!binding)
     throw SceneError("--set " + key + ": unknown key" + did_you_mean(key) +

@@ -272,3 +272,11 @@ TEST(Scene, PaperAsSimulatedDiffersFromThePaperOnlyInTheDashpot) {
   EXPECT_DOUBLE_EQ(load_scene_file(dir + "paper_as_simulated.toml").contact.eta,
                    10 * load_scene_file(dir + "paper.toml").contact.eta);
 }
+
+// Spaces around the key and the value of a --set are the shell's: "control.w = 2.2" is control.w.
+TEST(Scene, ASetWithSpacesAroundTheEqualsSignReadsTheKey) {
+  const Scene spaced = load_scene_string("", {"control.w = 2.2", " run.initial =  comoving "});
+  EXPECT_EQ(spaced.control.w, 2.2);
+  EXPECT_EQ(spaced.resolved(),
+            load_scene_string("", {"control.w=2.2", "run.initial=comoving"}).resolved());
+}
