@@ -29,8 +29,10 @@ inline std::vector<std::size_t> select_frames(const std::vector<double>& times,
   for (std::size_t k = 0; k < window.size(); k += std::size_t(s.every))
     chosen.push_back(window[k]);
   if (chosen.empty()) {
-    std::string asked = s.from ? "--from " + shortest(*s.from) : "";
-    if (s.to) asked += (asked.empty() ? "" : " ") + ("--to " + shortest(*s.to));
+    std::string asked;
+    if (s.from) asked += "--from " + shortest(*s.from);
+    if (s.from && s.to) asked += " ";
+    if (s.to) asked += "--to " + shortest(*s.to);
     if (times.empty()) throw InputError("the run saved no frames");
     throw InputError("no saved frame lies in " + asked + " (the frames span t = " +
                      shortest(times.front()) + " to " + shortest(times.back()) + ")");
