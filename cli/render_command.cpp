@@ -11,6 +11,7 @@
 #include "sim/io/run_file.h"
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -163,14 +164,34 @@ void warn_if_aliased(const RenderOptions& options) {
   if (!warning.empty()) std::cerr << "perigran render: warning: " << warning << "\n";
 }
 
+volatile std::sig_atomic_t g_render_signal = 0;
+extern "C" void on_render_signal(int sig) {
+  g_render_signal = sig;
+}
+
 int render_and_write(const RenderOptions& options) {
   try {
-    const render::RenderRequest request = to_request(options);
+    render::RenderRequest request = to_request(options);
+    // Ctrl-C ends the render after the frame being drawn: a movie is closed and plays.
+    g_render_signal = 0;
+    std::signal(SIGINT, on_render_signal);
+    std::signal(SIGTERM, on_render_signal);
+    request.interrupted = [] { return g_render_signal != 0; };
     const auto earlier = check_out(options);
     if (!earlier) return 2;
     warn_if_aliased(options);
     render::SphereRenderer renderer;
     const render::RenderSummary summary = render::run_render(request, renderer, std::cout);
+    if (summary.interrupted) {
+      std::cerr << "perigran render: interrupted by "
+                << (g_render_signal == SIGINT ? "SIGINT" : "SIGTERM") << " after "
+                << summary.frames_drawn << " frame(s)"
+                << (!options.movie.empty() ? "; " + options.movie + " holds them and plays"
+                    : options.montage > 0  ? "; no montage written"
+                                           : "; the images written so far are kept")
+                << "\n";
+      return 128 + static_cast<int>(g_render_signal);
+    }
     std::vector<std::string> written;
     for (const auto& image : summary.images)
       written.push_back(image.filename().string());

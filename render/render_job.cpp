@@ -264,6 +264,10 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   std::vector<Image> tiles;
   std::vector<std::string> tile_captions;
   for (std::size_t n = 0; n < chosen.size(); ++n) {
+    if (request.interrupted && request.interrupted()) {
+      summary.interrupted = true;
+      break;
+    }
     const std::size_t i = chosen[n];
     const ParticleFrame frame = n == 0 ? first : read_frame(all[i]);
     // Montages and side-by-side pairs get one colour bar for the whole picture instead.
@@ -299,7 +303,7 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
     movie->close();
     summary.images.push_back(*request.movie);
   }
-  if (montage) {
+  if (montage && !summary.interrupted) {
     Image picture = compose_row(tiles, 6, {255, 255, 255});
     if (request.colour_by != ColourBy::none)
       picture = with_colour_bar_strip(picture, range, colour_title(request.colour_by));

@@ -9,6 +9,7 @@
 #include "render/sphere_renderer.h"
 
 #include <filesystem>
+#include <functional>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -39,12 +40,16 @@ struct RenderRequest {
   // A video instead of PNGs (MovieWriter): every selected frame, at fps frames a second.
   std::optional<std::filesystem::path> movie;
   int fps = 12;
+  // Asked between frames: true stops the render there (SIGINT, SIGTERM); a movie is then closed
+  // with the frames drawn so far, so the file plays.
+  std::function<bool()> interrupted;
 };
 
 struct RenderSummary {
   std::vector<std::filesystem::path> images;
   int frames_drawn = 0;
-  double seconds = 0.0; // reading, drawing and writing, wall clock
+  bool interrupted = false; // stopped by request.interrupted before the last selected frame
+  double seconds = 0.0;     // reading, drawing and writing, wall clock
 };
 
 // The camera a request implies for a scene box and image aspect ratio.

@@ -9,6 +9,7 @@
 #include "render/compare_job.h"
 #include "render/png_io.h"
 #include "render/render_job.h"
+#include "tests/probe.h"
 
 #include <gtest/gtest.h>
 
@@ -98,6 +99,45 @@ TEST(Golden, MontageOfThreeFramesColouredByU) {
   r.width = 100;
   r.height = 240;
   check_against_golden("montage_u", r);
+}
+
+// An interruption between frames ends the render there; a movie is closed with the frames drawn,
+// so it plays (ffprobe counts them), and a montage is not written half made.
+TEST(RenderJob, AnInterruptionClosesTheMovieWithTheFramesDrawn) {
+  if (const std::string why = perigran::testing::ffprobe_unusable(); !why.empty())
+    GTEST_SKIP() << why;
+  const fs::path work = fixtures::fresh_folder("interrupted_movie");
+  fixtures::write_fixture_run(
+      work / "run", {fixtures::make_small_frame(0.0, 0), fixtures::make_small_frame(1.0, 100),
+                     fixtures::make_small_frame(2.0, 200), fixtures::make_small_frame(3.0, 300)});
+  RenderRequest r;
+  r.run_dir = work / "run";
+  r.width = 64, r.height = 48;
+  r.movie = work / "m.mp4";
+  int asked = 0;
+  r.interrupted = [&] { return ++asked > 2; }; // after two frames
+  std::ostringstream log;
+  const RenderSummary s = run_render(r, shared_renderer(), log);
+  EXPECT_TRUE(s.interrupted);
+  EXPECT_EQ(s.frames_drawn, 2);
+  const std::string command = "ffprobe -v error -count_frames -show_entries "
+                              "stream=nb_read_frames -of csv=p=0 " +
+                              (work / "m.mp4").string();
+  std::string frames;
+  if (FILE* p = popen(command.c_str(), "r")) {
+    char buffer[64];
+    while (fgets(buffer, sizeof buffer, p))
+      frames += buffer;
+    pclose(p);
+  }
+  EXPECT_EQ(frames, "2\n");
+  RenderRequest m = r;
+  m.movie.reset();
+  m.out = work / "montage.png";
+  m.selection.montage = 3;
+  asked = 0;
+  EXPECT_TRUE(run_render(m, shared_renderer(), log).interrupted);
+  EXPECT_FALSE(fs::exists(work / "montage.png"));
 }
 
 } // namespace
