@@ -18,6 +18,10 @@ pybind11_add_module(perigran_python MODULE module.cpp)
 set_target_properties(perigran_python PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PERIGRAN_PYTHON_DIR})
 target_link_libraries(perigran_python PRIVATE perigran_sim perigran_analysis)
+if(PERIGRAN_RENDER) # frames through perigran render's reader
+  target_link_libraries(perigran_python PRIVATE perigran_render)
+  target_compile_definitions(perigran_python PRIVATE PERIGRAN_HAVE_RENDER)
+endif()
 set(PERIGRAN_PYTHON_FILES __init__.py analysis.py files.py)
 foreach(file ${PERIGRAN_PYTHON_FILES})
   configure_file(perigran/${file} ${PERIGRAN_PYTHON_DIR}/${file} COPYONLY)

@@ -13,6 +13,10 @@
 #include "analysis/ensemble.h"
 #include "analysis/flux_statistics.h"
 #include "analysis/sweep_store.h"
+#ifdef PERIGRAN_HAVE_RENDER
+#include "render/frame_reader.h"
+#include "render/input_error.h"
+#endif
 #include "sim/hdf5/h5_error.h"
 #include "sim/io/run_file.h"
 #include "sim/observe/diagnostics.h"
@@ -192,6 +196,24 @@ py::dict ensemble_dict(const analysis::EnsembleSummary& e) {
   return d;
 }
 
+#ifdef PERIGRAN_HAVE_RENDER
+py::dict spheres_dict(const render::SphereSet& set) {
+  const py::ssize_t n = py::ssize_t(set.size());
+  py::array_t<double> centres({n, py::ssize_t(3)}),
+      velocities({set.velocities.empty() ? 0 : n, py::ssize_t(3)});
+  auto c = centres.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < n; ++i)
+    c(i, 0) = set.centres[i].x, c(i, 1) = set.centres[i].y, c(i, 2) = set.centres[i].z;
+  auto v = velocities.mutable_unchecked<2>();
+  for (py::ssize_t i = 0; i < py::ssize_t(set.velocities.size()); ++i)
+    v(i, 0) = set.velocities[i].x, v(i, 1) = set.velocities[i].y, v(i, 2) = set.velocities[i].z;
+  py::dict d;
+  d["centres"] = centres, d["radii"] = doubles(set.radii), d["ids"] = integers(set.ids);
+  d["velocities"] = velocities;
+  return d;
+}
+#endif
+
 } // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -309,6 +331,35 @@ PYBIND11_MODULE(_core, m) {
     d["points"] = points;
     return d;
   });
+
+#ifdef PERIGRAN_HAVE_RENDER
+  // The saved frames, read by perigran render's reader (render/frame_reader.h).
+  m.def("list_frames", [](const std::string& run_dir) {
+    py::list out;
+    for (const render::FrameFiles& f : render::list_run_frames(run_dir))
+      out.append(py::make_tuple(f.time, f.particles.string(),
+                                f.wall ? py::object(py::str(f.wall->string())) : py::none()));
+    return out;
+  });
+  m.def(
+      "read_frame",
+      [](const std::string& particles, const std::optional<std::string>& wall) {
+        render::FrameFiles files;
+        files.particles = particles;
+        if (wall) files.wall = *wall;
+        const render::ParticleFrame f = render::read_frame(files);
+        py::dict d;
+        d["time"] = f.time, d["step"] = f.step;
+        d["J_over_Jtilde"] =
+            f.has_j_over_jtilde ? py::object(py::float_(f.j_over_jtilde)) : py::none();
+        d["transported"] = spheres_dict(f.transported);
+        d["wall"] = spheres_dict(f.wall);
+        d["wall_is_surface"] = f.wall_is_surface;
+        return d;
+      },
+      py::arg("particles"), py::arg("wall") = py::none());
+  py::register_exception<render::InputError>(m, "FrameError", PyExc_ValueError);
+#endif
 
   m.def(
       "transition_time",

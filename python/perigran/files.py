@@ -81,15 +81,19 @@ class Run:
         return self._fields
 
     def frames(self):
-        """The run's saved frames as (time, particles.vtp path, wall.vtp path or None), in order
-        (particles.pvd, read as `perigran render` reads it is not needed for the paths)."""
-        import xml.etree.ElementTree as ET
+        """The run's saved frames, in time order, as (time, particles.vtp, wall.vtp or None):
+        the series `perigran render` reads (render/frame_reader.h). [] when it saved none."""
         folder = os.path.dirname(self.path)
-        pvd = os.path.join(folder, "particles.pvd")
-        if not os.path.exists(pvd):
+        if not os.path.exists(os.path.join(folder, "particles.pvd")):
             return []
-        return [(float(d.get("timestep")), os.path.join(folder, d.get("file")))
-                for d in ET.parse(pvd).getroot().iter("DataSet")]
+        return _core.list_frames(folder)
+
+    def frame(self, k):
+        """The k-th saved frame, read by perigran render's reader: a dict with time, step,
+        J_over_Jtilde, and for "transported" and "wall" the centres (n × 3), radii, ids and
+        velocities of the spheres."""
+        time, particles, wall = self.frames()[k]
+        return _core.read_frame(particles, wall)
 
     def __repr__(self):
         return f"perigran.Run({self.path!r}, {len(self.timeseries)} rows)"

@@ -158,3 +158,24 @@ def test_open_gives_labelled_tables_and_the_analysis_gives_the_commands_numbers(
         assert f"tau = {tr['tau']:.4g} " in text
     J_st = perigran.analysis.stationary_flux(run.timeseries.t, run.timeseries.J_over_Jtilde)
     assert f"J_st/J~ = {J_st:.4g} " in text
+
+
+def test_frames_are_read_by_the_renders_reader_and_hold_the_state(tmp_path):
+    scene = perigran.Scene.load(PAPER, set={"output.frame_every": 500})
+    last = {}
+
+    def keep(step, state):
+        last["positions"] = np.array(state.positions)  # a copy: the views go on changing
+        return True
+
+    perigran.run(scene, tmp_path / "r", steps=2000, every=2000, callback=keep)
+    run = perigran.open(tmp_path / "r")
+    frames = run.frames()
+    assert [round(t / 0.0548) for t, _, _ in frames] == [0, 500, 1000, 1500, 2000]
+    frame = run.frame(len(frames) - 1)
+    assert frame["step"] == 2000
+    assert frame["transported"]["centres"].shape == (scene.N, 3)
+    assert np.all(frame["transported"]["radii"] == 0.5)
+    # The frame holds the state the callback saw at step 2000 (frames store float32).
+    assert np.allclose(frame["transported"]["centres"], last["positions"], atol=1e-5)
+    assert frame["wall"]["centres"].shape[0] > 0
