@@ -225,6 +225,7 @@ Window panel_window(const StudyResult& study, const Panel& panel) {
 // Below its line a deviation is noise of the chaotic flow, not an integrator's error.
 void draw_noise_levels(const StudyResult& study, const std::vector<std::string>& walls,
                        const Window& win) {
+  std::vector<std::pair<double, std::size_t>> levels; // log10 of the level, wall
   for (std::size_t w = 0; w < walls.size(); ++w) {
     std::vector<double> errors;
     for (const AccuracyRow& r : study.rows)
@@ -232,15 +233,23 @@ void draw_noise_levels(const StudyResult& study, const std::vector<std::string>&
         errors.push_back(r.jst_deviation_error);
     if (errors.empty()) continue;
     std::nth_element(errors.begin(), errors.begin() + errors.size() / 2, errors.end());
-    const double level = std::log10(2 * errors[errors.size() / 2]);
+    levels.emplace_back(std::log10(2 * errors[errors.size() / 2]), w);
+  }
+  std::sort(levels.begin(), levels.end());
+  const double height = win.y_max - win.y_min + 2 * win.y_pad;
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const auto [level, w] = levels[k];
     const double xs[2] = {win.x_min - win.x_pad, win.x_max + win.x_pad}, ys[2] = {level, level};
     plcol0(5);
     pllsty(w == 0 ? 1 : 2);
     plline(2, xs, ys);
+    // Labelled at the right end, clear of the y axis's numbers: the highest line's label above
+    // it, the lower ones' below theirs, so that two close levels do not print over each other.
     const std::string label = "2σ noise, " + walls[w];
+    const bool above = k + 1 == levels.size();
     plschr(0, 0.6);
-    plptex(win.x_min - 0.9 * win.x_pad, level + 0.015 * (win.y_max - win.y_min + 2 * win.y_pad), 0,
-           0, 0.0, label.c_str());
+    plptex(win.x_max + 0.9 * win.x_pad, level + (above ? 0.02 : -0.055) * height, 0, 0, 1.0,
+           label.c_str());
     plschr(0, 0.75);
     pllsty(1);
   }
@@ -251,12 +260,12 @@ void draw_curves(const StudyResult& study, const std::vector<std::string>& walls
                  const Panel& panel, const Window& win) {
   for (int g = 0; g < 3; ++g) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
-      std::vector<double> xs, ys, factors;
+      std::vector<double> xs, ys;
       for (const AccuracyRow& r : study.rows) {
         if (r.integrator != kIntegrators[g] || r.wall != walls[w]) continue;
         const double x = r.flow.seconds_per_time_unit, y = panel.value(r);
         if (!(x > 0 && y > 0 && std::isfinite(x) && std::isfinite(y))) continue;
-        xs.push_back(std::log10(x)), ys.push_back(std::log10(y)), factors.push_back(r.dt_factor);
+        xs.push_back(std::log10(x)), ys.push_back(std::log10(y));
       }
       if (xs.empty()) continue;
       plcol0(kColours[g]);
@@ -264,10 +273,6 @@ void draw_curves(const StudyResult& study, const std::vector<std::string>& walls
       plwidth(2);
       plline(static_cast<PLINT>(xs.size()), xs.data(), ys.data());
       plstring(static_cast<PLINT>(xs.size()), xs.data(), ys.data(), w == 0 ? "#(840)" : "#(841)");
-      if (g == 1 && w == 0) // label the steps once, on the default integrator's curve
-        for (std::size_t i = 0; i < xs.size(); ++i)
-          plptex(xs[i], ys[i] + 0.05 * (win.y_max - win.y_min + 2 * win.y_pad), 0, 0, 0.5,
-                 dt_label(factors[i]).c_str());
       plwidth(1);
     }
   }
@@ -338,11 +343,29 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
     plbox("bcglst", 0, 0, "bcglnstv", 0, 0);
     label_log_axis_in_ms(win.x_min - win.x_pad, win.x_max + win.x_pad);
     pllab("", panels[k].y_label, panels[k].title);
-    plmtex("b", 3.2, 0.5, 0.5, "wall-clock ms per unit of simulated time");
+    plmtex("b", 3.2, 0.5, 0.5, "wall-clock ms per time unit");
     if (k == 2) draw_noise_levels(study, walls, win);
     draw_curves(study, walls, panels[k], win);
   }
   draw_legend(walls);
+  // Which point is which step, said once instead of labels over the data: a smaller step costs
+  // more, so along every curve the steps go from the largest (left) to the smallest (right).
+  std::vector<double> factors;
+  for (const AccuracyRow& r : study.rows)
+    if (std::find(factors.begin(), factors.end(), r.dt_factor) == factors.end())
+      factors.push_back(r.dt_factor);
+  std::sort(factors.rbegin(), factors.rend());
+  std::string steps;
+  for (double f : factors)
+    steps += (steps.empty() ? "" : ", ") + dt_label(f);
+  const std::string note = "Along each curve, left to right: the time step " + steps +
+                           " (dt = " + number(kPaperDt, 4) + ", the paper's)";
+  plvpor(0, 1, 0, 1);
+  plwind(0, 1, 0, 1);
+  plcol0(1);
+  plschr(0, 0.7);
+  plptex(0.5, 0.165, 0, 0, 0.5, note.c_str());
+  plschr(0, 0.75);
   plend1();
   plsstrm(previous_stream);
   if (!std::filesystem::exists(file)) throw std::runtime_error("PLplot wrote no " + file.string());

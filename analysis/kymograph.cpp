@@ -281,8 +281,10 @@ void draw_diagram(const KymographPanel& p, const KymographOptions& o, double lo,
   plimagefr(pointers.data(), nx, ny, 0, p.L, t0, t1, lo, hi, lo, hi, nullptr, nullptr);
   plcol0(1);
   plbox("bcnst", 0, 0, "bcnstv", 0, 0);
-  if (o.events && !p.crossing_t.empty()) {
-    // Ticks on the time axis: red along the wave, blue against it.
+  // Ticks on the time axis, red along the wave, blue against it, while they can be told apart:
+  // thousands of them merge into a bar over the diagram's first column, and the crossings panel
+  // beside the diagram shows them all anyway.
+  if (o.events && !p.crossing_t.empty() && p.crossing_t.size() <= kMostCrossingTicks) {
     for (std::size_t i = 0; i < p.crossing_t.size(); ++i) {
       plcol0(p.crossing_direction[i] > 0 ? 2 : 3);
       const PLFLT x[2] = {0, 0.012 * p.L}, y[2] = {p.crossing_t[i], p.crossing_t[i]};

@@ -9,6 +9,7 @@
 // fluctuations.
 #pragma once
 #include <cmath>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@
 #include "sim/io/run_file.h"
 
 namespace perigran::analysis {
+
+// With --events, the crossings are also ticks on the diagram's time axis when there are at most
+// this many in the window (more merge into a bar over the data; the crossings panel has them).
+inline constexpr std::size_t kMostCrossingTicks = 150;
 
 enum class KymographField { count, vz };
 enum class KymographFrame { lab, wave };

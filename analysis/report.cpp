@@ -608,9 +608,18 @@ struct ReportPlots {
     for (const auto& p : a.w_c_divergence_by_strain_rate)
       c.x.push_back(p.strain_rate), c.y.push_back(p.w_c), c.y_error.push_back(p.error);
     c.points = true, c.line = false, c.color = 2, c.label = "perigran, τ divergence";
+    if (c.x.size() == 1) {
+      // One point is no line: the figure would have a made-up ε̇ axis around it (−0.2 to 0.6)
+      // and w_c ticks that repeat; the report's table has the number.
+      notes.push_back("w_c_vs_strain_rate.png: not drawn, the sweep has w_c (τ divergence) at one "
+                      "strain rate (ε̇ = " +
+                      format("%g", c.x[0]) + "); it needs two or more");
+      return;
+    }
     if (!c.x.empty()) {
       f.curves.push_back(c);
       const double lo = 0, hi = std::max(0.4, *std::max_element(c.x.begin(), c.x.end()) * 1.1);
+      f.x_min = lo, f.x_max = hi; // ε̇ > 0: from 0, where the line is extrapolated to
       if (a.w_c_divergence_vs_strain_rate.ok) {
         const auto& line = a.w_c_divergence_vs_strain_rate;
         Curve l;

@@ -1,4 +1,5 @@
 #include "analysis/run_pool.h"
+#include "analysis/sweep_plan.h"
 
 #include "sim/number_text.h"
 
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -242,23 +244,24 @@ std::vector<StudyRunState> study_run_states(const std::string& folder) {
   const fs::path root(folder);
   std::vector<StudyRunState> out;
   if (!fs::is_regular_file(root / "plan.txt", ec)) return out;
-  auto runs_in = [&](const fs::path& dir) {
-    std::vector<fs::path> found;
-    for (const auto& entry : fs::directory_iterator(dir, ec))
-      if (entry.is_directory(ec) && entry.path().filename().string().rfind("run-", 0) == 0)
-        found.push_back(entry.path());
-    std::sort(found.begin(), found.end());
-    for (const fs::path& run : found)
-      out.push_back({run.lexically_relative(root).string(), run_folder_state(run.string())});
-  };
-  runs_in(root);
-  if (fs::is_directory(root / "points", ec)) {
-    std::vector<fs::path> points;
-    for (const auto& entry : fs::directory_iterator(root / "points", ec))
-      if (entry.is_directory(ec)) points.push_back(entry.path());
-    std::sort(points.begin(), points.end());
-    for (const fs::path& point : points)
-      runs_in(point);
+  SweepPlan plan;
+  try {
+    plan = read_plan_file((root / "plan.txt").string());
+  } catch (const std::exception& e) {
+    out.push_back({"plan.txt", std::string("unreadable: ") + e.what()});
+    return out;
+  }
+  // Every run the plan holds, started or not: an ensemble's run-NNN, a sweep's
+  // points/pNNNN/run-NNN.
+  const bool ensemble = plan.grid_keys.empty();
+  for (std::size_t unit = 0; unit < plan.units(); ++unit) {
+    char name[16];
+    std::snprintf(name, sizeof name, "run-%03d", plan.run_of(unit));
+    const fs::path dir =
+        ensemble
+            ? root / name
+            : fs::path(SweepPlan::run_directory(folder, plan.point_of(unit), plan.run_of(unit)));
+    out.push_back({dir.lexically_relative(root).string(), run_folder_state(dir.string())});
   }
   return out;
 }

@@ -57,10 +57,16 @@ std::string status_counts(const analysis::EnsembleSummary& e) {
 }
 
 void print_ensemble_line(const analysis::EnsembleSummary& e) {
+  // No run had a transition: <tau> is not a number to print ("nan"), but a word.
+  char tau[32];
+  if (std::isfinite(e.tau.tau_mean))
+    std::snprintf(tau, sizeof tau, "%.4g", e.tau.tau_mean);
+  else
+    std::snprintf(tau, sizeof tau, "none");
   std::printf(
-      "J_st/J~ = %.4f +- %.4f, <tau> = %.4g (%d of %zu runs: %s), chi_J max %.4g at t = %.4g\n",
-      e.J_st_mean, e.J_st_sem, e.tau.tau_mean, e.tau.transitions, e.runs.size(),
-      status_counts(e).c_str(), e.chi_J_max, e.t_chi_J_max);
+      "J_st/J~ = %.4f +- %.4f, <tau> = %s (%d of %zu runs: %s), chi_J max %.4g at t = %.4g\n",
+      e.J_st_mean, e.J_st_sem, tau, e.tau.transitions, e.runs.size(), status_counts(e).c_str(),
+      e.chi_J_max, e.t_chi_J_max);
   if (!e.excluded.empty())
     std::printf("               %zu more runs stopped by a guard and left out of these numbers\n",
                 e.excluded.size());

@@ -289,8 +289,10 @@ void RunSession::write_checkpoint() {
   {
     const hid_t fcpl = untimed_creation(H5P_FILE_CREATE); // the root group: no times either
     H5File f{H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT)};
+    // The reason is read from HDF5's error stack, which the next call (H5Pclose) clears.
+    const std::string failed = f.id < 0 ? h5::failure("creating the checkpoint") : "";
     H5Pclose(fcpl);
-    if (f.id < 0) throw OutputError(temporary + ": " + h5::failure("creating the checkpoint"));
+    if (f.id < 0) throw OutputError(temporary + ": " + failed);
     try {
       {
         CheckpointGroup root = CheckpointGroup::open(f.id, "/");

@@ -370,6 +370,11 @@ TEST(Ensemble, GuardStoppedRunsFailUnlessExcludedAndAreThenCounted) {
   EXPECT_NE(out.find("run-000                finished"), std::string::npos) << out;
   EXPECT_NE(out.find("run-002                failed: run stopped at step"), std::string::npos)
       << out;
+  // A run the plan holds that never started is listed too (plan.txt counts the runs).
+  fs::remove_all(failing / "run-003");
+  ASSERT_EQ(shell(kExe + " info " + failing.string(), &out), 0) << out;
+  EXPECT_NE(out.find("2 of 4 runs finished"), std::string::npos) << out;
+  EXPECT_NE(out.find("run-003                not started"), std::string::npos) << out;
 
   const fs::path dir = scratch("guard-exclude");
   const std::string excluding =
