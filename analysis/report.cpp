@@ -888,6 +888,8 @@ std::string write_report(const std::string& given) {
         dir, read(ensemble, [](const std::string& p) { return read_ensemble_file(p); }),
         ensemble.string());
   } else {
+    std::error_code ec;
+    if (!fs::exists(dir, ec)) throw SweepError(dir + ": no such file or folder");
     throw SweepError(
         dir +
         ": holds neither sweep.h5 nor ensemble.h5 (run perigran sweep, collect or ensemble first)");

@@ -312,8 +312,14 @@ RenderSummary run_render(const RenderRequest& request, SphereRenderer& renderer,
   }
   summary.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  log << "rendered " << summary.frames_drawn << " frame(s) at " << request.width << "x"
-      << request.height << " in " << format_number(summary.seconds, 3) << " s ("
+  // With --beside each picture holds two frames (one of each run): both counts are said.
+  const std::string what = request.beside_run_dir
+                               ? std::to_string(summary.frames_drawn / 2) +
+                                     " picture(s) of two runs (" +
+                                     std::to_string(summary.frames_drawn) + " frames)"
+                               : std::to_string(summary.frames_drawn) + " frame(s)";
+  log << "rendered " << what << " at " << request.width << "x" << request.height << " in "
+      << format_number(summary.seconds, 3) << " s ("
       << format_number(summary.frames_drawn / summary.seconds, 3) << " frames/s, "
       << renderer.gl_renderer() << ") into "
       << (movie ? request.movie->string() + " (" + movie->codec() + ", " +
