@@ -314,8 +314,9 @@ TEST(Analyze, WritesTheReportWithWcAndThePlots) {
     EXPECT_EQ(std::string(magic + 1, 3), "PNG") << p;
     EXPECT_GT(fs::file_size(p), 10000u) << p;
   }
-  fs::create_directories(scratch("empty"));
-  EXPECT_EQ(shell(kExe + " analyze " + scratch("empty").string(), &out), 2);
+  const fs::path empty = scratch("empty"); // (scratch removes what it names)
+  fs::create_directories(empty);
+  EXPECT_EQ(shell(kExe + " analyze " + empty.string(), &out), 2);
   EXPECT_NE(out.find("neither sweep.h5 nor ensemble.h5"), std::string::npos) << out;
   EXPECT_EQ(shell(kExe + " analyze " + scratch("nowhere").string(), &out), 2);
   EXPECT_NE(out.find("nowhere: no such file or folder"), std::string::npos) << out;
