@@ -776,6 +776,13 @@ RunFileContents read_run_file(const std::string& path) {
     c.kinetic_energy = read_series<double>(file, "/timeseries/kinetic_energy", H5T_NATIVE_DOUBLE);
     c.max_overlap = read_series<double>(file, "/timeseries/max_overlap", H5T_NATIVE_DOUBLE);
     c.contacts = read_series<std::int64_t>(file, "/timeseries/contacts", H5T_NATIVE_INT64);
+    // A writer killed during a flush (SIGKILL, a lost node) can leave the series of one row at
+    // different lengths: the rows are those that every series holds.
+    const std::size_t rows =
+        std::min({c.t.size(), c.step.size(), c.J.size(), c.J_over_Jtilde.size(),
+                  c.kinetic_energy.size(), c.max_overlap.size(), c.contacts.size()});
+    c.t.resize(rows), c.step.resize(rows), c.J.resize(rows), c.J_over_Jtilde.resize(rows);
+    c.kinetic_energy.resize(rows), c.max_overlap.resize(rows), c.contacts.resize(rows);
 
     const hid_t crossing_type = H5Tcreate(H5T_COMPOUND, sizeof(CrossingRecord));
     H5Tinsert(crossing_type, "t", HOFFSET(CrossingRecord, t), H5T_NATIVE_DOUBLE);

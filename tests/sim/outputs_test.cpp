@@ -1,6 +1,7 @@
 // run.h5 and the VTK series, read back with HDF5 and with VTK's own readers (those ParaView uses),
 // and the command line's handling of bad input and of a killed run.
 #include <gtest/gtest.h>
+#include <hdf5.h>
 
 #include <cmath>
 #include <csignal>
@@ -175,6 +176,31 @@ TEST(Outputs, ExistingOutputIsNeverOverwrittenWithoutForce) {
       run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=30 --force"), 0);
   EXPECT_EQ(read_run_file((dir / "run.h5").string()).step.back(), 30);
   EXPECT_EQ(run_cli("info " + (dir / "run.h5").string()), 0);
+  fs::remove_all(dir);
+}
+
+// A writer killed between the series of one flush leaves them at different lengths (the test
+// below kills at a random moment; this one makes that moment): the reader gives the rows that
+// every series holds.
+TEST(Outputs, SeriesLeftAtDifferentLengthsReadAsTheRowsAllHold) {
+  const fs::path dir = fresh_dir("torn");
+  ASSERT_EQ(run_cli("run " + scene_path() + " --out " + dir.string() + " --set run.steps=200"), 0);
+  const std::size_t rows = read_run_file((dir / "run.h5").string()).t.size();
+  ASSERT_EQ(rows, 21u); // steps 0, 10, ..., 200
+  {
+    const hid_t f = H5Fopen((dir / "run.h5").string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    const hid_t ds = H5Dopen2(f, "/timeseries/contacts", H5P_DEFAULT);
+    const hsize_t shorter[1] = {rows - 3};
+    ASSERT_GE(H5Dset_extent(ds, shorter), 0);
+    H5Dclose(ds);
+    H5Fclose(f);
+  }
+  const RunFileContents c = read_run_file((dir / "run.h5").string());
+  EXPECT_EQ(c.t.size(), rows - 3);
+  for (const std::size_t n : {c.step.size(), c.J.size(), c.J_over_Jtilde.size(),
+                              c.kinetic_energy.size(), c.max_overlap.size(), c.contacts.size()})
+    EXPECT_EQ(n, rows - 3);
   fs::remove_all(dir);
 }
 
