@@ -86,7 +86,10 @@ void adopt_plan(const std::string& out_dir, const SweepPlan& plan) {
     if (existing.fingerprint != plan.fingerprint &&
         existing.fingerprint != plan_fingerprint_as_given(plan)) {
       const std::string kind = plan.grid_keys.empty() ? "ensemble" : "sweep";
-      throw SweepError("--out " + out_dir + ": holds a different " + kind +
+      const std::string held = existing.grid_keys.empty() ? "ensemble" : "sweep";
+      throw SweepError("--out " + out_dir + ": holds " +
+                       (held == kind ? "a different " + kind
+                                     : (held == "ensemble" ? "an ensemble" : "a sweep")) +
                        " (plan.txt fingerprint " + existing.fingerprint + ", this " + kind + " " +
                        plan.fingerprint +
                        "; the scene file, the grid, runs or --set values differ): use another "

@@ -154,14 +154,28 @@ void warn_if_aliased(const RenderOptions& options) {
     return; // no readable period: nothing to compare with (the render itself reports bad files)
   }
   const auto frames = render::list_run_frames(options.run_dir);
-  std::vector<double> gaps;
+  // The median time between the frames taken every `every`-th (0: too few frames).
+  auto spacing = [&](std::size_t every) {
+    std::vector<double> gaps;
+    for (std::size_t i = every; i < frames.size(); i += every)
+      gaps.push_back(frames[i].time - frames[i - every].time);
+    if (gaps.empty()) return 0.0;
+    std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+    return gaps[gaps.size() / 2];
+  };
   const std::size_t every = static_cast<std::size_t>(std::max(1, options.every));
-  for (std::size_t i = every; i < frames.size(); i += every)
-    gaps.push_back(frames[i].time - frames[i - every].time);
-  if (gaps.empty()) return;
-  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
-  const std::string warning = frame_layout::aliasing_warning(gaps[gaps.size() / 2], period);
-  if (!warning.empty()) std::cerr << "perigran render: warning: " << warning << "\n";
+  const double chosen = spacing(every);
+  const std::string warning = frame_layout::aliasing_warning(chosen, period);
+  if (warning.empty()) return;
+  if (every > 1 && frame_layout::aliasing_warning(spacing(1), period).empty()) {
+    // The saved frames follow the wave; --every picks one phase of them: name that.
+    std::cerr << "perigran render: warning: --every " << every << " takes frames " << chosen
+              << " time units apart, " << chosen / period << " wave periods (T = " << period
+              << "): each shows the wave at almost the same phase, so montages and movies look "
+                 "frozen; choose an --every that does not divide into whole periods\n";
+    return;
+  }
+  std::cerr << "perigran render: warning: " << warning << "\n";
 }
 
 volatile std::sig_atomic_t g_render_signal = 0;

@@ -92,6 +92,9 @@ TEST(OutputFolder, EnsembleAndSweepResumeTheirOwnWorkAndRefuseAnothers) {
   EXPECT_NE(out.find("1 of 1 runs already finished"), std::string::npos) << out;
   EXPECT_EQ(shell(ensemble + " --set control.w=2.1", &out), 2);
   EXPECT_NE(out.find("holds a different ensemble"), std::string::npos) << out;
+  // A sweep into an ensemble's folder is told what the folder holds.
+  EXPECT_EQ(shell(kExe + " sweep " + sweep_file.string() + " --out " + ens.string(), &out), 2);
+  EXPECT_NE(out.find("holds an ensemble (plan.txt fingerprint"), std::string::npos) << out;
   EXPECT_NE(out.find("--force"), std::string::npos) << out;
   EXPECT_EQ(shell(ensemble + " --set control.w=2.1 --force", &out), 0) << out;
   EXPECT_NE(out.find("replacing the earlier study"), std::string::npos) << out;

@@ -28,7 +28,8 @@ gtest_discover_tests(render_gl_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT
 if(TARGET perigran)
   add_executable(render_cli_tests render_cli_test.cpp)
   target_link_libraries(render_cli_tests PRIVATE perigran_render perigran_sim GTest::gtest_main)
-  target_compile_definitions(render_cli_tests PRIVATE PERIGRAN_EXECUTABLE="$<TARGET_FILE:perigran>")
+  target_compile_definitions(render_cli_tests PRIVATE PERIGRAN_EXECUTABLE="$<TARGET_FILE:perigran>"
+    PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(render_cli_tests perigran)
   gtest_discover_tests(render_cli_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${PERIGRAN_RENDER_TEST_ENV}")
 

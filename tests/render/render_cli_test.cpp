@@ -188,6 +188,28 @@ TEST(RenderCommand, ColourByVzIsRefusedAndNamesU) {
             0);
 }
 
+// A real run with 12 frames a wave period: every frame follows the wave, but every 12th shows one
+// phase, and the warning names --every as the cause (not output.frames_per_period, which is set).
+TEST(RenderCommand, TheAliasingWarningNamesEveryWhenEveryIsTheCause) {
+  const fs::path dir = fixtures::fresh_folder("cli_aliasing");
+  ASSERT_EQ(perigran("run " + std::string(PERIGRAN_SOURCE_DIR) + "/examples/scenes/paper.toml" +
+                     " --out " + (dir / "run").string() +
+                     " --set run.steps=400 --set output.frames_from=0"),
+            0);
+  std::string err;
+  ASSERT_EQ(perigran_stderr("render " + (dir / "run").string() + " --out " + (dir / "a").string() +
+                                " --every 12 --size 40x40",
+                            err),
+            0);
+  EXPECT_NE(err.find("warning: --every 12 takes frames 5.48 time units apart"), std::string::npos)
+      << err;
+  ASSERT_EQ(perigran_stderr("render " + (dir / "run").string() + " --out " + (dir / "b").string() +
+                                " --every 5 --size 40x40",
+                            err),
+            0);
+  EXPECT_EQ(err.find("warning"), std::string::npos) << err;
+}
+
 TEST(CompareCommand, ExitStatusFollowsTheTolerance) {
   const fs::path dir = fixtures::fresh_folder("cli_compare");
   fs::create_directories(dir / "a");
