@@ -14,17 +14,9 @@
 #include "analysis/run_pool.h"
 #include "analysis/sweep_plan.h"
 #include "sim/io/run_file.h"
+#include "sim/number_text.h"
 
 namespace perigran::analysis {
-
-namespace {
-// A time in a note: six significant digits (a sum of steps is 32825.20000047608, not 32825.2).
-std::string six_digits(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", v);
-  return text;
-}
-} // namespace
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -139,13 +131,13 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
     s.notes.push_back(
         "a run ended early without a jammed stop (a guard or an interruption): every run is cut to "
         "t = " +
-        six_digits(times[longest][length - 1]) + ", where the shortest such run ends");
+        significant(times[longest][length - 1], 6) + ", where the shortest such run ends");
   s.t.assign(times[longest].begin(), times[longest].begin() + static_cast<std::ptrdiff_t>(length));
   const bool every_run_stopped_jammed = std::all_of(
       s.runs.begin(), s.runs.end(), [](const RunSummary& r) { return std::isfinite(r.t_stop); });
   if (!every_run_stopped_jammed && planned_rows > static_cast<std::int64_t>(length))
     s.notes.push_back("the run" + std::string(s.runs.size() > 1 ? "s end" : " ends") + " at t = " +
-                      six_digits(s.t.back()) + ", before the " + std::to_string(planned_rows) +
+                      significant(s.t.back(), 6) + ", before the " + std::to_string(planned_rows) +
                       " rows run.steps plans (interrupted, or still running): every number is "
                       "over the time they ran");
   if (every_run_stopped_jammed && length == times[longest].size() &&

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "analysis/segmented_fit.h"
+#include "sim/number_text.h"
 
 namespace perigran::analysis {
 
@@ -55,9 +56,7 @@ namespace {
 // A number in a reason: four significant digits, enough for a two-line fit on a T/4 grid
 // ("5.265 periods", not "5.264910 periods").
 std::string g4(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.4g", v);
-  return text;
+  return significant(v, 4);
 }
 } // namespace
 

@@ -14,10 +14,7 @@ namespace fs = std::filesystem;
 namespace {
 // Four significant digits: what a two-line fit on a T/4 grid can tell.
 std::string digits4(double v) {
-  std::ostringstream out;
-  out.precision(4);
-  out << v;
-  return out.str();
+  return significant(v, 4);
 }
 } // namespace
 

@@ -14,6 +14,14 @@ inline std::string shortest(double v) {
   return std::string(text, end);
 }
 
+// A number to `digits` significant digits ("%.4g"): for values a fit or a sum of steps makes
+// (5.265 periods, t = 32825.2), where the shortest round-trip text would show the noise.
+inline std::string significant(double v, int digits) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.*g", digits, v);
+  return text;
+}
+
 // A duration as H:MM:SS, rounded to the second; "?" when unknown (negative, NaN or > 3 years).
 inline std::string clock_text(double seconds) {
   if (!(seconds >= 0) || seconds > 1e8) return "?";

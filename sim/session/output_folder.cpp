@@ -122,13 +122,15 @@ bool remove_stale(const std::string& folder, const std::vector<std::string>& ear
   return true;
 }
 
-bool remove_entries(const std::string& folder, const std::vector<std::string>& entries) {
+bool remove_entries(const std::string& folder, const std::vector<std::string>& entries,
+                    std::ostream* messages) {
+  std::ostream& say = messages ? *messages : std::cerr;
   for (const std::string& name : entries) {
     std::error_code ec;
     fs::remove_all(fs::path(folder) / name, ec);
     if (ec) {
-      std::cerr << "perigran: cannot remove " << (fs::path(folder) / name).string() << ": "
-                << ec.message() << "\n";
+      say << "perigran: cannot remove " << (fs::path(folder) / name).string() << ": "
+          << ec.message() << "\n";
       return false;
     }
   }

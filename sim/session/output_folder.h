@@ -43,7 +43,8 @@ bool remove_stale(const std::string& folder, const std::vector<std::string>& ear
                   const std::vector<std::string>& written, const std::string& command);
 
 // Removes the given entries of `folder` (files or folders); returns false and prints the reason
-// for the first that cannot be removed.
-bool remove_entries(const std::string& folder, const std::vector<std::string>& entries);
+// for the first that cannot be removed (to `messages`, std::cerr when null).
+bool remove_entries(const std::string& folder, const std::vector<std::string>& entries,
+                    std::ostream* messages = nullptr);
 
 } // namespace perigran

@@ -12,6 +12,13 @@ namespace perigran {
 namespace fs = std::filesystem;
 
 namespace {
+// A message the folder contract wrote for stderr, as the text of an exception.
+std::string without_final_newlines(std::string text) {
+  while (!text.empty() && text.back() == '\n')
+    text.pop_back();
+  return text;
+}
+
 std::shared_ptr<FolderLock> hold(const fs::path& dir, const std::string& what) {
   try {
     return FolderLock::hold(dir, what);
@@ -33,12 +40,7 @@ std::shared_ptr<FolderLock> prepare_run_folder(const fs::path& dir, bool force,
   const OwnOutputs own{"run", run_output_patterns()};
   std::ostringstream refusal;
   const FolderCheck folder = prepare_output_folder(dir.string(), own, force, "--out", &refusal);
-  if (!folder.ok) {
-    std::string text = refusal.str();
-    while (!text.empty() && text.back() == '\n')
-      text.pop_back();
-    throw RunRefused(text);
-  }
+  if (!folder.ok) throw RunRefused(without_final_newlines(refusal.str()));
   std::shared_ptr<FolderLock> lock = hold(dir, "perigran run --out " + dir.string());
   if (folder.own.empty()) return lock;
   if (!force) {
@@ -49,12 +51,9 @@ std::shared_ptr<FolderLock> prepare_run_folder(const fs::path& dir, bool force,
                           ? " or --resume " + dir.string() + " to continue it"
                           : std::string()));
   }
-  for (const std::string& name : folder.own) {
-    std::error_code ec;
-    fs::remove_all(dir / name, ec);
-    if (ec)
-      throw RunRefused("perigran: cannot remove " + (dir / name).string() + ": " + ec.message());
-  }
+  std::ostringstream failed;
+  if (!remove_entries(dir.string(), folder.own, &failed))
+    throw RunRefused(without_final_newlines(failed.str()));
   std::string derived;
   for (const char* name : {"kymograph.png", "view.py"})
     if (std::find(folder.own.begin(), folder.own.end(), name) != folder.own.end())
