@@ -9,6 +9,7 @@ add_library(perigran_analysis
   run_pool.cpp
   sweep_plan.cpp
   sweep_store.cpp
+  file_kind.cpp
   critical_width.cpp
   plots.cpp
   kymograph.cpp

@@ -113,7 +113,7 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
     RunSummary r;
     r.seed = count(run, file, "seed");
     for (const auto& entry : run.log)
-      if (entry.kind == "stop") r.t_stop = entry.t;
+      if (entry.is(run_layout::LogKind::stop)) r.t_stop = entry.t;
     s.runs.push_back(r);
     s.J_runs.push_back(run.J_over_Jtilde);
     times.push_back(run.t);
@@ -205,11 +205,19 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   return s;
 }
 
+namespace {
+constexpr const char* kRuns = "J_runs"; // one row of J/J~ per run
+} // namespace
+
+bool is_ensemble_file(hid_t file) {
+  return H5Lexists(file, kRuns, H5P_DEFAULT) > 0;
+}
+
 void write_ensemble(hid_t group, const EnsembleSummary& s) {
   h5::write(group, "t", s.t);
   h5::write(group, "J_mean", s.J_mean);
   h5::write(group, "chi_J", s.chi_J);
-  h5::write(group, "J_runs", s.J_runs);
+  h5::write(group, kRuns, s.J_runs);
   std::vector<std::int64_t> seeds, transition, status;
   std::vector<double> tau, J_st, t_stop, tau_bound, startup_end, plateau_end, reach, plateau;
   std::vector<std::vector<double>> gentle, steep;
@@ -275,7 +283,7 @@ EnsembleSummary read_ensemble(hid_t group) {
   s.t = h5::read_doubles(group, "t");
   s.J_mean = h5::read_doubles(group, "J_mean");
   s.chi_J = h5::read_doubles(group, "chi_J");
-  s.J_runs = h5::read_matrix(group, "J_runs");
+  s.J_runs = h5::read_matrix(group, kRuns);
   const auto seeds = h5::read_int64s(group, "seed");
   const auto transition = h5::read_int64s(group, "transition");
   const auto tau = h5::read_doubles(group, "tau");
@@ -365,7 +373,7 @@ EnsembleSummary summarize_run_folders(const std::vector<std::string>& run_dirs) 
     ExcludedRun e{parse_integer(c.attribute("seed"), file + ": /scene seed", 0, INT64_MAX),
                   "stopped by a guard"};
     for (const auto& l : c.log)
-      if (l.kind == "error") e.reason = l.message;
+      if (l.is(run_layout::LogKind::error)) e.reason = l.message;
     excluded.push_back(e);
   }
   if (files.empty())

@@ -73,5 +73,7 @@ void write_ensemble(hid_t group, const EnsembleSummary& summary);
 EnsembleSummary read_ensemble(hid_t group);
 void write_ensemble_file(const std::string& path, const EnsembleSummary& summary);
 EnsembleSummary read_ensemble_file(const std::string& path);
+// True when an open file's root is an ensemble.h5's (it holds /J_runs).
+bool is_ensemble_file(hid_t file);
 
 } // namespace perigran::analysis

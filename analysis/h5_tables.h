@@ -9,27 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "sim/hdf5/handle.h"
+
 namespace perigran::analysis::h5 {
 
-// Owns one HDF5 identifier; closes it with the right H5*close.
-class Handle {
-public:
-  Handle() = default;
-  explicit Handle(hid_t id) : id_(id) {}
-  ~Handle() { reset(); }
-  Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = -1; }
-  Handle& operator=(Handle&& o) noexcept {
-    if (this != &o) reset(), id_ = o.id_, o.id_ = -1;
-    return *this;
-  }
-  Handle(const Handle&) = delete;
-  Handle& operator=(const Handle&) = delete;
-  operator hid_t() const { return id_; }
-  void reset();
-
-private:
-  hid_t id_ = -1;
-};
+using perigran::h5::Handle; // sim/hdf5/handle.h
 
 Handle create_file(const std::string& path);    // truncates; throws naming the path
 Handle open_file_read(const std::string& path); // throws naming the path

@@ -10,6 +10,11 @@
 
 namespace perigran::analysis {
 
+namespace {
+constexpr const char* kFormat = "format";         // the root's attribute: "perigran-sweep 1"
+constexpr const char* kParameters = "parameters"; // one column per grid key
+} // namespace
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -173,7 +178,7 @@ std::string collect_sweep(const std::string& out_dir) {
 void write_sweep_file(const std::string& path, const SweepPlan& plan,
                       const std::vector<EnsembleSummary>& points) {
   h5::Handle file = h5::create_file(path);
-  h5::set_attribute(file, "format", std::string("perigran-sweep 1"));
+  h5::set_attribute(file, kFormat, std::string("perigran-sweep 1"));
   h5::set_attribute(file, "fingerprint", plan.fingerprint);
   h5::set_attribute(file, "points", static_cast<std::int64_t>(points.size()));
   h5::set_attribute(file, "runs_per_point", static_cast<std::int64_t>(plan.runs));
@@ -182,7 +187,7 @@ void write_sweep_file(const std::string& path, const SweepPlan& plan,
     keys += (keys.empty() ? "" : ",") + k;
   h5::set_attribute(file, "grid_keys", keys);
   {
-    h5::Handle parameters = h5::create_group(file, "parameters");
+    h5::Handle parameters = h5::create_group(file, kParameters);
     for (std::size_t j = 0; j < plan.grid_keys.size(); ++j) {
       std::vector<std::string> column;
       for (const auto& p : plan.points)
@@ -224,11 +229,15 @@ void write_sweep_file(const std::string& path, const SweepPlan& plan,
   }
 }
 
+bool is_sweep_file(hid_t file) {
+  return H5Aexists(file, kFormat) > 0 && H5Lexists(file, kParameters, H5P_DEFAULT) > 0;
+}
+
 namespace {
 SweepResults read_sweep_contents(const std::string& path) {
   h5::Handle file = h5::open_file_read(path);
-  if (!h5::has_attribute(file, "format") ||
-      h5::string_attribute(file, "format") != "perigran-sweep 1")
+  if (!h5::has_attribute(file, kFormat) ||
+      h5::string_attribute(file, kFormat) != "perigran-sweep 1")
     throw SweepError(path +
                      ": not a perigran sweep.h5 (attribute format is not \"perigran-sweep 1\")");
   SweepResults r;
@@ -245,7 +254,7 @@ SweepResults read_sweep_contents(const std::string& path) {
     throw SweepError(path + ": attribute points = " + std::to_string(points) +
                      ", expected 0 ... 1e6");
   const auto count = static_cast<std::size_t>(points);
-  h5::Handle parameters = h5::open_group(file, "parameters");
+  h5::Handle parameters = h5::open_group(file, kParameters);
   std::vector<std::vector<std::string>> columns;
   for (const auto& k : r.grid_keys) {
     columns.push_back(h5::read_strings(parameters, k));

@@ -12,6 +12,7 @@
 //   tau_mean, chi_tau, transitions, runs, chi_J_max, t_chi_J_max
 //   /points/pPPPP            the point's ensemble (ensemble.h's layout)
 #pragma once
+#include <hdf5.h>
 #include <string>
 #include <vector>
 
@@ -41,5 +42,7 @@ struct SweepResults {
 void write_sweep_file(const std::string& path, const SweepPlan& plan,
                       const std::vector<EnsembleSummary>& points);
 SweepResults read_sweep_file(const std::string& path);
+// True when an open file's root is a sweep.h5's (its format attribute and /parameters).
+bool is_sweep_file(hid_t file);
 
 } // namespace perigran::analysis

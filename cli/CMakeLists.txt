@@ -1,4 +1,4 @@
-set(PERIGRAN_CLI_SOURCES main.cpp run_command.cpp info_command.cpp run_follower.cpp paraview_command.cpp bench_command.cpp export_lammps_command.cpp)
+set(PERIGRAN_CLI_SOURCES main.cpp run_command.cpp info_command.cpp paraview_command.cpp bench_command.cpp export_lammps_command.cpp)
 if(PERIGRAN_RENDER)
   list(APPEND PERIGRAN_CLI_SOURCES render_command.cpp compare_command.cpp)
 endif()

@@ -1,6 +1,5 @@
 // perigran info PATH: a human summary of what a run, an ensemble or a sweep wrote: PATH is a
 // run.h5, ensemble.h5 or sweep.h5, or a folder holding one of them.
-#include <hdf5.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,14 +10,15 @@
 #include <numeric>
 
 #include "analysis/ensemble.h"
+#include "analysis/file_kind.h"
 #include "analysis/h5_tables.h"
 #include "analysis/plots.h"
 #include "analysis/run_pool.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
-#include "cli/run_follower.h"
 #include "sim/hdf5/file_diagnosis.h"
 #include "sim/io/run_file.h"
+#include "sim/io/run_follower.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/run_session.h"
 
@@ -28,23 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-enum class FileKind { run, ensemble, sweep, foreign };
-
-// What perigran wrote `path`, from what its root holds; throws naming the path if it cannot be
-// opened.
-FileKind kind_of(const std::string& path) {
-  const hid_t file = open_run_file_for_reading(path); // any perigran file, even one being written
-  if (file < 0) throw std::runtime_error(path + ": " + why_hdf5_unreadable(path));
-  FileKind kind = FileKind::foreign;
-  if (H5Lexists(file, "scene", H5P_DEFAULT) > 0)
-    kind = FileKind::run;
-  else if (H5Aexists(file, "format") > 0 && H5Lexists(file, "parameters", H5P_DEFAULT) > 0)
-    kind = FileKind::sweep;
-  else if (H5Lexists(file, "J_runs", H5P_DEFAULT) > 0)
-    kind = FileKind::ensemble;
-  H5Fclose(file);
-  return kind;
-}
+using analysis::file_kind;
+using analysis::FileKind;
 
 std::string status_counts(const analysis::EnsembleSummary& e) {
   std::map<std::string, int> counts;
@@ -141,8 +126,9 @@ std::string run_state(const std::string& path, const RunFileContents& c) {
   const std::string where = dir.empty() ? "." : dir.string();
   const std::int64_t last_step = c.step.empty() ? 0 : c.step.back();
   for (auto it = c.log.rbegin(); it != c.log.rend(); ++it) {
-    if (it->kind == "error") return "stopped by a guard at step " + std::to_string(it->step);
-    if (it->kind == "end") {
+    if (it->is(run_layout::LogKind::error))
+      return "stopped by a guard at step " + std::to_string(it->step);
+    if (it->is(run_layout::LogKind::end)) {
       if (it->message.rfind("interrupted", 0) == 0)
         return "interrupted at step " + std::to_string(it->step) +
                "; continue with: perigran run --resume " + where;
@@ -252,7 +238,7 @@ int info(const std::string& given) {
     }
   }
   try {
-    switch (kind_of(path)) {
+    switch (file_kind(path)) {
     case FileKind::run:
       return run_info(path);
     case FileKind::ensemble:
@@ -309,7 +295,7 @@ void add_info_command(CLI::App& app, int& exit_status) {
         if (fs::is_directory(path, ec)) path = (fs::path(path) / "run.h5").string();
         bool is_run = false;
         try {
-          is_run = fs::exists(path, ec) && kind_of(path) == FileKind::run;
+          is_run = fs::exists(path, ec) && file_kind(path) == FileKind::run;
         } catch (const std::exception&) {
         }
         if (!is_run) {
@@ -332,12 +318,12 @@ void add_info_command(CLI::App& app, int& exit_status) {
       return;
     }
     try {
-      if (kind_of(path) != FileKind::run) {
+      if (file_kind(path) != FileKind::run) {
         std::cerr << "perigran info: --follow " << path << ": follows runs (run.h5) only\n";
         exit_status = 2;
         return;
       }
-      exit_status = follow_run(path, a->idle);
+      exit_status = follow_run(path, a->idle, std::cout, std::cerr);
     } catch (const std::exception& e) {
       std::cerr << "perigran info: " << e.what() << "\n";
       exit_status = 2;

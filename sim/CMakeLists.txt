@@ -7,6 +7,8 @@ add_library(perigran_sim
   run/force_kernels.cpp
   run/preflight.cpp
   io/run_file.cpp
+  io/run_layout.cpp
+  io/run_follower.cpp
   io/frame_writer.cpp
   io/vtp_spheres.cpp
   session/run_session.cpp
@@ -20,6 +22,7 @@ add_library(perigran_sim
   hdf5/h5_checks.cpp
   hdf5/h5_error.cpp
   hdf5/write_flag.cpp
+  hdf5/handle.cpp
 )
 # One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
 target_include_directories(perigran_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>

@@ -13,14 +13,14 @@ RunEnd end_run(RunSession& session, const std::filesystem::path& dir, const Guar
   std::ostringstream message;
   RunEnd end;
   if (trip) {
-    file.log(s.time, s.step, "error",
+    file.log(s.time, s.step, run_layout::LogKind::error,
              "stopped by a guard at step " + std::to_string(trip.step) + ": " + trip.what);
     session.close();
     message << "run stopped at step " << trip.step << " (t = " << s.time << "): " << trip.what
             << "\n  outputs in " << dir.string() << " hold everything up to that step";
     end.kind = RunEndKind::guard, end.exit_status = kExitGuardStop;
   } else if (!interrupted_by.empty()) {
-    file.log(s.time, s.step, "end",
+    file.log(s.time, s.step, run_layout::LogKind::end,
              "interrupted by " + interrupted_by + " at step " + std::to_string(s.step) +
                  "; checkpoint written, continue with --resume");
     session.write_checkpoint();
@@ -32,7 +32,7 @@ RunEnd end_run(RunSession& session, const std::filesystem::path& dir, const Guar
     if (!sim.stop_reason().empty()) {
       // The run's question is answered: recorded for the analysis, which treats the rest of the
       // planned run as jammed.
-      file.log(s.time, s.step, "stop",
+      file.log(s.time, s.step, run_layout::LogKind::stop,
                "stopped at step " + std::to_string(s.step) + " of " + std::to_string(total) + ": " +
                    sim.stop_reason());
       message << "stopped at step " << s.step << " (t = " << s.time << ") of " << total << ": "
@@ -40,7 +40,8 @@ RunEnd end_run(RunSession& session, const std::filesystem::path& dir, const Guar
       end.kind = RunEndKind::stopped;
     }
     // No wall-clock time in the record: the same run writes the same bytes.
-    file.log(s.time, s.step, "end", "finished " + std::to_string(s.step) + " steps");
+    file.log(s.time, s.step, run_layout::LogKind::end,
+             "finished " + std::to_string(s.step) + " steps");
     // A final checkpoint: `--resume DIR --set run.steps=M` then continues from the end, not from
     // the last periodic checkpoint (step 0 for a run shorter than output.checkpoint_every).
     session.write_checkpoint();

@@ -166,13 +166,13 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
   session->hold_folder();
   session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
   RunFile& file = *session->file_;
-  file.log(0, 0, "start",
+  file.log(0, 0, run_layout::LogKind::start,
            "perigran " + std::string(kVersion) + " run of " + scene.source +
                " (N = " + std::to_string(scene.derived.N) + ", N_wall = " +
                std::to_string(scene.derived.N_wall) + ", " + to_string(scene.run.integrator) + ")");
   session->simulation_ = std::make_unique<Simulation>(scene);
   for (const auto& note : session->simulation_->setup_notes())
-    file.log(0, 0, "setup", note);
+    file.log(0, 0, run_layout::LogKind::setup, note);
   std::vector<std::string> warnings = preflight(scene).warnings;
   if (scene.output.frame_every > 0) {
     const std::string aliasing = frame_layout::aliasing_warning(
@@ -185,7 +185,7 @@ std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path
                        ", before output.frames_from = " + shortest(scene.output.frames_from) +
                        " (--set output.frames_from=0 to have frames from the start)");
   for (const auto& warning : warnings) {
-    file.log(0, 0, "warning", warning);
+    file.log(0, 0, run_layout::LogKind::warning, warning);
     session->warnings_.push_back(warning);
   }
   session->attach_observers();
@@ -228,16 +228,18 @@ void RunSession::restore(const fs::path& path) {
       throw RunFileDamaged(e.what());
     }
     for (const auto& warning : warnings_)
-      file_->log(simulation.get_double("time"), simulation.get_int("step"), "warning", warning);
+      file_->log(simulation.get_double("time"), simulation.get_int("step"),
+                 run_layout::LogKind::warning, warning);
     ParticleState state = Simulation::checkpointed_state(simulation);
     check_state_fits_scene(state, scene_);
     simulation_ = std::make_unique<Simulation>(scene_, std::move(state));
-    file_->log(simulation_->state().time, simulation_->state().step, "resume",
+    file_->log(simulation_->state().time, simulation_->state().step, run_layout::LogKind::resume,
                "resumed from checkpoint.h5 at step " + std::to_string(simulation_->state().step));
     if (!file_->followable()) {
       const std::string note = "run.h5 was begun by a perigran from before SWMR: it is continued "
                                "in its older format, and readers cannot follow it while it grows";
-      file_->log(simulation_->state().time, simulation_->state().step, "warning", note);
+      file_->log(simulation_->state().time, simulation_->state().step, run_layout::LogKind::warning,
+                 note);
       warnings_.push_back(note);
     }
     simulation_->restore_checkpoint(simulation);
@@ -273,7 +275,8 @@ void RunSession::attach_observers() {
           "output.frame_thread = true, but this process may run on 1 CPU only (taskset, a "
           "cpuset, a batch slot of one core): frames are written in the step loop, where a "
           "writer thread would only take turns with it";
-      file.log(simulation_->state().time, simulation_->state().step, "warning", note);
+      file.log(simulation_->state().time, simulation_->state().step, run_layout::LogKind::warning,
+               note);
       warnings_.push_back(note);
     }
   }

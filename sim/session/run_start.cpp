@@ -81,7 +81,7 @@ ResumePlan plan_resume(const fs::path& dir, const std::vector<std::string>& over
     // A guard stopped it: its last state is not a solution, and its checkpoint is older than the
     // stop; continuing would rerun into the same stop and drop the error from the log.
     for (const auto& entry : before.log)
-      if (entry.kind == "error")
+      if (entry.is(run_layout::LogKind::error))
         throw std::runtime_error("the run was " + entry.message +
                                  "; a run stopped by a guard cannot be continued (run it again "
                                  "with other parameters, e.g. a smaller run.dt)");

@@ -114,7 +114,7 @@ TEST(Fields, CompressedOrNotTheyHoldTheSameValues) {
       session->finish();
       session->close();
     }
-    for (const char* table : {"/fields/count", "/fields/mean_vz"})
+    for (const char* table : {run_layout::kFieldsCount, run_layout::kFieldsMeanVz})
       EXPECT_EQ(filters(dir / "run.h5", table), compress ? 2 : 0) << table;
     read[compress] = read_run_fields((dir / "run.h5").string());
     fs::remove_all(dir);

@@ -190,7 +190,9 @@ TEST(Outputs, SeriesLeftAtDifferentLengthsReadAsTheRowsAllHold) {
   {
     const hid_t f = H5Fopen((dir / "run.h5").string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    const hid_t ds = H5Dopen2(f, "/timeseries/contacts", H5P_DEFAULT);
+    const hid_t ds =
+        H5Dopen2(f, run_layout::column_path(run_layout::kTimeseries, run_layout::kContacts).c_str(),
+                 H5P_DEFAULT);
     const hsize_t shorter[1] = {rows - 3};
     ASSERT_GE(H5Dset_extent(ds, shorter), 0);
     H5Dclose(ds);
