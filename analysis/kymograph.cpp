@@ -228,7 +228,7 @@ Text text_metrics(int width, int height) {
   Text t;
   t.width = width, t.page_height = height;
   t.height = ht / (y1 - y0) * height;
-  t.digit = 0.75 * t.height;
+  t.digit = 0.88 * t.height; // DejaVu Sans: a digit is 0.64 em, the em 1.37 heights
   return t;
 }
 
@@ -408,7 +408,7 @@ void draw_crossings(const KymographPanel& p, const Text& m, KymographLayout& lay
   pllegend(&lw, &lh, 0,
            PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_SUBPAGE,
            legend_left / m.width, legend_top / m.page_height, 0.04, 0, 1, 1, 0, 0, 2, opts, 0.8,
-           0.9, 1.5, 0.0, text_colors, texts, nullptr, nullptr, nullptr, nullptr, colors, styles,
+           1.0, 1.5, 0.0, text_colors, texts, nullptr, nullptr, nullptr, nullptr, colors, styles,
            widths, nullptr, nullptr, nullptr, nullptr);
   layout.crossings_texts = {std::min(legend_left, box.left - 3 * m.digit), box.top - 2.0 * m.height,
                             std::max(box.right + 0.5 * number_width, legend_left + lw * m.width),
@@ -437,7 +437,10 @@ KymographLayout save_kymograph(const std::vector<KymographPanel>& panels, const 
   viridis();
   plinit();
   pladv(0);
-  if (!single) plschr(0, 0.8);
+  // A single run's diagram is a one-column figure; with --events (the crossings panel beside it)
+  // and an ensemble's tiles it spans the page.
+  const double print_mm = single && !o.events ? kColumnMm : kFullWidthMm;
+  plschr(character_height_mm(layout.width, print_mm, kTextPoints), 1.0);
   // Times and counts in plain digits up to 99999 (PLplot would switch to a factor "(x10^4)" at
   // the axis's corner, outside the margins): the margins are sized for them.
   plsxax(6, 0);

@@ -85,7 +85,88 @@ Polyline vertices(const Curve& c, const Figure& f, double x_scale, double y_scal
   }
   return p;
 }
+
+// Glyphs in a PLplot string (UTF-8 code points, its #u / #d / #g escapes left out).
+std::size_t glyph_count(const std::string& s) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '#' && i + 1 < s.size() && (s[i + 1] == 'u' || s[i + 1] == 'd')) {
+      ++i;
+      continue;
+    }
+    if (s[i] == '#' && i + 1 < s.size() && s[i + 1] == 'g') continue; // #gz: one glyph, z
+    n += (static_cast<unsigned char>(s[i]) & 0xC0) != 0x80;
+  }
+  return n;
+}
+
+// The text broken at spaces into lines of at most `most` glyphs (a longer word keeps its line).
+std::vector<std::string> wrap(const std::string& text, std::size_t most) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  auto flush_word = [&] {
+    if (word.empty()) return;
+    if (!line.empty() && glyph_count(line) + 1 + glyph_count(word) > most)
+      lines.push_back(line), line.clear();
+    line += (line.empty() ? "" : " ") + word;
+    word.clear();
+  };
+  for (char ch : text) {
+    if (ch == ' ')
+      flush_word();
+    else
+      word += ch;
+  }
+  flush_word();
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+// A tick step of 1, 2 or 5 × 10^k giving at most `most` intervals over span.
+double nice_step(double span, int most) {
+  const double raw = span / std::max(most, 1), decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * decade >= raw * (1 - 1e-9)) return m * decade;
+  return 10 * decade;
+}
+
+// A linear axis's numbers: multiples of step, with as many decimals as the step needs, and a
+// true minus sign.
+std::string tick_text(double value, double step) {
+  const int decimals = std::max(0, -static_cast<int>(std::floor(std::log10(step) + 1e-9)));
+  double v = std::round(value / step) * step;
+  if (std::fabs(v) < 1e-9 * step) v = 0;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, std::fabs(v));
+  return (v < 0 ? "\u2212" : "") + std::string(buffer);
+}
+
+std::vector<std::string> tick_texts(double lo, double hi, double step) {
+  std::vector<std::string> out;
+  for (double k = std::ceil(lo / step - 1e-9); k <= std::floor(hi / step + 1e-9); ++k)
+    out.push_back(tick_text(k * step, step));
+  return out;
+}
+
+struct AxisSteps {
+  double x = 0, y = 0;
+};
+
+void label_ticks(PLINT axis, PLFLT value, char* label, PLINT length, PLPointer data) {
+  const auto* steps = static_cast<const AxisSteps*>(data);
+  const std::string text = tick_text(value, axis == PL_X_AXIS ? steps->x : steps->y);
+  std::snprintf(label, static_cast<std::size_t>(length), "%s", text.c_str());
+}
 } // namespace
+
+double character_height_mm(int width_px, double print_mm, double points) {
+  PLFLT x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+  plgspa(&x0, &x1, &y0, &y1);
+  const double px_per_mm = width_px / (x1 - x0);
+  // pngcairo draws a character height of h as digits (and capitals) h tall: 0.729 of the em.
+  const double digit_px = points * (25.4 / 72) * kDigitEm * width_px / print_mm;
+  return digit_px / px_per_mm;
+}
 
 Layout save_png(const Figure& f, const std::string& path) {
   check_png_path(path);
@@ -116,7 +197,6 @@ Layout save_png(const Figure& f, const std::string& path) {
   }
   // A power of ten goes into the axis label; the axis then shows value / 10^exponent.
   Layout layout;
-  layout.width = 960, layout.height = 680;
   layout.x_exponent = f.log_x ? 0 : axis_exponent(x_lo, x_hi);
   layout.y_exponent = f.log_y ? 0 : axis_exponent(y_lo, y_hi);
   const double x_scale = std::pow(10.0, -layout.x_exponent),
@@ -129,6 +209,7 @@ Layout save_png(const Figure& f, const std::string& path) {
   std::vector<PLINT> opts, colors, styles, symbol_colors, symbol_numbers;
   std::vector<PLFLT> widths, symbol_scales;
   std::vector<const char*> texts, symbols;
+  std::size_t widest_label = 0;
   for (const auto& c : f.curves) {
     if (c.label.empty()) continue;
     PLINT opt = 0;
@@ -138,51 +219,108 @@ Layout save_png(const Figure& f, const std::string& path) {
         widths.push_back(2.0);
     symbol_colors.push_back(c.color), symbol_scales.push_back(1.0), symbol_numbers.push_back(1);
     texts.push_back(c.label.c_str()), symbols.push_back(glyph(c.symbol));
+    widest_label = std::max(widest_label, glyph_count(c.label));
   }
   const auto n = static_cast<PLINT>(texts.size());
-  const PLFLT text_scale = 0.8, text_spacing = 1.8, plot_width = 0.05;
+
+  // Everything is measured in the text's character height h (pixels; PLplot's character height,
+  // which pngcairo draws as the digits' height): text at kTextPoints when the image is printed
+  // one column wide, titles a little larger. An average glyph is taken as 0.85 h wide (DejaVu
+  // Sans: about 0.6 em, the em 1.37 h), a digit 0.88 h.
+  const int W = 960;
+  const double h = kTextPoints * (25.4 / 72) * kDigitEm * W / kColumnMm,
+               title_h = kTitlePoints / kTextPoints * h;
+  const double glyph_w = 0.85 * h, digit_w = 0.88 * h, edge = 0.6 * h;
+  const double line_step = 1.35; // between lines of text, in character heights
+  const auto fits = [&](double px, double height) {
+    return static_cast<std::size_t>(std::max(8.0, px / (0.85 * height)));
+  };
+  std::vector<std::string> title = wrap(f.title, fits(W - 2 * edge, title_h));
+  const std::vector<std::string> subtitle = wrap(f.subtitle, fits(W - 2 * edge, h));
+  const double top_px =
+      edge + title.size() * line_step * title_h + subtitle.size() * line_step * h + 0.5 * h;
+
+  // The legend below the axes' labels, in as many columns as its widest entry allows (at most
+  // three): a 3 h line sample, its text and a 1.5 h gap.
+  const double sample_w = 3.0 * h, entry_w = sample_w + 1.5 * h + widest_label * glyph_w + 1.5 * h;
+  const int legend_columns =
+      n == 0 ? 0 : std::clamp(static_cast<int>((W - 2 * edge) / entry_w), 1, std::min<int>(n, 3));
+  const int legend_rows = n == 0 ? 0 : (n + legend_columns - 1) / legend_columns;
+  const double legend_spacing = 1.5; // character heights per legend row
+  const double legend_px = legend_rows * legend_spacing * h;
+
+  // Ticks: as many as their numbers have room for (at most six intervals).
+  const double data_h = 470;
+  std::vector<std::string> x_numbers, y_numbers;
+  AxisSteps steps;
+  double x_number_w = 4 * digit_w, y_number_w = 4.5 * digit_w; // log axes: 10 to a power
+  if (!f.log_y) {
+    steps.y = nice_step(y_hi - y_lo, std::clamp(static_cast<int>(data_h / (2.8 * h)), 2, 6));
+    y_numbers = tick_texts(y_lo, y_hi, steps.y);
+    y_number_w = 0;
+    for (const auto& t : y_numbers)
+      y_number_w = std::max(y_number_w, glyph_count(t) * digit_w);
+  }
+  const std::vector<std::string> y_label =
+      wrap(with_exponent(f.y_label, layout.y_exponent), fits(data_h, h));
+  const double left_px =
+      edge + static_cast<double>(y_label.size()) * line_step * h + 0.3 * h + y_number_w + 0.8 * h;
+  if (!f.log_x) {
+    // The widest number decides the spacing; the last one is centred on the axis's right end.
+    const double data_w = W - left_px - 3 * digit_w;
+    for (int most = 6; most >= 2; --most) {
+      steps.x = nice_step(x_hi - x_lo, most);
+      x_numbers = tick_texts(x_lo, x_hi, steps.x);
+      x_number_w = 0;
+      for (const auto& t : x_numbers)
+        x_number_w = std::max(x_number_w, glyph_count(t) * digit_w);
+      if ((x_hi - x_lo) / steps.x * (x_number_w + 1.5 * h) <= data_w) break;
+    }
+  }
+  const double right_px = edge + std::max(0.5 * x_number_w, 0.5 * h);
+  const double data_w = W - left_px - right_px;
+  const std::vector<std::string> x_label =
+      wrap(with_exponent(f.x_label, layout.x_exponent), fits(data_w, h));
+  // Numbers between 1 and 2 h below the axis, the label's first line centred at 3.6 h (room for
+  // a superscript such as (m/k)^1/2), the legend 0.6 h below the label's last line.
+  const double label_end =
+      x_label.empty() ? 2.4 : 3.6 + static_cast<double>(x_label.size() - 1) * line_step + 0.8;
+  const double legend_top = top_px + data_h + label_end * h + (n > 0 ? 0.6 * h : 0.0);
+  const int H = static_cast<int>(std::ceil(legend_top + legend_px + edge));
+  layout.width = W, layout.height = H;
 
   plsdev("pngcairo");
   plsfnam(path.c_str());
-  plspage(0, 0, layout.width, layout.height, 0, 0);
+  plspage(0, 0, W, H, 0, 0);
   plscmap0(kRed, kGreen, kBlue, 9);
   plinit();
   pladv(0);
-  // The legend's width, measured by drawing it in the background colour over the empty page
-  // (PLplot reports a legend's size only once drawn; everything else is drawn over it).
-  PLFLT legend_page_width = 0;
-  if (n > 0) {
-    plvpor(0, 1, 0, 1);
-    plwind(0, 1, 0, 1);
-    std::vector<PLINT> background(texts.size(), 0);
-    PLFLT w = 0, h = 0;
-    pllegend(&w, &h, 0, PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE, 0, 0, plot_width,
-             0, 0, 1, 0, 0, n, opts.data(), 1.0, text_scale, text_spacing, 0.0, background.data(),
-             texts.data(), nullptr, nullptr, nullptr, nullptr, background.data(), styles.data(),
-             widths.data(), background.data(), symbol_scales.data(), symbol_numbers.data(),
-             symbols.data());
-    legend_page_width = w;
-  }
-  plvsta();
-  PLFLT vx0 = 0, vx1 = 1, vy0 = 0, vy1 = 1;
-  plgvpd(&vx0, &vx1, &vy0, &vy1);
-  // The title over the axes and the legend together (it is often the wider of the two).
-  plvpor(vx0, n > 0 ? 0.99 : vx1, vy0, vy1);
+  const double h_mm = character_height_mm(W, kColumnMm, kTextPoints);
+  plschr(h_mm, 1.0);
+  const double vx0 = left_px / W, vx1 = 1 - right_px / W, vy1 = 1 - top_px / H,
+               vy0 = vy1 - data_h / H;
+  // Titles: centred on the page, the first line highest.
+  plvpor(0, 1, vy0, vy1);
   plcol0(1);
-  if (f.subtitle.empty()) {
-    plmtex("t", 2.0, 0.5, 0.5, f.title.c_str());
-  } else {
-    plmtex("t", 2.9, 0.5, 0.5, f.title.c_str());
-    plschr(0, 0.8);
-    plmtex("t", 1.3, 0.5, 0.5, f.subtitle.c_str());
-    plschr(0, 1.0);
+  {
+    // Each line's centre, from the image's top; plmtex's displacement is in the current height.
+    double centre = edge;
+    plschr(h_mm, title_h / h);
+    for (const auto& line : title) {
+      centre += 0.5 * line_step * title_h;
+      plmtex("t", (top_px - centre) / title_h, 0.5, 0.5, line.c_str());
+      centre += 0.5 * line_step * title_h;
+    }
+    plschr(h_mm, 1.0);
+    for (const auto& line : subtitle) {
+      centre += 0.5 * line_step * h;
+      plmtex("t", (top_px - centre) / h, 0.5, 0.5, line.c_str());
+      centre += 0.5 * line_step * h;
+    }
   }
-  const PLFLT legend_gap = 0.02; // between the axes and the legend, page fractions
-  if (n > 0) vx1 = std::max(vx0 + 0.3, 1.0 - 0.01 - legend_page_width - legend_gap);
   plvpor(vx0, vx1, vy0, vy1);
   plwind(x_lo, x_hi, y_lo, y_hi);
-  layout.data = {vx0 * layout.width, (1 - vy1) * layout.height, vx1 * layout.width,
-                 (1 - vy0) * layout.height};
+  layout.data = {vx0 * W, (1 - vy1) * H, vx1 * W, (1 - vy0) * H};
   auto to_pixel = [&](double x, double y) {
     return std::make_pair(
         layout.data.left + (x - x_lo) / (x_hi - x_lo) * (layout.data.right - layout.data.left),
@@ -190,13 +328,17 @@ Layout save_png(const Figure& f, const std::string& path) {
   };
   plcol0(1);
   plwidth(1.0);
-  const std::string x_options = std::string("bcnst") + (f.log_x ? "l" : "");
-  const std::string y_options = std::string("bcnstv") + (f.log_y ? "l" : "");
-  plbox(x_options.c_str(), 0, 0, y_options.c_str(), 0, 0);
-  // The x label 3.8 character heights below the axis (pllab's 3.2 lets a superscript such as
-  // (m/k)^1/2 touch the tick numbers).
-  plmtex("b", 3.8, 0.5, 0.5, with_exponent(f.x_label, layout.x_exponent).c_str());
-  pllab("", with_exponent(f.y_label, layout.y_exponent).c_str(), "");
+  plslabelfunc(label_ticks, &steps);
+  const std::string x_options = std::string("bcnst") + (f.log_x ? "l" : "o");
+  const std::string y_options = std::string("bcnstv") + (f.log_y ? "l" : "o");
+  plbox(x_options.c_str(), f.log_x ? 0 : steps.x, 0, y_options.c_str(), f.log_y ? 0 : steps.y, 0);
+  plslabelfunc(nullptr, nullptr);
+  for (std::size_t i = 0; i < x_label.size(); ++i)
+    plmtex("b", 3.6 + i * line_step, 0.5, 0.5, x_label[i].c_str());
+  // The y label's lines outward from the numbers, the first line outermost.
+  const double y_first = (0.8 * h + y_number_w + 0.3 * h) / h + 0.7;
+  for (std::size_t i = 0; i < y_label.size(); ++i)
+    plmtex("l", y_first + (y_label.size() - 1 - i) * line_step, 0.5, 0.5, y_label[i].c_str());
 
   for (const auto& c : f.curves) {
     const Polyline p = vertices(c, f, x_scale, y_scale);
@@ -239,23 +381,28 @@ Layout save_png(const Figure& f, const std::string& path) {
     std::vector<PLINT> text_colors(texts.size(), 1);
     PLFLT legend_width = 0, legend_height = 0;
     plcol0(1);
-    // Placed on the page (one subpage): its top-left corner beside the axes' top-right one.
-    pllegend(&legend_width, &legend_height, 0,
-             PL_POSITION_TOP | PL_POSITION_LEFT | PL_POSITION_INSIDE | PL_POSITION_SUBPAGE,
-             vx1 + legend_gap, 1 - vy1, plot_width, 0, 0, 1, 0, 0, n, opts.data(), 1.0, text_scale,
-             text_spacing, 0.0, text_colors.data(), texts.data(), nullptr, nullptr, nullptr,
-             nullptr, colors.data(), styles.data(), widths.data(), symbol_colors.data(),
-             symbol_scales.data(), symbol_numbers.data(), symbols.data());
-    layout.legend.left = layout.data.right + legend_gap * layout.width;
-    layout.legend.top = layout.data.top;
-    layout.legend.right = layout.legend.left + legend_width * layout.width;
-    layout.legend.bottom = layout.legend.top + legend_height * layout.height;
+    // On the page, centred across it, its top legend_top below the image's top.
+    plvpor(0, 1, 0, 1);
+    plwind(0, 1, 0, 1);
+    pllegend(&legend_width, &legend_height, PL_LEGEND_ROW_MAJOR,
+             PL_POSITION_TOP | PL_POSITION_INSIDE, 0, legend_top / H, sample_w / W, 0, 0, 1,
+             legend_rows, legend_columns, n, opts.data(), 1.0, 1.0, legend_spacing, 0.0,
+             text_colors.data(), texts.data(), nullptr, nullptr, nullptr, nullptr, colors.data(),
+             styles.data(), widths.data(), symbol_colors.data(), symbol_scales.data(),
+             symbol_numbers.data(), symbols.data());
+    layout.legend.left = 0.5 * W * (1 - legend_width);
+    layout.legend.right = 0.5 * W * (1 + legend_width);
+    layout.legend.top = legend_top;
+    layout.legend.bottom = legend_top + legend_height * H;
   }
   plend();
   return layout;
 }
 
 #else
+double character_height_mm(int, double, double) {
+  return 0;
+}
 Layout save_png(const Figure&, const std::string& path) {
   throw std::runtime_error(std::string(kPlotsMissing) + ": " + path + " was not drawn");
 }

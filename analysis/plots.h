@@ -1,7 +1,11 @@
 // Line and point plots written as PNG with PLplot's pngcairo device (no display needed): real
 // axes with ticks and numeric labels, axis titles and a legend, drawn by PLplot. The legend sits
-// in a column right of the axes, never over the data; an axis whose numbers would need a power of
-// ten carries it in its label ("χ_J (×10^−2)") instead of PLplot's factor beside the title.
+// below the axes' labels, never over the data; an axis whose numbers would need a power of ten
+// carries it in its label ("χ_J (×10^−2)") instead of PLplot's factor beside the title.
+//
+// Sized for print: every text is at least kTextPoints when the image is printed one journal
+// column wide (kColumnMm), and the margins are computed from the text (long titles and labels
+// are broken into lines).
 #pragma once
 #include <cmath>
 #include <stdexcept>
@@ -59,6 +63,19 @@ struct Layout {
   std::vector<std::pair<double, double>> points; // every plotted vertex, in pixels
 };
 
+// Print sizes: a figure is judged at the width a journal prints it, one column (85 mm), or the
+// page's full width (175 mm) for several panels side by side (an ensemble's kymograph tiles, the
+// accuracy study's three panels). Text is kTextPoints there, titles kTitlePoints: above the 7 pt
+// journals ask for.
+inline constexpr double kColumnMm = 85, kFullWidthMm = 175;
+inline constexpr double kTextPoints = 7.5, kTitlePoints = 8.5;
+inline constexpr double kDigitEm = 0.729; // DejaVu Sans (pngcairo's sans): digit height / em
+
+// For PLplot's plschr, on an initialised pngcairo stream: the character height in mm of the
+// page (pngcairo draws digits and capitals that tall) for text of `points` in an image `width_px`
+// wide printed `print_mm` wide.
+double character_height_mm(int width_px, double print_mm, double points);
+
 int palette_color(std::size_t k); // the k-th curve colour (cycles through 2..8)
 
 // Whether this build draws figures (PLplot found at configure time, PERIGRAN_PLOTS). Without it,
@@ -68,7 +85,8 @@ inline constexpr const char* kPlotsMissing =
     "this perigran was built without PLplot (Debian: libplplot-dev; cmake "
     "-DPERIGRAN_PLOTS=ON)";
 
-// Writes the figure to path (PNG, 960 × 680) and returns its layout. Throws std::runtime_error
+// Writes the figure to path (PNG, 960 px wide, as tall as its titles and legend need) and
+// returns its layout. Throws std::runtime_error
 // naming the path if the figure has no data to plot.
 Layout save_png(const Figure& figure, const std::string& path);
 

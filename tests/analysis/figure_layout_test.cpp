@@ -1,13 +1,16 @@
 // Figures at the size they are printed: no legend over the data, no text cut off at the image's
 // edge, an axis's power of ten in its label (not beside the title), a run's unmeasured stretch
 // dashed, and the kymograph's tiles, numbers and panels apart. Checked on the written PNG where
-// the pixels tell, and on the layout the drawing reports where they do not.
+// the pixels tell, and on the layout the drawing reports where they do not. Text is measured at
+// print size: tick numbers and legend lines at least 7 pt tall when the image is printed one
+// journal column wide (85 mm), or the full page width (175 mm) for the ensemble's tiles.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
+#include "../print_size.h"
 #include "analysis/kymograph.h"
 #include "analysis/plots.h"
 #include "render/png_io.h"
@@ -182,6 +185,52 @@ TEST(Figure, AnAxisPowerOfTenIsInTheLabelNotBesideTheTitle) {
   EXPECT_EQ(ink, 0) << "something drawn above the y axis, left of the frame at " << box.left;
 }
 
+namespace {
+// The text size (pt) of each row of ink inside `box` (a legend's lines).
+std::vector<double> row_points(const Image& im, const PixelBox& box, double print_mm) {
+  std::vector<double> points;
+  const int left = static_cast<int>(box.left), right = static_cast<int>(box.right);
+  auto row_inked = [&](int y) {
+    for (int x = left; x < right; ++x)
+      if (perigran::testing::inked(im, x, y)) return true;
+    return false;
+  };
+  for (int y = static_cast<int>(box.top); y < box.bottom;) {
+    while (y < box.bottom && !row_inked(y))
+      ++y;
+    const int top = y;
+    while (y < box.bottom && row_inked(y))
+      ++y;
+    if (y - top >= 3)
+      points.push_back(perigran::testing::printed_points(y - top, im.width, print_mm));
+  }
+  return points;
+}
+} // namespace
+
+// The tick numbers under the axes and every line of the legend, printed one column wide (85 mm),
+// are at least 7 pt: digits at least 0.729 × 7 pt tall.
+TEST(Figure, TextPrintsAtLeastSevenPointsOneColumnWide) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  const fs::path png = png_in("print-size", "flux.png");
+  const Layout l = save_png(crowded(), png.string());
+  const Image im = perigran::render::read_png(png);
+  const PixelBox box = frame(im);
+  const int digits = perigran::testing::ink_band_height(
+      im, static_cast<int>(box.left) - 20, static_cast<int>(box.right) + 20,
+      static_cast<int>(box.bottom) + 3, static_cast<int>(box.bottom) + 120);
+  ASSERT_GT(digits, 0) << "no tick numbers under the frame at " << box.bottom;
+  const double pt =
+      perigran::testing::printed_points(digits, im.width, perigran::testing::kColumnMm);
+  EXPECT_GE(pt, 7.0) << "tick numbers " << digits << " px tall in an image " << im.width
+                     << " px wide";
+  ASSERT_FALSE(l.legend.empty());
+  const std::vector<double> legend = row_points(im, l.legend, perigran::testing::kColumnMm);
+  ASSERT_FALSE(legend.empty());
+  for (double p : legend)
+    EXPECT_GE(p, 7.0) << "a legend line";
+}
+
 TEST(Figure, AStoppedRunIsDashedAfterItsStop) {
   if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
   Figure f;
@@ -279,6 +328,45 @@ TEST(Kymograph, AnEnsemblesTilesKeepTheirTitlesAndNumbersApart) {
     for (std::size_t j = i + 1; j < boxes.size(); ++j)
       EXPECT_FALSE(b.intersects(boxes[j].second)) << boxes[i].first << " / " << boxes[j].first;
   }
+}
+
+namespace {
+// The printed size (pt) of the numbers under a diagram or panel: the first row of ink below it.
+double numbers_points(const Image& im, const PixelBox& box, double print_mm) {
+  const int h = perigran::testing::ink_band_height(
+      im, static_cast<int>(box.left) - 10, static_cast<int>(box.right) + 10,
+      static_cast<int>(box.bottom) + 3, static_cast<int>(box.bottom) + 120);
+  return perigran::testing::printed_points(h, im.width, print_mm);
+}
+} // namespace
+
+// A single run's diagram is a one-column figure (85 mm); with --events (two panels and the colour
+// bar side by side) and an ensemble's tiles (a grid of runs) it is as wide as the page (175 mm).
+// Their numbers print at 7 pt or more there.
+TEST(Kymograph, NumbersPrintAtLeastSevenPoints) {
+  if (!plots_available()) GTEST_SKIP() << kPlotsMissing;
+  using perigran::testing::kColumnMm;
+  using perigran::testing::kFullWidthMm;
+  KymographOptions o;
+  const fs::path one = png_in("kymo-print", "one.png");
+  KymographLayout l = save_kymograph({long_panel("a run")}, o, one.string());
+  Image im = perigran::render::read_png(one);
+  EXPECT_GE(numbers_points(im, l.diagrams[0], kColumnMm), 7.0) << "one diagram";
+  o.events = true;
+  const fs::path events = png_in("kymo-print-events", "events.png");
+  l = save_kymograph({long_panel("a run")}, o, events.string());
+  im = perigran::render::read_png(events);
+  EXPECT_GE(numbers_points(im, l.diagrams[0], kFullWidthMm), 7.0) << "--events: the diagram";
+  EXPECT_GE(numbers_points(im, l.crossings, kFullWidthMm), 7.0) << "--events: the crossings";
+  o.events = false;
+  std::vector<KymographPanel> panels;
+  for (int k = 0; k < 5; ++k)
+    panels.push_back(long_panel("run-00" + std::to_string(k)));
+  const fs::path tiles = png_in("kymo-print-tiles", "tiles.png");
+  l = save_kymograph(panels, o, tiles.string());
+  im = perigran::render::read_png(tiles);
+  for (std::size_t k = 0; k < l.diagrams.size(); ++k)
+    EXPECT_GE(numbers_points(im, l.diagrams[k], kFullWidthMm), 7.0) << "tile " << k;
 }
 
 TEST(Kymograph, BinsComeFromTheTubeAndSmoothingAverages) {

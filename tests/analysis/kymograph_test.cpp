@@ -131,7 +131,7 @@ TEST(Kymograph, TheCommandDrawsARunAndTilesAnEnsembleOrSaysWhyNot) {
                   &log),
             0)
       << log;
-  EXPECT_EQ(png_size(out / "flux.png"), std::make_pair(960, 680));
+  EXPECT_EQ(png_size(out / "flux.png").first, 960) << "one column wide, as tall as it needs";
   EXPECT_EQ(
       shell(perigran_cmd() + " info " + ensemble.string() + " --plot " + (out / "no.png").string(),
             &log),
