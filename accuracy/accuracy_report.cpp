@@ -181,14 +181,24 @@ const Integrator kIntegrators[] = {Integrator::ExplicitEuler, Integrator::SemiIm
                                    Integrator::VelocityVerlet};
 const int kColours[] = {2, 3, 4}; // cmap0 entries set in open_stream: red, blue, green
 
-// A PLplot stream of our own (no state shared with other plots in the process), 1800 × 720 px.
+// The figure: three panels side by side, as wide as the page (analysis::kFullWidthMm printed),
+// text at analysis::kTextPoints there; positions in pixels from the top-left corner.
+constexpr int kWidth = 1800, kHeight = 900;
+constexpr double kPanelLeft = 150, kPanelRight = 565, kPanelTop = 62, kPanelBottom = 650;
+double text_height_mm = 0; // PLplot's character height for that size, set in open_stream
+
+void text_size(double scale) {
+  plschr(text_height_mm, scale);
+}
+
+// A PLplot stream of our own (no state shared with other plots in the process), kWidth × kHeight.
 PLINT open_stream(const std::filesystem::path& file) {
   PLINT previous_stream = 0, stream = 0;
   plgstrm(&previous_stream);
   plmkstrm(&stream);
   plsdev("pngcairo");
   plsfnam(file.c_str());
-  plspage(0, 0, 1800, 720, 0, 0);
+  plspage(0, 0, kWidth, kHeight, 0, 0);
   plscol0(0, 255, 255, 255);
   plscol0(1, 0, 0, 0);
   plscol0(2, 200, 40, 40);
@@ -197,7 +207,9 @@ PLINT open_stream(const std::filesystem::path& file) {
   plscol0(5, 120, 120, 120);
   plinit();
   pladv(0);
-  plschr(0, 0.75);
+  text_height_mm =
+      analysis::character_height_mm(kWidth, analysis::kFullWidthMm, analysis::kTextPoints);
+  text_size(1.0);
   return previous_stream;
 }
 
@@ -247,10 +259,8 @@ void draw_noise_levels(const StudyResult& study, const std::vector<std::string>&
     // it, the lower ones' below theirs, so that two close levels do not print over each other.
     const std::string label = "2σ noise, " + walls[w];
     const bool above = k + 1 == levels.size();
-    plschr(0, 0.6);
-    plptex(win.x_max + 0.9 * win.x_pad, level + (above ? 0.02 : -0.055) * height, 0, 0, 1.0,
+    plptex(win.x_max + 0.9 * win.x_pad, level + (above ? 0.035 : -0.045) * height, 0, 0, 1.0,
            label.c_str());
-    plschr(0, 0.75);
     pllsty(1);
   }
 }
@@ -304,14 +314,15 @@ void draw_legend(const std::vector<std::string>& walls) {
   std::vector<const char*> text_pointers;
   for (const auto& t : texts)
     text_pointers.push_back(t.c_str());
-  plvpor(0.065, 0.9, 0.30, 0.92);
+  // At the bottom of the page, centred.
+  plvpor(0, 1, 0, 1);
   plwind(0, 1, 0, 1);
   PLFLT legend_width = 0, legend_height = 0;
   pllsty(1);
   pllegend(&legend_width, &legend_height, PL_LEGEND_BOUNDING_BOX,
-           PL_POSITION_BOTTOM | PL_POSITION_OUTSIDE, 0.0, 0.30, 0.05, 0, 1, 1,
+           PL_POSITION_BOTTOM | PL_POSITION_INSIDE, 0.0, 12.0 / kHeight, 0.03, 0, 1, 1,
            static_cast<PLINT>(walls.size()), 3, static_cast<PLINT>(texts.size()), opts.data(), 0.8,
-           0.7, 2.0, 0.0, text_colours.data(), text_pointers.data(), nullptr, nullptr, nullptr,
+           1.0, 1.8, 0.0, text_colours.data(), text_pointers.data(), nullptr, nullptr, nullptr,
            nullptr, line_colours.data(), line_styles.data(), line_widths.data(),
            symbol_colours.data(), symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
@@ -320,7 +331,7 @@ void draw_legend(const std::vector<std::string>& walls) {
 
 void write_plot(const std::filesystem::path& file, const StudyResult& study) {
   const Panel panels[] = {
-      {"worst |e − e#dexact#u| over contact phases", "Restitution error",
+      {"worst |e − e#dexact#u| over phases", "Restitution error",
        [](const AccuracyRow& r) { return r.restitution.worst_error; }},
       {"|energy drift| (per unit time)", "Elastic energy drift (η = 0)",
        [](const AccuracyRow& r) { return std::fabs(r.energy.drift_per_time); }},
@@ -333,7 +344,9 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
   const PLINT previous_stream = open_stream(file);
   for (int k = 0; k < 3; ++k) {
     const Window win = panel_window(study, panels[k]);
-    plvpor(0.065 + k * 0.333, 0.065 + k * 0.333 + 0.25, 0.30, 0.92);
+    const double slot = k * kWidth / 3.0;
+    plvpor((slot + kPanelLeft) / kWidth, (slot + kPanelRight) / kWidth, 1 - kPanelBottom / kHeight,
+           1 - kPanelTop / kHeight);
     plwind(win.x_min - win.x_pad, win.x_max + win.x_pad, win.y_min - win.y_pad,
            win.y_max + win.y_pad);
     plcol0(1);
@@ -342,8 +355,12 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
     // labels at 1, 2, 5 × 10^k in milliseconds instead.
     plbox("bcglst", 0, 0, "bcglnstv", 0, 0);
     label_log_axis_in_ms(win.x_min - win.x_pad, win.x_max + win.x_pad);
-    pllab("", panels[k].y_label, panels[k].title);
-    plmtex("b", 3.2, 0.5, 0.5, "wall-clock ms per time unit");
+    // The y label beyond numbers of up to five characters (10^-5), the title a little larger.
+    plmtex("l", 6.2, 0.5, 0.5, panels[k].y_label);
+    plmtex("b", 3.3, 0.5, 0.5, "wall-clock ms per time unit");
+    text_size(analysis::kTitlePoints / analysis::kTextPoints);
+    plmtex("t", 1.0, 0.5, 0.5, panels[k].title);
+    text_size(1.0);
     if (k == 2) draw_noise_levels(study, walls, win);
     draw_curves(study, walls, panels[k], win);
   }
@@ -363,9 +380,8 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
   plvpor(0, 1, 0, 1);
   plwind(0, 1, 0, 1);
   plcol0(1);
-  plschr(0, 0.7);
-  plptex(0.5, 0.165, 0, 0, 0.5, note.c_str());
-  plschr(0, 0.75);
+  // Under the x labels (about 3.3 character heights below the panels), over the legend.
+  plptex(0.5, 1 - (kPanelBottom + 100) / kHeight, 0, 0, 0.5, note.c_str());
   plend1();
   plsstrm(previous_stream);
   if (!std::filesystem::exists(file)) throw std::runtime_error("PLplot wrote no " + file.string());

@@ -2,6 +2,7 @@
 // `perigran accuracy --tiny` (columns, one row per case, values in their physical ranges).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -9,8 +10,11 @@
 #include <map>
 #include <sstream>
 
+#include "../print_size.h"
 #include "accuracy/accuracy_report.h"
 #include "accuracy/accuracy_study.h"
+#include "analysis/plots.h"
+#include "render/png_io.h"
 
 using namespace perigran;
 using namespace perigran::accuracy;
@@ -203,4 +207,71 @@ TEST(AccuracyCommand, TinyRunWritesTheTableTheCsvAndThePlot) {
   EXPECT_EQ(rows % 9, 0);
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
+}
+
+namespace {
+// A made-up study: three integrators, two wall models, four steps each.
+StudyResult made_up_study() {
+  StudyResult study;
+  const Integrator integrators[] = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler,
+                                    Integrator::VelocityVerlet};
+  for (int g = 0; g < 3; ++g)
+    for (const char* wall : {"lattice", "smooth"})
+      for (double factor : {2.0, 1.0, 0.5, 0.25}) {
+        AccuracyRow r;
+        r.integrator = integrators[g], r.wall = wall, r.dt_factor = factor;
+        r.dt = kPaperDt * factor;
+        r.flow.seconds_per_time_unit = 0.004 / factor * (1 + 0.2 * g);
+        r.restitution.worst_error = 1e-3 * std::pow(factor, g + 1);
+        r.energy.drift_per_time = 1e-5 * std::pow(factor, 2 * g + 1);
+        r.jst_deviation = 0.01 * factor + 1e-4 * g;
+        r.jst_deviation_error = 0.003;
+        study.rows.push_back(r);
+      }
+  return study;
+}
+} // namespace
+
+// Three panels side by side: a figure as wide as the page (175 mm). Its tick numbers print at
+// 7 pt or more there: digits at least 0.729 × 7 pt tall.
+TEST(AccuracyPlot, NumbersPrintAtLeastSevenPointsAcrossThePage) {
+  if (!analysis::plots_available()) GTEST_SKIP() << analysis::kPlotsMissing;
+  namespace fs = std::filesystem;
+  const fs::path png =
+      fs::temp_directory_path() / ("perigran-accuracy-plot-" + std::to_string(::getpid()) + ".png");
+  write_plot(png, made_up_study());
+  const render::Image im = render::read_png(png);
+  fs::remove(png);
+  // The panels' frames: rows crossed by three black runs of 100 px or more (a frame's top or
+  // bottom, or a grid line, in each panel). The lowest is the panels' bottom edge.
+  auto black = [&](int x, int y) {
+    const auto c = im.at(x, y);
+    return std::max({c.r, c.g, c.b}) < 170;
+  };
+  auto runs = [&](int y) {
+    std::vector<std::pair<int, int>> out;
+    for (int x = 0; x < im.width;) {
+      const int left = x;
+      while (x < im.width && black(x, y))
+        ++x;
+      if (x - left >= 100) out.emplace_back(left, x);
+      if (x == left) ++x;
+    }
+    return out;
+  };
+  int bottom = -1;
+  for (int y = 0; y < im.height; ++y)
+    if (runs(y).size() == 3) bottom = y;
+  ASSERT_GE(bottom, 0) << "no panel frames found";
+  int panels = 0;
+  for (const auto& [left, right] : runs(bottom)) {
+    ++panels;
+    const int digits =
+        perigran::testing::ink_band_height(im, left, right, bottom + 3, bottom + 120);
+    EXPECT_GE(perigran::testing::printed_points(digits, im.width, perigran::testing::kFullWidthMm),
+              7.0)
+        << "panel " << panels << ": numbers " << digits << " px tall, image " << im.width
+        << " px wide";
+  }
+  EXPECT_EQ(panels, 3);
 }
