@@ -232,6 +232,7 @@ Layout save_png(const Figure& f, const std::string& path) {
                title_h = kTitlePoints / kTextPoints * h;
   const double glyph_w = 0.85 * h, digit_w = 0.88 * h, edge = 0.6 * h;
   const double line_step = 1.35; // between lines of text, in character heights
+  const double label_step = 2.1; // between an axis label's lines (super- and subscripts)
   const auto fits = [&](double px, double height) {
     return static_cast<std::size_t>(std::max(8.0, px / (0.85 * height)));
   };
@@ -264,7 +265,7 @@ Layout save_png(const Figure& f, const std::string& path) {
   const std::vector<std::string> y_label =
       wrap(with_exponent(f.y_label, layout.y_exponent), fits(data_h, h));
   const double left_px =
-      edge + static_cast<double>(y_label.size()) * line_step * h + 0.3 * h + y_number_w + 0.8 * h;
+      edge + static_cast<double>(y_label.size()) * label_step * h + 0.3 * h + y_number_w + 0.8 * h;
   if (!f.log_x) {
     // The widest number decides the spacing; the last one is centred on the axis's right end.
     const double data_w = W - left_px - 3 * digit_w;
@@ -284,7 +285,7 @@ Layout save_png(const Figure& f, const std::string& path) {
   // Numbers between 1 and 2 h below the axis, the label's first line centred at 3.6 h (room for
   // a superscript such as (m/k)^1/2), the legend 0.6 h below the label's last line.
   const double label_end =
-      x_label.empty() ? 2.4 : 3.6 + static_cast<double>(x_label.size() - 1) * line_step + 0.8;
+      x_label.empty() ? 2.4 : 3.6 + static_cast<double>(x_label.size() - 1) * label_step + 0.8;
   const double legend_top = top_px + data_h + label_end * h + (n > 0 ? 0.6 * h : 0.0);
   const int H = static_cast<int>(std::ceil(legend_top + legend_px + edge));
   layout.width = W, layout.height = H;
@@ -334,11 +335,11 @@ Layout save_png(const Figure& f, const std::string& path) {
   plbox(x_options.c_str(), f.log_x ? 0 : steps.x, 0, y_options.c_str(), f.log_y ? 0 : steps.y, 0);
   plslabelfunc(nullptr, nullptr);
   for (std::size_t i = 0; i < x_label.size(); ++i)
-    plmtex("b", 3.6 + i * line_step, 0.5, 0.5, x_label[i].c_str());
+    plmtex("b", 3.6 + i * label_step, 0.5, 0.5, x_label[i].c_str());
   // The y label's lines outward from the numbers, the first line outermost.
   const double y_first = (0.8 * h + y_number_w + 0.3 * h) / h + 0.7;
   for (std::size_t i = 0; i < y_label.size(); ++i)
-    plmtex("l", y_first + (y_label.size() - 1 - i) * line_step, 0.5, 0.5, y_label[i].c_str());
+    plmtex("l", y_first + (y_label.size() - 1 - i) * label_step, 0.5, 0.5, y_label[i].c_str());
 
   for (const auto& c : f.curves) {
     const Polyline p = vertices(c, f, x_scale, y_scale);
