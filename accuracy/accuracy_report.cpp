@@ -299,7 +299,9 @@ void draw_legend(const std::vector<std::string>& walls) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
       static const char* const names[] = {"explicit Euler", "semi-implicit Euler",
                                           "velocity Verlet"};
-      texts.push_back(std::string(names[g]) + ", " + walls[w] + " wall");
+      texts.push_back(
+          std::string(names[g]) + ", " +
+          (walls[w] == kHertzCase ? std::string("lattice wall, Hertz") : walls[w] + " wall"));
       opts.push_back(PL_LEGEND_LINE | PL_LEGEND_SYMBOL);
       text_colours.push_back(1);
       line_colours.push_back(kColours[g]);

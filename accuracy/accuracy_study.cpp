@@ -10,7 +10,11 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <type_traits>
+#include <variant>
 
+#include "sim/contact/contact_forces.h"
+#include "sim/contact/contact_laws.h"
 #include "sim/observe/diagnostics.h"
 #include "sim/run/simulation.h"
 #include "sim/setup/random.h"
@@ -55,56 +59,110 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-// Elastic energy Σ ½ k ξ² of the mobile pairs and of the wall contacts, with the set of
-// overlapping contacts (to count the collisions that began since the last call).
+// Elastic energy of the mobile pairs and of the wall contacts, each the scene's contact law's own
+// energy(g) (½ k ξ² for the paper's law), with the set of overlapping contacts (to count the
+// collisions that began since the last call).
 struct ElasticEnergy {
   double energy = 0;
   std::set<std::pair<std::int64_t, std::int64_t>> contacts; // (i, j) pairs; (i, −1 − wall key)
 };
 
+// The contact's geometry as the engine's loop computes it (at rest: energy needs no velocity).
+template <class Law> PairGeometry geometry_at(const double* dx, double r2, double sigma) {
+  PairGeometry g;
+  const double dv[3] = {0, 0, 0};
+  pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5, 0.5, nullptr, nullptr);
+  return g;
+}
+
 // The wall contacts come from the wall's own contact search, the one the engine's force loop
 // uses, so the overlap is ξ = σ − |dx| for either wall model (dx: from the contact point or the
 // wall sphere's centre to the sphere's centre).
-template <class Model>
-void add_wall_energy(const Model& wall, const ParticleState& s, double k, ElasticEnergy& out) {
+template <class Law, class Model>
+void add_wall_energy(const Law& law, const Model& wall, const ParticleState& s,
+                     ElasticEnergy& out) {
   for (std::int64_t i = 0; i < s.size(); ++i) {
     const double x = s.position(0, i), y = s.position(1, i), z = s.position(2, i);
     wall.for_each_contact(
         x, y, z, s.diameter[i],
         [&](std::int64_t key, const double* dx, double r2, double sigma, const double*) {
-          const double xi = sigma - std::sqrt(r2);
-          if (!(xi > 0)) return;
-          double weight = 1; // the smooth wall's contact stands for the lattice's springs
-          if constexpr (requires(PairGeometry g) { wall.weigh(g, x, y); }) {
-            PairGeometry g;
-            g.xi = xi, g.sigma = sigma;
-            for (int c = 0; c < 3; ++c)
-              g.dx[c] = dx[c];
-            wall.weigh(g, x, y);
-            weight = g.energy_weight;
-          }
-          out.energy += 0.5 * weight * k * xi * xi, out.contacts.emplace(i, -1 - key);
+          if (!(sigma - std::sqrt(r2) > 0)) return;
+          PairGeometry g = geometry_at<Law>(dx, r2, sigma);
+          // The smooth wall's contact stands for the lattice's springs (its weights).
+          if constexpr (WeightedWallModel<Model, PairGeometry>) wall.weigh(g, x, y);
+          out.energy += law.energy(g), out.contacts.emplace(i, -1 - key);
         });
   }
 }
 
 ElasticEnergy elastic_energy(const Scene& scene, const ParticleState& s, Wall& wall) {
-  const double k = scene.contact.k, L = scene.tube.length;
+  const double L = scene.tube.length;
   ElasticEnergy out;
-  const std::int64_t n = s.size();
-  for (std::int64_t i = 0; i < n; ++i) {
-    for (std::int64_t j = i + 1; j < n; ++j) {
-      Eigen::Vector3d r = s.position.col(i) - s.position.col(j);
-      r.z() -= L * std::round(r.z() / L); // minimum image along the periodic axis
-      const double xi = 0.5 * (s.diameter[i] + s.diameter[j]) - r.norm();
-      if (xi > 0) out.energy += 0.5 * k * xi * xi, out.contacts.emplace(i, j);
-    }
-  }
-  visit_wall(wall, [&](auto& model) {
-    model.update(s.time);
-    add_wall_energy(model, s, k, out);
-  });
+  const NormalLaw normal =
+      make_normal_law(scene.contact.law, scene.contact.k, scene.contact.eta, 1);
+  std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        const std::int64_t n = s.size();
+        for (std::int64_t i = 0; i < n; ++i) {
+          for (std::int64_t j = i + 1; j < n; ++j) {
+            Eigen::Vector3d r = s.position.col(i) - s.position.col(j);
+            r.z() -= L * std::round(r.z() / L); // minimum image along the periodic axis
+            const double sigma = 0.5 * (s.diameter[i] + s.diameter[j]);
+            if (!(sigma - r.norm() > 0)) continue;
+            out.energy += law.energy(geometry_at<Law>(r.data(), r.squaredNorm(), sigma));
+            out.contacts.emplace(i, j);
+          }
+        }
+        visit_wall(wall, [&](auto& model) {
+          model.update(s.time);
+          add_wall_energy(law, model, s, out);
+        });
+      },
+      normal);
   return out;
+}
+
+// A head-on collision of two free spheres of mass m at relative speed u under the scene's law, by
+// RK4 of the overlap's equation (m/2) ξ'' = −F(ξ, ξ') (F: the law's normal force) at a step of
+// 1e-4 of the linear contact time: the reference restitution of a law with no closed form
+// (Hertz's), and how long the contact lasts.
+struct Collision {
+  double restitution = kNaN, duration = kNaN;
+};
+Collision two_body_collision(const Scene& scene, double u) {
+  const double m = scene.particles.mass, sigma = scene.particles.diameter;
+  const NormalLaw normal =
+      make_normal_law(scene.contact.law, scene.contact.k, scene.contact.eta, 1);
+  return std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        auto acceleration = [&](double xi, double rate) {
+          if (!(xi > 0)) return 0.0;
+          const double dx[3] = {0, 0, sigma - xi}, dv[3] = {0, 0, -rate}; // v_n = −ξ'
+          PairGeometry g;
+          pair_geometry<Law>(g, dx, dx[2] * dx[2], sigma, dv, 0.5, 0.5, nullptr, nullptr);
+          return -2.0 / m * law.evaluate(g).normal_force;
+        };
+        const double h = 1e-4 * M_PI / std::sqrt(2 * scene.contact.k / m);
+        double xi = 0, rate = u, t = 0;
+        for (std::int64_t step = 0; step < 100000000; ++step) {
+          const double a1 = acceleration(xi, rate);
+          const double a2 = acceleration(xi + 0.5 * h * rate, rate + 0.5 * h * a1);
+          const double a3 = acceleration(xi + 0.5 * h * (rate + 0.5 * h * a1), rate + 0.5 * h * a2);
+          const double a4 = acceleration(xi + h * (rate + 0.5 * h * a2), rate + h * a3);
+          const double xi_next =
+              xi + h * rate + h * h / 6 * (a1 + a2 + a3); // RK4 for x'' = a(x, x')
+          const double rate_next = rate + h / 6 * (a1 + 2 * a2 + 2 * a3 + a4);
+          if (step > 0 && xi_next <= 0) {
+            const double f = xi / (xi - xi_next);
+            return Collision{-(rate + f * (rate_next - rate)) / u, t + f * h};
+          }
+          xi = xi_next, rate = rate_next, t += h;
+        }
+        return Collision{};
+      },
+      normal);
 }
 
 // Least-squares slope of y against x.
@@ -126,6 +184,7 @@ StudyPlan StudyPlan::full() {
   p.integrators = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler,
                    Integrator::VelocityVerlet};
   p.walls.assign(std::begin(kWallModelNames), std::end(kWallModelNames)); // every wall model
+  p.walls.push_back(kHertzCase);
   p.restitution_phases = 16;
   p.energy_spheres = 40;
   p.energy_time = 2000;
@@ -164,11 +223,13 @@ Scene BaseScene::load(const std::vector<std::string>& extra) const {
 
 std::vector<std::string> case_overrides(Integrator integrator, double dt, const std::string& wall) {
   std::vector<std::string> o = {std::string("run.integrator=") + to_string(integrator),
-                                "run.dt=" + exact(dt),
-                                "output.timeseries_every=0",
-                                "output.frame_every=0",
-                                "output.frames_per_period=0",
-                                "effects.wall=" + wall};
+                                "run.dt=" + exact(dt), "output.timeseries_every=0",
+                                "output.frame_every=0", "output.frames_per_period=0"};
+  if (wall == kHertzCase) // the lattice with Hertz's law, stiff enough to hold the paper's flow
+    o.insert(o.end(), {"effects.wall=lattice", "contact.law=hertz",
+                       "contact.k=" + exact(kHertzCaseStiffness)});
+  else
+    o.insert(o.end(), {"effects.wall=" + wall, "contact.law=linear", "contact.k=1"});
   return o;
 }
 
@@ -181,10 +242,14 @@ RestitutionResult measure_restitution(const BaseScene& base, Integrator integrat
   o.push_back("control.w=" + exact(2 * probe.tube.a - 0.01));
   o.push_back("control.N=2");
   const Scene scene = base.load(o);
-  const double e_exact = scene.derived.restitution, eta = scene.contact.eta;
   const double v = 0.05, d = scene.particles.diameter, z0 = 0.5 * scene.tube.length;
-  // Contact lasts π/ω with ω = √(2k/m − (η/m)²) for the pair (reduced mass m/2).
-  const double contact_time = M_PI / std::sqrt(2 - eta * eta);
+  // The law's restitution: the paper's law's closed form (the same at every speed), else the
+  // two-body equation integrated (Hertz's depends on the speed). The closed form's contact lasts
+  // π/ω with ω = √(2k/m − (η/m)²) for the pair (reduced mass m/2).
+  const Collision reference = two_body_collision(scene, 2 * v);
+  const double e_exact =
+      std::isfinite(scene.derived.restitution) ? scene.derived.restitution : reference.restitution;
+  const double contact_time = reference.duration;
   double sum_e = 0, sum_error = 0, worst = 0;
   for (int p = 0; p < phases; ++p) {
     const double gap = 0.3 + (p / static_cast<double>(phases)) * 2 * v * dt;

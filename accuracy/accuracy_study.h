@@ -44,6 +44,11 @@ namespace perigran::accuracy {
 
 inline constexpr double kPaperDt = 5.48e-2;
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// A case of the study beside the wall models: the lattice with contact.law = "hertz" at
+// contact.k = kHertzCaseStiffness (at k = 1 Hertz's k ξ^{3/2} is so soft at the paper's overlaps
+// that spheres of the paper's flow pass through the lattice; 10 keeps them inside).
+inline constexpr const char* kHertzCase = "lattice-hertz";
+inline constexpr double kHertzCaseStiffness = 10;
 
 // How much to measure. full(): dt/4 … 4dt; quick(): dt/2, dt, 2dt with shorter runs; tiny():
 // the same three steps with runs short enough for a unit test.
@@ -51,11 +56,11 @@ struct StudyPlan {
   std::string name;
   std::vector<double> dt_factors; // time steps as multiples of kPaperDt
   std::vector<Integrator> integrators;
-  std::vector<std::string> walls;            // values of the scene key effects.wall
-  int restitution_phases = 16;               // contact phases per head-on collision
-  std::int64_t energy_spheres = 40;          // N_E of the elastic gas
-  double energy_time = 1000;                 // simulated time of the elastic gas
-  double flow_time = 1096;                   // T_flow of the paper's scene (20000 steps at dt)
+  std::vector<std::string> walls;   // cases: values of the scene key effects.wall, or kHertzCase
+  int restitution_phases = 16;      // contact phases per head-on collision
+  std::int64_t energy_spheres = 40; // N_E of the elastic gas
+  double energy_time = 1000;        // simulated time of the elastic gas
+  double flow_time = 1096;          // T_flow of the paper's scene (20000 steps at dt)
   std::int64_t penetration_check_every = 10; // steps between penetration samples
   int flow_seeds = 3;                        // R placements of the paper's scene
 

@@ -46,11 +46,13 @@ int accuracy(const AccuracyArgs& args) {
   }
   // The study sets these per case itself; a --set of one would be replaced without a word.
   for (const auto& o : args.overrides)
-    for (const char* varied : {"run.dt=", "run.integrator=", "effects.wall="})
+    for (const char* varied :
+         {"run.dt=", "run.integrator=", "effects.wall=", "contact.law=", "contact.k="})
       if (o.rfind(varied, 0) == 0) {
         std::cerr << "perigran accuracy: --set " << o << ": the study varies "
                   << std::string(varied, std::strlen(varied) - 1)
-                  << " itself (every integrator, wall model and dt/4 ... 4 dt); leave it out\n";
+                  << " itself (every integrator, wall model, contact law and dt/4 ... 4 dt); leave "
+                     "it out\n";
         return 2;
       }
   base.overrides = args.overrides;

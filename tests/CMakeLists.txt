@@ -17,6 +17,7 @@ add_executable(sim_tests
   sim/cli_messages_test.cpp
   sim/golden_outputs_test.cpp
   sim/contact_law_test.cpp
+  sim/hertz_test.cpp
   sim/run_session_test.cpp
   sim/integrator_test.cpp
   sim/fields_test.cpp

@@ -20,8 +20,9 @@ struct SpringDashpot {
   // wall's motion would (a sensitivity study, docs/sensitivity.md). The loop applies it to dv.
   double wall_velocity_share = 1.0;
 
-  static constexpr bool kTangential = false; // needs no v_t and no rotation
-  static constexpr bool kHistory = false;    // keeps nothing between steps
+  static constexpr bool kTangential = false;         // needs no v_t and no rotation
+  static constexpr bool kHistory = false;            // keeps nothing between steps
+  static constexpr bool kMatchedToSmoothWall = true; // SmoothWall::weigh is derived for it
 
   ContactResult evaluate(const PairGeometry& g) const {
     ContactResult out; // central: no torques

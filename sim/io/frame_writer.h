@@ -86,7 +86,6 @@ public:
   ~FrameWriter() override;
   void observe(const Snapshot& snapshot) override;
   void flush() override;
-  bool reads_wall() const override { return false; } // the writer rebuilds the wall from t
   FrameSeriesWriter& particles() { return particles_; }
   FrameSeriesWriter* wall() { return wall_.get(); }
   // Whether frames go to a writer thread: output.frame_thread, unless this process may run on one

@@ -1,4 +1,4 @@
-// The neighbour loop of every law × sizes × wall model (PERIGRAN_FORCE_KERNELS), compiled once for
+// The neighbour loop of every law × sizes × wall model (ForceKernelSlots), compiled once for
 // every vector target of the build: Highway re-includes this file for each (foreach_target.h).
 #include "sim/run/force_kernels.h"
 
@@ -26,12 +26,15 @@
 HWY_BEFORE_NAMESPACE();
 namespace perigran::HWY_NAMESPACE {
 
+template <class... Slot> ForceKernelSlots this_targets_kernels(std::tuple<Slot...>*) {
+  return {Slot{
+      &compute_contact_forces<typename Slot::Law, typename Slot::Sizes, typename Slot::Model>}...};
+}
+
 const ForceKernelSet* GetForceKernels() {
-#define PERIGRAN_FORCE_KERNEL_ADDRESS(L, S, W) &compute_contact_forces<L, S, W>,
   static const ForceKernelSet set{hwy::TargetName(HWY_TARGET),
                                   hwy::HWY_NAMESPACE::Lanes(simd::Doubles()),
-                                  {PERIGRAN_FORCE_KERNELS(PERIGRAN_FORCE_KERNEL_ADDRESS) nullptr}};
-#undef PERIGRAN_FORCE_KERNEL_ADDRESS
+                                  this_targets_kernels(static_cast<ForceKernelSlots*>(nullptr))};
   return &set;
 }
 
@@ -84,13 +87,27 @@ const ForceKernelSet& force_kernels() {
   return *HWY_DYNAMIC_DISPATCH(GetForceKernels)();
 }
 
-template <class Law, class Sizes, class Wall> ForceKernel<Law, Sizes, Wall> force_kernel() {
-  return std::get<ForceKernel<Law, Sizes, Wall>>(force_kernels().kernels);
+template <class Law, class Sizes, class Model> ForceKernel<Law, Sizes, Model> force_kernel() {
+  return std::get<KernelSlot<Law, Sizes, Model>>(force_kernels().kernels).kernel;
 }
-#define PERIGRAN_FORCE_KERNEL_INSTANCE(L, S, W)                                                    \
-  template ForceKernel<L, S, W> force_kernel<L, S, W>();
-PERIGRAN_FORCE_KERNELS(PERIGRAN_FORCE_KERNEL_INSTANCE)
-#undef PERIGRAN_FORCE_KERNEL_INSTANCE
+
+// The getters other files call (contact_forces.h declares them), one per slot: C++ has no
+// explicit instantiation over a pack, so the list is written out, and held to the slots.
+#define PERIGRAN_FORCE_KERNEL_GETTER(L, S)                                                         \
+  template ForceKernel<L, S, WallLattice> force_kernel<L, S, WallLattice>();                       \
+  template ForceKernel<L, S, SmoothWall> force_kernel<L, S, SmoothWall>();
+#define PERIGRAN_FORCE_KERNEL_GETTERS(L)                                                           \
+  PERIGRAN_FORCE_KERNEL_GETTER(L, UniformSizes) PERIGRAN_FORCE_KERNEL_GETTER(L, PerSphereSizes)
+#define PERIGRAN_KERNEL_LAWS(X) X(SpringDashpot) X(Hertz) X(FrictionLaw)
+PERIGRAN_KERNEL_LAWS(PERIGRAN_FORCE_KERNEL_GETTERS)
+#define PERIGRAN_ONE(L) +1
+static_assert(0 PERIGRAN_KERNEL_LAWS(PERIGRAN_ONE) == KernelLaws::size,
+              "a line of PERIGRAN_KERNEL_LAWS for every law of KernelLaws");
+static_assert(std::variant_size_v<Wall> == 2, "a line of PERIGRAN_FORCE_KERNEL_GETTER per model");
+#undef PERIGRAN_ONE
+#undef PERIGRAN_KERNEL_LAWS
+#undef PERIGRAN_FORCE_KERNEL_GETTERS
+#undef PERIGRAN_FORCE_KERNEL_GETTER
 
 namespace simd {
 std::vector<std::string> available_vector_targets() {

@@ -17,7 +17,7 @@ namespace perigran {
 struct Snapshot {
   const Scene& scene;
   const ParticleState& state;
-  const Wall& wall;             // at state.time (for observers that say reads_wall())
+  const Wall& wall;             // at state.time
   const ContactStats& contacts; // of the force evaluation at state.time
 };
 
@@ -30,8 +30,6 @@ public:
   // Make everything observed so far durable (called on the wall-clock flush interval and at the
   // end).
   virtual void flush() {}
-  // Observers that look at snap.wall say so; the wall is brought to the state's time only for them.
-  virtual bool reads_wall() const { return false; }
   // Observers that may end the run (e.g. run.stop_when = "jammed") say so once, at attach; only
   // they are asked, after each step they observed, whether the run's question is answered. The
   // step loop then ends after that step, and the run reports stop_reason().

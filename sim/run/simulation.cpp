@@ -1,5 +1,9 @@
 #include "sim/run/simulation.h"
 
+#include <iterator>
+#include <type_traits>
+#include <variant>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -52,6 +56,9 @@ void Simulation::bind_kernel(const Law* law, Sizes sizes, Model* wall) {
   evaluate_(state_); // forces of the initial state (Verlet needs F(x0); observers see step 0)
 }
 
+static_assert(std::variant_size_v<NormalLaw> == std::size(kContactLawNames),
+              "one normal law per name in kContactLawNames, in the same order");
+
 void Simulation::prepare() {
   const Scene& sc = scene_;
   const bool friction = sc.effects.friction;
@@ -61,11 +68,11 @@ void Simulation::prepare() {
     state_.torque = Eigen::Matrix3Xd::Zero(3, state_.size());
   }
   neighbors_ = NeighborScratch(sc.tube.length, sc.derived.max_diameter);
-  normal_ = SpringDashpot{sc.contact.k, sc.contact.eta,
-                          sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0};
+  const double share = sc.contact.wall_damping == WallDamping::Relative ? 1.0 : 0.0;
+  normal_ = make_normal_law(sc.contact.law, sc.contact.k, sc.contact.eta, share);
   if (friction) {
-    friction_ = Friction<SpringDashpot>{normal_, sc.contact.k_t, sc.contact.eta_t, sc.contact.mu,
-                                        sc.run.dt};
+    friction_ = FrictionLaw{SpringDashpot{sc.contact.k, sc.contact.eta, share}, sc.contact.k_t,
+                            sc.contact.eta_t, sc.contact.mu, sc.run.dt};
     history_ = std::make_unique<ContactHistory>(state_.size() + sc.derived.N_wall + 1);
   }
   // One instantiation of the neighbour loop per law × sizes × wall model, chosen here once.
@@ -79,7 +86,20 @@ void Simulation::prepare() {
     if (friction)
       with_sizes(&friction_);
     else
-      with_sizes(&normal_);
+      std::visit(
+          [&](const auto& law) {
+            using Law = std::decay_t<decltype(law)>;
+            using Model = std::decay_t<decltype(wall)>;
+            // Scene validation refuses the combination; this keeps a caller who built a Scene by
+            // hand from running a law against weights that were not derived for it.
+            if constexpr (std::is_same_v<Model, SmoothWall> && !Law::kMatchedToSmoothWall)
+              throw std::invalid_argument("contact.law = \"" +
+                                          std::string(to_string(sc.contact.law)) +
+                                          "\" cannot run against the smooth wall");
+            else
+              with_sizes(&law);
+          },
+          normal_);
   });
   visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
 }
@@ -258,14 +278,14 @@ void Simulation::notify(bool initial) {
       if (state_.step != a.next_due) continue;
       a.next_due = a.schedule.next_due(state_.step);
     }
-    Observer* observer = a.observer.get();
     // The last force evaluation left the wall at its own time (the start of the step for the
-    // Euler schemes); observers see it at the state's time. Done only when someone looks.
-    if (!wall_current && observer->reads_wall()) {
+    // Euler schemes); observers see it at the state's time. update(t) sets the wall to t from
+    // nothing but t, so the next force evaluation's own update gives the same bits.
+    if (!wall_current) {
       visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
       wall_current = true;
     }
-    observer->observe(snapshot());
+    a.observer->observe(snapshot());
   }
 }
 

@@ -10,9 +10,9 @@
 #include <vector>
 
 #include "sim/contact/contact_history.h"
+#include "sim/contact/contact_laws.h"
 #include "sim/contact/friction.h"
 #include "sim/contact/neighbor_scratch.h"
-#include "sim/contact/spring_dashpot.h"
 #include "sim/hdf5/checkpoint_group.h"
 #include "sim/integrate/integrators.h"
 #include "sim/neighbor/cell_list.h"
@@ -82,9 +82,9 @@ private:
 
   Scene scene_;
   Wall wall_;
-  NeighborScratch neighbors_; // cell list and contact rows, kept between steps
-  SpringDashpot normal_;
-  Friction<SpringDashpot> friction_;
+  NeighborScratch neighbors_;               // cell list and contact rows, kept between steps
+  NormalLaw normal_;                        // contact.law's
+  FrictionLaw friction_;                    // only with effects.friction
   std::unique_ptr<ContactHistory> history_; // only with friction
   ParticleState state_;
   ContactStats stats_;

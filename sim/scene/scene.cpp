@@ -43,6 +43,10 @@ const char* to_string(WallModel w) {
   return kWallModelNames[static_cast<int>(w)];
 }
 
+const char* to_string(ContactLawKind law) {
+  return kContactLawNames[static_cast<int>(law)];
+}
+
 const char* to_string(SizeDistribution d) {
   return d == SizeDistribution::Monodisperse ? "monodisperse" : "uniform";
 }
@@ -128,6 +132,19 @@ template <class Get> KeyBinding real(const std::string& key, Get get) {
   return {key, [key, get](Scene& s, const toml::node& n) { get(s) = as_double(key, n); },
           [get](const Scene& s) { return fmt(get(const_cast<Scene&>(s))); }};
 }
+// A key whose value is one of names (in the enum's order); hint: what the refusal expects.
+template <class Enum, std::size_t Count, class Get>
+KeyBinding choice(const std::string& key, const char* const (&names)[Count], const char* hint,
+                  Get get) {
+  return {key,
+          [key, &names, hint, get](Scene& s, const toml::node& n) {
+            const auto v = as_string(key, n);
+            const auto* found = std::find(std::begin(names), std::end(names), v);
+            if (found == std::end(names)) fail(key, n, hint);
+            get(s) = static_cast<Enum>(found - std::begin(names));
+          },
+          [get](const Scene& s) { return std::string(to_string(get(const_cast<Scene&>(s)))); }};
+}
 template <class Get> KeyBinding integer(const std::string& key, Get get) {
   return {key,
           [key, get](Scene& s, const toml::node& n) {
@@ -166,6 +183,8 @@ const std::vector<KeyBinding>& bindings() {
                      [](Scene& s) -> double& { return s.particles.diameter_min; }));
     b.push_back(real("particles.diameter_max",
                      [](Scene& s) -> double& { return s.particles.diameter_max; }));
+    b.push_back(choice<ContactLawKind>("contact.law", kContactLawNames, kContactLawHint,
+                                       [](Scene& s) -> ContactLawKind& { return s.contact.law; }));
     b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
     b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
     b.push_back({"contact.wall_damping",
@@ -182,15 +201,8 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back(real("contact.mu", [](Scene& s) -> double& { return s.contact.mu; }));
     b.push_back(real("contact.k_t", [](Scene& s) -> double& { return s.contact.k_t; }));
     b.push_back(real("contact.eta_t", [](Scene& s) -> double& { return s.contact.eta_t; }));
-    b.push_back({"effects.wall",
-                 [](Scene& s, const toml::node& n) {
-                   const auto v = as_string("effects.wall", n);
-                   const auto* names = std::begin(kWallModelNames);
-                   const auto* found = std::find(names, std::end(kWallModelNames), v);
-                   if (found == std::end(kWallModelNames)) fail("effects.wall", n, kWallModelHint);
-                   s.effects.wall = static_cast<WallModel>(found - names);
-                 },
-                 [](const Scene& s) { return std::string(to_string(s.effects.wall)); }});
+    b.push_back(choice<WallModel>("effects.wall", kWallModelNames, kWallModelHint,
+                                  [](Scene& s) -> WallModel& { return s.effects.wall; }));
     b.push_back({"effects.gravity",
                  [](Scene& s, const toml::node& n) {
                    const auto* a = n.as_array();
@@ -559,7 +571,13 @@ void validate_parameters(Scene& s) {
           "1 (lengths are in units of d)");
   require(s.particles.mass == 1.0, "particles.mass", s.particles.mass,
           "1 (masses are in units of m)");
-  require(s.contact.k == 1.0, "contact.k", s.contact.k, "1 (stiffness is the unit of k)");
+  if (s.contact.law == ContactLawKind::Linear)
+    require(s.contact.k == 1.0, "contact.k", s.contact.k, "1 (stiffness is the unit of k)");
+  else // Hertz's k ξ^{3/2} is as stiff as the linear law's k ξ only at ξ = 1 d: a stiffer k keeps
+       // its overlaps those of the paper's law (k = 1 lets spheres through the paper's lattice)
+    require(std::isfinite(s.contact.k) && s.contact.k >= 1 && s.contact.k <= 1e4, "contact.k",
+            s.contact.k,
+            "1 <= k <= 1e4 for contact.law = \"hertz\" (in units of the linear law's k)");
   require(std::isfinite(s.contact.eta) && s.contact.eta >= 0 && s.contact.eta < std::sqrt(2.0),
           "contact.eta", s.contact.eta, "0 <= eta < sqrt(2) (an underdamped contact)");
   require(std::isfinite(s.contact.mu) && s.contact.mu >= 0 && s.contact.mu <= 100, "contact.mu",
@@ -668,7 +686,10 @@ void derive_lattice_and_stability(Scene& s) {
   D.N_wall = static_cast<std::int64_t>(D.per_layer) * D.layers;
 
   const double eta = s.contact.eta;
-  D.restitution = std::exp(-M_PI * eta / std::sqrt(2 - eta * eta));
+  // The linear law's, the same at every impact speed; Hertz's depends on the speed (none given).
+  D.restitution = s.contact.law == ContactLawKind::Linear
+                      ? std::exp(-M_PI * eta / std::sqrt(2 - eta * eta))
+                      : std::numeric_limits<double>::quiet_NaN();
 
   // Stability bound. A mobile pair is an oscillator with ω² = 2k/m; a sphere pressed into the
   // wall touches many overlapping wall spheres at once. With wall spheres at areal density
@@ -679,9 +700,12 @@ void derive_lattice_and_stability(Scene& s) {
   const double layer_spacing = s.tube.length / D.layers;
   const double arc_spacing = 2 * M_PI * (a + d / 2) / D.per_layer;
   const double depth = 0.2;
+  // A contact's stiffness at that depth: k for the linear law, dF/dξ = (3/2) k √δ for Hertz's.
+  const double k_contact =
+      s.contact.law == ContactLawKind::Linear ? s.contact.k : 1.5 * s.contact.k * std::sqrt(depth);
   const double k_wall =
-      s.contact.k * M_PI * (2 * depth - depth * depth) / (arc_spacing * layer_spacing);
-  const double k_stiffest = k_wall + 6 * 2 * s.contact.k;
+      k_contact * M_PI * (2 * depth - depth * depth) / (arc_spacing * layer_spacing);
+  const double k_stiffest = k_wall + 6 * 2 * k_contact;
   // Tangential springs stiffen every contact by k_t/k; the lightest sphere sets ω.
   const double stiffness =
       k_stiffest * (s.effects.friction ? 1 + s.contact.k_t / s.contact.k : 1.0);
@@ -704,6 +728,15 @@ void validate_run_and_output(Scene& s) {
     throw SceneError("contact.wall_damping = \"sphere\" is a variant of the paper's frictionless "
                      "lattice wall only; "
                      "it cannot be combined with effects.friction or effects.wall = \"smooth\"");
+  if (s.contact.law != ContactLawKind::Linear && s.effects.wall != WallModel::Lattice)
+    throw SceneError(std::string("contact.law = \"") + to_string(s.contact.law) +
+                     "\" with effects.wall = \"" + to_string(s.effects.wall) +
+                     "\": the smooth wall stands for the lattice's springs under the linear law "
+                     "only; use effects.wall = \"lattice\"");
+  if (s.contact.law != ContactLawKind::Linear && s.effects.friction)
+    throw SceneError(std::string("contact.law = \"") + to_string(s.contact.law) +
+                     "\" with effects.friction = true: friction runs over the paper's linear law "
+                     "only (contact.law = \"linear\")");
   if (s.run.stop_when == StopWhen::Jammed && !(s.control.strain_rate > 0))
     throw SceneError("run.stop_when = \"jammed\" with control.strain_rate = 0: J/J~ is undefined "
                      "without a wave");

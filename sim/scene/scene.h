@@ -26,9 +26,17 @@ inline constexpr const char* kWallModelNames[] = {"lattice", "smooth"};
 inline constexpr const char* kWallModelHint =
     "\"lattice\" (the paper's wall of spheres) or \"smooth\"";
 
+// The normal contact laws, in the order of sim/contact/contact_laws.h's NormalLaw, and their names
+// in contact.law: the paper's linear spring and dashpot, or Hertz's (sim/contact/hertz.h).
+enum class ContactLawKind { Linear, Hertz };
+inline constexpr const char* kContactLawNames[] = {"linear", "hertz"};
+inline constexpr const char* kContactLawHint =
+    "\"linear\" (the paper's spring and dashpot) or \"hertz\" (k xi^{3/2} - eta xi^{1/2} v_n)";
+
 const char* to_string(Integrator);
 const char* to_string(InitialCondition);
 const char* to_string(WallModel);
+const char* to_string(ContactLawKind);
 const char* to_string(SizeDistribution);
 
 struct TubeParams {
@@ -77,6 +85,7 @@ enum class WallDamping { Relative, Sphere };
 const char* to_string(WallDamping);
 
 struct ContactParams {
+  ContactLawKind law = ContactLawKind::Linear;
   double k = 1.0;       // spring constant
   double eta = 5.48e-3; // viscosity η of the normal dashpot
   WallDamping wall_damping = WallDamping::Relative;

@@ -173,6 +173,13 @@ TEST(AccuracyCommand, TinyRunWritesTheTableTheCsvAndThePlot) {
     const std::string integrator = f[column["integrator"]];
     const double dt = std::stod(f[column["dt"]]);
     const double e = std::stod(f[column["restitution"]]);
+    // The row's law's restitution: the paper's closed form, or Hertz's two-body integration.
+    const bool hertz = f[column["wall"]] == kHertzCase;
+    const double e_law = std::stod(f[column["restitution_exact"]]);
+    if (hertz) // speed-dependent, and well apart from the linear law's at the same η
+      EXPECT_GT(e_law, exact_restitution() + 0.005) << line;
+    else
+      EXPECT_NEAR(e_law, exact_restitution(), 1e-9) << line; // printed to 10 digits
     const double drift = std::stod(f[column["energy_drift"]]);
     const double cost = std::stod(f[column["seconds_per_time_unit"]]);
     const long penetrations = std::stol(f[column["penetrations"]]);
@@ -187,23 +194,24 @@ TEST(AccuracyCommand, TinyRunWritesTheTableTheCsvAndThePlot) {
       else
         EXPECT_GT(drift, 0) << line;
     } else {
-      EXPECT_NEAR(e, exact_restitution(), 2e-3) << line;
+      EXPECT_NEAR(e, e_law, 2e-3) << line;
       EXPECT_LT(std::fabs(drift), 1e-3) << line;
       // The lattice holds the spheres; the smooth wall (one spring k per sphere) lets the
       // wave's radial speed push centres through it (docs/accuracy.md), so only the lattice
       // is held to zero.
-      if (f[column["wall"]] == "lattice") {
+      if (f[column["wall"]] == "lattice" || hertz) {
         EXPECT_EQ(penetrations, 0) << line;
       }
       EXPECT_TRUE(std::isfinite(std::stod(f[column["jst_deviation"]]))) << line;
     }
     if (integrator == "semi_implicit_euler" && std::fabs(dt - kPaperDt) < 1e-12) {
-      EXPECT_LT(std::fabs(e - exact_restitution()), 3e-4) << line;
+      EXPECT_LT(std::fabs(e - e_law), 3e-4) << line;
       EXPECT_LT(std::stod(f[column["restitution_worst_error"]]), 1.1e-3) << line;
     }
   }
   // 3 integrators × 3 steps for each wall model the engine accepts (the lattice always).
   EXPECT_EQ(rows_per_wall["lattice"], 9);
+  EXPECT_EQ(rows_per_wall[kHertzCase], 9);
   EXPECT_EQ(rows % 9, 0);
   fs::remove_all(out);
   fs::remove(out.string() + ".log");

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "law_checks.h"
 #include "sim/contact/contact_forces.h"
 #include "sim/contact/friction.h"
 #include "sim/contact/spring_dashpot.h"
@@ -16,30 +17,14 @@ namespace {
 template <class Law>
 PairGeometry geometry(const double dx[3], const double dv[3], double sigma,
                       const double* omega_i = nullptr, const double* omega_j = nullptr) {
-  PairGeometry g;
-  const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-  pair_geometry<Law>(g, dx, r2, sigma, dv, 0.5, 0.5, omega_i, omega_j);
-  return g;
+  return perigran::testing::law_geometry<Law>(dx, dv, sigma, omega_i, omega_j);
 }
 
 } // namespace
 
 TEST(ContactLaws, SpringDashpotForceIsMinusTheEnergyGradient) {
-  const SpringDashpot law{1.3, 0.0};
-  const double dv[3] = {0, 0, 0};
-  for (const double r : {0.55, 0.8, 0.97}) {
-    const double dx[3] = {0.6 * r, -0.48 * r, 0.64 * r}; // |(0.6, −0.48, 0.64)| = 1
-    const double h = 1e-6;
-    const double dx_plus[3] = {dx[0] * (1 + h / r), dx[1] * (1 + h / r), dx[2] * (1 + h / r)};
-    const double dx_minus[3] = {dx[0] * (1 - h / r), dx[1] * (1 - h / r), dx[2] * (1 - h / r)};
-    const double dU_dr = (law.energy(geometry<SpringDashpot>(dx_plus, dv, 1.0)) -
-                          law.energy(geometry<SpringDashpot>(dx_minus, dv, 1.0))) /
-                         (2 * h);
-    const ContactResult c = law.evaluate(geometry<SpringDashpot>(dx, dv, 1.0));
-    const double f_along_n = (c.force[0] * dx[0] + c.force[1] * dx[1] + c.force[2] * dx[2]) / r;
-    EXPECT_NEAR(f_along_n, -dU_dr, 1e-7) << "r = " << r; // F·n = −dU/dr = k ξ
-    EXPECT_NEAR(f_along_n, 1.3 * (1.0 - r), 1e-12);
-  }
+  perigran::testing::expect_force_is_minus_energy_gradient(
+      SpringDashpot{1.3, 0.0}, [](double xi) { return 1.3 * xi; }); // F·n = −dU/dr = k ξ
 }
 
 TEST(ContactLaws, SpringDashpotDampsOnlyTheNormalVelocity) {
