@@ -10,6 +10,7 @@ add_library(perigran_analysis
   sweep_plan.cpp
   sweep_store.cpp
   file_kind.cpp
+  transport_cost.cpp
   critical_width.cpp
   plots.cpp
   kymograph.cpp

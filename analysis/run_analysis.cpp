@@ -1,6 +1,7 @@
 #include "analysis/run_analysis.h"
 
 #include "analysis/ensemble.h"
+#include "analysis/transport_cost.h"
 #include "sim/number_text.h"
 
 #include <cmath>
@@ -57,8 +58,10 @@ std::string describe_single_run(const std::string& run_file) {
     out << "  tau: none (" << to_string(tr.status) << ": " << tr.reason << ")\n";
     break;
   }
-  out << "  J_st/J~ = " << digits4(r.J_st) << " (the mean over the last quarter of the run)\n"
-      << "  one run has no ensemble statistics: perigran ensemble SCENE --runs M gives <tau>, "
+  out << "  J_st/J~ = " << digits4(r.J_st) << " (the mean over the last quarter of the run)\n";
+  if (const auto cost = transport_cost(run_file))
+    out << "  wall power: " << describe(*cost) << "\n";
+  out << "  one run has no ensemble statistics: perigran ensemble SCENE --runs M gives <tau>, "
          "chi_tau and chi_J\n";
   return out.str();
 }

@@ -15,6 +15,7 @@
 #include "analysis/plots.h"
 #include "analysis/run_pool.h"
 #include "analysis/sweep_store.h"
+#include "analysis/transport_cost.h"
 #include "cli/commands.h"
 #include "sim/hdf5/file_diagnosis.h"
 #include "sim/io/run_file.h"
@@ -201,7 +202,10 @@ int run_info(const std::string& path) {
               c.crossings.size(), net);
   if (!c.t.empty() && c.t.back() > c.t.front())
     std::printf(" (J_z' = %.4g over the run)", net / (c.t.back() - c.t.front()));
-  std::printf("\n  log\n");
+  std::printf("\n");
+  if (const auto cost = analysis::transport_cost(path))
+    std::printf("  wall power   %s\n", analysis::describe(*cost).c_str());
+  std::printf("  log\n");
   for (const auto& l : c.log)
     std::printf("    t = %-10.4g step %-9lld %-8s %s\n", l.t, static_cast<long long>(l.step),
                 l.kind.c_str(), l.message.c_str());

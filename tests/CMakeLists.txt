@@ -18,6 +18,7 @@ add_executable(sim_tests
   sim/golden_outputs_test.cpp
   sim/contact_law_test.cpp
   sim/hertz_test.cpp
+  sim/wall_power_test.cpp
   sim/run_session_test.cpp
   sim/integrator_test.cpp
   sim/fields_test.cpp

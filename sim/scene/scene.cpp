@@ -132,6 +132,11 @@ template <class Get> KeyBinding real(const std::string& key, Get get) {
   return {key, [key, get](Scene& s, const toml::node& n) { get(s) = as_double(key, n); },
           [get](const Scene& s) { return fmt(get(const_cast<Scene&>(s))); }};
 }
+template <class Get> KeyBinding boolean(const std::string& key, Get get) {
+  return {
+      key, [key, get](Scene& s, const toml::node& n) { get(s) = as_bool(key, n); },
+      [get](const Scene& s) { return std::string(get(const_cast<Scene&>(s)) ? "true" : "false"); }};
+}
 // A key whose value is one of names (in the enum's order); hint: what the refusal expects.
 template <class Enum, std::size_t Count, class Get>
 KeyBinding choice(const std::string& key, const char* const (&names)[Count], const char* hint,
@@ -223,18 +228,11 @@ const std::vector<KeyBinding>& bindings() {
                      out += fmt(s.effects.gravity[k]) + (k < 2 ? ", " : "]");
                    return out;
                  }});
-    b.push_back(
-        {"effects.friction",
-         [](Scene& s, const toml::node& n) { s.effects.friction = as_bool("effects.friction", n); },
-         [](const Scene& s) { return std::string(s.effects.friction ? "true" : "false"); }});
+    b.push_back(boolean("effects.friction", [](Scene& s) -> bool& { return s.effects.friction; }));
     b.push_back(
         real("guards.max_overlap", [](Scene& s) -> double& { return s.guards.max_overlap; }));
-    b.push_back(
-        {"guards.stop_on_escape",
-         [](Scene& s, const toml::node& n) {
-           s.guards.stop_on_escape = as_bool("guards.stop_on_escape", n);
-         },
-         [](const Scene& s) { return std::string(s.guards.stop_on_escape ? "true" : "false"); }});
+    b.push_back(boolean("guards.stop_on_escape",
+                        [](Scene& s) -> bool& { return s.guards.stop_on_escape; }));
     b.push_back(integer("guards.escape_check_every",
                         [](Scene& s) -> std::int64_t& { return s.guards.escape_check_every; }));
     b.push_back(real("control.w", [](Scene& s) -> double& { return s.control.w; }));
@@ -306,31 +304,16 @@ const std::vector<KeyBinding>& bindings() {
                         [](Scene& s) -> std::int64_t& { return s.output.fields_every; }));
     b.push_back(integer("output.field_bins",
                         [](Scene& s) -> std::int64_t& { return s.output.field_bins; }));
+    b.push_back(boolean("output.compress_fields",
+                        [](Scene& s) -> bool& { return s.output.compress_fields; }));
     b.push_back(
-        {"output.compress_fields",
-         [](Scene& s, const toml::node& n) {
-           s.output.compress_fields = as_bool("output.compress_fields", n);
-         },
-         [](const Scene& s) { return std::string(s.output.compress_fields ? "true" : "false"); }});
+        boolean("output.wall_frames", [](Scene& s) -> bool& { return s.output.wall_frames; }));
+    b.push_back(boolean("output.reuse_wall_frames",
+                        [](Scene& s) -> bool& { return s.output.reuse_wall_frames; }));
     b.push_back(
-        {"output.wall_frames",
-         [](Scene& s, const toml::node& n) {
-           s.output.wall_frames = as_bool("output.wall_frames", n);
-         },
-         [](const Scene& s) { return std::string(s.output.wall_frames ? "true" : "false"); }});
-    b.push_back({"output.reuse_wall_frames",
-                 [](Scene& s, const toml::node& n) {
-                   s.output.reuse_wall_frames = as_bool("output.reuse_wall_frames", n);
-                 },
-                 [](const Scene& s) {
-                   return std::string(s.output.reuse_wall_frames ? "true" : "false");
-                 }});
+        boolean("output.wall_power", [](Scene& s) -> bool& { return s.output.wall_power; }));
     b.push_back(
-        {"output.frame_thread",
-         [](Scene& s, const toml::node& n) {
-           s.output.frame_thread = as_bool("output.frame_thread", n);
-         },
-         [](const Scene& s) { return std::string(s.output.frame_thread ? "true" : "false"); }});
+        boolean("output.frame_thread", [](Scene& s) -> bool& { return s.output.frame_thread; }));
     b.push_back(
         real("output.flush_seconds", [](Scene& s) -> double& { return s.output.flush_seconds; }));
     b.push_back(integer("output.checkpoint_every",
@@ -728,6 +711,10 @@ void validate_run_and_output(Scene& s) {
     throw SceneError("contact.wall_damping = \"sphere\" is a variant of the paper's frictionless "
                      "lattice wall only; "
                      "it cannot be combined with effects.friction or effects.wall = \"smooth\"");
+  if (s.output.wall_power && s.effects.friction)
+    throw SceneError("output.wall_power = true with effects.friction = true: friction's tangential "
+                     "forces live in the run's contact history, which observers do not see; the "
+                     "wall's power is measured for frictionless runs only");
   if (s.contact.law != ContactLawKind::Linear && s.effects.wall != WallModel::Lattice)
     throw SceneError(std::string("contact.law = \"") + to_string(s.contact.law) +
                      "\" with effects.wall = \"" + to_string(s.effects.wall) +

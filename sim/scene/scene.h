@@ -134,7 +134,8 @@ struct OutputParams {
   std::int64_t fields_every = 10; // steps between rows of /fields (0: none)
   std::int64_t field_bins = 200;  // bins of /fields over [0, L)
   bool compress_fields = false;   // shuffle and deflate /fields (smaller, dearer)
-  bool wall_frames = true;        // write wall.pvd beside particles.pvd
+  bool wall_power = false; // /wall_power: the wall's axial force and power, every timeseries_every
+  bool wall_frames = true; // write wall.pvd beside particles.pvd
   // The wall is periodic in time: wall frames are written at ⌈λ / (c dt)⌉ grid phases only, each
   // frame shows the one nearest its phase (ct mod λ; within half a step's advance), and a frame at
   // a grid phase already written is listed in wall.pvd with that file (sim/io/frame_writer.cpp).

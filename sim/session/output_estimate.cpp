@@ -51,6 +51,9 @@ OutputEstimate estimate_outputs(const Scene& scene, std::int64_t first_step) {
   const double N = static_cast<double>(scene.derived.N);
   OutputEstimate e;
   if (o.timeseries_every > 0) e.timeseries = (steps / o.timeseries_every + 1) * kSeriesRow;
+  // /wall_power: four 8-byte columns a row, on the time series' schedule.
+  if (o.wall_power && o.timeseries_every > 0)
+    e.timeseries += (steps / o.timeseries_every + 1) * 4 * 8.0;
   if (o.fields_every > 0) {
     // Whole chunks of up to 512 rows (run_file.cpp's create_table), allocated as they start.
     const double rows = steps / o.fields_every + 1;

@@ -17,6 +17,7 @@
 #include "sim/io/fields_writer.h"
 #include "sim/io/frame_layout.h"
 #include "sim/io/timeseries_writer.h"
+#include "sim/io/wall_power.h"
 #include "sim/run/preflight.h"
 #include "sim/version.h"
 
@@ -149,6 +150,13 @@ Checkpoint read_checkpoint(const std::string& path) {
   return c;
 }
 
+// The series tables of run.h5 beside /timeseries that the scene's observers write.
+std::vector<const run_layout::SeriesTable*> RunSession::series_tables(const Scene& scene) {
+  std::vector<const run_layout::SeriesTable*> tables;
+  if (scene.output.wall_power) tables.push_back(&kWallPowerTable);
+  return tables;
+}
+
 RunSession::RunSession(const Scene& scene, fs::path dir)
     : scene_(scene), dir_(std::move(dir)), checkpoint_path_(dir_ / "checkpoint.h5") {}
 
@@ -164,7 +172,8 @@ void RunSession::hold_folder() {
 std::unique_ptr<RunSession> RunSession::start(const Scene& scene, const fs::path& dir) {
   std::unique_ptr<RunSession> session(new RunSession(scene, dir));
   session->hold_folder();
-  session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
+  session->file_ =
+      std::make_unique<RunFile>((dir / "run.h5").string(), scene, series_tables(scene));
   RunFile& file = *session->file_;
   file.log(0, 0, run_layout::LogKind::start,
            "perigran " + std::string(kVersion) + " run of " + scene.source +
@@ -196,7 +205,8 @@ std::unique_ptr<RunSession> RunSession::from_state(const Scene& scene, const fs:
                                                    const ParticleState& state) {
   std::unique_ptr<RunSession> session(new RunSession(scene, dir));
   session->hold_folder();
-  session->file_ = std::make_unique<RunFile>((dir / "run.h5").string(), scene);
+  session->file_ =
+      std::make_unique<RunFile>((dir / "run.h5").string(), scene, series_tables(scene));
   session->simulation_ = std::make_unique<Simulation>(scene, state);
   session->attach_observers();
   return session;
@@ -214,8 +224,8 @@ void RunSession::restore(const fs::path& path) {
   try {
     checked_version(f.id, path.string());
     const CheckpointGroup simulation = CheckpointGroup::open(f.id, "simulation");
-    const RunFile::Lengths lengths =
-        RunFile::checkpointed_lengths(CheckpointGroup::open(f.id, "run_file"));
+    const RunFile::Lengths lengths = RunFile::checkpointed_lengths(
+        CheckpointGroup::open(f.id, "run_file"), series_tables(scene_));
     // run.h5's own faults are said as such, not as the checkpoint's: a writer killed before it
     // closed the file left HDF5's mark (cleared here: this session holds the folder), a full
     // disk left rows past the checkpoint (cut back by RunFile).
@@ -223,7 +233,7 @@ void RunSession::restore(const fs::path& path) {
     try {
       const std::string cleared = clear_stale_write_flag(run_file);
       if (!cleared.empty()) warnings_.push_back(cleared);
-      file_ = std::make_unique<RunFile>(run_file.string(), lengths, scene_);
+      file_ = std::make_unique<RunFile>(run_file.string(), lengths, scene_, series_tables(scene_));
     } catch (const std::exception& e) {
       throw RunFileDamaged(e.what());
     }
@@ -282,6 +292,9 @@ void RunSession::attach_observers() {
   }
   if (scene_.output.fields_every > 0)
     sim.attach(std::make_shared<FieldsRecorder>(scene_, file), {scene_.output.fields_every});
+  if (scene_.output.wall_power)
+    sim.attach(std::make_shared<WallPowerRecorder>(scene_, file.series(kWallPowerTable)),
+               {scene_.output.timeseries_every});
   sim.attach(std::make_shared<PeriodicCheckpoints>(*this), {scene_.output.checkpoint_every});
 }
 

@@ -65,6 +65,8 @@ public:
 
   Simulation& simulation() { return *simulation_; }
   RunFile& file() { return *file_; }
+  // The series tables beside /timeseries that the scene's observers write (output.wall_power).
+  static std::vector<const run_layout::SeriesTable*> series_tables(const Scene& scene);
   bool writes_frames() const { return frames_ != nullptr; }
   bool frames_on_a_thread() const { return frames_ && frames_->threaded(); }
   const std::vector<std::string>& warnings() const { return warnings_; }
