@@ -11,6 +11,7 @@ add_library(perigran_analysis
   sweep_store.cpp
   file_kind.cpp
   transport_cost.cpp
+  file_info.cpp
   critical_width.cpp
   plots.cpp
   kymograph.cpp

@@ -9,6 +9,7 @@ add_library(perigran_sim
   io/run_file.cpp
   io/run_layout.cpp
   io/run_follower.cpp
+  io/lammps_export.cpp
   io/frame_writer.cpp
   io/vtp_spheres.cpp
   session/run_session.cpp
