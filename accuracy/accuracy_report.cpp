@@ -267,7 +267,7 @@ void draw_noise_levels(const StudyResult& study, const std::vector<std::string>&
 
 // One curve per integrator and wall model: error against cost over the step sizes.
 void draw_curves(const StudyResult& study, const std::vector<std::string>& walls,
-                 const Panel& panel, const Window& win) {
+                 const Panel& panel) {
   for (int g = 0; g < 3; ++g) {
     for (std::size_t w = 0; w < walls.size(); ++w) {
       std::vector<double> xs, ys;
@@ -364,7 +364,7 @@ void write_plot(const std::filesystem::path& file, const StudyResult& study) {
     plmtex("t", 1.0, 0.5, 0.5, panels[k].title);
     text_size(1.0);
     if (k == 2) draw_noise_levels(study, walls, win);
-    draw_curves(study, walls, panels[k], win);
+    draw_curves(study, walls, panels[k]);
   }
   draw_legend(walls);
   // Which point is which step, said once instead of labels over the data: a smaller step costs

@@ -1,6 +1,7 @@
 # perigran_analysis: ensembles, sweeps, the paper's diagnostics (τ, J_st, χ_J), fits and plots.
 # It runs `perigran run` as child processes and reads their run.h5; it never links the engine's
-# step loop. PLplot draws the report's figures when the build found it (PERIGRAN_PLOTS).
+# step loop. PLplot draws the report's figures when the build found it (PERIGRAN_PLOTS); MPI runs
+# `perigran sweep` under mpirun when the build found it (PERIGRAN_MPI, sweep_runner.cpp).
 add_library(perigran_analysis
   flux_statistics.cpp
   segmented_fit.cpp
@@ -12,6 +13,8 @@ add_library(perigran_analysis
   file_kind.cpp
   transport_cost.cpp
   file_info.cpp
+  study_folder.cpp
+  sweep_runner.cpp
   critical_width.cpp
   plots.cpp
   kymograph.cpp
@@ -24,4 +27,10 @@ target_link_libraries(perigran_analysis
 if(PERIGRAN_PLOTS)
   target_link_libraries(perigran_analysis PRIVATE PkgConfig::PLPLOT)
   target_compile_definitions(perigran_analysis PRIVATE PERIGRAN_HAVE_PLPLOT)
+endif()
+if(PERIGRAN_MPI)
+  target_link_libraries(perigran_analysis PRIVATE MPI::MPI_C)
+  # The C API only (OpenMPI would otherwise pull in its deprecated C++ bindings).
+  set_source_files_properties(sweep_runner.cpp PROPERTIES COMPILE_DEFINITIONS
+    "PERIGRAN_HAVE_MPI;OMPI_SKIP_MPICXX;MPICH_SKIP_MPICXX")
 endif()

@@ -12,16 +12,11 @@ endif()
 target_compile_definitions(perigran PRIVATE PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The executable lives at build/perigran, where the scripts and README point.
 set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-# Ensembles, sweeps and their analysis (analysis/), the accuracy study (accuracy/); MPI for
-# `perigran sweep` when the build found it.
+# Ensembles, sweeps and their analysis (analysis/, which links MPI for `perigran sweep` when the
+# build found it), the accuracy study (accuracy/).
 target_sources(perigran PRIVATE ensemble_command.cpp sweep_command.cpp collect_command.cpp analyze_command.cpp
-    study_folder.cpp accuracy_command.cpp kymograph_command.cpp)
+    accuracy_command.cpp kymograph_command.cpp)
 target_link_libraries(perigran PRIVATE perigran_analysis perigran_accuracy)
-if(PERIGRAN_MPI)
-  target_link_libraries(perigran PRIVATE MPI::MPI_C)
-  # The C API only (OpenMPI would otherwise pull in its deprecated C++ bindings).
-  target_compile_definitions(perigran PRIVATE PERIGRAN_HAVE_MPI OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
-endif()
 # The commit and build type in `perigran --version`, refreshed at every build (build_info.cmake).
 add_custom_target(perigran_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/build_info.h

@@ -12,7 +12,7 @@
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
-#include "cli/study_folder.h"
+#include "analysis/study_folder.h"
 
 namespace perigran::cli {
 

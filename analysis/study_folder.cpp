@@ -1,18 +1,17 @@
-#include "cli/study_folder.h"
+#include "analysis/study_folder.h"
 
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "analysis/sweep_store.h"
-#include "cli/run_options.h"
 #include "sim/session/folder_lock.h"
 #include "sim/session/output_estimate.h"
 #include "sim/session/output_folder.h"
 
-namespace perigran::cli {
+namespace perigran::analysis {
 
-bool adopt_study_folder(const std::string& out_dir, const analysis::SweepPlan& plan, bool force,
+bool adopt_study_folder(const std::string& out_dir, const SweepPlan& plan, bool force,
                         const std::string& command, bool exclusive) {
   // What ensemble, sweep, collect and analyze write into a study's folder.
   const OwnOutputs own{
@@ -68,14 +67,18 @@ bool adopt_study_folder(const std::string& out_dir, const analysis::SweepPlan& p
   return true;
 }
 
-bool study_fits_on_disk(const std::vector<analysis::RunJob>& jobs, const std::string& out_dir,
-                        bool force, const std::string& command) {
+bool study_fits_on_disk(const std::vector<RunJob>& jobs, const std::string& out_dir, bool force,
+                        const std::string& command) {
   std::int64_t left = 0;
   for (const auto& j : jobs)
     left += !analysis::run_finished(j.directory);
+  if (left == 0) return true; // nothing to run
   Scene scene;
-  if (left == 0 || !load_scene_or_report(jobs.front().scene_path, jobs.front().overrides, scene))
-    return true; // nothing to run, or the runs report their scene themselves
+  try {
+    scene = load_scene_file(jobs.front().scene_path, jobs.front().overrides);
+  } catch (const std::exception&) {
+    return true; // the runs report their scene themselves
+  }
   const double each = estimate_outputs(scene).total(), free = free_bytes(out_dir);
   const double all = each * static_cast<double>(left);
   if (all >= 1e8 || (free >= 0 && all > free))
@@ -92,4 +95,4 @@ bool study_fits_on_disk(const std::vector<analysis::RunJob>& jobs, const std::st
   return true;
 }
 
-} // namespace perigran::cli
+} // namespace perigran::analysis
