@@ -9,10 +9,10 @@
 
 #include "analysis/ensemble.h"
 #include "analysis/run_pool.h"
+#include "analysis/study_folder.h"
 #include "analysis/sweep_plan.h"
 #include "analysis/sweep_store.h"
 #include "cli/commands.h"
-#include "analysis/study_folder.h"
 
 namespace perigran::cli {
 
