@@ -29,7 +29,7 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
       }
       return;
     }
-    try {
+    exit_status = report_errors([&] {
       const std::string report = analysis::write_report(*dir);
       std::ifstream in(report);
       std::string line;
@@ -44,14 +44,8 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
       if (!analysis::plots_available())
         std::cerr << "perigran: " << analysis::kPlotsMissing
                   << ": the report has its tables but no figures\n";
-      exit_status = 0;
-    } catch (const analysis::SweepError& e) {
-      std::cerr << "perigran: " << e.what() << "\n";
-      exit_status = 2;
-    } catch (const std::exception& e) {
-      std::cerr << "perigran: " << e.what() << "\n";
-      exit_status = 1;
-    }
+      return 0;
+    });
   });
 }
 

@@ -12,17 +12,11 @@ void add_collect_command(CLI::App& app, int& exit_status) {
   auto* cmd = app.add_subcommand("collect", "Merge the shards of a sweep into DIR/sweep.h5");
   cmd->add_option("dir", *dir, "Sweep directory (the --out of the shards)")->required();
   cmd->callback([dir, &exit_status] {
-    try {
+    exit_status = report_errors([&] {
       const std::string written = analysis::collect_sweep(*dir); // before printing: it may throw
       std::cerr << "perigran: " << written << "\n";
-      exit_status = 0;
-    } catch (const analysis::SweepError& e) {
-      std::cerr << "perigran: " << e.what() << "\n";
-      exit_status = 2;
-    } catch (const std::exception& e) {
-      std::cerr << "perigran: " << e.what() << "\n";
-      exit_status = 1;
-    }
+      return 0;
+    });
   });
 }
 

@@ -3,7 +3,16 @@
 #pragma once
 #include <CLI/CLI.hpp>
 
+#include <functional>
+
 namespace perigran::cli {
+
+// Runs a command's work and turns what it throws into an exit status, one mapping for every
+// command (sim/session/exit_status.h): bad input (a SceneError, a SweepError) 2, an output that
+// could not be written (OutputError) 4, anything else 1; the message goes to stderr as
+// "perigran: <what>". Returns body's own status when it returns.
+int report_errors(const std::function<int()>& body);
+
 void add_run_command(CLI::App& app, int& exit_status);
 void add_info_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);

@@ -23,27 +23,26 @@ inline void kick_rotation(ParticleState& s, double h) {
     s.angular_velocity.col(i) += h * s.torque.col(i) / moment_of_inertia(s.mass[i], s.diameter[i]);
 }
 
-struct ExplicitEulerStep {
+// The two Euler schemes from F(x, v) at the start of the step: explicit Euler moves x with the old
+// v (x += dt v, then v += dt F), semi-implicit (symplectic) Euler with the new one (v += dt F,
+// then x += dt v).
+template <bool kNewVelocityMovesX> struct EulerStep {
   template <class Force> void operator()(ParticleState& s, double dt, Force&& force) const {
     force(s);
-    s.position += dt * s.velocity;
-    s.velocity += dt * s.force;
+    if constexpr (kNewVelocityMovesX) {
+      s.velocity += dt * s.force;
+      s.position += dt * s.velocity;
+    } else {
+      s.position += dt * s.velocity;
+      s.velocity += dt * s.force;
+    }
     s.time += dt;
     ++s.step;
     if (s.rotates()) kick_rotation(s, dt);
   }
 };
-
-struct SemiImplicitEulerStep {
-  template <class Force> void operator()(ParticleState& s, double dt, Force&& force) const {
-    force(s);
-    s.velocity += dt * s.force;
-    s.position += dt * s.velocity;
-    s.time += dt;
-    ++s.step;
-    if (s.rotates()) kick_rotation(s, dt);
-  }
-};
+using ExplicitEulerStep = EulerStep<false>;
+using SemiImplicitEulerStep = EulerStep<true>;
 
 // Velocity Verlet keeps the force of the previous step: state.force (and state.torque) must hold
 // F(x, v) at entry (the Simulation evaluates it once before the first step).

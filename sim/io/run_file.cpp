@@ -183,10 +183,7 @@ std::string fmt(double v) {
 RunFile::RunFile(const std::string& path, const Scene& scene,
                  std::span<const run_layout::SeriesTable* const> extra) {
   try {
-    series_.push_back(std::make_unique<Series>(run_layout::kTimeseries));
-    for (const auto* table : extra)
-      series_.push_back(std::make_unique<Series>(*table));
-    timeseries_ = series_.front().get();
+    register_tables(extra);
     create(path, scene);
   } catch (...) {
     release();
@@ -197,15 +194,19 @@ RunFile::RunFile(const std::string& path, const Scene& scene,
 RunFile::RunFile(const std::string& path, const Lengths& keep, const Scene& scene,
                  std::span<const run_layout::SeriesTable* const> extra) {
   try {
-    series_.push_back(std::make_unique<Series>(run_layout::kTimeseries));
-    for (const auto* table : extra)
-      series_.push_back(std::make_unique<Series>(*table));
-    timeseries_ = series_.front().get();
+    register_tables(extra);
     reopen(path, keep, scene);
   } catch (...) {
     release();
     throw;
   }
+}
+
+void RunFile::register_tables(std::span<const run_layout::SeriesTable* const> extra) {
+  series_.push_back(std::make_unique<Series>(run_layout::kTimeseries));
+  for (const auto* table : extra)
+    series_.push_back(std::make_unique<Series>(*table));
+  timeseries_ = series_.front().get();
 }
 
 RunFile::Series& RunFile::series(const run_layout::SeriesTable& table) {

@@ -96,6 +96,7 @@ public:
 
 private:
   void write_all(); // what flush() writes; flush() marks the file failed if it throws
+  void register_tables(std::span<const run_layout::SeriesTable* const> extra); // /timeseries first
   void create(const std::string& path, const Scene& scene);
   void reopen(const std::string& path, const Lengths& keep, const Scene& scene);
   void release(); // closes whatever is open, without a flush
