@@ -25,6 +25,8 @@ add_library(perigran_sim
   hdf5/write_flag.cpp
   hdf5/handle.cpp
 )
+# Its headers are C++20 (concepts): a project that links it compiles them as C++20 too.
+target_compile_features(perigran_sim PUBLIC cxx_std_20)
 # One include root for the whole tree: "sim/io/run_file.h", "analysis/ensemble.h", "render/...".
 target_include_directories(perigran_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                           $<INSTALL_INTERFACE:include/perigran>)
