@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -274,6 +275,85 @@ CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_
   fit.residual = best;
   fit.ok = std::isfinite(best);
   return fit;
+}
+
+RunBracket bracket_from_runs(const std::vector<WidthRuns>& widths) {
+  RunBracket b;
+  std::vector<WidthRuns> sorted;
+  for (const auto& x : widths)
+    if (x.runs > 0) sorted.push_back(x);
+  std::sort(sorted.begin(), sorted.end(),
+            [](const WidthRuns& x, const WidthRuns& y) { return x.w < y.w; });
+  for (const auto& x : sorted)
+    if (x.jammed == 0) {
+      b.has_upper = true, b.w_none_jammed = x.w, b.horizon = x.horizon;
+      break;
+    }
+  for (const auto& x : sorted) {
+    if (b.has_upper && x.w >= b.w_none_jammed) break;
+    if (x.jammed == x.runs) b.has_lower = true, b.w_all_jammed = x.w;
+  }
+  return b;
+}
+
+namespace {
+std::string short_number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.5g", v);
+  return text;
+}
+} // namespace
+
+std::vector<FitContradiction> check_fit_against_runs(double w_c, double w_c_error,
+                                                     const std::function<double(double)>& tau_of,
+                                                     const std::vector<WidthRuns>& widths,
+                                                     double factor) {
+  std::vector<FitContradiction> out;
+  for (const auto& x : widths) {
+    if (x.runs <= 0) continue;
+    FitContradiction c;
+    c.w = x.w, c.runs = x.runs, c.jammed = x.jammed, c.horizon = x.horizon;
+    const std::string counts = std::to_string(x.jammed) + " of " + std::to_string(x.runs);
+    if (x.w < w_c) {
+      const double tau = tau_of(x.w);
+      if (!(tau > 0) || !std::isfinite(tau)) continue;
+      if (2 * x.jammed < x.runs && x.horizon >= factor * tau) {
+        c.below = true, c.tau_predicted = tau;
+        c.text = "w = " + short_number(x.w) + ": " + counts +
+                 " runs jammed by t = " + short_number(x.horizon) +
+                 ", though the fit (w_c = " + short_number(w_c) + ") predicts ⟨τ⟩ ≈ " +
+                 short_number(tau) + " there, " + short_number(x.horizon / tau) +
+                 " × shorter than the horizon";
+        out.push_back(c);
+      }
+    } else if (x.w > w_c + 2 * w_c_error && 2 * x.jammed >= x.runs) {
+      c.below = false;
+      c.text = "w = " + short_number(x.w) + ": " + counts +
+               " runs jammed by t = " + short_number(x.horizon) +
+               ", though w lies above the fit's w_c = " + short_number(w_c) +
+               " (more than 2 errors), where the fit has no transition";
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+std::string transition_finding(const std::vector<FitContradiction>& contradictions,
+                               const RunBracket& bracket) {
+  bool below = false;
+  for (const auto& c : contradictions)
+    below |= c.below;
+  std::string where;
+  if (bracket.has_lower && bracket.has_upper)
+    where = " between w = " + short_number(bracket.w_all_jammed) + " (every run jammed) and " +
+            short_number(bracket.w_none_jammed) +
+            " (none jammed by t = " + short_number(bracket.horizon) + ")";
+  if (below)
+    return "a jump, not the fitted divergence: ⟨τ⟩ stays finite and then the runs stop jamming "
+           "more abruptly than the fitted law allows" +
+           where + "; w_c is bracketed by the runs, and the fit's w_c is not an answer";
+  if (!contradictions.empty()) return "the fit's w_c is too low: runs above it jam" + where;
+  return "consistent with a divergence of ⟨τ⟩ at the fitted w_c" + where;
 }
 
 } // namespace perigran::analysis

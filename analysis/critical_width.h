@@ -1,5 +1,6 @@
 // The paper's estimates of the critical width from a sweep's ensembles.
 #pragma once
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -89,5 +90,44 @@ struct CollapseFit {
   std::string note;
 };
 CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_nu = 0);
+
+// What the runs at one width did by their horizon, for checking a w_c against them.
+struct WidthRuns {
+  double w = 0;
+  int runs = 0;       // runs counted (a run a guard stopped and that was excluded is not)
+  int jammed = 0;     // jammed by the horizon: a transition found, a start-up jam, or a jammed stop
+  double horizon = 0; // the time the runs that did not jam reached
+};
+
+// The bracket the runs themselves give, without any fit: the smallest width where no run jammed
+// by its horizon (w_none_jammed), and the largest width below it where every run jammed
+// (w_all_jammed). Either may be missing. horizon is the none-jammed width's horizon: a run there
+// might still jam later, so w_none_jammed bounds w_c from above only at that horizon.
+struct RunBracket {
+  bool has_lower = false, has_upper = false;
+  double w_all_jammed = 0, w_none_jammed = 0, horizon = 0;
+};
+RunBracket bracket_from_runs(const std::vector<WidthRuns>& widths);
+
+// A width that contradicts a reported w_c:
+//   below w_c: fewer than half its runs jammed by a horizon at least `factor` times the fit's
+//              ⟨τ⟩ there (for τ spread like an exponential about ⟨τ⟩, a run outlives 3 ⟨τ⟩ with
+//              probability e^−3 = 5 %: most runs doing so is not chance);
+//   above w_c + 2 × its error: at least half its runs jammed (the fit says τ is infinite there).
+struct FitContradiction {
+  double w = 0;
+  int runs = 0, jammed = 0;
+  double horizon = 0, tau_predicted = 0; // tau_predicted: 0 above w_c
+  bool below = true;
+  std::string text; // "w = 2.25: 0 of 8 runs jammed by t = 10960, though the fit predicts …"
+};
+// tau_of(w) is the fit's ⟨τ⟩ at w < w_c.
+std::vector<FitContradiction> check_fit_against_runs(double w_c, double w_c_error,
+                                                     const std::function<double(double)>& tau_of,
+                                                     const std::vector<WidthRuns>& widths,
+                                                     double factor = 3);
+// "a divergence": no contradiction; else "a jump" with the bracket it lies in, in words.
+std::string transition_finding(const std::vector<FitContradiction>& contradictions,
+                               const RunBracket& bracket);
 
 } // namespace perigran::analysis

@@ -71,7 +71,45 @@ std::vector<std::size_t> spread(const std::vector<std::size_t>& points, std::siz
 
 } // namespace
 
+WidthRuns width_outcome(const EnsembleSummary& e) {
+  WidthRuns x;
+  x.w = e.parameters.w;
+  x.runs = static_cast<int>(e.runs.size());
+  for (const auto& r : e.runs)
+    x.jammed += r.transition.status == TransitionStatus::found ||
+                r.transition.status == TransitionStatus::startup || std::isfinite(r.t_stop);
+  x.horizon = e.t.empty() ? 0 : e.t.back();
+  return x;
+}
+
+double predicted_tau(const Series& s, double w) {
+  const DivergenceFit& d = s.divergence;
+  if (!(w < s.w_c)) return HUGE_VAL;
+  if (s.w_c_source == "free α") return d.amplitude * std::pow(s.w_c - w, -d.alpha);
+  return d.amplitude_alpha1 / (s.w_c - w);
+}
+
 namespace {
+
+std::string bracket_text(const RunBracket& b) {
+  if (b.has_lower && b.has_upper)
+    return "between w = " + format("%g", b.w_all_jammed) + " (every run jammed) and " +
+           format("%g", b.w_none_jammed) + " (no run jammed by t = " + format("%g", b.horizon) +
+           ")";
+  if (b.has_lower)
+    return "above w = " + format("%g", b.w_all_jammed) +
+           " (every run jammed there; no width where none did)";
+  if (b.has_upper)
+    return "below w = " + format("%g", b.w_none_jammed) +
+           " (no run jammed by t = " + format("%g", b.horizon) + "; no width where every run did)";
+  return "not bracketed (no width where every run jammed, none where none did)";
+}
+
+bool contradicted_below(const Series& s) {
+  for (const auto& c : s.contradictions)
+    if (c.below) return true;
+  return false;
+}
 
 // The summary a user quotes, one line per result: w_c from the τ divergence (the fit the report
 // stands by, then each fit), from the J_st jump, w_c' and the hysteresis, w_c(ε̇) and the
@@ -85,11 +123,12 @@ void write_summary_lines(Analysis& a) {
     // The line a user quotes: the w_c this report stands by (the free-α fit's, or the α = 1 fit's
     // when the data do not fix the free one), then each fit on a line of its own.
     if (!s.w_c_source.empty())
-      a.summary_lines.push_back("w_c (tau divergence) = " + with_error(s.w_c, s.w_c_error) + "  (" +
-                                s.w_c_source + " fit of ⟨τ⟩ ≈ A (w_c − w)^−α over " +
-                                std::to_string(d.points) + " widths; error: bootstrap over runs, " +
-                                std::to_string(d.bootstrap) + " resamples; " + series_name(s) +
-                                ")");
+      a.summary_lines.push_back(
+          "w_c (tau divergence) = " + with_error(s.w_c, s.w_c_error) + "  (" + s.w_c_source +
+          " fit of ⟨τ⟩ ≈ A (w_c − w)^−α over " + std::to_string(d.points) +
+          " widths; error: bootstrap over runs, " + std::to_string(d.bootstrap) + " resamples; " +
+          series_name(s) + ")" +
+          (contradicted_below(s) ? "  CONTRADICTED by the runs (flags below): not an answer" : ""));
     else
       a.summary_lines.push_back(
           "w_c (tau divergence): not fitted (" +
@@ -113,6 +152,20 @@ void write_summary_lines(Analysis& a) {
                                 (s.w_c_source != "α = 1" ? ""
                                  : d.ok ? " (the free fit's w_c is at the end of its range)"
                                         : " (too few widths for a free α: it needs 4)"));
+    a.summary_lines.push_back("w_c (the runs' own bracket): " + bracket_text(s.run_bracket) +
+                              "  (" + series_name(s) + ")");
+    if (!s.finding.empty()) a.summary_lines.push_back("transition: " + s.finding);
+    for (const auto& series : a.series)
+      for (const auto& c : series.contradictions)
+        a.summary_lines.push_back("flag: " + series_name(series) + ": the τ-divergence w_c " +
+                                  with_error(series.w_c, series.w_c_error) +
+                                  " contradicts the runs: " + c.text);
+    for (const auto& series : a.series)
+      for (const auto& c : series.contradictions_alpha1)
+        a.summary_lines.push_back(
+            "flag: " + series_name(series) + ": the α = 1 w_c " +
+            with_error(series.divergence.w_c_alpha1, series.divergence.w_c_alpha1_error) +
+            " contradicts the runs: " + c.text);
     for (const auto& series : a.series)
       if (series.largest_tau > 0 && 3 * series.largest_tau > series.t_max)
         a.summary_lines.push_back("warning: " + series_name(series) +
@@ -262,6 +315,23 @@ void fit_series(const SweepResults& results, Series& s) {
   else if (s.divergence.ok_alpha1)
     s.w_c = s.divergence.w_c_alpha1, s.w_c_error = s.divergence.w_c_alpha1_error,
     s.w_c_source = "α = 1";
+  // The w_c against every width of the series: a fit is only an answer if the runs agree.
+  for (std::size_t p : s.points)
+    s.outcomes.push_back(width_outcome(results.points[p]));
+  s.run_bracket = bracket_from_runs(s.outcomes);
+  if (!s.w_c_source.empty()) {
+    s.contradictions = check_fit_against_runs(
+        s.w_c, s.w_c_error, [&](double w) { return predicted_tau(s, w); }, s.outcomes);
+    s.finding = transition_finding(s.contradictions, s.run_bracket);
+  }
+  const DivergenceFit& d = s.divergence;
+  if (d.ok_alpha1 && s.w_c_source != "α = 1")
+    s.contradictions_alpha1 = check_fit_against_runs(
+        d.w_c_alpha1, d.w_c_alpha1_error,
+        [&](double w) {
+          return w < d.w_c_alpha1 ? d.amplitude_alpha1 / (d.w_c_alpha1 - w) : HUGE_VAL;
+        },
+        s.outcomes);
 }
 
 // The primary series: rest start, most widths, then nearest ε̇ = 0.183 and ρ̄ = 0.296 (the
@@ -931,6 +1001,25 @@ std::string write_report(const std::string& given) {
       md << "\n- in the τ fit of " << series_name(s) << ": " << why;
   }
   md << "\n";
+  md << "\n### Each w_c against the runs\n\nA τ-divergence w_c is an answer only where the "
+        "widths agree with it: one below it where most runs outlive 3 × the fit's ⟨τ⟩ (the runs "
+        "stop jamming sooner than the fitted law says), or one above it (beyond 2 errors) where "
+        "most runs jam, is flagged. Beside each fit, the bracket the runs give without one: the "
+        "largest width where every run jammed and the smallest where none did by its horizon.\n\n"
+     << "| series | w_c (τ divergence) | the runs' bracket | finding | flagged widths |\n"
+     << "|---|---|---|---|---|\n";
+  for (const auto& s : a.series) {
+    if (s.initial != "rest") continue;
+    std::string flagged;
+    for (const auto& c : s.contradictions)
+      flagged += (flagged.empty() ? "" : "; ") + c.text;
+    for (const auto& c : s.contradictions_alpha1)
+      flagged += (flagged.empty() ? "α = 1 fit: " : "; α = 1 fit: ") + c.text;
+    md << "| " << series_name(s) << " | "
+       << (s.w_c_source.empty() ? std::string("—") : with_error(s.w_c, s.w_c_error)) << " | "
+       << bracket_text(s.run_bracket) << " | " << (s.finding.empty() ? "—" : s.finding) << " | "
+       << (flagged.empty() ? "none" : flagged) << " |\n";
+  }
   if (!a.w_c_divergence_by_strain_rate.empty()) {
     md << "\nw_c against the strain rate (rest start, τ divergence), beside the paper's w_c ≃ "
           "−3.75 ε̇ + w_max "

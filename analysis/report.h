@@ -32,7 +32,22 @@ struct Series {
   // the trial range (the data do not fix it), then the α = 1 fit's; w_c_source says which.
   double w_c = 0, w_c_error = 0;
   std::string w_c_source; // empty: no τ-divergence w_c
+  // The w_c checked against the widths the series has (rest starts): what the runs at each width
+  // did by their horizon, the bracket they give without a fit, the widths that contradict the
+  // reported w_c (critical_width.h), and whether the transition reads as a divergence or a jump.
+  std::vector<WidthRuns> outcomes;
+  RunBracket run_bracket;
+  std::vector<FitContradiction> contradictions;
+  // The α = 1 fit's w_c, when it is not the one quoted, checked the same way.
+  std::vector<FitContradiction> contradictions_alpha1;
+  std::string finding;
 };
+
+// What the runs of one ensemble did by their horizon: jammed (a transition found, a start-up jam,
+// or a jammed stop) or not; horizon = the end of the ensemble's time grid.
+WidthRuns width_outcome(const EnsembleSummary& e);
+// The fit's ⟨τ⟩ at w (w < w_c) for the fit a series quotes (its w_c_source).
+double predicted_tau(const Series& s, double w);
 
 // The paper's exponents (its Figs. 3 and 7): ν, ζ, α, β, ξ, γ.
 struct PaperExponents {

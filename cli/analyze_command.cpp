@@ -37,8 +37,11 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
       while (std::getline(in, line)) { // echo the summary
         if (line.rfind("## ", 0) == 0)
           summary = line == "## Summary";
-        else if (summary && line.rfind("    ", 0) == 0)
+        else if (summary && line.rfind("    ", 0) == 0) {
           std::cout << line.substr(4) << "\n";
+          // A w_c that the runs contradict is said on stderr too, where a script's log sees it.
+          if (line.rfind("    flag: ", 0) == 0) std::cerr << "perigran: " << line.substr(4) << "\n";
+        }
       }
       std::cerr << "perigran: " << report << "\n";
       if (!analysis::plots_available())
