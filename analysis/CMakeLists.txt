@@ -11,6 +11,7 @@ add_library(perigran_analysis
   sweep_store.cpp
   file_kind.cpp
   critical_width.cpp
+  find_wc.cpp
   plots.cpp
   kymograph.cpp
   report.cpp

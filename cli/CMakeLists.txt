@@ -15,7 +15,7 @@ set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 # Ensembles, sweeps and their analysis (analysis/), the accuracy study (accuracy/); MPI for
 # `perigran sweep` when the build found it.
 target_sources(perigran PRIVATE ensemble_command.cpp sweep_command.cpp collect_command.cpp analyze_command.cpp
-    study_folder.cpp accuracy_command.cpp kymograph_command.cpp)
+    study_folder.cpp accuracy_command.cpp kymograph_command.cpp find_wc_command.cpp)
 target_link_libraries(perigran PRIVATE perigran_analysis perigran_accuracy)
 if(PERIGRAN_MPI)
   target_link_libraries(perigran PRIVATE MPI::MPI_C)

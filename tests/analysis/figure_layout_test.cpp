@@ -11,6 +11,7 @@
 #include <cstdlib>
 
 #include "../print_size.h"
+#include "analysis/find_wc.h"
 #include "analysis/kymograph.h"
 #include "analysis/plots.h"
 #include "render/png_io.h"
@@ -390,4 +391,37 @@ TEST(Kymograph, BinsComeFromTheTubeAndSmoothingAverages) {
   EXPECT_DOUBLE_EQ(s[3 * 6 + 1], 1);
   EXPECT_DOUBLE_EQ(s[0 * 6 + 0], 0);
   EXPECT_DOUBLE_EQ(s[2 * 6 + 3], 0);
+}
+
+// find-wc's figures (⟨τ⟩ and 1/⟨τ⟩ against w with the fit, ⟨J⟩/J̃(t) of its widths), drawn from
+// a result made here: the legend beside the data, no text at the image's edge.
+TEST(Figure, FindWcFiguresKeepTextInsideAndTheLegendOffTheData) {
+  FindWcResult r;
+  r.strain_rate = 0.183, r.a = 1.5, r.period = 1 / 0.183;
+  r.w_c = 2.628, r.w_c_error = 0.005, r.w_c_source = "α = 1";
+  r.fit.ok_alpha1 = true, r.fit.w_c_alpha1 = 2.628, r.fit.amplitude_alpha1 = 72;
+  const double taus[] = {221, 453, 1203, 2564};
+  for (int i = 0; i < 4; ++i) {
+    FindWcWidth x;
+    x.w = 2.45 + 0.05 * i, x.tau_mean = taus[i], x.tau_error = 0.03 * taus[i], x.in_fit = true;
+    x.outcome = {x.w, 8, 8, 8768};
+    for (int k = 0; k <= 400; ++k) {
+      const double t = 8768.0 * k / 400;
+      x.summary.t.push_back(t);
+      x.summary.J_mean.push_back(t < taus[i] ? 0.45 : 0.9);
+    }
+    r.widths.push_back(x);
+  }
+  const fs::path dir = scratch("find-wc-figures");
+  fs::create_directories(dir);
+  std::vector<std::string> written;
+  const auto layouts = find_wc_figures(r, dir.string(), written);
+  ASSERT_EQ(written.size(), 3u);
+  for (std::size_t i = 0; i < layouts.size(); ++i) {
+    const Layout& l = layouts[i];
+    EXPECT_FALSE(l.legend.intersects(l.data)) << written[i];
+    for (const auto& [x, y] : l.points)
+      ASSERT_FALSE(l.legend.contains(x, y)) << written[i] << ": " << x << ", " << y;
+    EXPECT_EQ(pixels_at_the_edge(perigran::render::read_png(written[i])), 0) << written[i];
+  }
 }
