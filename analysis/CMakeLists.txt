@@ -16,6 +16,7 @@ add_library(perigran_analysis
   study_folder.cpp
   sweep_runner.cpp
   critical_width.cpp
+  find_wc.cpp
   plots.cpp
   kymograph.cpp
   report.cpp

@@ -31,15 +31,7 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
     }
     exit_status = report_errors([&] {
       const std::string report = analysis::write_report(*dir);
-      std::ifstream in(report);
-      std::string line;
-      bool summary = false;
-      while (std::getline(in, line)) { // echo the summary
-        if (line.rfind("## ", 0) == 0)
-          summary = line == "## Summary";
-        else if (summary && line.rfind("    ", 0) == 0)
-          std::cout << line.substr(4) << "\n";
-      }
+      echo_report_summary(report);
       std::cerr << "perigran: " << report << "\n";
       if (!analysis::plots_available())
         std::cerr << "perigran: " << analysis::kPlotsMissing

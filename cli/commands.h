@@ -13,6 +13,10 @@ namespace perigran::cli {
 // "perigran: <what>". Returns body's own status when it returns.
 int report_errors(const std::function<int()>& body);
 
+// Prints the "## Summary" section of a report.md (its indented lines) to stdout, and its flag:
+// lines (a w_c the runs contradict) to stderr too, where a script's log sees them.
+void echo_report_summary(const std::string& report_path);
+
 void add_run_command(CLI::App& app, int& exit_status);
 void add_info_command(CLI::App& app, int& exit_status);
 void add_bench_command(CLI::App& app, int& exit_status);
@@ -23,6 +27,8 @@ void add_ensemble_command(CLI::App& app, int& exit_status);
 void add_sweep_command(CLI::App& app, int& exit_status);
 void add_collect_command(CLI::App& app, int& exit_status);
 void add_analyze_command(CLI::App& app, int& exit_status);
+// w_c of a scene without a grid: the adaptive search of analysis/find_wc.h.
+void add_find_wc_command(CLI::App& app, int& exit_status);
 // Space-time diagrams of run.h5's /fields.
 void add_kymograph_command(CLI::App& app, int& exit_status);
 // DIR/view.py, a ParaView script for a run's frames.

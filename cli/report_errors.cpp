@@ -1,3 +1,4 @@
+#include <fstream>
 #include <iostream>
 
 #include "analysis/sweep_plan.h"
@@ -23,6 +24,20 @@ int report_errors(const std::function<int()>& body) {
   } catch (const std::exception& e) {
     std::cerr << "perigran: " << e.what() << "\n";
     return kExitFailed;
+  }
+}
+
+void echo_report_summary(const std::string& report_path) {
+  std::ifstream in(report_path);
+  std::string line;
+  bool summary = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("## ", 0) == 0) {
+      summary = line == "## Summary";
+    } else if (summary && line.rfind("    ", 0) == 0) {
+      std::cout << line.substr(4) << "\n";
+      if (line.rfind("    flag: ", 0) == 0) std::cerr << "perigran: " << line.substr(4) << "\n";
+    }
   }
 }
 
