@@ -16,27 +16,19 @@
 namespace perigran {
 
 const char* to_string(Integrator i) {
-  switch (i) {
-  case Integrator::ExplicitEuler:
-    return "explicit_euler";
-  case Integrator::SemiImplicitEuler:
-    return "semi_implicit_euler";
-  case Integrator::VelocityVerlet:
-    return "velocity_verlet";
-  }
-  return "?";
+  return kIntegratorNames[static_cast<int>(i)];
 }
 
 const char* to_string(InitialCondition c) {
-  return c == InitialCondition::Rest ? "rest" : "comoving";
+  return kInitialConditionNames[static_cast<int>(c)];
 }
 
 const char* to_string(WallDamping w) {
-  return w == WallDamping::Relative ? "relative" : "sphere";
+  return kWallDampingNames[static_cast<int>(w)];
 }
 
 const char* to_string(StopWhen w) {
-  return w == StopWhen::Never ? "never" : "jammed";
+  return kStopWhenNames[static_cast<int>(w)];
 }
 
 const char* to_string(WallModel w) {
@@ -48,7 +40,7 @@ const char* to_string(ContactLawKind law) {
 }
 
 const char* to_string(SizeDistribution d) {
-  return d == SizeDistribution::Monodisperse ? "monodisperse" : "uniform";
+  return kSizeDistributionNames[static_cast<int>(d)];
 }
 
 namespace {
@@ -139,7 +131,7 @@ template <class Get> KeyBinding boolean(const std::string& key, Get get) {
 }
 // A key whose value is one of names (in the enum's order); hint: what the refusal expects.
 template <class Enum, std::size_t Count, class Get>
-KeyBinding choice(const std::string& key, const char* const (&names)[Count], const char* hint,
+KeyBinding choice(const std::string& key, const char* const (&names)[Count], std::string hint,
                   Get get) {
   return {key,
           [key, &names, hint, get](Scene& s, const toml::node& n) {
@@ -149,6 +141,14 @@ KeyBinding choice(const std::string& key, const char* const (&names)[Count], con
             get(s) = static_cast<Enum>(found - std::begin(names));
           },
           [get](const Scene& s) { return std::string(to_string(get(const_cast<Scene&>(s)))); }};
+}
+// The same, expecting "\"a\", \"b\" or \"c\"".
+template <class Enum, std::size_t Count, class Get>
+KeyBinding choice(const std::string& key, const char* const (&names)[Count], Get get) {
+  std::string hint;
+  for (std::size_t k = 0; k < Count; ++k)
+    hint += std::string(k == 0 ? "" : k + 1 == Count ? " or " : ", ") + "\"" + names[k] + "\"";
+  return choice<Enum>(key, names, hint, get);
 }
 template <class Get> KeyBinding integer(const std::string& key, Get get) {
   return {key,
@@ -173,17 +173,9 @@ const std::vector<KeyBinding>& bindings() {
     b.push_back(
         real("particles.diameter", [](Scene& s) -> double& { return s.particles.diameter; }));
     b.push_back(real("particles.mass", [](Scene& s) -> double& { return s.particles.mass; }));
-    b.push_back({"particles.distribution",
-                 [](Scene& s, const toml::node& n) {
-                   const auto v = as_string("particles.distribution", n);
-                   if (v == "monodisperse")
-                     s.particles.distribution = SizeDistribution::Monodisperse;
-                   else if (v == "uniform")
-                     s.particles.distribution = SizeDistribution::Uniform;
-                   else
-                     fail("particles.distribution", n, "\"monodisperse\" or \"uniform\"");
-                 },
-                 [](const Scene& s) { return std::string(to_string(s.particles.distribution)); }});
+    b.push_back(choice<SizeDistribution>(
+        "particles.distribution", kSizeDistributionNames,
+        [](Scene& s) -> SizeDistribution& { return s.particles.distribution; }));
     b.push_back(real("particles.diameter_min",
                      [](Scene& s) -> double& { return s.particles.diameter_min; }));
     b.push_back(real("particles.diameter_max",
@@ -192,17 +184,9 @@ const std::vector<KeyBinding>& bindings() {
                                        [](Scene& s) -> ContactLawKind& { return s.contact.law; }));
     b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
     b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
-    b.push_back({"contact.wall_damping",
-                 [](Scene& s, const toml::node& n) {
-                   const auto v = as_string("contact.wall_damping", n);
-                   if (v == "relative")
-                     s.contact.wall_damping = WallDamping::Relative;
-                   else if (v == "sphere")
-                     s.contact.wall_damping = WallDamping::Sphere;
-                   else
-                     fail("contact.wall_damping", n, "\"relative\" or \"sphere\"");
-                 },
-                 [](const Scene& s) { return std::string(to_string(s.contact.wall_damping)); }});
+    b.push_back(
+        choice<WallDamping>("contact.wall_damping", kWallDampingNames,
+                            [](Scene& s) -> WallDamping& { return s.contact.wall_damping; }));
     b.push_back(real("contact.mu", [](Scene& s) -> double& { return s.contact.mu; }));
     b.push_back(real("contact.k_t", [](Scene& s) -> double& { return s.contact.k_t; }));
     b.push_back(real("contact.eta_t", [](Scene& s) -> double& { return s.contact.eta_t; }));
@@ -249,42 +233,13 @@ const std::vector<KeyBinding>& bindings() {
                    s.run.seed = static_cast<std::uint64_t>(v);
                  },
                  [](const Scene& s) { return std::to_string(s.run.seed); }});
-    b.push_back({"run.initial",
-                 [](Scene& s, const toml::node& n) {
-                   const auto v = as_string("run.initial", n);
-                   if (v == "rest")
-                     s.run.initial = InitialCondition::Rest;
-                   else if (v == "comoving")
-                     s.run.initial = InitialCondition::Comoving;
-                   else
-                     fail("run.initial", n, "\"rest\" or \"comoving\"");
-                 },
-                 [](const Scene& s) { return std::string(to_string(s.run.initial)); }});
-    b.push_back({"run.integrator",
-                 [](Scene& s, const toml::node& n) {
-                   const auto v = as_string("run.integrator", n);
-                   if (v == "explicit_euler")
-                     s.run.integrator = Integrator::ExplicitEuler;
-                   else if (v == "semi_implicit_euler")
-                     s.run.integrator = Integrator::SemiImplicitEuler;
-                   else if (v == "velocity_verlet")
-                     s.run.integrator = Integrator::VelocityVerlet;
-                   else
-                     fail("run.integrator", n,
-                          "\"semi_implicit_euler\", \"velocity_verlet\" or \"explicit_euler\"");
-                 },
-                 [](const Scene& s) { return std::string(to_string(s.run.integrator)); }});
-    b.push_back({"run.stop_when",
-                 [](Scene& s, const toml::node& n) {
-                   const auto v = as_string("run.stop_when", n);
-                   if (v == "never")
-                     s.run.stop_when = StopWhen::Never;
-                   else if (v == "jammed")
-                     s.run.stop_when = StopWhen::Jammed;
-                   else
-                     fail("run.stop_when", n, "\"never\" or \"jammed\"");
-                 },
-                 [](const Scene& s) { return std::string(to_string(s.run.stop_when)); }});
+    b.push_back(
+        choice<InitialCondition>("run.initial", kInitialConditionNames,
+                                 [](Scene& s) -> InitialCondition& { return s.run.initial; }));
+    b.push_back(choice<Integrator>("run.integrator", kIntegratorNames,
+                                   [](Scene& s) -> Integrator& { return s.run.integrator; }));
+    b.push_back(choice<StopWhen>("run.stop_when", kStopWhenNames,
+                                 [](Scene& s) -> StopWhen& { return s.run.stop_when; }));
     b.push_back(
         real("run.stop_hold_periods", [](Scene& s) -> double& { return s.run.stop_hold_periods; }));
     b.push_back(real("run.jammed_level", [](Scene& s) -> double& { return s.run.jammed_level; }));

@@ -16,9 +16,15 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Each enum of a scene key with its names in the file, in the enum's order (to_string and the
+// key's parser both read them: a name is written once).
 enum class Integrator { ExplicitEuler, SemiImplicitEuler, VelocityVerlet };
+inline constexpr const char* kIntegratorNames[] = {"explicit_euler", "semi_implicit_euler",
+                                                   "velocity_verlet"};
 enum class InitialCondition { Rest, Comoving };
+inline constexpr const char* kInitialConditionNames[] = {"rest", "comoving"};
 enum class SizeDistribution { Monodisperse, Uniform };
+inline constexpr const char* kSizeDistributionNames[] = {"monodisperse", "uniform"};
 // The wall models, in the order of the alternatives of sim/wall/wall_model.h's Wall, and their
 // names in effects.wall (a new model adds one entry to each).
 enum class WallModel { Lattice, Smooth };
@@ -82,6 +88,7 @@ struct GuardParams {
 // What the wall–sphere dashpot damps: the velocity relative to the moving wall sphere (the
 // paper's v_ij), or the sphere's own velocity (a variant for the sensitivity study).
 enum class WallDamping { Relative, Sphere };
+inline constexpr const char* kWallDampingNames[] = {"relative", "sphere"};
 const char* to_string(WallDamping);
 
 struct ContactParams {
@@ -106,6 +113,7 @@ struct ControlParams {
 // When a run may end before run.steps: "never", or "jammed" once J/J̃, smoothed over one wave
 // period, has stayed at or above run.jammed_level for run.stop_hold_periods periods.
 enum class StopWhen { Never, Jammed };
+inline constexpr const char* kStopWhenNames[] = {"never", "jammed"};
 const char* to_string(StopWhen);
 
 struct RunParams {

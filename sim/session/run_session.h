@@ -70,7 +70,6 @@ public:
   bool writes_frames() const { return frames_ != nullptr; }
   bool frames_on_a_thread() const { return frames_ && frames_->threaded(); }
   const std::vector<std::string>& warnings() const { return warnings_; }
-  const std::filesystem::path& checkpoint_path() const { return checkpoint_path_; }
 
   // Writes checkpoint.h5 from every component's slice (after flushing run.h5 and the frames).
   void write_checkpoint();
