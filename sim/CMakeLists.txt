@@ -18,6 +18,7 @@ add_library(perigran_sim
   session/output_folder.cpp
   session/folder_lock.cpp
   session/output_estimate.cpp
+  session/bench.cpp
   hdf5/file_diagnosis.cpp
   hdf5/checkpoint_group.cpp
   hdf5/h5_checks.cpp
