@@ -177,42 +177,35 @@ double slope(const std::vector<double>& x, const std::vector<double>& y) {
 
 } // namespace
 
-StudyPlan StudyPlan::full() {
+namespace {
+// A plan over every integrator and case (each wall model, and the lattice with Hertz's law).
+StudyPlan plan(const char* name, std::vector<double> dt_factors, int restitution_phases,
+               std::int64_t energy_spheres, double energy_time, double flow_time, int flow_seeds) {
   StudyPlan p;
-  p.name = "full";
-  p.dt_factors = {0.25, 0.5, 1, 2, 4};
+  p.name = name;
+  p.dt_factors = std::move(dt_factors);
   p.integrators = {Integrator::ExplicitEuler, Integrator::SemiImplicitEuler,
                    Integrator::VelocityVerlet};
-  p.walls.assign(std::begin(kWallModelNames), std::end(kWallModelNames)); // every wall model
+  p.walls.assign(std::begin(kWallModelNames), std::end(kWallModelNames));
   p.walls.push_back(kHertzCase);
-  p.restitution_phases = 16;
-  p.energy_spheres = 40;
-  p.energy_time = 2000;
-  p.flow_time = 2192; // 40000 steps at dt
-  p.flow_seeds = 4;
+  p.restitution_phases = restitution_phases;
+  p.energy_spheres = energy_spheres;
+  p.energy_time = energy_time;
+  p.flow_time = flow_time;
+  p.flow_seeds = flow_seeds;
   return p;
 }
+} // namespace
 
+// Flow times in steps at dt: 40000 (full), 20000 (quick), 500 (tiny).
+StudyPlan StudyPlan::full() {
+  return plan("full", {0.25, 0.5, 1, 2, 4}, 16, 40, 2000, 2192, 4);
+}
 StudyPlan StudyPlan::quick() {
-  StudyPlan p = full();
-  p.name = "quick";
-  p.dt_factors = {0.5, 1, 2};
-  p.restitution_phases = 12;
-  p.energy_time = 1000;
-  p.flow_time = 1096; // 20000 steps at dt
-  p.flow_seeds = 4;
-  return p;
+  return plan("quick", {0.5, 1, 2}, 12, 40, 1000, 1096, 4);
 }
-
 StudyPlan StudyPlan::tiny() {
-  StudyPlan p = quick();
-  p.name = "tiny";
-  p.restitution_phases = 4;
-  p.energy_spheres = 20;
-  p.energy_time = 50;
-  p.flow_time = 27.4; // 500 steps at dt
-  p.flow_seeds = 1;
-  return p;
+  return plan("tiny", {0.5, 1, 2}, 4, 20, 50, 27.4, 1);
 }
 
 Scene BaseScene::load(const std::vector<std::string>& extra) const {

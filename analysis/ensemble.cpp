@@ -285,31 +285,22 @@ EnsembleSummary read_ensemble(hid_t group) {
   s.chi_J = h5::read_doubles(group, "chi_J");
   s.J_runs = h5::read_matrix(group, kRuns);
   const auto seeds = h5::read_int64s(group, "seed");
-  const auto transition = h5::read_int64s(group, "transition");
-  const auto tau = h5::read_doubles(group, "tau");
-  const auto J_st = h5::read_doubles(group, "J_st");
-  const auto t_stop = h5::read_doubles(group, "t_stop");
-  const auto status = h5::read_int64s(group, "status");
-  const auto tau_bound = h5::read_doubles(group, "tau_bound");
-  const auto startup_end = h5::read_doubles(group, "t_startup_end");
-  const auto plateau_end = h5::read_doubles(group, "t_plateau_end");
-  const auto reach = h5::read_doubles(group, "t_reach");
-  const auto plateau = h5::read_doubles(group, "J_plateau");
-  const auto gentle = h5::read_matrix(group, "fit_gentle");
-  const auto steep = h5::read_matrix(group, "fit_steep");
   // One entry per run in every per-run dataset, and whole fit lines: a damaged file says which.
-  auto per_run = [&](const char* name, std::size_t size) {
-    if (size != seeds.size())
-      throw std::runtime_error(std::string(name) + ": " + std::to_string(size) + " entries for " +
-                               std::to_string(seeds.size()) + " runs");
+  auto per_run = [&](const char* name, auto values) {
+    if (values.size() != seeds.size())
+      throw std::runtime_error(std::string(name) + ": " + std::to_string(values.size()) +
+                               " entries for " + std::to_string(seeds.size()) + " runs");
+    return values;
   };
-  per_run("transition", transition.size()), per_run("tau", tau.size()),
-      per_run("J_st", J_st.size());
-  per_run("t_stop", t_stop.size()), per_run("status", status.size()),
-      per_run("tau_bound", tau_bound.size());
-  per_run("t_startup_end", startup_end.size()), per_run("t_plateau_end", plateau_end.size());
-  per_run("t_reach", reach.size()), per_run("J_plateau", plateau.size());
-  per_run("fit_gentle", gentle.size()), per_run("fit_steep", steep.size());
+  const auto transition = per_run("transition", h5::read_int64s(group, "transition"));
+  const auto status = per_run("status", h5::read_int64s(group, "status"));
+  const auto gentle = per_run("fit_gentle", h5::read_matrix(group, "fit_gentle"));
+  const auto steep = per_run("fit_steep", h5::read_matrix(group, "fit_steep"));
+  auto column = [&](const char* name) { return per_run(name, h5::read_doubles(group, name)); };
+  const auto tau = column("tau"), J_st = column("J_st"), t_stop = column("t_stop");
+  const auto tau_bound = column("tau_bound"), startup_end = column("t_startup_end");
+  const auto plateau_end = column("t_plateau_end"), reach = column("t_reach");
+  const auto plateau = column("J_plateau");
   for (const auto* fits : {&gentle, &steep})
     for (const auto& row : *fits)
       if (row.size() != line_row(Line{}).size())

@@ -477,7 +477,7 @@ struct ReportPlots {
     }
   }
 
-  // Fig. 3c: J/J̃(t) of the first run at several w, with its τ lines
+  // Fig. 2 (c): J/J̃(t) of the first run at several w, with its τ lines
   // "per width", or "at 6 of 11 widths" when the figure draws an even spread of them only.
   std::string widths_shown() const {
     if (shown.size() == primary->points.size()) return "per width";
@@ -485,12 +485,18 @@ struct ReportPlots {
            " widths";
   }
 
-  void flux_vs_time() {
+  // A figure of the primary series against t.
+  Figure over_time(const std::string& title, const std::string& y_label) const {
     Figure f;
-    f.title = "Flow rate, first run " + widths_shown();
+    f.title = title + " " + widths_shown();
     f.subtitle = series_plot_name(*primary);
     f.x_label = "t  [(m/k)#u1/2#d]";
-    f.y_label = "J / J̃";
+    f.y_label = y_label;
+    return f;
+  }
+
+  void flux_vs_time() {
+    Figure f = over_time("Flow rate, first run", "J / J̃");
     bool any_stopped = false;
     for (std::size_t k = 0; k < shown.size(); ++k) {
       const auto& e = r.points[shown[k]];
@@ -709,13 +715,10 @@ struct ReportPlots {
     }
   }
 
-  // Fig. 8a: χ_J(t) for several w
+  // Fig. 7 (a): χ_J(t) for several w
   void chi_J_vs_time() {
-    Figure f;
-    f.title = "Second moment of the flow rate " + widths_shown();
-    f.subtitle = series_plot_name(*primary);
-    f.x_label = "t  [(m/k)#u1/2#d]";
-    f.y_label = "χ#dJ#u = (⟨J#u2#d⟩ − ⟨J⟩#u2#d) / J̃#u2#d";
+    Figure f =
+        over_time("Second moment of the flow rate", "χ#dJ#u = (⟨J#u2#d⟩ − ⟨J⟩#u2#d) / J̃#u2#d");
     for (std::size_t k = 0; k < shown.size(); ++k) {
       const auto& e = r.points[shown[k]];
       Curve c;
@@ -727,7 +730,7 @@ struct ReportPlots {
     save(f, "chi_J_vs_time.png");
   }
 
-  // Fig. 5c: hysteresis loop
+  // Fig. 4 (c): hysteresis loop
   void hysteresis() {
     Figure f;
     f.title = "Hysteresis (" + format("strain rate %g", primary->strain_rate) +

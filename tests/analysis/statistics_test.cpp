@@ -13,6 +13,13 @@ using namespace perigran::analysis;
 namespace {
 constexpr double kPeriod = 10.0 / 1.83; // T = λ/c of the paper's scene at ε̇ = 0.183
 
+// The transition of a sampled J/J̃(t) with the default options at the paper's period.
+Transition transition_of(const std::vector<double>& t, const std::vector<double>& y) {
+  TransitionOptions o;
+  o.period = kPeriod;
+  return find_transition(t, y, o);
+}
+
 // A run started from rest: J/J̃ spins up as (1 − e^(−t/t_spin)) toward the unjammed plateau
 // 0.1 + 0.0005 t (a real run needs ~20 periods for this), rises from t_kink at `slope` up to
 // `top`, then stays flat; sampled at dt. The gentle and steep lines cross exactly at the kink.
@@ -62,9 +69,7 @@ TEST(TransitionTime, TheStartUpFromRestIsNeitherLine) {
   PiecewiseFlux f{250.0, 0.9 / 60};
   f.t_spin = 25.0;
   sample(f, 0.548, 800.0, 0.03, 13, t, y);
-  TransitionOptions o;
-  o.period = kPeriod;
-  const Transition tr = find_transition(t, y, o);
+  const Transition tr = transition_of(t, y);
   ASSERT_TRUE(tr.found) << tr.reason;
   EXPECT_NEAR(tr.tau, 250.0, 4.0);
   EXPECT_GT(tr.t_startup_end, 25.0); // past the steep part of the spin-up (63 % at t = t_spin)
@@ -79,9 +84,7 @@ TEST(TransitionTime, AJamDuringTheStartUpIsFlaggedNotTimed) {
   auto f = [](double s) { return std::min(1.0, 0.009 * s); };
   std::vector<double> t, y;
   sample(f, 0.548, 500.0, 0.03, 17, t, y);
-  TransitionOptions o;
-  o.period = kPeriod;
-  const Transition tr = find_transition(t, y, o);
+  const Transition tr = transition_of(t, y);
   EXPECT_FALSE(tr.found);
   EXPECT_EQ(tr.status, TransitionStatus::startup) << tr.reason;
   EXPECT_TRUE(std::isnan(tr.tau));
@@ -93,9 +96,7 @@ TEST(TransitionTime, AJamDuringTheStartUpIsFlaggedNotTimed) {
 TEST(TransitionTime, NoJumpMeansNoTransitionAndNaN) {
   std::vector<double> t, y;
   sample([](double s) { return 0.12 + 0.0002 * s; }, 0.548, 400.0, 0.03, 3, t, y);
-  TransitionOptions o;
-  o.period = kPeriod;
-  const Transition tr = find_transition(t, y, o);
+  const Transition tr = transition_of(t, y);
   EXPECT_FALSE(tr.found);
   EXPECT_TRUE(std::isnan(tr.tau));
   EXPECT_EQ(tr.status, TransitionStatus::none);
@@ -105,9 +106,7 @@ TEST(TransitionTime, NoJumpMeansNoTransitionAndNaN) {
 TEST(TransitionTime, ARiseThatEndsInTheLastQuarterIsNotCounted) {
   std::vector<double> t, y;
   sample(PiecewiseFlux{330.0, 0.9 / 40}, 0.548, 400.0, 0.02, 5, t, y); // settles at t = 370 of 400
-  TransitionOptions o;
-  o.period = kPeriod;
-  const Transition tr = find_transition(t, y, o);
+  const Transition tr = transition_of(t, y);
   EXPECT_FALSE(tr.found);
   EXPECT_NE(tr.reason.find("settled"), std::string::npos) << tr.reason;
 }
@@ -119,9 +118,7 @@ TEST(TransitionTime, FindsTheDropOfAComovingStart) {
   };
   std::vector<double> t, y;
   sample(f, 0.548, 500.0, 0.03, 11, t, y);
-  TransitionOptions o;
-  o.period = kPeriod;
-  const Transition tr = find_transition(t, y, o);
+  const Transition tr = transition_of(t, y);
   ASSERT_TRUE(tr.found) << tr.reason;
   EXPECT_NEAR(tr.tau, 120.0, 2.0);
 }
