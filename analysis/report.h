@@ -1,8 +1,8 @@
 // `perigran analyze DIR`: reads DIR/sweep.h5 (or DIR/ensemble.h5), estimates w_c, w_c' and α
 // (critical_width.h), and writes DIR/report.md and the plots under DIR/plots/:
 //   flux_vs_time.png     J/J̃ against t for several w, with the τ fit lines (Fig. 2 (c))
-//   J_st_vs_w.png        J_st/J̃ against w for every series, with the Stokes curve (Figs. 4 (a), 5 (a))
-//   tau_vs_distance.png  ⟨τ⟩ against w_c − w, log–log, with the power-law fit (Fig. 3 (a))
+//   J_st_vs_w.png        J_st/J̃ against w for every series, with the Stokes curve (Figs. 4 (a), 5
+//   (a)) tau_vs_distance.png  ⟨τ⟩ against w_c − w, log–log, with the power-law fit (Fig. 3 (a))
 //   chi_J_vs_time.png    χ_J(t) for several w (Fig. 7 (a))
 //   hysteresis.png       J_st/J̃ against w from rest and from comoving starts (Fig. 4 (c))
 // A series is the set of points sharing ε̇, ρ̄ and the initial condition; the primary series (whose
