@@ -85,7 +85,8 @@ void compute_contact_forces(ParticleState& state, const Wall& wall, NeighborScra
         out.sigma = rows.sigma.data() + pair_rows;
         out.vx = rows.dvx.data() + pair_rows, out.vy = rows.dvy.data() + pair_rows;
         out.vz = rows.dvz.data() + pair_rows;
-      });
+      },
+      scratch.template wall_scratch<typename Wall::Scratch>());
   rows.extend(static_cast<std::size_t>(wall_rows));
   std::vector<std::int32_t>& wall_end = scratch.wall_end;
   wall_end.resize(n);

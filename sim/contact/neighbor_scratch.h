@@ -1,6 +1,8 @@
 // What the neighbour loop (contact_forces.h) keeps from one force evaluation to the next.
 #pragma once
 #include <cstdint>
+#include <memory>
+#include <typeinfo>
 #include <vector>
 
 #include "sim/contact/contact_rows.h"
@@ -18,6 +20,20 @@ struct NeighborScratch {
   ContactRows rows;
   std::vector<std::int32_t> wall_end; // where sphere i's wall rows end (spheres with rows only)
   NeighborScratch(double length, double cutoff) : cells(length, cutoff) {}
+
+  // The wall model's search scratch (W::Scratch), made on first use: the wall stays const, and
+  // one wall can serve several loops, each with its own working memory.
+  template <class S> S& wall_scratch() {
+    if (!wall_scratch_ || wall_scratch_type_ != &typeid(S)) {
+      wall_scratch_ = std::make_shared<S>();
+      wall_scratch_type_ = &typeid(S);
+    }
+    return *static_cast<S*>(wall_scratch_.get());
+  }
+
+private:
+  std::shared_ptr<void> wall_scratch_;
+  const std::type_info* wall_scratch_type_ = nullptr;
 };
 
 } // namespace perigran

@@ -41,14 +41,13 @@ HWY_INLINE void rotate_lanes(hwy::HWY_NAMESPACE::Vec<simd::Doubles>& s,
 
 template <>
 inline std::int32_t SmoothWall::find_contacts(HWY_NAMESPACE::simd::Doubles d, const double* X,
-                                              std::int32_t n) const {
+                                              std::int32_t n, Scratch& b) const {
   namespace hn = hwy::HWY_NAMESPACE;
   namespace simd = HWY_NAMESPACE::simd;
   using V = hn::Vec<simd::Doubles>;
   using HWY_NAMESPACE::rotate_lanes;
   const simd::Longs dl;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(d));
-  Batch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + simd::kPad;
   // The lists of step 2 and 3 run to a whole group of vectors past their last entry.
   const std::size_t grouped = static_cast<std::size_t>(n) + kGroup * simd::kLanes;

@@ -38,6 +38,7 @@ namespace perigran {
 
 class SmoothWall {
 public:
+  struct Scratch; // write_contacts' working memory (below)
   explicit SmoothWall(const Scene& scene)
       : a_(scene.tube.a), b_(scene.derived.b), c_(scene.derived.c), lambda_(scene.tube.wavelength),
         k_(2 * M_PI / scene.tube.wavelength), length_(scene.tube.length),
@@ -178,14 +179,13 @@ public:
   // then written in order.
   template <class D, class Diameter, class Reserve>
   [[gnu::always_inline]] std::int32_t write_contacts(D d, const Eigen::Matrix3Xd& position,
-                                                     Diameter&& diameter_of,
-                                                     Reserve&& reserve) const {
+                                                     Diameter&& diameter_of, Reserve&& reserve,
+                                                     Scratch& b) const {
     const auto n = static_cast<std::int32_t>(position.cols());
-    Batch& b = batch_;
     b.diameter.resize(static_cast<std::size_t>(n) + simd::kPad);
     for (std::int32_t i = 0; i < n; ++i)
       b.diameter[i] = diameter_of(i);
-    const std::int32_t touching = find_contacts(d, position.data(), n);
+    const std::int32_t touching = find_contacts(d, position.data(), n, b);
     WallContactColumns out;
     reserve(static_cast<std::size_t>(touching), out);
     for (std::int32_t t = 0; t < touching; ++t) {
@@ -236,23 +236,26 @@ public:
     visit(std::int64_t{0}, dx, length * length, sigma, v_wall);
   }
 
-private:
-  static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
-  // find_contacts' work, from the centres (x, y, z) and diameters it is given: the spheres the
-  // surface may reach (near, in order) and their inputs side by side (near_*: centre, reach, r and
-  // (sin, cos) of phase + k z); per place u in that list the contact's dx, r2 and the wall's
-  // velocity there; and the places of the touching ones, in order (sphere).
-  struct Batch {
+  // write_contacts' working memory, kept by the caller from one search to the next (a const wall
+  // can then be shared): find_contacts' work, from the centres (x, y, z) and diameters it is
+  // given: the spheres the surface may reach (near, in order) and their inputs side by side
+  // (near_*: centre, reach, r and (sin, cos) of phase + k z); per place u in that list the
+  // contact's dx, r2 and the wall's velocity there; and the places of the touching ones, in order
+  // (sphere).
+  struct Scratch {
     std::vector<double> x, y, z, diameter;
     std::vector<double> near_x, near_y, near_z, near_reach, near_r, near_sA, near_cA;
     std::vector<double> dx, dy, dz, r2, vx, vy;
     std::vector<std::int32_t> near, sphere;
   };
-  mutable Batch batch_;
-  static constexpr int kGroup = 4; // vectors find_contacts' nearest-point step takes together
+
+private:
+  static constexpr int kTable = 512; // grid points along L (spacing 0.1 d for L = 50)
+  static constexpr int kGroup = 4;   // vectors find_contacts' nearest-point step takes together
   static constexpr double kCone = 1 + 1e-6; // for_each_contact's reach test: see there
   // In Highway vectors of D's target (one definition a target: smooth_wall-inl.h).
-  template <class D> std::int32_t find_contacts(D, const double* X, std::int32_t n) const;
+  template <class D>
+  std::int32_t find_contacts(D, const double* X, std::int32_t n, Scratch& b) const;
   static constexpr int kFrameAround = 48;
   double a_, b_, c_, lambda_, k_, length_, wall_diameter_, pi_nu_radius_, spacing_;
   double time_ = 0, phase_ = 0;

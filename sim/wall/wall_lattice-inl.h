@@ -24,10 +24,9 @@ namespace perigran {
 
 template <>
 inline std::int32_t WallLattice::find_near(HWY_NAMESPACE::simd::Doubles dd, const double* X,
-                                           std::int32_t n) const {
+                                           std::int32_t n, Scratch& b) const {
   PERIGRAN_LATTICE_LANES;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
-  BatchScratch& b = batch_;
   const std::size_t padded = static_cast<std::size_t>(n) + lanes;
   for (auto* column : {&b.x, &b.y, &b.z, &b.r_all, &b.theta_all})
     column->resize(padded);
@@ -68,11 +67,10 @@ inline std::int32_t WallLattice::find_near(HWY_NAMESPACE::simd::Doubles dd, cons
 
 template <>
 inline std::int32_t WallLattice::find_windows(HWY_NAMESPACE::simd::Doubles dd, const double* X,
-                                              std::int32_t near) const {
+                                              std::int32_t near, Scratch& b) const {
   PERIGRAN_LATTICE_LANES;
   const Ints di;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
-  BatchScratch& b = batch_;
   const double dz = layer_spacing_;
   const int w =
       static_cast<int>(lift_.size()); // padded_radius_[k + w] is R_k for k in [−w, N_l + w]
@@ -182,12 +180,11 @@ inline std::int32_t WallLattice::find_windows(HWY_NAMESPACE::simd::Doubles dd, c
 
 template <>
 inline std::int32_t WallLattice::write_hits(HWY_NAMESPACE::simd::Doubles dd, const double* X,
-                                            const WallContactColumns& out) const {
+                                            const WallContactColumns& out, const Scratch& b) const {
   PERIGRAN_LATTICE_LANES;
   const Ints di;
   const Longs dl;
   const auto lanes = static_cast<std::int32_t>(hn::Lanes(dd));
-  const BatchScratch& b = batch_;
   // Through local pointers: the stores to the rows would otherwise make the compiler reload the
   // columns' addresses in every vector.
   std::int32_t* __restrict sphere_out = out.sphere;

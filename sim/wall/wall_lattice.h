@@ -36,6 +36,7 @@ inline constexpr double kAzimuthSlack = 1e-3; // rad, far above the approximatio
 
 class WallLattice {
 public:
+  struct Scratch; // write_contacts' working memory (below)
   explicit WallLattice(const Scene& scene);
 
   // Sets the layer radii and radial velocities for time t.
@@ -84,10 +85,12 @@ public:
   // mispredicted branch per candidate stalls the search. The last pass writes the rows of the
   // touching spheres from the lanes that measured them. The passes run in Highway vectors of the
   // tag d's target (sim/simd/lanes.h).
+  // scratch: the search's working memory (Scratch, below), the caller's, so that a const wall
+  // can be shared.
   template <class D, class Diameter, class Reserve>
-  [[gnu::always_inline]] inline std::int32_t write_contacts(D d, const Eigen::Matrix3Xd& position,
-                                                            Diameter&& diameter_of,
-                                                            Reserve&& reserve) const;
+  [[gnu::always_inline]] inline std::int32_t
+  write_contacts(D d, const Eigen::Matrix3Xd& position, Diameter&& diameter_of, Reserve&& reserve,
+                 Scratch& scratch) const;
 
   // The escape guard: a centre farther from the axis than the wall spheres' centres has left the
   // tube. The radius at z is interpolated between layers (to within b (2π/λ)² l_z²/8 ≈ 0.002 d):
@@ -165,11 +168,9 @@ private:
   //     returns a bound on the rows: the windows' lengths, each rounded up to whole vectors;
   //   write_hits: the spheres j of each window with |r_i − r_w|² < σ², as rows; returns how many.
   // Each in Highway vectors of D's target (one definition a target: wall_lattice-inl.h).
-  template <class D> std::int32_t find_near(D, const double* X, std::int32_t n) const;
-  template <class D> std::int32_t find_windows(D, const double* X, std::int32_t near) const;
-  template <class D>
-  std::int32_t write_hits(D, const double* X, const WallContactColumns& out) const;
-  struct BatchScratch {
+public:
+  // write_contacts' working memory, kept by the caller from one search to the next.
+  struct Scratch {
     std::vector<double> x, y, z, r_all, theta_all;       // every sphere, padded to whole vectors
     std::vector<std::int32_t> sphere;                    // the spheres within reach …
     std::vector<double> r, sigma, theta;                 // … and theirs
@@ -178,7 +179,14 @@ private:
     std::vector<std::int32_t> entry_j_lo, entry_j_hi;                   // … and its window
     std::int32_t live = 0; // how many find_windows listed
   };
-  mutable BatchScratch batch_;
+
+private:
+  template <class D> std::int32_t find_near(D, const double* X, std::int32_t n, Scratch& b) const;
+  template <class D>
+  std::int32_t find_windows(D, const double* X, std::int32_t near, Scratch& b) const;
+  template <class D>
+  std::int32_t write_hits(D, const double* X, const WallContactColumns& out,
+                          const Scratch& b) const;
 };
 
 template <class Visit>
@@ -222,20 +230,20 @@ void WallLattice::for_each_contact_near(double x, double y, double z, double the
 
 template <class D, class Diameter, class Reserve>
 std::int32_t WallLattice::write_contacts(D d, const Eigen::Matrix3Xd& position,
-                                         Diameter&& diameter_of, Reserve&& reserve) const {
-  BatchScratch& b = batch_;
+                                         Diameter&& diameter_of, Reserve&& reserve,
+                                         Scratch& b) const {
   const auto n = static_cast<std::int32_t>(position.cols());
   const double* X = position.data();
   // 1. The spheres within the wall's reach, with their contact distances.
-  const std::int32_t near = find_near(d, X, n);
+  const std::int32_t near = find_near(d, X, n, b);
   b.sigma.resize(near);
   for (std::int32_t s = 0; s < near; ++s)
     b.sigma[s] = 0.5 * (diameter_of(b.sphere[s]) + wall_diameter_);
   // 2. Their live layers and the layers' windows; 3. the touching spheres of the windows, in
   // order, as rows.
   WallContactColumns out;
-  reserve(static_cast<std::size_t>(find_windows(d, X, near)), out);
-  return write_hits(d, X, out);
+  reserve(static_cast<std::size_t>(find_windows(d, X, near, b)), out);
+  return write_hits(d, X, out, b);
 }
 
 } // namespace perigran

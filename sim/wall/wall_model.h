@@ -32,10 +32,12 @@ struct ContactVisitProbe {
 // - for_each_contact(x, y, z, d_i, visit): visit(key, dx, r2, σ, v_wall) for every wall element
 //   touching a sphere of diameter d_i centred at (x, y, z) (z in [0, L)); dx = r_i − r_w,
 //   r2 = |dx|², σ = (d_i + d_w)/2, v_wall the element's velocity;
-// - write_contacts(d, position, diameter_of, reserve): the same contacts of every sphere as rows,
-//   in for_each_contact's order, with Highway vectors of the tag d (sim/wall/wall_contacts.h:
-//   reserve(most, out) once with a bound on the rows, then the rows; returns how many). The tag is
-//   a target's, so the concept cannot name it: the neighbour loop's instantiation checks it;
+// - write_contacts(d, position, diameter_of, reserve, scratch): the same contacts of every sphere
+//   as rows, in for_each_contact's order, with Highway vectors of the tag d (sim/wall/
+//   wall_contacts.h: reserve(most, out) once with a bound on the rows, then the rows; returns how
+//   many), its working memory in the caller's W::Scratch (the wall itself stays const and can be
+//   shared). The tag is a target's, so the concept cannot name it: the neighbour loop's
+//   instantiation checks it;
 // - escape_radius(z): beyond it a centre at height z has left the tube; escape_free_radius():
 //   below it no centre can have left;
 // - frame(WallFrame&): what wall.pvd shows (spheres or a surface);

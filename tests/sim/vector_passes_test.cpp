@@ -65,6 +65,7 @@ void expect_same_visits(const WallModel& wall, const ParticleState& s, const std
   std::vector<std::int64_t> key(room, -1);
   std::vector<double> dx(room, kCanary), dy(room, kCanary), dz(room, kCanary), r2(room, kCanary),
       sigma(room, kCanary), vx(room, kCanary), vy(room, kCanary), vz(room, kCanary);
+  typename std::decay_t<decltype(wall)>::Scratch scratch;
   const std::int32_t rows = wall.write_contacts(
       simd::Doubles(), s.position, [&](std::int32_t i) { return s.diameter[i]; },
       [&](std::size_t most, auto& out) {
@@ -74,7 +75,8 @@ void expect_same_visits(const WallModel& wall, const ParticleState& s, const std
         out.dx = dx.data() + kBefore, out.dy = dy.data() + kBefore, out.dz = dz.data() + kBefore;
         out.r2 = r2.data() + kBefore, out.sigma = sigma.data() + kBefore;
         out.vx = vx.data() + kBefore, out.vy = vy.data() + kBefore, out.vz = vz.data() + kBefore;
-      });
+      },
+      scratch);
   for (std::size_t m = kBefore; m < kBefore + static_cast<std::size_t>(rows); ++m)
     batched.push_back(
         {sphere[m], key[m], {dx[m], dy[m], dz[m]}, r2[m], sigma[m], {vx[m], vy[m], vz[m]}});
