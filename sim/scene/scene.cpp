@@ -122,12 +122,11 @@ std::string show(double v) {
 
 template <class Get> KeyBinding real(const std::string& key, Get get) {
   return {key, [key, get](Scene& s, const toml::node& n) { get(s) = as_double(key, n); },
-          [get](const Scene& s) { return fmt(get(const_cast<Scene&>(s))); }};
+          [get](const Scene& s) { return fmt(get(s)); }};
 }
 template <class Get> KeyBinding boolean(const std::string& key, Get get) {
-  return {
-      key, [key, get](Scene& s, const toml::node& n) { get(s) = as_bool(key, n); },
-      [get](const Scene& s) { return std::string(get(const_cast<Scene&>(s)) ? "true" : "false"); }};
+  return {key, [key, get](Scene& s, const toml::node& n) { get(s) = as_bool(key, n); },
+          [get](const Scene& s) { return std::string(get(s) ? "true" : "false"); }};
 }
 // A key whose value is one of names (in the enum's order); hint: what the refusal expects.
 template <class Enum, std::size_t Count, class Get>
@@ -140,7 +139,7 @@ KeyBinding choice(const std::string& key, const char* const (&names)[Count], std
             if (found == std::end(names)) fail(key, n, hint);
             get(s) = static_cast<Enum>(found - std::begin(names));
           },
-          [get](const Scene& s) { return std::string(to_string(get(const_cast<Scene&>(s)))); }};
+          [get](const Scene& s) { return std::string(to_string(get(s))); }};
 }
 // The same, expecting "\"a\", \"b\" or \"c\"".
 template <class Enum, std::size_t Count, class Get>
@@ -155,43 +154,54 @@ template <class Get> KeyBinding integer(const std::string& key, Get get) {
           [key, get](Scene& s, const toml::node& n) {
             get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(as_int(key, n));
           },
-          [get](const Scene& s) { return std::to_string(get(const_cast<Scene&>(s))); }};
+          [get](const Scene& s) { return std::to_string(get(s)); }};
 }
 
 const std::vector<KeyBinding>& bindings() {
   static const std::vector<KeyBinding> all = [] {
     std::vector<KeyBinding> b;
-    b.push_back(real("tube.a", [](Scene& s) -> double& { return s.tube.a; }));
-    b.push_back(real("tube.length", [](Scene& s) -> double& { return s.tube.length; }));
-    b.push_back(real("tube.wavelength", [](Scene& s) -> double& { return s.tube.wavelength; }));
-    b.push_back(
-        real("tube.lattice_constant", [](Scene& s) -> double& { return s.tube.lattice_constant; }));
-    b.push_back(
-        real("tube.lattice_radius", [](Scene& s) -> double& { return s.tube.lattice_radius; }));
-    b.push_back(
-        real("tube.wall_diameter", [](Scene& s) -> double& { return s.tube.wall_diameter; }));
-    b.push_back(
-        real("particles.diameter", [](Scene& s) -> double& { return s.particles.diameter; }));
-    b.push_back(real("particles.mass", [](Scene& s) -> double& { return s.particles.mass; }));
+    b.push_back(real(
+        "tube.a", [](auto& s) -> auto& { return s.tube.a; }));
+    b.push_back(real(
+        "tube.length", [](auto& s) -> auto& { return s.tube.length; }));
+    b.push_back(real(
+        "tube.wavelength", [](auto& s) -> auto& { return s.tube.wavelength; }));
+    b.push_back(real(
+        "tube.lattice_constant", [](auto& s) -> auto& { return s.tube.lattice_constant; }));
+    b.push_back(real(
+        "tube.lattice_radius", [](auto& s) -> auto& { return s.tube.lattice_radius; }));
+    b.push_back(real(
+        "tube.wall_diameter", [](auto& s) -> auto& { return s.tube.wall_diameter; }));
+    b.push_back(real(
+        "particles.diameter", [](auto& s) -> auto& { return s.particles.diameter; }));
+    b.push_back(real(
+        "particles.mass", [](auto& s) -> auto& { return s.particles.mass; }));
     b.push_back(choice<SizeDistribution>(
         "particles.distribution", kSizeDistributionNames,
-        [](Scene& s) -> SizeDistribution& { return s.particles.distribution; }));
-    b.push_back(real("particles.diameter_min",
-                     [](Scene& s) -> double& { return s.particles.diameter_min; }));
-    b.push_back(real("particles.diameter_max",
-                     [](Scene& s) -> double& { return s.particles.diameter_max; }));
-    b.push_back(choice<ContactLawKind>("contact.law", kContactLawNames, kContactLawHint,
-                                       [](Scene& s) -> ContactLawKind& { return s.contact.law; }));
-    b.push_back(real("contact.k", [](Scene& s) -> double& { return s.contact.k; }));
-    b.push_back(real("contact.eta", [](Scene& s) -> double& { return s.contact.eta; }));
-    b.push_back(
-        choice<WallDamping>("contact.wall_damping", kWallDampingNames,
-                            [](Scene& s) -> WallDamping& { return s.contact.wall_damping; }));
-    b.push_back(real("contact.mu", [](Scene& s) -> double& { return s.contact.mu; }));
-    b.push_back(real("contact.k_t", [](Scene& s) -> double& { return s.contact.k_t; }));
-    b.push_back(real("contact.eta_t", [](Scene& s) -> double& { return s.contact.eta_t; }));
-    b.push_back(choice<WallModel>("effects.wall", kWallModelNames, kWallModelHint,
-                                  [](Scene& s) -> WallModel& { return s.effects.wall; }));
+        [](auto& s) -> auto& { return s.particles.distribution; }));
+    b.push_back(real(
+        "particles.diameter_min", [](auto& s) -> auto& { return s.particles.diameter_min; }));
+    b.push_back(real(
+        "particles.diameter_max", [](auto& s) -> auto& { return s.particles.diameter_max; }));
+    b.push_back(choice<ContactLawKind>(
+        "contact.law", kContactLawNames, kContactLawHint,
+        [](auto& s) -> auto& { return s.contact.law; }));
+    b.push_back(real(
+        "contact.k", [](auto& s) -> auto& { return s.contact.k; }));
+    b.push_back(real(
+        "contact.eta", [](auto& s) -> auto& { return s.contact.eta; }));
+    b.push_back(choice<WallDamping>(
+        "contact.wall_damping", kWallDampingNames,
+        [](auto& s) -> auto& { return s.contact.wall_damping; }));
+    b.push_back(real(
+        "contact.mu", [](auto& s) -> auto& { return s.contact.mu; }));
+    b.push_back(real(
+        "contact.k_t", [](auto& s) -> auto& { return s.contact.k_t; }));
+    b.push_back(real(
+        "contact.eta_t", [](auto& s) -> auto& { return s.contact.eta_t; }));
+    b.push_back(choice<WallModel>(
+        "effects.wall", kWallModelNames, kWallModelHint,
+        [](auto& s) -> auto& { return s.effects.wall; }));
     b.push_back({"effects.gravity",
                  [](Scene& s, const toml::node& n) {
                    const auto* a = n.as_array();
@@ -212,20 +222,26 @@ const std::vector<KeyBinding>& bindings() {
                      out += fmt(s.effects.gravity[k]) + (k < 2 ? ", " : "]");
                    return out;
                  }});
-    b.push_back(boolean("effects.friction", [](Scene& s) -> bool& { return s.effects.friction; }));
-    b.push_back(
-        real("guards.max_overlap", [](Scene& s) -> double& { return s.guards.max_overlap; }));
-    b.push_back(boolean("guards.stop_on_escape",
-                        [](Scene& s) -> bool& { return s.guards.stop_on_escape; }));
-    b.push_back(integer("guards.escape_check_every",
-                        [](Scene& s) -> std::int64_t& { return s.guards.escape_check_every; }));
-    b.push_back(real("control.w", [](Scene& s) -> double& { return s.control.w; }));
-    b.push_back(
-        real("control.strain_rate", [](Scene& s) -> double& { return s.control.strain_rate; }));
-    b.push_back(real("control.density", [](Scene& s) -> double& { return s.control.density; }));
-    b.push_back(integer("control.N", [](Scene& s) -> std::int64_t& { return s.control.N; }));
-    b.push_back(integer("run.steps", [](Scene& s) -> std::int64_t& { return s.run.steps; }));
-    b.push_back(real("run.dt", [](Scene& s) -> double& { return s.run.dt; }));
+    b.push_back(boolean(
+        "effects.friction", [](auto& s) -> auto& { return s.effects.friction; }));
+    b.push_back(real(
+        "guards.max_overlap", [](auto& s) -> auto& { return s.guards.max_overlap; }));
+    b.push_back(boolean(
+        "guards.stop_on_escape", [](auto& s) -> auto& { return s.guards.stop_on_escape; }));
+    b.push_back(integer(
+        "guards.escape_check_every", [](auto& s) -> auto& { return s.guards.escape_check_every; }));
+    b.push_back(real(
+        "control.w", [](auto& s) -> auto& { return s.control.w; }));
+    b.push_back(real(
+        "control.strain_rate", [](auto& s) -> auto& { return s.control.strain_rate; }));
+    b.push_back(real(
+        "control.density", [](auto& s) -> auto& { return s.control.density; }));
+    b.push_back(integer(
+        "control.N", [](auto& s) -> auto& { return s.control.N; }));
+    b.push_back(integer(
+        "run.steps", [](auto& s) -> auto& { return s.run.steps; }));
+    b.push_back(real(
+        "run.dt", [](auto& s) -> auto& { return s.run.dt; }));
     b.push_back({"run.seed",
                  [](Scene& s, const toml::node& n) {
                    const auto v = as_int("run.seed", n);
@@ -233,47 +249,48 @@ const std::vector<KeyBinding>& bindings() {
                    s.run.seed = static_cast<std::uint64_t>(v);
                  },
                  [](const Scene& s) { return std::to_string(s.run.seed); }});
-    b.push_back(
-        choice<InitialCondition>("run.initial", kInitialConditionNames,
-                                 [](Scene& s) -> InitialCondition& { return s.run.initial; }));
-    b.push_back(choice<Integrator>("run.integrator", kIntegratorNames,
-                                   [](Scene& s) -> Integrator& { return s.run.integrator; }));
-    b.push_back(choice<StopWhen>("run.stop_when", kStopWhenNames,
-                                 [](Scene& s) -> StopWhen& { return s.run.stop_when; }));
-    b.push_back(
-        real("run.stop_hold_periods", [](Scene& s) -> double& { return s.run.stop_hold_periods; }));
-    b.push_back(real("run.jammed_level", [](Scene& s) -> double& { return s.run.jammed_level; }));
-    b.push_back(integer("setup.relax_iterations",
-                        [](Scene& s) -> int& { return s.setup.relax_iterations; }));
-    b.push_back(
-        real("setup.relax_tolerance", [](Scene& s) -> double& { return s.setup.relax_tolerance; }));
-    b.push_back(integer("output.timeseries_every",
-                        [](Scene& s) -> std::int64_t& { return s.output.timeseries_every; }));
-    b.push_back(integer("output.frame_every",
-                        [](Scene& s) -> std::int64_t& { return s.output.frame_every; }));
-    b.push_back(integer("output.frames_per_period",
-                        [](Scene& s) -> std::int64_t& { return s.output.frames_per_period; }));
-    b.push_back(
-        real("output.frames_from", [](Scene& s) -> double& { return s.output.frames_from; }));
-    b.push_back(integer("output.fields_every",
-                        [](Scene& s) -> std::int64_t& { return s.output.fields_every; }));
-    b.push_back(integer("output.field_bins",
-                        [](Scene& s) -> std::int64_t& { return s.output.field_bins; }));
-    b.push_back(boolean("output.compress_fields",
-                        [](Scene& s) -> bool& { return s.output.compress_fields; }));
-    b.push_back(
-        boolean("output.wall_frames", [](Scene& s) -> bool& { return s.output.wall_frames; }));
-    b.push_back(boolean("output.reuse_wall_frames",
-                        [](Scene& s) -> bool& { return s.output.reuse_wall_frames; }));
-    b.push_back(
-        boolean("output.wall_power", [](Scene& s) -> bool& { return s.output.wall_power; }));
-    b.push_back(
-        boolean("output.frame_thread", [](Scene& s) -> bool& { return s.output.frame_thread; }));
-    b.push_back(
-        real("output.flush_seconds", [](Scene& s) -> double& { return s.output.flush_seconds; }));
-    b.push_back(integer("output.checkpoint_every",
-                        [](Scene& s) -> std::int64_t& { return s.output.checkpoint_every; }));
-    b.push_back(real("output.section_z", [](Scene& s) -> double& { return s.output.section_z; }));
+    b.push_back(choice<InitialCondition>(
+        "run.initial", kInitialConditionNames, [](auto& s) -> auto& { return s.run.initial; }));
+    b.push_back(choice<Integrator>(
+        "run.integrator", kIntegratorNames, [](auto& s) -> auto& { return s.run.integrator; }));
+    b.push_back(choice<StopWhen>(
+        "run.stop_when", kStopWhenNames, [](auto& s) -> auto& { return s.run.stop_when; }));
+    b.push_back(real(
+        "run.stop_hold_periods", [](auto& s) -> auto& { return s.run.stop_hold_periods; }));
+    b.push_back(real(
+        "run.jammed_level", [](auto& s) -> auto& { return s.run.jammed_level; }));
+    b.push_back(integer(
+        "setup.relax_iterations", [](auto& s) -> auto& { return s.setup.relax_iterations; }));
+    b.push_back(real(
+        "setup.relax_tolerance", [](auto& s) -> auto& { return s.setup.relax_tolerance; }));
+    b.push_back(integer(
+        "output.timeseries_every", [](auto& s) -> auto& { return s.output.timeseries_every; }));
+    b.push_back(integer(
+        "output.frame_every", [](auto& s) -> auto& { return s.output.frame_every; }));
+    b.push_back(integer(
+        "output.frames_per_period", [](auto& s) -> auto& { return s.output.frames_per_period; }));
+    b.push_back(real(
+        "output.frames_from", [](auto& s) -> auto& { return s.output.frames_from; }));
+    b.push_back(integer(
+        "output.fields_every", [](auto& s) -> auto& { return s.output.fields_every; }));
+    b.push_back(integer(
+        "output.field_bins", [](auto& s) -> auto& { return s.output.field_bins; }));
+    b.push_back(boolean(
+        "output.compress_fields", [](auto& s) -> auto& { return s.output.compress_fields; }));
+    b.push_back(boolean(
+        "output.wall_frames", [](auto& s) -> auto& { return s.output.wall_frames; }));
+    b.push_back(boolean(
+        "output.reuse_wall_frames", [](auto& s) -> auto& { return s.output.reuse_wall_frames; }));
+    b.push_back(boolean(
+        "output.wall_power", [](auto& s) -> auto& { return s.output.wall_power; }));
+    b.push_back(boolean(
+        "output.frame_thread", [](auto& s) -> auto& { return s.output.frame_thread; }));
+    b.push_back(real(
+        "output.flush_seconds", [](auto& s) -> auto& { return s.output.flush_seconds; }));
+    b.push_back(integer(
+        "output.checkpoint_every", [](auto& s) -> auto& { return s.output.checkpoint_every; }));
+    b.push_back(real(
+        "output.section_z", [](auto& s) -> auto& { return s.output.section_z; }));
     return b;
   }();
   return all;
