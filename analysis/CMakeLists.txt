@@ -20,6 +20,8 @@ add_library(perigran_analysis
   plots.cpp
   kymograph.cpp
   report.cpp
+  report_analysis.cpp
+  report_plots.cpp
   run_analysis.cpp
 )
 target_link_libraries(perigran_analysis

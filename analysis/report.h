@@ -7,6 +7,8 @@
 //   hysteresis.png       J_st/J̃ against w from rest and from comoving starts (Fig. 4 (c))
 // A series is the set of points sharing ε̇, ρ̄ and the initial condition; the primary series (whose
 // w_c is the summary's) is the rest-start series with the most widths, nearest ε̇ = 0.183.
+// The numbers are made in report_analysis.cpp, the figures in report_plots.cpp, the markdown in
+// report.cpp.
 #pragma once
 #include <string>
 #include <vector>

@@ -1,0 +1,392 @@
+// perigran analyze, the numbers: the sweep's points grouped into series, their τ-divergence and
+// J_st-jump fits and the checks of each fit against the runs, w_c against ε̇ and ρ̄, the
+// collapses, and the summary's lines (report.h).
+#include "analysis/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "analysis/report_text.h"
+
+namespace perigran::analysis {
+
+using namespace report_text;
+
+WidthRuns width_outcome(const EnsembleSummary& e) {
+  WidthRuns x;
+  x.w = e.parameters.w;
+  x.runs = static_cast<int>(e.runs.size());
+  for (const auto& r : e.runs)
+    x.jammed += r.transition.status == TransitionStatus::found ||
+                r.transition.status == TransitionStatus::startup || std::isfinite(r.t_stop);
+  x.horizon = e.t.empty() ? 0 : e.t.back();
+  return x;
+}
+
+double predicted_tau(const Series& s, double w) {
+  const DivergenceFit& d = s.divergence;
+  if (!(w < s.w_c)) return HUGE_VAL;
+  if (s.w_c_source == "free α") return d.amplitude * std::pow(s.w_c - w, -d.alpha);
+  return d.amplitude_alpha1 / (s.w_c - w);
+}
+
+namespace {
+
+bool contradicted_below(const Series& s) {
+  for (const auto& c : s.contradictions)
+    if (c.below) return true;
+  return false;
+}
+
+// The summary a user quotes, one line per result: w_c from the τ divergence (the fit the report
+// stands by, then each fit), from the J_st jump, w_c' and the hysteresis, w_c(ε̇) and the
+// collapses, with warnings where the runs are too short.
+void write_summary_lines(Analysis& a) {
+  if (a.primary < 0) {
+    a.summary_lines.push_back("w_c: not estimated (the sweep has no series started from rest)");
+  } else {
+    const Series& s = a.series[a.primary];
+    const DivergenceFit& d = s.divergence;
+    // The line a user quotes: the w_c this report stands by (the free-α fit's, or the α = 1 fit's
+    // when the data do not fix the free one), then each fit on a line of its own.
+    if (!s.w_c_source.empty())
+      a.summary_lines.push_back(
+          "w_c (tau divergence) = " + with_error(s.w_c, s.w_c_error) + "  (" + s.w_c_source +
+          " fit of ⟨τ⟩ ≈ A (w_c − w)^−α over " + std::to_string(d.points) +
+          " widths; error: bootstrap over runs, " + std::to_string(d.bootstrap) + " resamples; " +
+          series_name(s) + ")" +
+          (contradicted_below(s) ? "  CONTRADICTED by the runs (flags below): not an answer" : ""));
+    else
+      a.summary_lines.push_back(
+          "w_c (tau divergence): not fitted (" +
+          (d.note.empty() ? std::string("no width where every run had a transition") : d.note) +
+          ")");
+    if (d.ok && !d.w_c_at_bound)
+      a.summary_lines.push_back("free α: w_c = " + with_error(d.w_c, d.w_c_error) + ", alpha = " +
+                                with_error(d.alpha, d.alpha_error) + "  (paper: α = 1)");
+    else if (d.ok)
+      a.summary_lines.push_back(
+          "free α: not determined: the best w_c lies at the end of its range (" +
+          format("%.3f", d.w_c) + ", α → " + format("%.2f", d.alpha) +
+          "): ⟨τ⟩ grows faster than a power law with a nearby w_c");
+    if (d.ok_alpha1)
+      a.summary_lines.push_back(
+          "w_c (tau divergence, alpha = 1) = " + with_error(d.w_c_alpha1, d.w_c_alpha1_error) +
+          "  (1/⟨τ⟩ linear in w, the paper's α)");
+    if (!s.w_c_source.empty())
+      a.summary_lines.push_back("w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source +
+                                " fit's, per strain rate" +
+                                (s.w_c_source != "α = 1" ? ""
+                                 : d.ok ? " (the free fit's w_c is at the end of its range)"
+                                        : " (too few widths for a free α: it needs 4)"));
+    a.summary_lines.push_back("w_c (the runs' own bracket): " + bracket_text(s.run_bracket) +
+                              "  (" + series_name(s) + ")");
+    if (!s.finding.empty()) a.summary_lines.push_back("transition: " + s.finding);
+    for (const auto& series : a.series)
+      for (const auto& c : series.contradictions)
+        a.summary_lines.push_back("flag: " + series_name(series) + ": the τ-divergence w_c " +
+                                  with_error(series.w_c, series.w_c_error) +
+                                  " contradicts the runs: " + c.text);
+    for (const auto& series : a.series)
+      for (const auto& c : series.contradictions_alpha1)
+        a.summary_lines.push_back(
+            "flag: " + series_name(series) + ": the α = 1 w_c " +
+            with_error(series.divergence.w_c_alpha1, series.divergence.w_c_alpha1_error) +
+            " contradicts the runs: " + c.text);
+    for (const auto& series : a.series)
+      if (series.largest_tau > 0 && 3 * series.largest_tau > series.t_max)
+        a.summary_lines.push_back("warning: " + series_name(series) +
+                                  ": runs to t = " + format("%g", series.t_max) +
+                                  " are shorter than 3 × the largest ⟨τ⟩ in its fit (" +
+                                  format("%.4g", series.largest_tau) +
+                                  "); lengthen them (run.steps) so that no τ is cut off");
+    if (s.jump.found)
+      a.summary_lines.push_back(
+          "w_c (J_st jump) = " + with_error(s.jump.w_c(), s.jump.uncertainty()) +
+          "  (jump of J_st/J̃ between w = " + format("%g", s.jump.w_below) + " and " +
+          format("%g", s.jump.w_above) + " in runs to t = " + format("%g", s.t_max) +
+          "; it moves with the run length, " + series_name(s) + ")");
+    else
+      a.summary_lines.push_back("w_c (J_st jump): no jump of J_st/J̃ >= 0.25 out of jammed flow "
+                                "(J_st/J̃ >= 0.8) between neighbouring widths of " +
+                                series_name(s) + " in runs to t = " + format("%g", s.t_max));
+    if (a.primary_comoving >= 0) {
+      const Series& c = a.series[a.primary_comoving];
+      if (c.jump.found) {
+        a.summary_lines.push_back("w_c' = " + with_error(c.jump.w_c(), c.jump.uncertainty()) +
+                                  "  (jump of J_st/J̃ between w = " + format("%g", c.jump.w_below) +
+                                  " and " + format("%g", c.jump.w_above) + ", " + series_name(c) +
+                                  ")");
+        if (s.jump.found) {
+          const double difference =
+              c.jump.w_c() - s.jump.w_c(); // both from jumps, at the same run length
+          const double error = std::hypot(c.jump.uncertainty(), s.jump.uncertainty());
+          a.summary_lines.push_back("w_c' − w_c = " + with_error(difference, error) +
+                                    (difference > error
+                                         ? "  (hysteresis: w_c' > w_c)"
+                                         : "  (no hysteresis resolved at this spacing of w)"));
+        }
+      } else {
+        a.summary_lines.push_back("w_c': no jump of J_st/J̃ >= 0.25 out of jammed flow (J_st/J̃ >= "
+                                  "0.8) between neighbouring widths of " +
+                                  series_name(c));
+      }
+    }
+    if (a.w_c_divergence_vs_strain_rate.ok)
+      a.summary_lines.push_back("w_c(ε̇) (tau divergence) = (" +
+                                with_error(a.w_c_divergence_vs_strain_rate.slope,
+                                           a.w_c_divergence_vs_strain_rate.slope_error) +
+                                ") ε̇ + (" +
+                                with_error(a.w_c_divergence_vs_strain_rate.intercept,
+                                           a.w_c_divergence_vs_strain_rate.intercept_error) +
+                                ") over " + std::to_string(a.w_c_divergence_vs_strain_rate.points) +
+                                " strain rates; with the paper's slope −3.75: w_max = " +
+                                with_error(a.w_max_paper_slope, a.w_max_paper_slope_error));
+    auto collapse_line = [&](const char* what, const CollapseFit& c, const char* exponent,
+                             double paper) {
+      if (c.ok)
+        a.summary_lines.push_back(std::string(what) + ": " + exponent + " = " +
+                                  format("%.2f", c.kappa) + " (paper " + format("%g", paper) +
+                                  "), ν = " + format("%.2f", c.nu) + " (paper 1.5), rms " +
+                                  format("%.3f", c.residual) + " decades");
+      else
+        a.summary_lines.push_back(std::string(what) + ": not fitted (" + c.note + ")");
+    };
+    collapse_line("collapse of τ ε̇^ζ", a.tau_collapse, "ζ", PaperExponents::zeta);
+    collapse_line("collapse of χ_τ ε̇^2ζ", a.chi_tau_collapse, "2ζ", 2 * PaperExponents::zeta);
+    collapse_line("collapse of χ_J^max ε̇^−ξ", a.chi_J_collapse, "−ξ", -PaperExponents::xi);
+    if (a.w_c_vs_strain_rate.ok)
+      a.summary_lines.push_back(
+          "w_c(ε̇) (J_st jump) = (" +
+          with_error(a.w_c_vs_strain_rate.slope, a.w_c_vs_strain_rate.slope_error) + ") ε̇ + (" +
+          with_error(a.w_c_vs_strain_rate.intercept, a.w_c_vs_strain_rate.intercept_error) +
+          ")  over " + std::to_string(a.w_c_vs_strain_rate.points) + " strain rates");
+  }
+}
+
+// The sweep's points grouped into series: one per (strain rate, density, initial condition).
+void group_into_series(const SweepResults& results, Analysis& a) {
+  std::map<std::tuple<long long, long long, std::string>, std::size_t> index;
+  for (std::size_t p = 0; p < results.points.size(); ++p) {
+    const auto& par = results.points[p].parameters;
+    const auto key = std::make_tuple(std::llround(par.strain_rate * 1e9),
+                                     std::llround(par.density * 1e9), par.initial);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      it = index.emplace(key, a.series.size()).first;
+      Series s;
+      s.strain_rate = par.strain_rate, s.density = par.density, s.initial = par.initial;
+      a.series.push_back(s);
+    }
+    a.series[it->second].points.push_back(p);
+  }
+}
+
+// One series: its points in order of w, the J_st jump, and for a rest start the τ divergence
+// over the widths where every run (or at least 3/4, the others jammed in the start-up) had its
+// transition.
+void fit_series(const SweepResults& results, Series& s) {
+  std::sort(s.points.begin(), s.points.end(), [&](std::size_t x, std::size_t y) {
+    return results.points[x].parameters.w < results.points[y].parameters.w;
+  });
+  std::vector<double> w, J;
+  for (std::size_t p : s.points)
+    w.push_back(results.points[p].parameters.w), J.push_back(results.points[p].J_st_mean);
+  s.jump = jump_critical_width(w, J);
+  for (std::size_t p : s.points)
+    if (!results.points[p].t.empty()) s.t_max = std::max(s.t_max, results.points[p].t.back());
+  if (s.initial != "rest") return;
+  // τ divergence: every run of a width must have had its transition.
+  std::vector<double> dw;
+  std::vector<std::vector<double>> taus;
+  for (std::size_t p : s.points) {
+    const auto& e = results.points[p];
+    int counts[5] = {0, 0, 0, 0, 0};
+    std::vector<double> found;
+    for (const auto& r : e.runs) {
+      ++counts[std::clamp(static_cast<int>(r.transition.status), 0, 4)];
+      if (r.transition.found) found.push_back(r.transition.tau);
+    }
+    const int M = static_cast<int>(e.runs.size());
+    const std::string at = "w = " + format("%g", e.parameters.w) + ": ";
+    if (M == 0) continue;
+    const int found_runs = counts[static_cast<int>(TransitionStatus::found)];
+    const int startup_runs = counts[static_cast<int>(TransitionStatus::startup)];
+    // A width enters the fit when every run had its transition, or when at least 3/4 did and
+    // the others jammed during the start-up (their τ is below a bound and left out: ⟨τ⟩ is then
+    // a slight overestimate, said in the report). A run with no transition within the run has
+    // τ beyond it, which no mean can hold.
+    if (found_runs == M || (4 * found_runs >= 3 * M && found_runs + startup_runs == M)) {
+      s.divergence_points.push_back(p);
+      dw.push_back(e.parameters.w), taus.push_back(found);
+      s.largest_tau = std::max(s.largest_tau, e.tau.tau_mean);
+      if (startup_runs)
+        s.included_with_startup.push_back(
+            at + std::to_string(startup_runs) + " of " + std::to_string(M) +
+            " runs jammed during the start-up; ⟨τ⟩ is over the other " +
+            std::to_string(found_runs));
+    } else if (startup_runs > 0 && found_runs + startup_runs == M) {
+      s.excluded.push_back(at + std::to_string(startup_runs) + " of " + std::to_string(M) +
+                           " runs jammed during the start-up (no gentle stretch to time τ from)");
+    } else if (found_runs > 0) {
+      s.excluded.push_back(at + std::to_string(M - found_runs - startup_runs) + " of " +
+                           std::to_string(M) +
+                           " runs had no transition by t = " + format("%g", s.t_max) +
+                           " (their τ lies beyond the run; ⟨τ⟩ would be biased low)");
+    }
+  }
+  const double two_a = s.points.empty() ? 0 : 2 * results.points[s.points.front()].parameters.a;
+  s.divergence = fit_tau_divergence(dw, taus, 200, 1, two_a);
+  if (s.divergence.ok && !s.divergence.w_c_at_bound)
+    s.w_c = s.divergence.w_c, s.w_c_error = s.divergence.w_c_error, s.w_c_source = "free α";
+  else if (s.divergence.ok_alpha1)
+    s.w_c = s.divergence.w_c_alpha1, s.w_c_error = s.divergence.w_c_alpha1_error,
+    s.w_c_source = "α = 1";
+  // The w_c against every width of the series: a fit is only an answer if the runs agree.
+  for (std::size_t p : s.points)
+    s.outcomes.push_back(width_outcome(results.points[p]));
+  s.run_bracket = bracket_from_runs(s.outcomes);
+  if (!s.w_c_source.empty()) {
+    s.contradictions = check_fit_against_runs(
+        s.w_c, s.w_c_error, [&](double w) { return predicted_tau(s, w); }, s.outcomes);
+    s.finding = transition_finding(s.contradictions, s.run_bracket);
+  }
+  const DivergenceFit& d = s.divergence;
+  if (d.ok_alpha1 && s.w_c_source != "α = 1")
+    s.contradictions_alpha1 = check_fit_against_runs(
+        d.w_c_alpha1, d.w_c_alpha1_error,
+        [&](double w) {
+          return w < d.w_c_alpha1 ? d.amplitude_alpha1 / (d.w_c_alpha1 - w) : HUGE_VAL;
+        },
+        s.outcomes);
+}
+
+// The primary series: rest start, most widths, then nearest ε̇ = 0.183 and ρ̄ = 0.296 (the
+// paper's); and the comoving series at its strain rate and density, if any.
+void choose_primary(Analysis& a) {
+  for (std::size_t k = 0; k < a.series.size(); ++k) {
+    const Series& s = a.series[k];
+    if (s.initial != "rest") continue;
+    if (a.primary < 0) {
+      a.primary = static_cast<int>(k);
+      continue;
+    }
+    const Series& best = a.series[a.primary];
+    auto distance = [](const Series& x) {
+      return std::abs(x.strain_rate - 0.183) + std::abs(x.density - 0.296);
+    };
+    if (s.points.size() > best.points.size() ||
+        (s.points.size() == best.points.size() && distance(s) < distance(best)))
+      a.primary = static_cast<int>(k);
+  }
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    for (std::size_t k = 0; k < a.series.size(); ++k) {
+      const Series& s = a.series[k];
+      if (s.initial == "comoving" && std::abs(s.strain_rate - primary.strain_rate) < 1e-9 &&
+          std::abs(s.density - primary.density) < 1e-9)
+        a.primary_comoving = static_cast<int>(k);
+    }
+  }
+}
+
+// w_c from the J_st jump against ε̇ (rest starts at the primary's density) and against ρ̄ (at the
+// primary's ε̇).
+void fit_jump_widths(Analysis& a) {
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    std::vector<double> x, y;
+    for (const auto& s : a.series) {
+      if (s.initial != "rest" || !s.jump.found) continue;
+      if (std::abs(s.density - primary.density) < 1e-9) {
+        a.w_c_by_strain_rate.emplace_back(s.strain_rate, s.jump.w_c());
+        x.push_back(s.strain_rate), y.push_back(s.jump.w_c());
+      }
+      if (std::abs(s.strain_rate - primary.strain_rate) < 1e-9)
+        a.w_c_by_density.emplace_back(s.density, s.jump.w_c());
+    }
+    std::sort(a.w_c_by_strain_rate.begin(), a.w_c_by_strain_rate.end());
+    std::sort(a.w_c_by_density.begin(), a.w_c_by_density.end());
+    if (x.size() >= 2) a.w_c_vs_strain_rate = fit_linear(x, y);
+  }
+}
+
+// w_c(ε̇) from the τ divergence, and the data collapses of τ, χ_τ and χ_J^max, at the primary's
+// density.
+void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& a) {
+  if (a.primary >= 0) {
+    const Series& primary = a.series[a.primary];
+    std::vector<double> x, y, sigma;
+    std::vector<CollapsePoint> tau_points, chi_tau_points, chi_J_points;
+    for (const auto& s : a.series) {
+      if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 ||
+          s.w_c_source.empty())
+        continue;
+      const double wc = s.w_c;
+      const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
+      a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error, s.w_c_source});
+      x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
+      for (std::size_t p : s.divergence_points) {
+        const auto& e = results.points[p];
+        if (!(wc > e.parameters.w)) continue;
+        tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.tau_mean});
+        if (e.tau.chi_tau > 0)
+          chi_tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.chi_tau});
+      }
+      for (std::size_t p : s.points) { // χ_J^max is defined at every width below w_c
+        const auto& e = results.points[p];
+        if (wc > e.parameters.w && e.chi_J_max > 0)
+          chi_J_points.push_back({s.strain_rate, wc - e.parameters.w, e.chi_J_max});
+      }
+    }
+    std::sort(a.w_c_divergence_by_strain_rate.begin(), a.w_c_divergence_by_strain_rate.end());
+    if (x.size() >= 2) a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
+    if (!x.empty()) {
+      // The paper's slope, −3.75: w_max is the weighted mean of w_c + 3.75 ε̇.
+      double S = 0, Sy = 0;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        S += 1 / (sigma[i] * sigma[i]), Sy += (y[i] + 3.75 * x[i]) / (sigma[i] * sigma[i]);
+      a.w_max_paper_slope = Sy / S, a.w_max_paper_slope_error = std::sqrt(1 / S);
+    }
+    a.tau_collapse = fit_collapse(tau_points);
+    const double nu = a.tau_collapse.ok ? a.tau_collapse.nu : PaperExponents::nu;
+    a.chi_tau_collapse = fit_collapse(chi_tau_points, nu);
+    a.chi_J_collapse = fit_collapse(chi_J_points, nu);
+    // A sweep of one strain rate cannot fix a strain-rate exponent, whatever its points: say so
+    // rather than count the points that a missing τ-divergence fit left out.
+    std::set<long long> rates;
+    for (const auto& s : a.series)
+      if (s.initial == "rest" && std::abs(s.density - primary.density) <= 1e-9)
+        rates.insert(std::llround(s.strain_rate * 1e9));
+    if (rates.size() < 2) {
+      const std::string why = "the strain-rate exponents need at least two strain rates; "
+                              "this sweep has one (ε̇ = " +
+                              format("%g", primary.strain_rate) + ")";
+      for (CollapseFit* c : {&a.tau_collapse, &a.chi_tau_collapse, &a.chi_J_collapse})
+        if (!c->ok) c->note = why;
+    }
+  }
+}
+
+} // namespace
+
+Analysis analyze_results(const SweepResults& results) {
+  Analysis a;
+  group_into_series(results, a);
+  for (auto& s : a.series)
+    fit_series(results, s);
+  choose_primary(a);
+  fit_jump_widths(a);
+  fit_divergence_widths_and_collapses(results, a);
+  write_summary_lines(a);
+  return a;
+}
+
+} // namespace perigran::analysis
