@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "analysis/run_pool.h"
+#include "analysis/study_folder.h"
 #include "analysis/sweep_plan.h"
 #include "sim/scene/scene.h"
 
@@ -32,9 +33,7 @@ constexpr int kProbesPerRound = 4;
 constexpr int kRounds = 40; // refinement steps at most (each runs one batch)
 
 std::string number(const char* pattern, double v) {
-  std::string text(64, '\0');
-  text.resize(std::max(0, std::snprintf(text.data(), text.size(), pattern, v)));
-  return text;
+  return report_number(pattern, v);
 }
 std::string g(double v) {
   return number("%.6g", v);
@@ -65,48 +64,13 @@ std::vector<std::pair<std::string, std::string>> settings(const FindWcOptions& o
   return s;
 }
 
-// The folder: new, or one this search wrote (find-wc.txt with the same settings).
-void adopt_folder(const FindWcOptions& o, const std::string& scene_text) {
-  const fs::path dir = o.out_dir, file = dir / "find-wc.txt";
-  const auto mine = settings(o, scene_text);
-  std::error_code ec;
-  if (fs::exists(file)) {
-    std::ifstream in(file);
-    std::string line;
-    std::map<std::string, std::string> theirs;
-    while (std::getline(in, line)) {
-      const auto eq = line.find(" = ");
-      if (eq != std::string::npos) theirs[line.substr(0, eq)] = line.substr(eq + 3);
-    }
-    for (const auto& [key, value] : mine) {
-      const auto it = theirs.find(key);
-      const std::string was = it == theirs.end() ? "(missing)" : it->second;
-      if (was != value)
-        throw SweepError(file.string() + ": the search in this folder has " + key + " = " + was +
-                         ", this command asks " + value +
-                         "; expected the same search to resume (give another --out)");
-    }
-    return;
-  }
-  if (fs::exists(dir) && !fs::is_directory(dir))
-    throw SweepError("--out " + o.out_dir + ": is a file; expected a folder");
-  if (fs::exists(dir) && !fs::is_empty(dir, ec))
-    throw SweepError("--out " + o.out_dir +
-                     ": holds files find-wc did not write (no find-wc.txt); expected a new or "
-                     "empty folder, or one of an earlier find-wc");
-  fs::create_directories(dir);
-  std::ofstream out(file);
-  for (const auto& [key, value] : mine)
-    out << key << " = " << value << "\n";
-  if (!out) throw SweepError(file.string() + ": cannot be written");
-}
-
 struct WidthState {
   double w = 0;
   std::int64_t steps = 0;
   int runs = 0;
   bool have = false; // summarized at (steps, runs)
   bool lost = false; // every run stopped by a guard
+  std::string lost_reason;
   EnsembleSummary summary;
   WidthRuns outcome;
   int found = 0, startup = 0;
@@ -256,6 +220,7 @@ void Search::summarize(WidthState& x) {
     x.summary = summarize_run_folders(dirs);
   } catch (const std::exception& e) {
     x.lost = true;
+    x.lost_reason = e.what();
     x.outcome = WidthRuns{x.w, 0, 0, 0};
     decide("w = " + g(x.w) + ": no run to count (" + e.what() + ")");
     return;
@@ -343,8 +308,12 @@ void Search::run() {
     const WidthState& x = widths_[key(lo)];
     if (x.have && x.outcome.runs > 0 && x.outcome.jammed == x.outcome.runs) break;
     if (floor == 0.25) {
-      r_.why_not = "no width jams: even at w = " + g(lo) + " (a quarter of the straight tube's " +
-                   g(two_a_) + ") not every run jammed by t = " + g(first_steps_ * scene_.run.dt);
+      r_.why_not =
+          x.lost
+              ? "no run to count: every run at w = " + g(lo) + " (a quarter of the straight " +
+                    "tube's " + g(two_a_) + ") was stopped by a guard (" + x.lost_reason + ")"
+              : "no width jams: even at w = " + g(lo) + " (a quarter of the straight tube's " +
+                    g(two_a_) + ") not every run jammed by t = " + g(first_steps_ * scene_.run.dt);
       return finish();
     }
     r_.notes.push_back("the search range's lower end w = " + g(lo) +
@@ -581,26 +550,35 @@ void Search::finish() {
 
 } // namespace
 
+void check_search_options(double precision, int runs_per_width, int jobs, int max_runs,
+                          const std::string& out_dir) {
+  if (!(precision > 0) || !(precision <= 0.5))
+    throw SweepError("--precision " + g(precision) + ": expected a number in (0, 0.5]");
+  if (runs_per_width < 2)
+    throw SweepError("--runs-per-width " + std::to_string(runs_per_width) +
+                     ": expected an integer >= 2 (a bootstrap needs two runs a width)");
+  if (jobs < 1) throw SweepError("--jobs " + std::to_string(jobs) + ": expected an integer >= 1");
+  if (max_runs < 10)
+    throw SweepError("--max-runs " + std::to_string(max_runs) + ": expected an integer >= 10");
+  if (out_dir.empty()) throw SweepError("--out: expected a folder");
+}
+
+std::string read_search_scene(std::string& scene_path) {
+  std::error_code ec;
+  scene_path = fs::absolute(scene_path, ec).lexically_normal().string();
+  std::ifstream in(scene_path);
+  if (!in) throw SweepError(scene_path + ": cannot be read; expected a scene file (TOML)");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 FindWcResult find_critical_width(const FindWcOptions& given) {
   const auto wall_start = std::chrono::steady_clock::now();
   const double cpu_start = cpu_seconds_now();
   FindWcOptions o = given;
-  if (!(o.precision > 0) || !(o.precision <= 0.5))
-    throw SweepError("--precision " + g(o.precision) + ": expected a number in (0, 0.5]");
-  if (o.runs_per_width < 2)
-    throw SweepError("--runs-per-width " + std::to_string(o.runs_per_width) +
-                     ": expected an integer >= 2 (a bootstrap needs two runs a width)");
-  if (o.jobs < 1)
-    throw SweepError("--jobs " + std::to_string(o.jobs) + ": expected an integer >= 1");
-  if (o.max_runs < 10)
-    throw SweepError("--max-runs " + std::to_string(o.max_runs) + ": expected an integer >= 10");
-  if (o.out_dir.empty()) throw SweepError("--out: expected a folder");
-  std::error_code ec;
-  o.scene_path = fs::absolute(o.scene_path, ec).lexically_normal().string();
-  std::ifstream in(o.scene_path);
-  if (!in) throw SweepError(o.scene_path + ": cannot be read; expected a scene file (TOML)");
-  std::stringstream text;
-  text << in.rdbuf();
+  check_search_options(o.precision, o.runs_per_width, o.jobs, o.max_runs, o.out_dir);
+  const std::string scene_text = read_search_scene(o.scene_path);
   Scene scene;
   try {
     scene = load_scene_file(o.scene_path, o.overrides);
@@ -613,7 +591,7 @@ FindWcResult find_critical_width(const FindWcOptions& given) {
   if (scene.output.timeseries_every < 1)
     throw SweepError("output.timeseries_every = 0: the runs' J/J~(t) is what τ is read from; "
                      "expected a number of steps >= 1");
-  adopt_folder(o, text.str());
+  adopt_settings_folder(o.out_dir, "find-wc.txt", settings(o, scene_text), "find-wc");
   FindWcResult r;
   r.period = scene.derived.period, r.a = scene.tube.a, r.strain_rate = scene.control.strain_rate;
   r.notes.push_back("the runs write no VTK frames and no /fields (output.frame_every, "
@@ -638,21 +616,51 @@ FindWcResult find_critical_width(const FindWcOptions& given) {
     while (cin >> v)
       r.cpu_seconds_all += v;
   }
-  const fs::path plots = fs::path(o.out_dir) / "plots";
-  fs::create_directories(plots);
-  if (plots_available()) {
-    try {
-      find_wc_figures(r, plots.string(), r.plots);
-    } catch (const std::exception& e) {
-      r.plot_notes.push_back(std::string("figures not drawn: ") + e.what());
-    }
-  } else {
-    r.plot_notes.push_back(std::string(kPlotsMissing) + ": no figures");
-  }
+  draw_search_figures(
+      o.out_dir, [&](const std::string& dir) { find_wc_figures(r, dir, r.plots); }, r.plot_notes);
   r.report_path = (fs::path(o.out_dir) / "report.md").string();
   std::ofstream report(r.report_path);
   report << find_wc_report(r, o);
   return r;
+}
+
+std::string report_number(const char* pattern, double v) {
+  std::string text(64, '\0');
+  text.resize(std::max(0, std::snprintf(text.data(), text.size(), pattern, v)));
+  return text;
+}
+
+void draw_search_figures(const std::string& out_dir,
+                         const std::function<void(const std::string& plots_dir)>& draw,
+                         std::vector<std::string>& plot_notes) {
+  const fs::path plots = fs::path(out_dir) / "plots";
+  fs::create_directories(plots);
+  if (!plots_available()) {
+    plot_notes.push_back(std::string(kPlotsMissing) + ": no figures");
+    return;
+  }
+  try {
+    draw(plots.string());
+  } catch (const std::exception& e) {
+    plot_notes.push_back(std::string("figures not drawn: ") + e.what());
+  }
+}
+
+std::string search_report_tail(const std::vector<std::string>& notes,
+                               const std::vector<std::string>& plots,
+                               const std::vector<std::string>& plot_notes) {
+  std::ostringstream md;
+  if (!notes.empty()) {
+    md << "\n## Notes\n\n";
+    for (const auto& n : notes)
+      md << "- " << n << "\n";
+  }
+  md << "\n## Plots\n\n";
+  for (const auto& p : plots)
+    md << "- `plots/" << fs::path(p).filename().string() << "`\n";
+  for (const auto& p : plot_notes)
+    md << "- " << p << "\n";
+  return md.str();
 }
 
 namespace {
@@ -805,17 +813,8 @@ std::string find_wc_report(const FindWcResult& r, const FindWcOptions& o) {
   md << "\n## What the search did\n\n";
   for (const auto& d : r.decisions)
     md << "- " << d << "\n";
-  if (!r.notes.empty()) {
-    md << "\n## Notes\n\n";
-    for (const auto& n : r.notes)
-      md << "- " << n << "\n";
-  }
-  md << "\n## Plots\n\n";
-  for (const auto& p : r.plots)
-    md << "- `plots/" << fs::path(p).filename().string() << "`\n";
-  for (const auto& p : r.plot_notes)
-    md << "- " << p << "\n";
-  md << "\nThe method and its assumptions: docs/find-wc.md.\n";
+  md << search_report_tail(r.notes, r.plots, r.plot_notes)
+     << "\nThe method and its assumptions: docs/find-wc.md.\n";
   return md.str();
 }
 

@@ -82,6 +82,26 @@ FindWcResult find_critical_width(const FindWcOptions& options);
 std::vector<Layout> find_wc_figures(const FindWcResult& result, const std::string& plots_dir,
                                     std::vector<std::string>& written);
 
+// The checks find-wc and phase-line share: a SweepError naming --precision (in (0, 0.5]),
+// --runs-per-width (>= 2), --jobs (>= 1), --max-runs (>= 10) or an empty --out.
+void check_search_options(double precision, int runs_per_width, int jobs, int max_runs,
+                          const std::string& out_dir);
+// The scene's text; scene_path is made absolute. A SweepError when it cannot be read.
+std::string read_search_scene(std::string& scene_path);
+
+// A number as printf's `pattern` ("%.4f") writes it, for reports.
+std::string report_number(const char* pattern, double v);
+
+// What find-wc and phase-line share at the end of a search: DIR/plots/ drawn by `draw` (given
+// that folder) when this build has PLplot, else a note why not, in plot_notes; and the tail of a
+// report.md, "## Notes" (if any) and "## Plots".
+void draw_search_figures(const std::string& out_dir,
+                         const std::function<void(const std::string& plots_dir)>& draw,
+                         std::vector<std::string>& plot_notes);
+std::string search_report_tail(const std::vector<std::string>& notes,
+                               const std::vector<std::string>& plots,
+                               const std::vector<std::string>& plot_notes);
+
 // report.md of a search.
 std::string find_wc_report(const FindWcResult& result, const FindWcOptions& options);
 

@@ -1,7 +1,9 @@
 #include "analysis/study_folder.h"
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 
 #include "analysis/sweep_store.h"
@@ -93,6 +95,43 @@ bool study_fits_on_disk(const std::vector<RunJob>& jobs, const std::string& out_
     return false;
   }
   return true;
+}
+
+void adopt_settings_folder(const std::string& out_dir, const std::string& file_name,
+                           const std::vector<std::pair<std::string, std::string>>& mine,
+                           const std::string& command) {
+  namespace fs = std::filesystem;
+  const fs::path dir = out_dir, file = dir / file_name;
+  std::error_code ec;
+  if (fs::exists(file)) {
+    std::ifstream in(file);
+    std::string line;
+    std::map<std::string, std::string> theirs;
+    while (std::getline(in, line)) {
+      const auto eq = line.find(" = ");
+      if (eq != std::string::npos) theirs[line.substr(0, eq)] = line.substr(eq + 3);
+    }
+    for (const auto& [key, value] : mine) {
+      const auto it = theirs.find(key);
+      const std::string was = it == theirs.end() ? "(missing)" : it->second;
+      if (was != value)
+        throw SweepError(file.string() + ": the search in this folder has " + key + " = " + was +
+                         ", this command asks " + value +
+                         "; expected the same search to resume (give another --out)");
+    }
+    return;
+  }
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw SweepError("--out " + out_dir + ": is a file; expected a folder");
+  if (fs::exists(dir) && !fs::is_empty(dir, ec))
+    throw SweepError("--out " + out_dir + ": holds files " + command + " did not write (no " +
+                     file_name + "); expected a new or empty folder, or one of an earlier " +
+                     command);
+  fs::create_directories(dir);
+  std::ofstream out(file);
+  for (const auto& [key, value] : mine)
+    out << key << " = " << value << "\n";
+  if (!out) throw SweepError(file.string() + ": cannot be written");
 }
 
 } // namespace perigran::analysis

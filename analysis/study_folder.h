@@ -3,6 +3,7 @@
 // refused, or with --force replaces this command's earlier outputs.
 #pragma once
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "analysis/run_pool.h"
@@ -22,5 +23,14 @@ bool adopt_study_folder(const std::string& out_dir, const SweepPlan& plan, bool 
 // `force`.
 bool study_fits_on_disk(const std::vector<RunJob>& jobs, const std::string& out_dir, bool force,
                         const std::string& command);
+
+// The folder of a search (find-wc, phase-line): new, or one the same search wrote. `file` (in
+// out_dir) holds the search's settings, one "key = value" a line: written when the folder is new
+// (or empty); compared when it exists, and a setting that differs is refused with a SweepError
+// naming it, both values and what was expected. A folder holding other files without `file` is
+// refused too, naming `command`.
+void adopt_settings_folder(const std::string& out_dir, const std::string& file,
+                           const std::vector<std::pair<std::string, std::string>>& settings,
+                           const std::string& command);
 
 } // namespace perigran::analysis
