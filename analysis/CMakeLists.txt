@@ -17,6 +17,7 @@ add_library(perigran_analysis
   sweep_runner.cpp
   critical_width.cpp
   find_wc.cpp
+  phase_line.cpp
   plots.cpp
   kymograph.cpp
   report.cpp

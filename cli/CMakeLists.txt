@@ -15,7 +15,8 @@ set_target_properties(perigran PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 # Ensembles, sweeps and their analysis (analysis/, which links MPI for `perigran sweep` when the
 # build found it), the accuracy study (accuracy/).
 target_sources(perigran PRIVATE ensemble_command.cpp sweep_command.cpp collect_command.cpp analyze_command.cpp
-    accuracy_command.cpp kymograph_command.cpp report_errors.cpp find_wc_command.cpp)
+    accuracy_command.cpp kymograph_command.cpp report_errors.cpp find_wc_command.cpp
+    phase_line_command.cpp)
 target_link_libraries(perigran PRIVATE perigran_analysis perigran_accuracy)
 # The commit and build type in `perigran --version`, refreshed at every build (build_info.cmake).
 add_custom_target(perigran_build_info

@@ -29,6 +29,8 @@ void add_collect_command(CLI::App& app, int& exit_status);
 void add_analyze_command(CLI::App& app, int& exit_status);
 // w_c of a scene without a grid: the adaptive search of analysis/find_wc.h.
 void add_find_wc_command(CLI::App& app, int& exit_status);
+// w_c along one parameter, a find-wc search a value, and its line (analysis/phase_line.h).
+void add_phase_line_command(CLI::App& app, int& exit_status);
 // Space-time diagrams of run.h5's /fields.
 void add_kymograph_command(CLI::App& app, int& exit_status);
 // DIR/view.py, a ParaView script for a run's frames.

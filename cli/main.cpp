@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   perigran::cli::add_collect_command(app, exit_status);
   perigran::cli::add_analyze_command(app, exit_status);
   perigran::cli::add_find_wc_command(app, exit_status);
+  perigran::cli::add_phase_line_command(app, exit_status);
   perigran::cli::add_kymograph_command(app, exit_status);
   perigran::cli::add_paraview_command(app, exit_status);
   perigran::cli::add_export_lammps_command(app, exit_status);

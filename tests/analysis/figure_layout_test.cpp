@@ -13,6 +13,7 @@
 #include "../print_size.h"
 #include "analysis/find_wc.h"
 #include "analysis/kymograph.h"
+#include "analysis/phase_line.h"
 #include "analysis/plots.h"
 #include "render/png_io.h"
 #include "shell.h"
@@ -419,6 +420,45 @@ TEST(Figure, FindWcFiguresKeepTextInsideAndTheLegendOffTheData) {
   ASSERT_EQ(written.size(), 3u);
   for (std::size_t i = 0; i < layouts.size(); ++i) {
     const Layout& l = layouts[i];
+    EXPECT_FALSE(l.legend.intersects(l.data)) << written[i];
+    for (const auto& [x, y] : l.points)
+      ASSERT_FALSE(l.legend.contains(x, y)) << written[i] << ": " << x << ", " << y;
+    EXPECT_EQ(pixels_at_the_edge(perigran::render::read_png(written[i])), 0) << written[i];
+  }
+}
+
+// phase-line's figures (w_c against the parameter with error bars, a bracket-only value as a bar,
+// the line and the paper's slope; every value's ⟨τ⟩ against w), drawn from a result made here.
+TEST(Figure, PhaseLineFiguresKeepTextInsideAndTheLegendOffTheData) {
+  PhaseLineResult r;
+  r.key = "control.strain_rate";
+  const double rates[] = {0.0456, 0.0913, 0.183, 0.365};
+  const double wcs[] = {2.91, 2.83, 2.63, 0};
+  for (int i = 0; i < 4; ++i) {
+    PhaseLinePoint p;
+    p.value = rates[i];
+    p.has_w_c = i < 3, p.w_c = wcs[i], p.w_c_error = 0.006;
+    p.search.bracket.has_lower = p.search.bracket.has_upper = true;
+    p.search.bracket.w_all_jammed = i < 3 ? wcs[i] - 0.02 : 2.1;
+    p.search.bracket.w_none_jammed = i < 3 ? wcs[i] + 0.03 : 2.2;
+    for (int k = 0; k < 4; ++k) {
+      FindWcWidth x;
+      x.w = (i < 3 ? wcs[i] : 2.1) - 0.2 + 0.05 * k, x.tau_mean = 200.0 * (k + 1) * (i + 1);
+      x.tau_error = 0.05 * x.tau_mean, x.in_fit = k > 0;
+      p.search.widths.push_back(x);
+    }
+    r.points.push_back(p);
+  }
+  r.line = fit_phase_line(r.points, r.key);
+  r.paper_slope = true, r.w_max = 3.1;
+  const fs::path dir = scratch("phase-line-figures");
+  fs::create_directories(dir);
+  std::vector<std::string> written;
+  const auto layouts = phase_line_figures(r, dir.string(), written);
+  ASSERT_EQ(written.size(), 2u);
+  for (std::size_t i = 0; i < layouts.size(); ++i) {
+    const Layout& l = layouts[i];
+    EXPECT_FALSE(l.legend.empty()) << written[i];
     EXPECT_FALSE(l.legend.intersects(l.data)) << written[i];
     for (const auto& [x, y] : l.points)
       ASSERT_FALSE(l.legend.contains(x, y)) << written[i] << ": " << x << ", " << y;
