@@ -98,7 +98,10 @@ def main():
         grid = np.linspace(ws.min(), ws.max(), 300)
         ax.plot(grid, [fraction_jammed(w, w_c, width / TEN_NINETY) for w in grid], "-",
                 lw=0.8, color=line.get_color())
-    ax.set_xlabel("w")
+    # The step, close up: every width below it (down to 2.18) jammed in every run, every width
+    # above it (up to 2.3) in none, as the table lists.
+    ax.set_xlim(2.2365, 2.2615)
+    ax.set_xlabel("w (runs at 2.18 … 2.24 all jam, at 2.26 … 2.3 none)")
     ax.set_ylabel("fraction jammed by t = 8768")
     ax.set_ylim(-0.05, 1.05)
     ax.legend(fontsize=7, frameon=False, loc="upper right")
@@ -108,44 +111,61 @@ def main():
     fig.tight_layout()
     fig.savefig(out / "fraction_jammed.png")
 
-    fig, axes = plt.subplots(1, 2, figsize=(3.35, 1.9), dpi=300)
+    # A fitted width below half the spacing of the widths run at the step (the fit narrows to a
+    # step) is not measured: it is an upper bound, that spacing.
+    spacing = min(np.diff(sorted({w for w, _ in results[0][1]})))
+    resolved = [r[4] >= spacing / 2 for r in results]
+
+    fig, axes = plt.subplots(1, 2, figsize=(3.35, 2.0), dpi=300)
     Ls = np.array([r[0] for r in results])
     axes[0].errorbar(Ls, [r[2] for r in results], yerr=[r[3] for r in results], fmt="o", ms=3,
                      capsize=2)
     axes[0].set_xscale("log")
     axes[0].set_xlabel("L")
     axes[0].set_ylabel("w_c (half jammed)")
-    axes[1].errorbar(Ls, [r[4] for r in results], yerr=[r[5] for r in results], fmt="o", ms=3,
-                     capsize=2)
+    for r, ok in zip(results, resolved):
+        if ok:
+            axes[1].errorbar([r[0]], [r[4]], yerr=[r[5]], fmt="o", ms=3, capsize=2, color="C0")
+        else:  # an upper bound: the spacing, with an arrow down
+            axes[1].annotate("", xy=(r[0], spacing * 0.35), xytext=(r[0], spacing),
+                             arrowprops=dict(arrowstyle="->", color="C0", lw=1))
+            axes[1].plot([r[0]], [spacing], "_", ms=6, color="C0")
     axes[1].set_xscale("log")
-    axes[1].set_yscale("log")
     axes[1].set_xlabel("L")
     axes[1].set_ylabel("10-90 % width")
+    axes[0].set_xticks(Ls, [f"{L:g}" for L in Ls])
+    axes[1].set_xticks(Ls, [f"{L:g}" for L in Ls])
+    axes[0].minorticks_off()
+    axes[1].minorticks_off()
+    axes[1].set_ylim(0, 3 * spacing)
     for a in axes:
-        a.tick_params(labelsize=6)
-        a.xaxis.label.set_size(7)
-        a.yaxis.label.set_size(7)
+        a.tick_params(labelsize=7)
+        a.xaxis.label.set_size(8)
+        a.yaxis.label.set_size(8)
     fig.tight_layout()
     fig.savefig(out / "width_vs_L.png")
 
     # The width against L as a power law, width ~ L^-theta (weighted least squares in logs).
     theta = theta_err = float("nan")
-    if len(results) >= 2:
-        y = np.log([r[4] for r in results])
-        sy = np.array([r[5] / r[4] for r in results])
-        A = np.vstack([np.ones_like(Ls), np.log(Ls)]).T
+    fitted = [r for r, ok in zip(results, resolved) if ok]
+    if len(fitted) >= 2:
+        y = np.log([r[4] for r in fitted])
+        sy = np.array([r[5] / r[4] for r in fitted])
+        A = np.vstack([np.ones(len(fitted)), np.log([r[0] for r in fitted])]).T
         W = np.diag(1 / np.maximum(sy, 1e-6) ** 2)
         cov = np.linalg.inv(A.T @ W @ A)
         coef = cov @ A.T @ W @ y
         theta, theta_err = -coef[1], math.sqrt(cov[1, 1])
 
     lines = ["| L | N | runs a width | w_c (half jammed) | 10-90 % width |", "|---|---|---|---|---|"]
-    for L, rows, w_c, w_c_err, width, width_err in results:
+    for (L, rows, w_c, w_c_err, width, width_err), ok in zip(results, resolved):
         N = round(6 * 1.5**2 * L * 0.2962962962962963)
-        lines.append(f"| {L:g} | {N} | {len(rows[0][1])} | {w_c:.4f} ± {w_c_err:.4f} | "
-                     f"{width:.4f} ± {width_err:.4f} |")
+        shown = (f"{width:.4f} ± {width_err:.4f}" if ok else
+                 f"< {spacing:.3f} (the fit narrows to a step: below the widths' spacing)")
+        lines.append(f"| {L:g} | {N} | {len(rows[0][1])} | {w_c:.4f} ± {w_c_err:.4f} | {shown} |")
     lines.append("")
-    lines.append(f"width ~ L^-theta: theta = {theta:.2f} ± {theta_err:.2f} (weighted fit in logs)")
+    lines.append(f"width ~ L^-theta over the resolved widths: theta = {theta:.2f} ± {theta_err:.2f} "
+                 "(weighted fit in logs)")
     for L, rows, *_ in results:
         lines.append(f"L = {L:g}: " + ", ".join(f"{w:g}: {int(j.sum())}/{len(j)}" for w, j in rows))
     (out / "finite_size.md").write_text("\n".join(lines) + "\n")
