@@ -47,6 +47,7 @@ add_library(fuzz_engine_sources STATIC ${fuzz_engine_files}
   ${PERIGRAN_SOURCE_DIR}/analysis/run_pool.cpp ${PERIGRAN_SOURCE_DIR}/analysis/sweep_plan.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/sweep_store.cpp ${PERIGRAN_SOURCE_DIR}/analysis/critical_width.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/plots.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report.cpp
+  ${PERIGRAN_SOURCE_DIR}/analysis/report_analysis.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report_plots.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/kymograph.cpp)
 target_include_directories(fuzz_engine_sources PUBLIC ${PERIGRAN_SOURCE_DIR})
 target_link_libraries(fuzz_engine_sources PUBLIC Eigen3::Eigen HDF5::HDF5 hwy::hwy VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
