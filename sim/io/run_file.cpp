@@ -782,14 +782,24 @@ RunFileContents read_run_file(const std::string& path) {
         H5Aiterate2(scene, H5_INDEX_NAME, H5_ITER_INC, &index, collect_attribute, &c.scene);
     }
     using namespace run_layout;
-    auto columns = read_columns(file, kTimeseries);
-    c.t = std::move(columns[kT]);
-    c.step.assign(columns[kStep].begin(), columns[kStep].end());
-    c.J = std::move(columns[kJ]);
-    c.J_over_Jtilde = std::move(columns[kJOverJtilde]);
-    c.kinetic_energy = std::move(columns[kKineticEnergy]);
-    c.max_overlap = std::move(columns[kMaxOverlap]);
-    c.contacts.assign(columns[kContacts].begin(), columns[kContacts].end());
+    // Each column in its own type: integers never pass through a double (a damaged file's
+    // 2^63 would not fit back, and steps beyond 2^53 would lose their last bits).
+    auto f64 = [&](TimeseriesColumn k) {
+      return read_series<double>(file, column_path(kTimeseries, k), H5T_NATIVE_DOUBLE);
+    };
+    auto i64 = [&](TimeseriesColumn k) {
+      return read_series<std::int64_t>(file, column_path(kTimeseries, k), H5T_NATIVE_INT64);
+    };
+    c.t = f64(kT), c.step = i64(kStep), c.J = f64(kJ), c.J_over_Jtilde = f64(kJOverJtilde);
+    c.kinetic_energy = f64(kKineticEnergy), c.max_overlap = f64(kMaxOverlap);
+    c.contacts = i64(kContacts);
+    // A writer killed during a flush (SIGKILL, a lost node) can leave the columns of one row at
+    // different lengths: the rows are those that every column holds.
+    const std::size_t rows =
+        std::min({c.t.size(), c.step.size(), c.J.size(), c.J_over_Jtilde.size(),
+                  c.kinetic_energy.size(), c.max_overlap.size(), c.contacts.size()});
+    c.t.resize(rows), c.step.resize(rows), c.J.resize(rows), c.J_over_Jtilde.resize(rows);
+    c.kinetic_energy.resize(rows), c.max_overlap.resize(rows), c.contacts.resize(rows);
 
     for (const auto& r : read_series<CrossingRecord>(file, kCrossings, crossing_type()))
       c.crossings.push_back({r.t, r.particle, r.direction});
