@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include "sim/io/run_file.h"
 #include "sim/io/wall_power.h"
@@ -44,12 +45,16 @@ std::optional<TransportCost> transport_cost(const std::string& run_file) {
   } else {
     c.power_error = NAN;
   }
-  // ⟨J⟩ over the same times (/timeseries has a row at every row of /wall_power: same schedule).
-  const RunFileContents run = read_run_file(run_file);
+  // ⟨J⟩ over the same times (/timeseries has a row at every row of /wall_power: same schedule);
+  // only the time series is read, not the whole run file.
+  const auto series = read_series_table(run_file, run_layout::kTimeseries);
+  if (!series) throw std::runtime_error(run_file + ": /wall_power without /timeseries");
+  const std::vector<double>& run_t = series->at(run_layout::kT);
+  const std::vector<double>& run_J = series->at(run_layout::kJ);
   double sum_J = 0;
   std::size_t count = 0;
-  for (std::size_t i = 0; i < run.t.size(); ++i)
-    if (run.t[i] >= c.t_from && run.t[i] <= c.t_to) sum_J += run.J[i], ++count;
+  for (std::size_t i = 0; i < run_t.size(); ++i)
+    if (run_t[i] >= c.t_from && run_t[i] <= c.t_to) sum_J += run_J[i], ++count;
   c.mean_J = count > 0 ? sum_J / count : NAN;
   c.J_per_power = c.mean_power > 0 ? c.mean_J / c.mean_power : NAN;
   return c;
