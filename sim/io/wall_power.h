@@ -41,7 +41,7 @@ public:
     std::visit(
         [&](const auto& law) {
           using Law = std::decay_t<decltype(law)>;
-          visit_wall(snap.wall, [&](const auto& wall) {
+          visit_wall(snap.wall(), [&](const auto& wall) {
             using Model = std::decay_t<decltype(wall)>;
             for (std::int64_t i = 0; i < s.size(); ++i) {
               const double x = s.position(0, i), y = s.position(1, i);

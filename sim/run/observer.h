@@ -14,11 +14,24 @@
 
 namespace perigran {
 
-struct Snapshot {
+class Snapshot {
+public:
+  Snapshot(const Scene& scene, const ParticleState& state, Wall& wall, const ContactStats& contacts)
+      : scene(scene), state(state), contacts(contacts), wall_(wall) {}
   const Scene& scene;
   const ParticleState& state;
-  const Wall& wall;             // at state.time
   const ContactStats& contacts; // of the force evaluation at state.time
+
+  // The wall at state.time. The step loop leaves it at its last force evaluation's time (the
+  // start of the step for the Euler schemes); it is brought to the state's time here, only for
+  // the observers that look. update(t) depends on t alone, so this changes no bit of the run.
+  const Wall& wall() const {
+    visit_wall(wall_, [&](auto& model) { model.update(state.time); });
+    return wall_;
+  }
+
+private:
+  Wall& wall_;
 };
 
 class Observer {

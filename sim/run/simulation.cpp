@@ -267,7 +267,6 @@ bool Simulation::stop_requested() {
 }
 
 void Simulation::notify(bool initial) {
-  bool wall_current = false;
   for (Attached& a : observers_) {
     if (initial) {
       if (state_.step < a.schedule.from_step || a.schedule.never()) continue;
@@ -278,14 +277,7 @@ void Simulation::notify(bool initial) {
       if (state_.step != a.next_due) continue;
       a.next_due = a.schedule.next_due(state_.step);
     }
-    // The last force evaluation left the wall at its own time (the start of the step for the
-    // Euler schemes); observers see it at the state's time. update(t) sets the wall to t from
-    // nothing but t, so the next force evaluation's own update gives the same bits.
-    if (!wall_current) {
-      visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
-      wall_current = true;
-    }
-    a.observer->observe(snapshot());
+    a.observer->observe(snapshot()); // Snapshot::wall() brings the wall to the state's time
   }
 }
 
@@ -339,7 +331,6 @@ void Simulation::flush_observers() {
 }
 
 void Simulation::finish_observers() {
-  visit_wall(wall_, [&](auto& wall) { wall.update(state_.time); });
   const Snapshot snap = snapshot();
   for (Attached& a : observers_)
     a.observer->finish(snap);

@@ -55,7 +55,7 @@ public:
   const ParticleState& state() const { return state_; }
   const Wall& wall() const { return wall_; }
   const ContactStats& contact_stats() const { return stats_; }
-  Snapshot snapshot() const { return {scene_, state_, wall_, stats_}; }
+  Snapshot snapshot() { return {scene_, state_, wall_, stats_}; }
   // Notes from setup (e.g. relaxation that stopped before reaching its tolerance).
   const std::vector<std::string>& setup_notes() const { return setup_notes_; }
   // Checks the state against the scene's guards (NaN/Inf, overlap, escape); also used by run().

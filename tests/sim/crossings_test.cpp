@@ -75,7 +75,7 @@ TEST(SectionCrossings, FluxFromCrossingsEqualsFluxFromMomenta) {
   }
   std::vector<CrossingEvent> events;
   SectionCrossings crossings(0.0, 50.0, [&](const CrossingEvent& e) { events.push_back(e); });
-  const WallLattice wall(scene);
+  Wall wall = make_wall(scene);
   const ContactStats stats;
   const double dt = 0.05;
   crossings.observe({scene, s, wall, stats});
