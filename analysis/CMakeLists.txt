@@ -16,6 +16,7 @@ add_library(perigran_analysis
   study_folder.cpp
   sweep_runner.cpp
   critical_width.cpp
+  scaling_collapse.cpp
   find_wc.cpp
   phase_line.cpp
   plots.cpp

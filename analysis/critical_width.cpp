@@ -1,7 +1,5 @@
 #include "analysis/critical_width.h"
 
-#include <Eigen/Dense>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -232,48 +230,6 @@ DivergenceFit fit_tau_divergence(const std::vector<double>& w,
   fit.w_c_error = standard_deviation(wc_free);
   fit.alpha_error = standard_deviation(alpha_free);
   fit.w_c_alpha1_error = standard_deviation(wc_one);
-  return fit;
-}
-
-CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_nu) {
-  CollapseFit fit;
-  std::set<long long> rates;
-  for (const auto& p : points) {
-    if (!(p.distance > 0) || !(p.value > 0) || !(p.strain_rate > 0)) {
-      fit.note = "a point with w >= w_c or a non-positive value";
-      return fit;
-    }
-    rates.insert(std::llround(p.strain_rate * 1e9));
-  }
-  if (rates.size() < 2 || points.size() < 5) {
-    fit.note = "needs points from at least two strain rates and five in all; has " +
-               std::to_string(points.size()) + " point" + (points.size() == 1 ? "" : "s") +
-               " from " + std::to_string(rates.size()) + " strain rate" +
-               (rates.size() == 1 ? "" : "s");
-    return fit;
-  }
-  // rms of log10(Q ε̇^κ) about the least-squares quadratic in u = log10(d/ε̇^ν).
-  auto scatter = [&](double nu, double kappa) {
-    const std::size_t n = points.size();
-    Eigen::MatrixXd A(n, 3);
-    Eigen::VectorXd y(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double u = std::log10(points[i].distance) - nu * std::log10(points[i].strain_rate);
-      A(i, 0) = 1, A(i, 1) = u, A(i, 2) = u * u;
-      y(i) = std::log10(points[i].value) + kappa * std::log10(points[i].strain_rate);
-    }
-    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
-    return std::sqrt((A * c - y).squaredNorm() / static_cast<double>(n));
-  };
-  double best = std::numeric_limits<double>::infinity();
-  const double nu_lo = fixed_nu > 0 ? fixed_nu : 0.25, nu_hi = fixed_nu > 0 ? fixed_nu : 4.0;
-  for (double nu = nu_lo; nu <= nu_hi + 1e-12; nu += 0.05)
-    for (double kappa = -8.0; kappa <= 8.0 + 1e-12; kappa += 0.05) {
-      const double r = scatter(nu, kappa);
-      if (r < best) best = r, fit.nu = nu, fit.kappa = kappa;
-    }
-  fit.residual = best;
-  fit.ok = std::isfinite(best);
   return fit;
 }
 

@@ -76,21 +76,6 @@ DivergenceFit fit_tau_divergence(const std::vector<double>& w,
                                  const std::vector<std::vector<double>>& taus, int bootstrap = 200,
                                  unsigned long long seed = 1, double w_c_limit = 0);
 
-// Exponents of a data collapse Q ε̇^κ = F((w_c − w)/ε̇^ν) over several strain rates (the paper's
-// Eqs. "t scaling", "chi_t scaling", "chi^max scaling"): with w_c per strain rate given, (ν, κ)
-// on a grid minimise the scatter of log(Q ε̇^κ) about one quadratic in log((w_c − w)/ε̇^ν) (a
-// curve that can bend from the power law into the paper's decay at large x). With fixed_nu > 0
-// only κ is fitted. Needs points from >= 2 strain rates, and d = w_c − w > 0.
-struct CollapsePoint {
-  double strain_rate = 0, distance = 0, value = 0; // ε̇, w_c − w, Q
-};
-struct CollapseFit {
-  bool ok = false;
-  double nu = 0, kappa = 0, residual = 0; // rms of log10 about the curve
-  std::string note;
-};
-CollapseFit fit_collapse(const std::vector<CollapsePoint>& points, double fixed_nu = 0);
-
 // What the runs at one width did by their horizon, for checking a w_c against them.
 struct WidthRuns {
   double w = 0;

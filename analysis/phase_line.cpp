@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "analysis/report.h"
 #include "analysis/study_folder.h"
 #include "analysis/sweep_plan.h"
 #include "sim/scene/scene.h"
@@ -61,6 +62,31 @@ std::vector<std::pair<std::string, std::string>> settings(const PhaseLineOptions
 
 // The regularized upper incomplete gamma function Q(s, x) (Numerical Recipes' gammq: the series
 // below s + 1, the continued fraction above).
+// The joint collapses over the searches' widths: τ where every run had a transition (find-wc's
+// widths in its fit), t80 where every run reached the jammed level, χ_J^max at every width.
+void fit_search_collapses(PhaseLineResult& r) {
+  std::vector<CollapseRate> tau_rates, t80_rates;
+  double two_a = 0;
+  for (const auto& p : r.points) {
+    CollapseRate tau{p.value, {}}, t80{p.value, {}};
+    two_a = std::max(two_a, 2 * p.search.a);
+    for (const auto& width : p.search.widths) {
+      EnsembleWidths w = collapse_widths(width.summary, width.w, width.in_fit);
+      tau.widths.push_back(std::move(w.tau)), t80.widths.push_back(std::move(w.t80));
+    }
+    tau_rates.push_back(std::move(tau)), t80_rates.push_back(std::move(t80));
+  }
+  r.collapses = fit_strain_rate_collapses(tau_rates, t80_rates, two_a, [&](double rate) {
+    std::vector<WidthRuns> outcomes;
+    for (const auto& p : r.points)
+      if (p.value == rate)
+        for (const auto& width : p.search.widths)
+          outcomes.push_back(width.outcome);
+    return outcomes;
+  });
+  r.has_collapses = true;
+}
+
 double gamma_q(double s, double x) {
   if (x <= 0) return 1;
   const double log_prefactor = -x + s * std::log(x) - std::lgamma(s);
@@ -286,6 +312,7 @@ PhaseLineResult run_phase_line(const PhaseLineOptions& given) {
           r.paper_chi2 += std::pow((p.w_c - (r.w_max - 3.75 * p.value)) / p.w_c_error, 2);
     }
   }
+  if (o.key == "control.strain_rate") fit_search_collapses(r);
   r.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   draw_search_figures(
@@ -402,6 +429,47 @@ std::vector<Layout> phase_line_figures(const PhaseLineResult& r, const std::stri
     }
     save(f, "tau_vs_w.png");
   }
+  // Fig. 3 (b): the collapse of the widths in the τ fits, with ν held at 3/2 and with ν free.
+  for (const JointCollapse* c : {&r.collapses.joint_paper_nu, &r.collapses.joint}) {
+    if (!r.has_collapses || !c->ok) continue;
+    Figure f;
+    f.title = std::string(c->nu_fixed ? "Collapse with ν = 3/2: " : "Collapse, ν fitted: ") +
+              "ν = " + format("%.2f", c->nu) + ", ζ = " + format("%.2f", c->f.prefactor);
+    f.subtitle = c->determined() ? "w#dc#u(ε̇), ν, ζ: the joint fit; dashed: f"
+                                 : "the best fit, which the data do not determine";
+    f.x_label = "x = (w#dc#u − w) / ε̇#uν#d", f.y_label = "⟨τ⟩ ε̇#uζ#d";
+    f.log_x = f.log_y = true;
+    double x_lo = HUGE_VAL, x_hi = 0;
+    std::size_t k = 0;
+    for (const auto& p : r.points) {
+      const int i = c->index_of(p.value);
+      const int color = palette_color(k), symbol = 1 + static_cast<int>(k % 4);
+      ++k;
+      if (i < 0) continue;
+      Curve points;
+      points.points = true, points.line = false, points.color = color, points.symbol = symbol;
+      points.label = s + " = " + g(p.value);
+      for (const auto& x : p.search.widths) {
+        if (!x.in_fit || !(x.tau_mean > 0) || !(c->w_c[i] > x.w)) continue;
+        const double u = (c->w_c[i] - x.w) / std::pow(p.value, c->nu);
+        points.x.push_back(u), points.y.push_back(x.tau_mean * std::pow(p.value, c->f.prefactor));
+        x_lo = std::min(x_lo, u), x_hi = std::max(x_hi, u);
+      }
+      if (!points.x.empty()) f.curves.push_back(points);
+    }
+    if (x_hi > x_lo) {
+      Curve curve;
+      for (int j = 0; j <= 40; ++j) {
+        const double u = x_lo * std::pow(x_hi / x_lo, j / 40.0);
+        curve.x.push_back(u), curve.y.push_back(std::pow(10.0, c->f.log10_value(u)));
+      }
+      curve.color = 1, curve.line_style = 2;
+      curve.label = "fitted f: α = " + format("%.2f", c->f.power) +
+                    ", decay b = " + format("%.2g", c->f.decay);
+      f.curves.push_back(curve);
+    }
+    save(f, c->nu_fixed ? "tau_collapse_paper_nu.png" : "tau_collapse_fitted.png");
+  }
   return layouts;
 }
 
@@ -453,6 +521,9 @@ std::string phase_line_report(const PhaseLineResult& r, const PhaseLineOptions& 
     for (const auto& c : p.search.contradictions)
       md << "    flag: " << r.key << " = " << g(p.value)
          << ": the τ-divergence w_c contradicts the runs: " << c.text << "\n";
+  if (r.has_collapses)
+    for (const auto& line : collapse_summary_lines(r.collapses))
+      md << "    " << line << "\n";
   md << "    spent: " << r.runs_total << " runs (" << r.runs_run << " run now, " << r.runs_reused
      << " reused); CPU time " << format("%.1f", r.cpu_seconds) << " s this time ("
      << format("%.1f", r.cpu_seconds_all) << " s over every invocation), wall "
@@ -491,6 +562,20 @@ std::string phase_line_report(const PhaseLineResult& r, const PhaseLineOptions& 
            << p.search.w_c_source << ")";
       md << "\n";
     }
+  if (r.has_collapses) {
+    const StrainRateCollapses& c = r.collapses;
+    md << "\n## The joint collapse (Figs. 3 and 7 (b), the paper's way)\n\n"
+          "w_c(ε̇), ν and ζ from one collapse τ ≃ ε̇^−ζ f((w_c − w)/ε̇^ν) over the searches' "
+          "widths (docs/analysis.md, \"The joint collapse\"), beside each search's own w_c.\n\n"
+          "| ε̇ | find-wc | joint, ν free | joint, ν = 3/2 | t80 collapse "
+          "|\n|---|---|---|---|---|\n";
+    for (const auto& p : r.points)
+      md << "| " << g(p.value) << " | "
+         << (p.has_w_c ? pm(p.w_c, p.w_c_error) : std::string("— (bracket only)")) << " | "
+         << collapse_w_c_cell(c.joint, p.value) << " | "
+         << collapse_w_c_cell(c.joint_paper_nu, p.value) << " | "
+         << collapse_w_c_cell(c.joint_t80, p.value) << " |\n";
+  }
   md << "\n## The line\n\nWeighted least squares (weights 1/σ², σ = each w_c's bootstrap error) "
         "over the values with a w_c; the errors of w_0 and s are the standard ones, scaled by "
         "sqrt(χ²/dof) where that exceeds 1. It is called a line when dof ≥ 1, "

@@ -16,6 +16,7 @@
 #include "analysis/critical_width.h"
 #include "analysis/find_wc.h"
 #include "analysis/plots.h"
+#include "analysis/scaling_collapse.h"
 
 namespace perigran::analysis {
 
@@ -75,6 +76,10 @@ struct PhaseLineResult {
   // With key control.strain_rate: the paper's slope −3.75 with w_max fitted to the points.
   bool paper_slope = false;
   double w_max = 0, w_max_error = 0, paper_chi2 = 0;
+  // With key control.strain_rate: Figs. 3 and 7 (b) the paper's way, the joint collapse over the
+  // searches' widths (scaling_collapse.h), every w_c checked against that search's runs.
+  bool has_collapses = false;
+  StrainRateCollapses collapses;
   int runs_total = 0, runs_run = 0, runs_reused = 0;
   double cpu_seconds = 0, cpu_seconds_all = 0, wall_seconds = 0; // summed over the searches
   std::vector<std::string> notes;

@@ -150,10 +150,21 @@ std::vector<std::string> tick_texts(double lo, double hi, double step) {
 
 struct AxisSteps {
   double x = 0, y = 0;
+  // A log axis over more than six decades labels every `*_decades`-th power of ten only (0: a
+  // linear axis, or every decade by PLplot's own labels).
+  int x_decades = 0, y_decades = 0;
 };
 
 void label_ticks(PLINT axis, PLFLT value, char* label, PLINT length, PLPointer data) {
   const auto* steps = static_cast<const AxisSteps*>(data);
+  const int decades = axis == PL_X_AXIS ? steps->x_decades : steps->y_decades;
+  if (decades > 0) { // value is log10 of the number
+    const long power = std::lround(value);
+    const bool shown = std::abs(value - static_cast<double>(power)) < 1e-6 && power % decades == 0;
+    std::snprintf(label, static_cast<std::size_t>(length), "%s",
+                  shown ? ("10#u" + std::to_string(power) + "#d").c_str() : "");
+    return;
+  }
   const std::string text = tick_text(value, axis == PL_X_AXIS ? steps->x : steps->y);
   std::snprintf(label, static_cast<std::size_t>(length), "%s", text.c_str());
 }
@@ -195,6 +206,14 @@ Layout save_png(const Figure& f, const std::string& path) {
     const double margin = y_hi > y_lo ? 0.06 * (y_hi - y_lo) : 0.5;
     y_lo -= margin, y_hi += margin;
   }
+  // PLplot labels a log axis at its powers of ten only: one that holds fewer than two of them is
+  // widened to whole decades, so that its numbers are there to read.
+  auto whole_decades = [](bool log, double& lo, double& hi) {
+    if (log && std::floor(hi) - std::ceil(lo) < 1) lo = std::floor(lo), hi = std::ceil(hi);
+    if (log && hi - lo < 1) hi = lo + 1;
+  };
+  if (!(f.x_min < f.x_max)) whole_decades(f.log_x, x_lo, x_hi);
+  if (!(f.y_min < f.y_max)) whole_decades(f.log_y, y_lo, y_hi);
   // A power of ten goes into the axis label; the axis then shows value / 10^exponent.
   Layout layout;
   layout.x_exponent = f.log_x ? 0 : axis_exponent(x_lo, x_hi);
@@ -330,8 +349,15 @@ Layout save_png(const Figure& f, const std::string& path) {
   plcol0(1);
   plwidth(1.0);
   plslabelfunc(label_ticks, &steps);
-  const std::string x_options = std::string("bcnst") + (f.log_x ? "l" : "o");
-  const std::string y_options = std::string("bcnstv") + (f.log_y ? "l" : "o");
+  // A log axis over many decades: at most six labels, through label_ticks.
+  auto every = [](bool log, double lo, double hi) {
+    return log && hi - lo > 6 ? static_cast<int>(std::ceil((hi - lo) / 6)) : 0;
+  };
+  steps.x_decades = every(f.log_x, x_lo, x_hi), steps.y_decades = every(f.log_y, y_lo, y_hi);
+  const std::string x_options =
+      std::string("bcnst") + (f.log_x ? (steps.x_decades ? "lo" : "l") : "o");
+  const std::string y_options =
+      std::string("bcnstv") + (f.log_y ? (steps.y_decades ? "lo" : "l") : "o");
   plbox(x_options.c_str(), f.log_x ? 0 : steps.x, 0, y_options.c_str(), f.log_y ? 0 : steps.y, 0);
   plslabelfunc(nullptr, nullptr);
   for (std::size_t i = 0; i < x_label.size(); ++i)

@@ -41,6 +41,120 @@ void write_excluded_runs(std::ostream& md, const SweepResults& r) {
   }
 }
 
+// Figs. 3 and 7 (b) the paper's way: w_c per strain rate from each collapse beside the strain
+// rate's own fit and its runs' bracket, and the exponents with their errors against the paper's.
+void write_joint_collapse(std::ostream& md, const Analysis& a) {
+  if (a.primary < 0) return;
+  md << "\n## The joint collapse (Figs. 3 and 7 (b), the paper's way)\n\n"
+     << "w_c(ε̇), ν and ζ fitted together on τ ≃ ε̇^−ζ f((w_c − w)/ε̇^ν) over the strain rates, "
+        "as the paper determined w_c; beside them each strain rate's own fit (above) and the "
+        "bracket its runs give. The t80 collapse is the same fit on the time each run first "
+        "reaches the jammed level, which exists where the two-line τ does not (start-up jams).\n\n"
+     << "| ε̇ | own τ fit | joint, ν free | joint, ν = 3/2 | t80 collapse | the runs' bracket | "
+        "flagged widths (ν free) |\n|---|---|---|---|---|---|---|\n";
+  const Series& primary = a.series[a.primary];
+  std::vector<const Series*> rest;
+  for (const auto& s : a.series)
+    if (s.initial == "rest" && std::abs(s.density - primary.density) <= 1e-9) rest.push_back(&s);
+  std::sort(rest.begin(), rest.end(),
+            [](const Series* x, const Series* y) { return x->strain_rate > y->strain_rate; });
+  for (const Series* s : rest) {
+    std::string flagged;
+    const int i = a.collapses.joint.index_of(s->strain_rate);
+    if (i >= 0 && static_cast<std::size_t>(i) < a.collapses.joint_contradictions.size())
+      for (const auto& c : a.collapses.joint_contradictions[i])
+        flagged += (flagged.empty() ? "" : "; ") + c.text;
+    const bool left_out = std::find(a.collapse_left_out.begin(), a.collapse_left_out.end(),
+                                    s->strain_rate) != a.collapse_left_out.end();
+    md << "| " << format("%g", s->strain_rate) << (left_out ? " (not in the collapses)" : "")
+       << " | "
+       << (s->w_c_source.empty() ? std::string("—")
+                                 : with_error(s->w_c, s->w_c_error) + " (" + s->w_c_source + ")")
+       << " | " << collapse_w_c_cell(a.collapses.joint, s->strain_rate) << " | "
+       << collapse_w_c_cell(a.collapses.joint_paper_nu, s->strain_rate) << " | "
+       << collapse_w_c_cell(a.collapses.joint_t80, s->strain_rate) << " | "
+       << bracket_text(s->run_bracket) << " | "
+       << (i < 0             ? "—"
+           : flagged.empty() ? "none"
+                             : flagged)
+       << " |\n";
+  }
+  auto exponent = [](const JointCollapse& c, bool ok, double value, double error) {
+    if (!c.ok || !ok) return std::string("—");
+    return error > 0 ? with_error(value, error) : format("%.3g", value);
+  };
+  const JointCollapse* fits[] = {&a.collapses.joint, &a.collapses.joint_paper_nu};
+  md << "\n| exponent | ν free | ν = 3/2 | paper |\n|---|---|---|---|\n";
+  md << "| ν | "
+     << (a.collapses.joint.ok ? (a.collapses.joint.nu_at_bound
+                                     ? "at its bound (" + format("%.2f", a.collapses.joint.nu) + ")"
+                                     : with_error(a.collapses.joint.nu, a.collapses.joint.nu_error))
+                              : "—")
+     << " | 3/2 (held) | 3/2 |\n";
+  // Each exponent is the strain-rate exponent (prefactor) or the power of one scaling function.
+  struct Row {
+    const char* name;
+    double paper;
+    ScalingFunctionFit JointCollapse::*function;
+    bool prefactor;
+  };
+  const Row rows[] = {
+      {"ζ (τ ≃ ε̇^−ζ f)", PaperExponents::zeta, &JointCollapse::f, true},
+      {"α (f ∼ x^−α)", PaperExponents::alpha, &JointCollapse::f, false},
+      {"β (χ_τ ε̇^2ζ = g ∼ x^−β)", PaperExponents::beta, &JointCollapse::g, false},
+      {"ξ (χ_J^max ∼ ε̇^ξ h)", PaperExponents::xi, &JointCollapse::h, true},
+      {"γ (h ∼ x^−γ)", PaperExponents::gamma, &JointCollapse::h, false},
+  };
+  for (const Row& row : rows) {
+    md << "| " << row.name;
+    for (const JointCollapse* c : fits) {
+      const ScalingFunctionFit& F = c->*row.function;
+      const double value = row.prefactor ? F.prefactor : F.power;
+      const double error = row.prefactor ? F.prefactor_error : F.power_error;
+      md << " | " << exponent(*c, F.ok, value, error);
+      if (c->ok && !c->determined())
+        md << " (not determined)";
+      else if (c->ok && F.ok && error > 0)
+        md << " (" << format("%.1f", std::abs(value - row.paper) / error) << " σ)";
+    }
+    md << " | " << format("%g", row.paper) << (row.paper == PaperExponents::beta ? " (≈)" : "")
+       << " |\n";
+  }
+  md << "| decay b of f | "
+     << exponent(a.collapses.joint, a.collapses.joint.f.ok, a.collapses.joint.f.decay, 0) << " | "
+     << exponent(a.collapses.joint_paper_nu, a.collapses.joint_paper_nu.f.ok,
+                 a.collapses.joint_paper_nu.f.decay, 0)
+     << " | \"might undergo exponential decay for x ≫ 1\" |\n";
+  for (const JointCollapse* c : fits)
+    if (!c->determined())
+      md << "\n- " << (c == &a.collapses.joint ? "ν free" : "ν = 3/2")
+         << ": not determined: " << c->note;
+  if (a.collapses.joint_t80.ok && !a.collapses.joint_t80.determined())
+    md << "\n- t80 collapse: not determined: " << a.collapses.joint_t80.note;
+  md << "\n- χ²/dof of the τ fit: "
+     << (a.collapses.joint.ok ? format("%.3g", a.collapses.joint.chi2 / a.collapses.joint.dof)
+                              : "—")
+     << " (ν free), "
+     << (a.collapses.joint_paper_nu.ok
+             ? format("%.3g", a.collapses.joint_paper_nu.chi2 / a.collapses.joint_paper_nu.dof)
+             : "—")
+     << " (ν = 3/2); points " << a.collapses.joint.points << "; x from "
+     << format("%.3g", a.collapses.joint.x_min) << " to " << format("%.3g", a.collapses.joint.x_max)
+     << " (ν free); bootstrap resamples " << a.collapses.joint.bootstrap << ".\n"
+     << "- (n σ): how many of its errors the value lies from the paper's.\n";
+  if (!a.collapses.joint.left_out.empty()) {
+    md << "- no width where every run had a transition, so no τ in the collapse: ε̇ =";
+    for (double r : a.collapses.joint.left_out)
+      md << " " << format("%g", r);
+    md << "\n";
+  }
+  if (!a.collapse_left_out.empty()) {
+    md << "- not asked for (--collapse-rates): ε̇ =";
+    for (double r : a.collapse_left_out)
+      md << " " << format("%g", r);
+    md << "\n";
+  }
+}
 } // namespace
 
 // One ensemble: no widths to compare, so no w_c; its own flux with the spread over runs, χ_J(t),
@@ -144,7 +258,7 @@ std::string write_ensemble_report(const std::string& dir, const EnsembleSummary&
   return path;
 }
 
-std::string write_report(const std::string& given) {
+std::string write_report(const std::string& given, const AnalysisOptions& options) {
   // The folder, or its sweep.h5 or ensemble.h5 itself (as perigran info takes them).
   const std::string name = fs::path(given).filename().string();
   const std::string dir =
@@ -180,7 +294,7 @@ std::string write_report(const std::string& given) {
         dir +
         ": holds neither sweep.h5 nor ensemble.h5 (run perigran sweep, collect or ensemble first)");
   }
-  const Analysis a = analyze_results(r);
+  const Analysis a = analyze_results(r, options);
   std::vector<std::string> plots, notes;
   plot_all(r, a, fs::path(dir) / "plots", plots, notes);
   kymograph_per_point(r, dir, fs::path(dir) / "plots", plots, notes);
@@ -259,6 +373,7 @@ std::string write_report(const std::string& given) {
     for (const auto& [x, y] : a.w_c_by_density)
       md << "| " << format("%.3g", x) << " | " << format("%.3f", y) << " |\n";
   }
+  write_joint_collapse(md, a);
   md << "\n## Points\n\n"
      << "| series | w | runs | excluded (guard) | transitions | start-up jams | stopped jammed | "
         "⟨τ⟩ | χ_τ | "
@@ -323,8 +438,12 @@ std::string write_report(const std::string& given) {
         "(at least 0.25, from J_st/J̃ >= 0.8 on the narrow side to below it on the wide side), "
         "reported as midpoint ± half the spacing; it depends on the run length. w_c' the same for "
         "comoving starts.\n"
-     << "- Collapses: (ν, κ) on a grid minimise the rms of log10(Q ε̇^κ) about one quadratic in "
-        "log10((w_c − w)/ε̇^ν) over all strain rates; ν from τ, then κ alone for χ_τ and χ_J^max.\n";
+     << "- Joint collapse (Figs. 3, 7 (b); analysis/scaling_collapse.h): τ ≃ ε̇^−ζ f(x), x = "
+        "(w_c(ε̇) − w)/ε̇^ν, with f ∝ x^−α e^−bx, fitted over the strain rates at once with every "
+        "w_c(ε̇), ν, ζ, α and b free (and again with ν = 3/2); χ_τ ε̇^2ζ = g(x) with τ's ζ, and "
+        "χ_J^max ε̇^−ξ = h(x), on that fit's w_c's and ν. Errors: a bootstrap over runs (100 "
+        "resamples, fixed seed), the whole fit repeated. Without the decay b the data fix only "
+        "αν − ζ, not ν and ζ apart: ν's error says how far the points reach the decay.\n";
   const std::string path = (fs::path(dir) / "report.md").string();
   std::ofstream(path) << md.str();
   return path;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "analysis/critical_width.h"
+#include "analysis/scaling_collapse.h"
 #include "analysis/sweep_store.h"
 
 namespace perigran::analysis {
@@ -71,19 +72,35 @@ struct Analysis {
   std::vector<RateWc> w_c_divergence_by_strain_rate;
   LinearFit w_c_divergence_vs_strain_rate;
   double w_max_paper_slope = 0, w_max_paper_slope_error = 0;
-  // Data collapses over the strain rates (rest series at the primary's ρ̄, w_c from the τ fits):
-  // τ ε̇^ζ, χ_τ ε̇^2ζ, χ_J^max ε̇^−ξ against (w_c − w)/ε̇^ν; ν, ζ fitted on τ, the others' κ with that
-  // ν.
-  CollapseFit tau_collapse, chi_tau_collapse, chi_J_collapse;
+  // Figs. 3 and 7 (b) the paper's way (scaling_collapse.h): w_c(ε̇), ν and ζ from one collapse of
+  // τ over the rest series at the primary's ρ̄ (in AnalysisOptions::collapse_strain_rates), with ν
+  // free and held at 3/2, χ_τ (g, β) and χ_J^max (h, ξ, γ) on each fit's w_c's and ν, and the
+  // collapse of t80; every w_c checked against its strain rate's runs.
+  StrainRateCollapses collapses;
+  std::vector<double> collapse_left_out;      // rest series' strain rates not asked for
+  std::vector<double> collapse_rates_missing; // asked for, but no such rest series
   std::vector<std::pair<double, double>> w_c_by_strain_rate, w_c_by_density; // (ε̇ or ρ̄, w_c)
   std::vector<std::string> summary_lines; // "w_c = 2.25 ± 0.05 …", "w_c' = …", "alpha = …"
 };
 
-Analysis analyze_results(const SweepResults& results);
+// What analyze may be told beyond the sweep itself.
+struct AnalysisOptions {
+  // The strain rates the collapses use (empty: every rest series at the primary's ρ̄). The paper's
+  // sets are 0.365, 0.183, 0.0913, 0.0456 (Fig. 3) and the last three (Fig. 7 (b)).
+  std::vector<double> collapse_strain_rates;
+};
+
+Analysis analyze_results(const SweepResults& results, const AnalysisOptions& options = {});
+// The summary lines of the collapses (analyze's and phase-line's): each fit's exponents against
+// the paper's, its w_c's, what it leaves undetermined, and the flags of its checks.
+std::vector<std::string> collapse_summary_lines(const StrainRateCollapses& c);
+// A collapse's w_c at ε̇ as a table cell: "2.262 ± 0.003", "at its bound (3.000)",
+// "(2.721, not determined)" or "—" (ε̇ not in the fit).
+std::string collapse_w_c_cell(const JointCollapse& c, double strain_rate);
 
 // Reads DIR/sweep.h5 or, failing that, DIR/ensemble.h5; writes report.md and plots/. Returns the
 // report's path. Throws SweepError if DIR holds neither.
-std::string write_report(const std::string& dir);
+std::string write_report(const std::string& dir, const AnalysisOptions& options = {});
 // DIR/ensemble.h5 alone: the ensemble's own report (⟨J⟩/J̃ with its spread, χ_J(t), every run's
 // τ and J_st), not a sweep's.
 std::string write_ensemble_report(const std::string& dir, const EnsembleSummary& summary,

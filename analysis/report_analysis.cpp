@@ -45,6 +45,116 @@ bool contradicted_below(const Series& s) {
   return false;
 }
 
+// "1.2 ± 0.3 (paper 1.5: 1.0 errors apart)".
+std::string against_paper(double value, double error, double paper) {
+  std::string text = with_error(value, error) + " (paper " + format("%g", paper);
+  if (error > 0) text += ": " + format("%.1f", std::abs(value - paper) / error) + " errors apart";
+  return text + ")";
+}
+
+std::string rate_list(const std::vector<double>& rates) {
+  std::string out;
+  for (double r : rates)
+    out += (out.empty() ? "" : ", ") + format("%g", r);
+  return out;
+}
+
+} // namespace
+
+std::string collapse_w_c_cell(const JointCollapse& c, double strain_rate) {
+  const int i = c.index_of(strain_rate);
+  if (!c.ok || i < 0) return "—";
+  if (c.w_c_at_bound[i]) return "at its bound (" + format("%.3f", c.w_c[i]) + ")";
+  if (!c.determined()) return "(" + format("%.3f", c.w_c[i]) + ", not determined)";
+  return with_error(c.w_c[i], c.w_c_error[i]);
+}
+
+std::vector<std::string> collapse_summary_lines(const StrainRateCollapses& a) {
+  std::vector<std::string> lines;
+  auto w_c_list = [](const JointCollapse& c) {
+    std::string out;
+    for (std::size_t i = 0; i < c.w_c.size(); ++i)
+      out += std::string(i ? "; " : "") + "ε̇ = " + format("%g", c.strain_rate[i]) + ": " +
+             (c.w_c_at_bound[i] ? "at its bound (" + format("%.3f", c.w_c[i]) + ")"
+                                : with_error(c.w_c[i], c.w_c_error[i]));
+    return out;
+  };
+  auto tau_line = [&](const char* what, const JointCollapse& c) {
+    if (!c.ok) {
+      lines.push_back(std::string(what) + ": not fitted (" + c.note + ")");
+      return;
+    }
+    std::string line = std::string(what) + " over ε̇ = " + rate_list(c.strain_rate) + ": ";
+    if (!c.determined()) {
+      line += "not determined (" + c.note + "); the best fit has ";
+      if (!c.nu_fixed) line += "ν = " + format("%.2f", c.nu) + ", ";
+      line += "ζ = " + format("%.2f", c.f.prefactor) + ", α = " + format("%.2f", c.f.power) +
+              ", χ²/dof = " + format("%.3g", c.chi2 / c.dof) + "; w_c: " + w_c_list(c);
+      lines.push_back(line);
+      return;
+    }
+    if (!c.nu_fixed)
+      line += "ν = " +
+              (c.nu_at_bound ? "at its bound (" + format("%.2f", c.nu) + ")"
+                             : against_paper(c.nu, c.nu_error, PaperExponents::nu)) +
+              ", ";
+    line += "ζ = " + against_paper(c.f.prefactor, c.f.prefactor_error, PaperExponents::zeta) +
+            ", α = " + against_paper(c.f.power, c.f.power_error, PaperExponents::alpha) +
+            "; χ²/dof = " + format("%.3g", c.chi2 / c.dof) + "; w_c: " + w_c_list(c) +
+            (c.note.empty() ? "" : "; " + c.note);
+    lines.push_back(line);
+  };
+  tau_line("joint collapse of τ (the paper's Eq. t scaling, ν free)", a.joint);
+  tau_line("joint collapse of τ, ν held at 3/2", a.joint_paper_nu);
+  // χ_τ and χ_J^max on the τ fit that is determined, ν free first.
+  const JointCollapse& c =
+      a.joint.determined() || !a.joint_paper_nu.determined() ? a.joint : a.joint_paper_nu;
+  const char* which = &c == &a.joint ? "ν free" : "ν = 3/2";
+  if (c.ok && !c.determined()) {
+    lines.push_back("collapses of χ_τ and χ_J^max: not determined (they use the τ collapse's w_c "
+                    "and ν, which the data do not fix)");
+  } else if (c.ok) {
+    lines.push_back(
+        std::string("collapse of χ_τ ε̇^2ζ = g(x) (ζ is τ's, ") + which + "): " +
+        (c.g.ok ? "β = " + against_paper(c.g.power, c.g.power_error, PaperExponents::beta) +
+                      ", rms " + format("%.3f", c.g.residual) + " decades"
+                : "not fitted (" + c.g.note + ")"));
+    lines.push_back(
+        std::string("collapse of χ_J^max ε̇^−ξ = h(x) (") + which + "): " +
+        (c.h.ok ? "ξ = " + against_paper(c.h.prefactor, c.h.prefactor_error, PaperExponents::xi) +
+                      ", γ = " + against_paper(c.h.power, c.h.power_error, PaperExponents::gamma) +
+                      ", rms " + format("%.3f", c.h.residual) + " decades"
+                : "not fitted (" + c.h.note + ")"));
+  }
+  if (a.joint_t80.ok && !a.joint_t80.determined())
+    lines.push_back("joint collapse of t80 (the time to the jammed level) over ε̇ = " +
+                    rate_list(a.joint_t80.strain_rate) + ": not determined (" + a.joint_t80.note +
+                    "); the best fit's w_c: " + w_c_list(a.joint_t80));
+  else if (a.joint_t80.ok)
+    lines.push_back("joint collapse of t80 (the time to the jammed level, ν free) over ε̇ = " +
+                    rate_list(a.joint_t80.strain_rate) + ": w_c: " + w_c_list(a.joint_t80) +
+                    "; ν = " + with_error(a.joint_t80.nu, a.joint_t80.nu_error) +
+                    ", exponent of ε̇ " +
+                    with_error(a.joint_t80.f.prefactor, a.joint_t80.f.prefactor_error) +
+                    ", power " + with_error(a.joint_t80.f.power, a.joint_t80.f.power_error));
+  else
+    lines.push_back("joint collapse of t80: not fitted (" + a.joint_t80.note + ")");
+  for (std::size_t i = 0; i < a.joint_contradictions.size(); ++i)
+    for (const auto& x : a.joint_contradictions[i])
+      lines.push_back(
+          "flag: ε̇ = " + format("%g", a.joint.strain_rate[i]) + ": the joint collapse's w_c " +
+          with_error(a.joint.w_c[i], a.joint.w_c_error[i]) + " contradicts the runs: " + x.text);
+  for (std::size_t i = 0; i < a.joint_t80_contradictions.size(); ++i)
+    for (const auto& x : a.joint_t80_contradictions[i])
+      lines.push_back("flag: ε̇ = " + format("%g", a.joint_t80.strain_rate[i]) +
+                      ": the t80 collapse's w_c " +
+                      with_error(a.joint_t80.w_c[i], a.joint_t80.w_c_error[i]) +
+                      " contradicts the runs: " + x.text);
+  return lines;
+}
+
+namespace {
+
 // The summary a user quotes, one line per result: w_c from the τ divergence (the fit the report
 // stands by, then each fit), from the J_st jump, w_c' and the hysteresis, w_c(ε̇) and the
 // collapses, with warnings where the runs are too short.
@@ -149,19 +259,16 @@ void write_summary_lines(Analysis& a) {
                                 ") over " + std::to_string(a.w_c_divergence_vs_strain_rate.points) +
                                 " strain rates; with the paper's slope −3.75: w_max = " +
                                 with_error(a.w_max_paper_slope, a.w_max_paper_slope_error));
-    auto collapse_line = [&](const char* what, const CollapseFit& c, const char* exponent,
-                             double paper) {
-      if (c.ok)
-        a.summary_lines.push_back(std::string(what) + ": " + exponent + " = " +
-                                  format("%.2f", c.kappa) + " (paper " + format("%g", paper) +
-                                  "), ν = " + format("%.2f", c.nu) + " (paper 1.5), rms " +
-                                  format("%.3f", c.residual) + " decades");
-      else
-        a.summary_lines.push_back(std::string(what) + ": not fitted (" + c.note + ")");
-    };
-    collapse_line("collapse of τ ε̇^ζ", a.tau_collapse, "ζ", PaperExponents::zeta);
-    collapse_line("collapse of χ_τ ε̇^2ζ", a.chi_tau_collapse, "2ζ", 2 * PaperExponents::zeta);
-    collapse_line("collapse of χ_J^max ε̇^−ξ", a.chi_J_collapse, "−ξ", -PaperExponents::xi);
+    for (const auto& line : collapse_summary_lines(a.collapses))
+      a.summary_lines.push_back(line);
+    if (!a.collapse_left_out.empty())
+      a.summary_lines.push_back("left out of the collapses (not in --collapse-rates): ε̇ = " +
+                                rate_list(a.collapse_left_out));
+    if (!a.collapse_rates_missing.empty())
+      a.summary_lines.push_back(
+          "flag: --collapse-rates asks for ε̇ = " + rate_list(a.collapse_rates_missing) +
+          ", which no rest series at ρ̄ = " + format("%.3g", a.series[a.primary].density) + " has");
+
     if (a.w_c_vs_strain_rate.ok)
       a.summary_lines.push_back(
           "w_c(ε̇) (J_st jump) = (" +
@@ -318,13 +425,11 @@ void fit_jump_widths(Analysis& a) {
   }
 }
 
-// w_c(ε̇) from the τ divergence, and the data collapses of τ, χ_τ and χ_J^max, at the primary's
-// density.
-void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& a) {
+// w_c(ε̇) from each strain rate's own τ divergence, at the primary's density.
+void fit_divergence_widths(Analysis& a) {
   if (a.primary >= 0) {
     const Series& primary = a.series[a.primary];
     std::vector<double> x, y, sigma;
-    std::vector<CollapsePoint> tau_points, chi_tau_points, chi_J_points;
     for (const auto& s : a.series) {
       if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9 ||
           s.w_c_source.empty())
@@ -333,18 +438,6 @@ void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& 
       const double err = s.w_c_error > 0 ? s.w_c_error : 0.01;
       a.w_c_divergence_by_strain_rate.push_back({s.strain_rate, wc, s.w_c_error, s.w_c_source});
       x.push_back(s.strain_rate), y.push_back(wc), sigma.push_back(err);
-      for (std::size_t p : s.divergence_points) {
-        const auto& e = results.points[p];
-        if (!(wc > e.parameters.w)) continue;
-        tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.tau_mean});
-        if (e.tau.chi_tau > 0)
-          chi_tau_points.push_back({s.strain_rate, wc - e.parameters.w, e.tau.chi_tau});
-      }
-      for (std::size_t p : s.points) { // χ_J^max is defined at every width below w_c
-        const auto& e = results.points[p];
-        if (wc > e.parameters.w && e.chi_J_max > 0)
-          chi_J_points.push_back({s.strain_rate, wc - e.parameters.w, e.chi_J_max});
-      }
     }
     std::sort(a.w_c_divergence_by_strain_rate.begin(), a.w_c_divergence_by_strain_rate.end());
     if (x.size() >= 2) a.w_c_divergence_vs_strain_rate = fit_linear(x, y, sigma);
@@ -355,36 +448,66 @@ void fit_divergence_widths_and_collapses(const SweepResults& results, Analysis& 
         S += 1 / (sigma[i] * sigma[i]), Sy += (y[i] + 3.75 * x[i]) / (sigma[i] * sigma[i]);
       a.w_max_paper_slope = Sy / S, a.w_max_paper_slope_error = std::sqrt(1 / S);
     }
-    a.tau_collapse = fit_collapse(tau_points);
-    const double nu = a.tau_collapse.ok ? a.tau_collapse.nu : PaperExponents::nu;
-    a.chi_tau_collapse = fit_collapse(chi_tau_points, nu);
-    a.chi_J_collapse = fit_collapse(chi_J_points, nu);
-    // A sweep of one strain rate cannot fix a strain-rate exponent, whatever its points: say so
-    // rather than count the points that a missing τ-divergence fit left out.
-    std::set<long long> rates;
-    for (const auto& s : a.series)
-      if (s.initial == "rest" && std::abs(s.density - primary.density) <= 1e-9)
-        rates.insert(std::llround(s.strain_rate * 1e9));
-    if (rates.size() < 2) {
-      const std::string why = "the strain-rate exponents need at least two strain rates; "
-                              "this sweep has one (ε̇ = " +
-                              format("%g", primary.strain_rate) + ")";
-      for (CollapseFit* c : {&a.tau_collapse, &a.chi_tau_collapse, &a.chi_J_collapse})
-        if (!c->ok) c->note = why;
-    }
   }
+}
+
+bool asked_for(const AnalysisOptions& options, double strain_rate) {
+  if (options.collapse_strain_rates.empty()) return true;
+  for (double r : options.collapse_strain_rates)
+    if (std::abs(r - strain_rate) <= 1e-6 * std::max(1.0, std::abs(r))) return true;
+  return false;
+}
+
+// The joint collapses (scaling_collapse.h) over the rest series at the primary's density.
+void fit_joint_collapses(const SweepResults& results, const AnalysisOptions& options, Analysis& a) {
+  if (a.primary < 0) return;
+  const Series& primary = a.series[a.primary];
+  std::vector<CollapseRate> tau_rates, t80_rates;
+  std::vector<const Series*> members;
+  double two_a = 0;
+  for (const auto& s : a.series) {
+    if (s.initial != "rest" || std::abs(s.density - primary.density) > 1e-9) continue;
+    if (!asked_for(options, s.strain_rate)) {
+      a.collapse_left_out.push_back(s.strain_rate);
+      continue;
+    }
+    members.push_back(&s);
+    CollapseRate tau{s.strain_rate, {}}, t80{s.strain_rate, {}};
+    for (std::size_t p : s.points) {
+      const auto& e = results.points[p];
+      two_a = 2 * e.parameters.a;
+      const bool in_fit = std::find(s.divergence_points.begin(), s.divergence_points.end(), p) !=
+                          s.divergence_points.end();
+      EnsembleWidths w = collapse_widths(e, e.parameters.w, in_fit);
+      tau.widths.push_back(std::move(w.tau)), t80.widths.push_back(std::move(w.t80));
+    }
+    tau_rates.push_back(std::move(tau)), t80_rates.push_back(std::move(t80));
+  }
+  for (double r : options.collapse_strain_rates) {
+    bool found = false;
+    for (const Series* m : members)
+      found |= std::abs(m->strain_rate - r) <= 1e-6 * std::max(1.0, std::abs(r));
+    if (!found) a.collapse_rates_missing.push_back(r);
+  }
+  if (members.empty()) return;
+  a.collapses = fit_strain_rate_collapses(tau_rates, t80_rates, two_a, [&](double rate) {
+    for (const Series* m : members)
+      if (std::abs(m->strain_rate - rate) < 1e-12) return m->outcomes;
+    return std::vector<WidthRuns>{};
+  });
 }
 
 } // namespace
 
-Analysis analyze_results(const SweepResults& results) {
+Analysis analyze_results(const SweepResults& results, const AnalysisOptions& options) {
   Analysis a;
   group_into_series(results, a);
   for (auto& s : a.series)
     fit_series(results, s);
   choose_primary(a);
   fit_jump_widths(a);
-  fit_divergence_widths_and_collapses(results, a);
+  fit_divergence_widths(a);
+  fit_joint_collapses(results, options, a);
   write_summary_lines(a);
   return a;
 }

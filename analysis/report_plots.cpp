@@ -121,7 +121,10 @@ struct ReportPlots {
   }
 
   // Figs. 3 (a)–(d) and 7 (b): τ, χ_τ and χ_J^max against w_c − w per strain rate, and their
-  // collapses against x = (w_c − w)/ε̇^ν with the exponents fitted and at the paper's values.
+  // collapses against x = (w_c − w)/ε̇^ν, all on the w_c(ε̇) of the joint collapse of τ
+  // (scaling_collapse.h). *_scaling_fitted.png: the fitted exponents (ν free) with the fitted
+  // scaling function; *_scaling_paper.png: the paper's exponents, on the w_c's of the fit with ν
+  // held at 3/2, with the paper's power law of the scaling function as a guide.
   void transition_scaling() {
     struct Quantity {
       const char* file;
@@ -129,112 +132,163 @@ struct ReportPlots {
       const char* scaled; // axis label of Q ε̇^κ
       double paper_kappa; // ζ, 2ζ, −ξ
       double paper_slope; // the paper's power law of the scaling function: −α, −β, −γ
-      const CollapseFit* fitted;
+      const char* power;  // α, β, γ
     };
     const Quantity quantities[] = {
-        {"tau", "⟨τ⟩", "⟨τ⟩ ε̇#uζ#d", PaperExponents::zeta, -PaperExponents::alpha, &a.tau_collapse},
+        {"tau", "⟨τ⟩", "⟨τ⟩ ε̇#uζ#d", PaperExponents::zeta, -PaperExponents::alpha, "α"},
         {"chi_tau", "χ#dτ#u", "χ#dτ#u ε̇#u2ζ#d", 2 * PaperExponents::zeta, -PaperExponents::beta,
-         &a.chi_tau_collapse},
+         "β"},
         {"chi_J_max", "χ#dJ#u#umax#d", "χ#dJ#u#umax#d ε̇#u−ξ#d", -PaperExponents::xi,
-         -PaperExponents::gamma, &a.chi_J_collapse},
+         -PaperExponents::gamma, "γ"},
     };
     auto value_of = [&](const EnsembleSummary& e, int q) {
       return q == 0 ? e.tau.tau_mean : q == 1 ? e.tau.chi_tau : e.chi_J_max;
     };
+    auto function_of = [](const JointCollapse& c, int q) -> const ScalingFunctionFit& {
+      return q == 0 ? c.f : q == 1 ? c.g : c.h;
+    };
+    // κ of the scaled axis: ζ, 2ζ, −ξ.
+    auto kappa_of = [&](const JointCollapse& c, int q) {
+      const ScalingFunctionFit& F = function_of(c, q);
+      return q == 2 ? -F.prefactor : F.prefactor;
+    };
+    const double density = a.primary >= 0 ? a.series[a.primary].density : 0;
+    const JointCollapse* raw_fit = a.collapses.joint.ok            ? &a.collapses.joint
+                                   : a.collapses.joint_paper_nu.ok ? &a.collapses.joint_paper_nu
+                                                                   : nullptr;
+    if (!raw_fit) {
+      notes.push_back("tau/chi_tau/chi_J_max _vs_distance.png and the scaling plots: no joint "
+                      "collapse of τ (" +
+                      (a.collapses.joint.note.empty() ? std::string("no rest series")
+                                                      : a.collapses.joint.note) +
+                      ")");
+      return;
+    }
     for (int q = 0; q < 3; ++q) {
       const Quantity& Q = quantities[q];
+      const bool raw_has_fit = function_of(*raw_fit, q).ok;
       Figure raw;
       raw.log_x = raw.log_y = true;
-      raw.x_label = "w#dc#u − w  (w#dc#u from the τ divergence of each strain rate)";
+      raw.x_label = "w#dc#u − w  (the joint collapse's w#dc#u)";
       raw.y_label = Q.label;
-      raw.title = std::string(Q.label) + " against the distance from w#dc#u";
+      raw.title = std::string(Q.label) + " near the critical width";
+      raw.subtitle = std::string(raw_fit->nu_fixed ? "ν held at 3/2" : "ν fitted") +
+                     (raw_has_fit ? "; dashed: the collapse's curve" : "");
       Figure collapse[2];
       for (int variant = 0; variant < 2; ++variant) {
-        const bool paper = variant == 0;
-        const double nu = paper ? PaperExponents::nu : Q.fitted->nu;
-        const double kappa = paper ? Q.paper_kappa : Q.fitted->kappa;
+        const JointCollapse& J = variant == 0 ? a.collapses.joint_paper_nu : a.collapses.joint;
         Figure& f = collapse[variant];
         f.log_x = f.log_y = true;
         f.x_label = "x = (w#dc#u − w) / ε̇#uν#d";
         f.y_label = Q.scaled;
-        f.title = std::string(paper ? "Paper's exponents: " : "Fitted exponents: ") +
-                  "ν = " + format("%.2f", nu) + ", κ = " + format("%.2f", kappa);
+        const double kappa = variant == 0 ? Q.paper_kappa : kappa_of(J, q);
+        f.title = std::string(variant == 0 ? "Paper's exponents: " : "Fitted: ") +
+                  "ν = " + format("%.2f", J.nu) + ", κ = " + format("%.2f", kappa);
+        f.subtitle = variant == 0     ? "w#dc#u from the collapse with ν = 3/2"
+                     : J.determined() ? "w#dc#u, ν and κ from the joint collapse"
+                                      : "the best fit, which the data do not determine";
       }
+      double x_lo[2] = {1e300, 1e300}, x_hi[2] = {0, 0}, y_at_lo = 0;
       int k = 0;
-      double x_lo = 1e300, x_hi = 0, y_at_lo = 0;
-      for (const auto& s : a.series) {
-        if (s.initial != "rest" || s.w_c_source.empty()) continue;
-        const double wc = s.w_c;
+      std::vector<const Series*> by_rate; // falling ε̇, as the paper's symbols go
+      for (const auto& s : a.series)
+        if (s.initial == "rest" && std::abs(s.density - density) <= 1e-9) by_rate.push_back(&s);
+      std::sort(by_rate.begin(), by_rate.end(),
+                [](const Series* x, const Series* y) { return x->strain_rate > y->strain_rate; });
+      for (const Series* member : by_rate) {
+        const Series& s = *member;
+        const int i_raw = raw_fit->index_of(s.strain_rate);
+        if (i_raw < 0) continue;
         Curve c, scaled[2];
         const auto& members = q == 2 ? s.points : s.divergence_points;
         for (std::size_t p : members) {
           const auto& e = r.points[p];
           const double value = value_of(e, q);
-          if (!(wc > e.parameters.w) || !(value > 0)) continue;
-          c.x.push_back(wc - e.parameters.w), c.y.push_back(value);
+          if (!(value > 0)) continue;
+          const double d = raw_fit->w_c[i_raw] - e.parameters.w;
+          if (d > 0) c.x.push_back(d), c.y.push_back(value);
           for (int variant = 0; variant < 2; ++variant) {
-            const double nu = variant == 0 ? PaperExponents::nu : quantities[q].fitted->nu;
-            const double kappa = variant == 0 ? Q.paper_kappa : quantities[q].fitted->kappa;
-            const double x = (wc - e.parameters.w) / std::pow(s.strain_rate, nu);
-            scaled[variant].x.push_back(x),
-                scaled[variant].y.push_back(value * std::pow(s.strain_rate, kappa));
-            if (variant == 0 && x < x_lo) x_lo = x, y_at_lo = scaled[0].y.back();
-            if (variant == 0) x_hi = std::max(x_hi, x);
+            const JointCollapse& J = variant == 0 ? a.collapses.joint_paper_nu : a.collapses.joint;
+            const int i = J.index_of(s.strain_rate);
+            if (!J.ok || i < 0 || !(J.w_c[i] > e.parameters.w)) continue;
+            const double kappa = variant == 0 ? Q.paper_kappa : kappa_of(J, q);
+            const double x = (J.w_c[i] - e.parameters.w) / std::pow(s.strain_rate, J.nu);
+            scaled[variant].x.push_back(x);
+            scaled[variant].y.push_back(value * std::pow(s.strain_rate, kappa));
+            if (x < x_lo[variant]) {
+              x_lo[variant] = x;
+              if (variant == 0) y_at_lo = scaled[0].y.back();
+            }
+            x_hi[variant] = std::max(x_hi[variant], x);
           }
         }
         if (c.x.empty()) continue;
+        // The paper's symbols: circles, squares, triangles, then diamonds, by falling ε̇.
         c.points = true, c.line = false, c.color = palette_color(k), c.symbol = 1 + k % 4;
-        c.label = "ε̇ = " + format("%g", s.strain_rate) + ", ρ̄ = " + format("%.3g", s.density);
+        c.label = "ε̇ = " + format("%g", s.strain_rate);
         raw.curves.push_back(c);
         for (int variant = 0; variant < 2; ++variant) {
           scaled[variant].points = true, scaled[variant].line = false;
           scaled[variant].color = c.color, scaled[variant].symbol = c.symbol,
           scaled[variant].label = c.label;
-          if (variant == 1 && !Q.fitted->ok) continue;
-          collapse[variant].curves.push_back(scaled[variant]);
+          if (!scaled[variant].x.empty()) collapse[variant].curves.push_back(scaled[variant]);
         }
-        if (q == 0) { // the fitted power law of each strain rate
+        if (raw_has_fit) { // the collapse's curve at this strain rate: Q = F(x) ε̇^−κ
           Curve fit;
           const double lo = *std::min_element(c.x.begin(), c.x.end()),
                        hi = *std::max_element(c.x.begin(), c.x.end());
-          for (int i = 0; i <= 20; ++i) {
-            const double d = lo * std::pow(hi / lo, i / 20.0);
-            const bool free = s.w_c_source == "free α";
+          const ScalingFunctionFit& F = function_of(*raw_fit, q);
+          for (int j = 0; j <= 30 && hi > lo; ++j) {
+            const double d = lo * std::pow(hi / lo, j / 30.0);
+            const double x = d / std::pow(s.strain_rate, raw_fit->nu);
             fit.x.push_back(d);
-            fit.y.push_back(free ? s.divergence.amplitude * std::pow(d, -s.divergence.alpha)
-                                 : s.divergence.amplitude_alpha1 / d);
+            fit.y.push_back(std::pow(10.0, F.log10_value(x)) *
+                            std::pow(s.strain_rate, -kappa_of(*raw_fit, q)));
           }
           fit.color = c.color, fit.line_style = 2;
-          fit.label = s.w_c_source == "free α"
-                          ? "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha)
-                          : std::string("A / (w#dc#u − w)  (α = 1)");
-          raw.curves.push_back(fit);
+          if (fit.x.size() > 1) raw.curves.push_back(fit);
         }
         ++k;
       }
       if (raw.curves.empty()) {
-        notes.push_back(
-            std::string(Q.file) +
-            "_vs_distance.png and the scaling plots: no rest series with a τ-divergence fit");
+        notes.push_back(std::string(Q.file) + "_vs_distance.png: no point below its w_c");
         continue;
       }
       save(raw, std::string(Q.file) + "_vs_distance.png");
-      // A guide with the paper's power law of the scaling function, through the leftmost point.
-      if (x_hi > x_lo && x_lo > 0) {
+      // The paper's variant: its power law of the scaling function through the leftmost point.
+      if (a.collapses.joint_paper_nu.ok && x_hi[0] > x_lo[0] && x_lo[0] > 0) {
         Curve guide;
         for (int i = 0; i <= 10; ++i) {
-          const double x = x_lo * std::pow(x_hi / x_lo, i / 10.0);
-          guide.x.push_back(x), guide.y.push_back(y_at_lo * std::pow(x / x_lo, Q.paper_slope));
+          const double x = x_lo[0] * std::pow(x_hi[0] / x_lo[0], i / 10.0);
+          guide.x.push_back(x), guide.y.push_back(y_at_lo * std::pow(x / x_lo[0], Q.paper_slope));
         }
         guide.color = 1, guide.line_style = 2,
-        guide.label = "x#u" + format("%g", Q.paper_slope) + "#d (paper)";
+        guide.label = "slope " + format("%g", Q.paper_slope) + " (paper's " + Q.power + ")";
         collapse[0].curves.push_back(guide);
       }
-      save(collapse[0], std::string(Q.file) + "_scaling_paper.png");
-      if (Q.fitted->ok && !collapse[1].curves.empty())
+      // The fitted variant: the fitted scaling function itself.
+      const ScalingFunctionFit& F = function_of(a.collapses.joint, q);
+      if (a.collapses.joint.ok && F.ok && x_hi[1] > x_lo[1] && x_lo[1] > 0) {
+        Curve curve;
+        for (int i = 0; i <= 40; ++i) {
+          const double x = x_lo[1] * std::pow(x_hi[1] / x_lo[1], i / 40.0);
+          curve.x.push_back(x), curve.y.push_back(std::pow(10.0, F.log10_value(x)));
+        }
+        curve.color = 1, curve.line_style = 2;
+        curve.label = std::string("fitted: ") + Q.power + " = " + format("%.2f", F.power) +
+                      ", decay b = " + format("%.2g", F.decay);
+        collapse[1].curves.push_back(curve);
+      }
+      if (a.collapses.joint_paper_nu.ok && !collapse[0].curves.empty())
+        save(collapse[0], std::string(Q.file) + "_scaling_paper.png");
+      else
+        notes.push_back(std::string(Q.file) +
+                        "_scaling_paper.png: " + a.collapses.joint_paper_nu.note);
+      if (a.collapses.joint.ok && F.ok && !collapse[1].curves.empty())
         save(collapse[1], std::string(Q.file) + "_scaling_fitted.png");
       else
-        notes.push_back(std::string(Q.file) + "_scaling_fitted.png: " + Q.fitted->note);
+        notes.push_back(std::string(Q.file) + "_scaling_fitted.png: " +
+                        (a.collapses.joint.ok ? F.note : a.collapses.joint.note));
     }
   }
 

@@ -12,13 +12,19 @@ namespace perigran::cli {
 
 void add_analyze_command(CLI::App& app, int& exit_status) {
   auto dir = std::make_shared<std::string>();
+  auto options = std::make_shared<analysis::AnalysisOptions>();
   auto* cmd = app.add_subcommand(
       "analyze", "Estimate w_c, w_c', alpha; write DIR/report.md and DIR/plots/*.png");
   cmd->add_option("dir", *dir,
                   "Directory holding sweep.h5 or ensemble.h5 (or that file); or one run's folder "
                   "(or its run.h5): its tau and J_st")
       ->required();
-  cmd->callback([dir, &exit_status] {
+  cmd->add_option("--collapse-rates", options->collapse_strain_rates,
+                  "Strain rates the joint collapses use, comma-separated (default: every rest "
+                  "series at the primary's density; the paper's Fig. 3: 0.365,0.183,0.0913,0.0456)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  cmd->callback([dir, options, &exit_status] {
     if (const auto run = analysis::single_run_file(*dir)) {
       try {
         std::cout << analysis::describe_single_run(*run);
@@ -30,7 +36,7 @@ void add_analyze_command(CLI::App& app, int& exit_status) {
       return;
     }
     exit_status = report_errors([&] {
-      const std::string report = analysis::write_report(*dir);
+      const std::string report = analysis::write_report(*dir, *options);
       echo_report_summary(report);
       std::cerr << "perigran: " << report << "\n";
       if (!analysis::plots_available())

@@ -37,7 +37,14 @@ for reading in "${readings[@]}"; do
     start=$(date +%s)
     "$perigran" sweep "$defs/$study.toml" --out "$out/$reading/$study" --jobs "$jobs" \
       2>"$out/$reading/$study.log" || { tail -5 "$out/$reading/$study.log" >&2; exit 1; }
-    "$perigran" analyze "$out/$reading/$study"
+    # The collapses on the paper's strain rates (Fig. 3; 0.274 is ours). The printed reading has
+    # no 0.365: its wall does not hold the spheres there (docs/reproduce/as_simulated/wall_holds.txt).
+    collapse=()
+    if [[ $study == strain_rate ]]; then
+      collapse=(--collapse-rates 0.365,0.183,0.0913,0.0456)
+      [[ $reading == printed ]] && collapse=(--collapse-rates 0.183,0.0913,0.0456)
+    fi
+    "$perigran" analyze "$out/$reading/$study" "${collapse[@]}"
     echo "   ($(( $(date +%s) - start )) s; report: $out/$reading/$study/report.md)" >&2
   done
 done

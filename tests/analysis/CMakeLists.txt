@@ -1,7 +1,7 @@
 add_executable(analysis_tests statistics_test.cpp sweep_cli_test.cpp transition_real_test.cpp
   analyze_input_test.cpp
   output_folder_test.cpp kymograph_test.cpp figure_layout_test.cpp find_wc_test.cpp
-  phase_line_test.cpp)
+  phase_line_test.cpp scaling_collapse_test.cpp)
 target_link_libraries(analysis_tests PRIVATE perigran_analysis perigran_render GTest::gtest_main)
 find_program(PERIGRAN_MPIRUN NAMES mpirun mpiexec)
 set(analysis_test_definitions PERIGRAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}" PERIGRAN_EXECUTABLE="$<TARGET_FILE:perigran>")

@@ -172,6 +172,33 @@ TEST(PhaseLine, ShortTubeAgreesWithFindWcRunDirectly) {
   EXPECT_NEAR(r.line.w_0, l.w_0, 1e-9);
   EXPECT_NEAR(r.line.slope_error, l.s_error, 1e-9);
   EXPECT_NEAR(r.line.w_0_error, l.w_0_error, 1e-9);
+  // The joint collapse over the searches' real runs (scaling_collapse.h), held against the runs
+  // themselves: its points are the widths where every run had τ, counted here, every w_c lies
+  // above them, and its curve gives each such width's ⟨τ⟩, averaged here from the runs, within
+  // a factor 2.
+  ASSERT_TRUE(r.has_collapses);
+  const JointCollapse& c = r.collapses.joint_paper_nu;
+  ASSERT_TRUE(c.ok) << c.note;
+  int in_fit = 0;
+  for (const auto& p : r.points) {
+    const int i = c.index_of(p.value);
+    for (const auto& w : p.search.widths) {
+      if (!w.in_fit) continue;
+      ++in_fit;
+      ASSERT_GE(i, 0) << p.value;
+      double sum = 0;
+      int n = 0;
+      for (const auto& run : w.summary.runs)
+        if (run.transition.found) sum += run.transition.tau, ++n;
+      ASSERT_GT(n, 0);
+      const double predicted = collapse_tau(c, static_cast<std::size_t>(i), w.w);
+      EXPECT_LT(std::abs(std::log10(predicted / (sum / n))), std::log10(2.0))
+          << "ε̇ = " << p.value << ", w = " << w.w << ": ⟨τ⟩ = " << sum / n << ", the collapse "
+          << predicted;
+      EXPECT_GT(c.w_c[i], w.w) << p.value;
+    }
+  }
+  EXPECT_EQ(c.points, in_fit);
   // The command on the same folder resumes: every run reused, the same summary.
   const std::string common = kScene + " --set tube.length=20 --set output.timeseries_every=20 " +
                              "--precision 0.04 --runs-per-width 4 --jobs 2 --out " + o.out_dir;

@@ -242,24 +242,6 @@ TEST(CriticalWidth, TauDivergenceRecoversWcWithBootstrapErrorsThatCoverIt) {
   EXPECT_EQ(fit_tau_divergence(w, taus).w_c_error, fit.w_c_error);
 }
 
-TEST(CriticalWidth, CollapseFindsTheExponentsOfASyntheticScalingForm) {
-  // τ = ε̇^−ζ f((w_c − w)/ε̇^ν) with f(x) = x^−1 e^(−x/3), ζ = 3.5, ν = 1.5, at three strain rates.
-  std::vector<CollapsePoint> points;
-  for (double rate : {0.0456, 0.0913, 0.183}) {
-    const double scale = std::pow(rate, 1.5);
-    for (double x : {0.3, 0.6, 1.0, 1.6, 2.5, 4.0})
-      points.push_back({rate, x * scale, std::pow(rate, -3.5) * std::exp(-x / 3) / x});
-  }
-  const CollapseFit fit = fit_collapse(points);
-  ASSERT_TRUE(fit.ok) << fit.note;
-  EXPECT_NEAR(fit.nu, 1.5, 0.11);
-  EXPECT_NEAR(fit.kappa, 3.5, 0.11);
-  EXPECT_LT(fit.residual, 0.02);
-  const CollapseFit one_rate = fit_collapse(
-      {{0.183, 0.1, 5}, {0.183, 0.2, 3}, {0.183, 0.3, 2}, {0.183, 0.4, 1.5}, {0.183, 0.5, 1}});
-  EXPECT_FALSE(one_rate.ok);
-}
-
 // The progress line of ensemble and sweep: runs counted from 1, those finished before included;
 // the time left is this invocation's time per ended run times the runs left.
 TEST(StudyProgress, CountsFromOneAndEstimatesTheTimeLeft) {

@@ -126,7 +126,7 @@ TEST(TransitionOnRealRuns, TauLiesBetweenLeavingThePlateauAndReachingTheJammedLe
   // analyze on one run's folder prints that run's τ and J_st (4 digits), the numbers the
   // ensemble holds, and τ lies between the run's own markers.
   for (std::size_t k = 0; k < e.runs.size(); ++k) {
-    char name[16];
+    char name[32];
     std::snprintf(name, sizeof name, "run-%03zu", k);
     ASSERT_EQ(shell(kExe + " analyze " + (dir / name).string(), &out), 0) << out;
     char tau[64], J_st[64];

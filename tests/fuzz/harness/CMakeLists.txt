@@ -46,6 +46,7 @@ add_library(fuzz_engine_sources STATIC ${fuzz_engine_files}
   ${PERIGRAN_SOURCE_DIR}/analysis/h5_tables.cpp ${PERIGRAN_SOURCE_DIR}/analysis/ensemble.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/run_pool.cpp ${PERIGRAN_SOURCE_DIR}/analysis/sweep_plan.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/sweep_store.cpp ${PERIGRAN_SOURCE_DIR}/analysis/critical_width.cpp
+  ${PERIGRAN_SOURCE_DIR}/analysis/scaling_collapse.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/plots.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/report_analysis.cpp ${PERIGRAN_SOURCE_DIR}/analysis/report_plots.cpp
   ${PERIGRAN_SOURCE_DIR}/analysis/kymograph.cpp)
