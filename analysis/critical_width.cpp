@@ -113,6 +113,7 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
       alpha_lo = std::min(alpha_lo, trial_alpha[k]), alpha_hi = std::max(alpha_hi, trial_alpha[k]);
     }
   fit.w_c = trial_w[best];
+  fit.chi2 = chi2_min;
   fit.w_c_error = 0.5 * (hi - lo);
   fit.w_c_at_bound = best == 0 || best + 1 == trial_w.size();
   std::vector<double> log_distance;
@@ -129,6 +130,56 @@ PowerLawFit fit_tau_power_law(const std::vector<double>& w, const std::vector<do
                std::to_string(trial_w.front()) + " to " + std::to_string(trial_w.back()) +
                "): the ⟨τ⟩ data do not fix w_c";
   return fit;
+}
+
+namespace {
+
+// The regularized upper incomplete gamma function Q(s, x) (Numerical Recipes' gammq: the series
+// below s + 1, the continued fraction above).
+double gamma_q(double s, double x) {
+  if (x <= 0) return 1;
+  const double log_prefactor = -x + s * std::log(x) - std::lgamma(s);
+  if (x < s + 1) {
+    double term = 1 / s, sum = term;
+    for (int n = 1; n < 500 && std::fabs(term) > 1e-15 * std::fabs(sum); ++n) {
+      term *= x / (s + n);
+      sum += term;
+    }
+    return std::max(0.0, 1 - sum * std::exp(log_prefactor));
+  }
+  const double tiny = 1e-300;
+  double b = x + 1 - s, c = 1 / tiny, d = 1 / b, h = d;
+  for (int i = 1; i < 500; ++i) {
+    const double an = -i * (i - s);
+    b += 2;
+    d = an * d + b;
+    if (std::fabs(d) < tiny) d = tiny;
+    c = b + an / c;
+    if (std::fabs(c) < tiny) c = tiny;
+    d = 1 / d;
+    const double delta = d * c;
+    h *= delta;
+    if (std::fabs(delta - 1) < 1e-15) break;
+  }
+  return std::exp(log_prefactor) * h;
+}
+
+} // namespace
+
+std::string fit_quality_text(double chi2, int dof) {
+  if (dof < 1 || !std::isfinite(chi2)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "χ²/dof = %.3g (%d dof)", chi2 / dof, dof);
+  std::string out = text;
+  if (chi2_survival(chi2, dof) < 0.01)
+    out += ": the form does not fit these widths within their errors, so w_c's error is "
+           "statistical only and w_c moves with the widths fitted";
+  return out;
+}
+
+double chi2_survival(double x, int dof) {
+  if (dof <= 0) return 1;
+  return gamma_q(0.5 * dof, 0.5 * x);
 }
 
 namespace {
@@ -154,7 +205,7 @@ MeanAndError mean_and_error(const std::vector<double>& v) {
 
 // α = 1: 1/⟨τ⟩ = (w_c − w)/A, weighted by σ(1/τ) = σ_τ/τ².
 bool fit_inverse_tau(const std::vector<double>& w, const std::vector<MeanAndError>& tau,
-                     double& w_c, double& amplitude) {
+                     double& w_c, double& amplitude, double* chi2 = nullptr) {
   std::vector<double> inverse, sigma;
   for (const auto& t : tau)
     inverse.push_back(1.0 / t.mean), sigma.push_back(t.error / (t.mean * t.mean));
@@ -162,6 +213,7 @@ bool fit_inverse_tau(const std::vector<double>& w, const std::vector<MeanAndErro
   if (!line.ok || !(line.slope < 0)) return false;
   w_c = -line.intercept / line.slope;
   amplitude = -1.0 / line.slope;
+  if (chi2) *chi2 = line.chi2;
   return std::isfinite(w_c);
 }
 
@@ -199,7 +251,9 @@ DivergenceFit fit_tau_divergence(const std::vector<double>& w,
   fit.note = free.note;
   fit.w_c = free.w_c, fit.alpha = free.alpha, fit.amplitude = free.amplitude,
   fit.w_c_at_bound = free.w_c_at_bound;
-  if (w.size() >= 3) fit.ok_alpha1 = fit_inverse_tau(w, tau, fit.w_c_alpha1, fit.amplitude_alpha1);
+  if (free.ok) fit.chi2 = free.chi2;
+  if (w.size() >= 3)
+    fit.ok_alpha1 = fit_inverse_tau(w, tau, fit.w_c_alpha1, fit.amplitude_alpha1, &fit.chi2_alpha1);
   if (!fit.ok && !fit.ok_alpha1) return fit;
   // Bootstrap over runs.
   std::mt19937_64 rng(seed);

@@ -1,6 +1,7 @@
 // The paper's estimates of the critical width from a sweep's ensembles.
 #pragma once
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,14 @@ struct LinearFit {
 LinearFit fit_linear(const std::vector<double>& x, const std::vector<double>& y,
                      const std::vector<double>& sigma = {});
 
+// P(χ² >= x) for `dof` degrees of freedom (the regularized upper incomplete gamma function).
+double chi2_survival(double x, int dof);
+
+// How well a fit's form describes its points: "χ²/dof = 1.3 (9 dof)", and where P(χ²) < 0.01
+// "…: the form does not fit these widths within their errors, so w_c's error is statistical only
+// and w_c moves with the widths fitted". Empty without dof.
+std::string fit_quality_text(double chi2, int dof);
+
 // ⟨τ⟩ ≈ A (w_c − w)^(−α), fitted to the widths where every run had a transition: for each trial
 // w_c on a fine grid above the largest such width, log⟨τ⟩ against log(w_c − w) is a weighted
 // straight line (slope −α; σ of log⟨τ⟩ = the standard error of ⟨τ⟩ over ⟨τ⟩); the w_c with the
@@ -47,6 +56,7 @@ struct PowerLawFit {
   double w_c = 0, w_c_error = 0, alpha = 0, alpha_error = 0, amplitude = 0;
   bool w_c_at_bound = false; // the best w_c is at the end of the grid: the data do not fix it
   int points = 0;
+  double chi2 = 0; // at the best w_c, over points − 3 degrees of freedom
   std::string note;
 };
 // w_c_limit > 0 caps the trial range (w = 2a, a straight tube, is the largest width there is).
@@ -68,6 +78,9 @@ struct DivergenceFit {
   double w_c = 0, w_c_error = 0, alpha = 0, alpha_error = 0, amplitude = 0; // free α
   bool ok_alpha1 = false;
   double w_c_alpha1 = 0, w_c_alpha1_error = 0, amplitude_alpha1 = 0; // α = 1
+  // χ² of each fit on the means (points − 3 and points − 2 degrees of freedom; NaN: not fitted).
+  double chi2 = std::numeric_limits<double>::quiet_NaN(),
+         chi2_alpha1 = std::numeric_limits<double>::quiet_NaN();
   bool w_c_at_bound = false;
   int points = 0, bootstrap = 0, bootstrap_at_bound = 0;
   std::string note;

@@ -772,6 +772,10 @@ std::string find_wc_report(const FindWcResult& r, const FindWcOptions& o) {
     md << " `--set " << s << "`";
   md << "; precision " << g(o.precision) << ", " << o.runs_per_width << " runs per width.\n\n"
      << "## Summary\n\n";
+  auto quality = [](double chi2, int dof) {
+    const std::string q = fit_quality_text(chi2, dof);
+    return q.empty() ? q : "; " + q;
+  };
   if (!r.w_c_source.empty())
     md << "    w_c (tau divergence) = " << pm(r.w_c, r.w_c_error) << "  (" << r.w_c_source
        << " fit over " << r.fit.points << " widths; error: bootstrap over runs)"
@@ -781,13 +785,13 @@ std::string find_wc_report(const FindWcResult& r, const FindWcOptions& o) {
   if (r.fit.ok && !r.fit.w_c_at_bound)
     md << "    free α: w_c = " << pm(r.fit.w_c, r.fit.w_c_error)
        << ", alpha = " << number("%.2f", r.fit.alpha) << " ± " << number("%.2f", r.fit.alpha_error)
-       << "\n";
+       << quality(r.fit.chi2, r.fit.points - 3) << "\n";
   else if (r.fit.ok)
     md << "    free α: the best w_c lies at the end of its range (α → "
        << number("%.2f", r.fit.alpha) << "): ⟨τ⟩ grows faster than a power law\n";
   if (r.fit.ok_alpha1)
     md << "    w_c (tau divergence, alpha = 1) = " << pm(r.fit.w_c_alpha1, r.fit.w_c_alpha1_error)
-       << "\n";
+       << quality(r.fit.chi2_alpha1, r.fit.points - 2) << "\n";
   md << "    w_c (the runs' own bracket): ";
   if (r.bracket.has_lower && r.bracket.has_upper)
     md << "between w = " << g(r.bracket.w_all_jammed) << " (every run jammed) and "

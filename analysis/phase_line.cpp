@@ -60,8 +60,6 @@ std::vector<std::pair<std::string, std::string>> settings(const PhaseLineOptions
           {"max runs", std::to_string(o.max_runs)}};
 }
 
-// The regularized upper incomplete gamma function Q(s, x) (Numerical Recipes' gammq: the series
-// below s + 1, the continued fraction above).
 // The joint collapses over the searches' widths: τ where every run had a transition (find-wc's
 // widths in its fit), t80 where every run reached the jammed level, χ_J^max at every width.
 void fit_search_collapses(PhaseLineResult& r) {
@@ -87,40 +85,7 @@ void fit_search_collapses(PhaseLineResult& r) {
   r.has_collapses = true;
 }
 
-double gamma_q(double s, double x) {
-  if (x <= 0) return 1;
-  const double log_prefactor = -x + s * std::log(x) - std::lgamma(s);
-  if (x < s + 1) {
-    double term = 1 / s, sum = term;
-    for (int n = 1; n < 500 && std::fabs(term) > 1e-15 * std::fabs(sum); ++n) {
-      term *= x / (s + n);
-      sum += term;
-    }
-    return std::max(0.0, 1 - sum * std::exp(log_prefactor));
-  }
-  const double tiny = 1e-300;
-  double b = x + 1 - s, c = 1 / tiny, d = 1 / b, h = d;
-  for (int i = 1; i < 500; ++i) {
-    const double an = -i * (i - s);
-    b += 2;
-    d = an * d + b;
-    if (std::fabs(d) < tiny) d = tiny;
-    c = b + an / c;
-    if (std::fabs(c) < tiny) c = tiny;
-    d = 1 / d;
-    const double delta = d * c;
-    h *= delta;
-    if (std::fabs(delta - 1) < 1e-15) break;
-  }
-  return std::exp(log_prefactor) * h;
-}
-
 } // namespace
-
-double chi2_survival(double x, int dof) {
-  if (dof <= 0) return 1;
-  return gamma_q(0.5 * dof, 0.5 * x);
-}
 
 void parse_vary(const std::string& text, PhaseLineOptions& o) {
   const auto eq = text.find('=');

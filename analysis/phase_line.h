@@ -92,9 +92,6 @@ struct PhaseLineResult {
 // each point's pull, and whether each bracket-only value's bracket holds the line.
 PhaseLineFit fit_phase_line(std::vector<PhaseLinePoint>& points, const std::string& key);
 
-// P(χ² >= x) for `dof` degrees of freedom (the regularized upper incomplete gamma function).
-double chi2_survival(double x, int dof);
-
 // Runs every value's search into options.out_dir/<key>=<value>, fits the line, writes
 // DIR/report.md and DIR/plots/. Throws SweepError (bad input: exit status 2) naming the input,
 // its value and what was expected: a value the scene refuses, a --set of the varied key, a folder

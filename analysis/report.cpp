@@ -305,10 +305,9 @@ std::string write_report(const std::string& given, const AnalysisOptions& option
   for (const auto& line : a.summary_lines)
     md << "    " << line << "\n";
   md << "\n## w_c per series (rest starts)\n\n"
-     << "| series | w_c (τ divergence, free α) | α | w_c (α = 1) | widths in the fit | w_c (J_st "
-        "jump) | "
-        "run length |\n"
-     << "|---|---|---|---|---|---|---|\n";
+     << "| series | w_c (τ divergence, free α) | α | w_c (α = 1) | χ²/dof (free α; α = 1) | "
+        "widths in the fit | w_c (J_st jump) | run length |\n"
+     << "|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : a.series) {
     if (s.initial != "rest") continue;
     const DivergenceFit& d = s.divergence;
@@ -321,8 +320,11 @@ std::string write_report(const std::string& given, const AnalysisOptions& option
            : d.ok  ? "→ " + format("%.2f", d.alpha)
                    : "—")
        << " | " << (d.ok_alpha1 ? with_error(d.w_c_alpha1, d.w_c_alpha1_error) : "—") << " | "
-       << d.points << " | " << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—")
-       << " | " << format("%g", s.t_max) << " |\n";
+       << (d.ok && d.points > 3 ? format("%.3g", d.chi2 / (d.points - 3)) : "—") << "; "
+       << (d.ok_alpha1 && d.points > 2 ? format("%.3g", d.chi2_alpha1 / (d.points - 2)) : "—")
+       << " | " << d.points << " | "
+       << (s.jump.found ? with_error(s.jump.w_c(), s.jump.uncertainty()) : "—") << " | "
+       << format("%g", s.t_max) << " |\n";
   }
   for (const auto& s : a.series) {
     for (const auto& why : s.excluded)

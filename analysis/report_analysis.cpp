@@ -155,6 +155,12 @@ std::vector<std::string> collapse_summary_lines(const StrainRateCollapses& a) {
 
 namespace {
 
+// "; χ²/dof = …" of a fit, or nothing.
+std::string quality(double chi2, int dof) {
+  const std::string q = fit_quality_text(chi2, dof);
+  return q.empty() ? q : "; " + q;
+}
+
 // The summary a user quotes, one line per result: w_c from the τ divergence (the fit the report
 // stands by, then each fit), from the J_st jump, w_c' and the hysteresis, w_c(ε̇) and the
 // collapses, with warnings where the runs are too short.
@@ -179,8 +185,9 @@ void write_summary_lines(Analysis& a) {
           (d.note.empty() ? std::string("no width where every run had a transition") : d.note) +
           ")");
     if (d.ok && !d.w_c_at_bound)
-      a.summary_lines.push_back("free α: w_c = " + with_error(d.w_c, d.w_c_error) + ", alpha = " +
-                                with_error(d.alpha, d.alpha_error) + "  (paper: α = 1)");
+      a.summary_lines.push_back("free α: w_c = " + with_error(d.w_c, d.w_c_error) +
+                                ", alpha = " + with_error(d.alpha, d.alpha_error) +
+                                "  (paper: α = 1)" + quality(d.chi2, d.points - 3));
     else if (d.ok)
       a.summary_lines.push_back(
           "free α: not determined: the best w_c lies at the end of its range (" +
@@ -189,7 +196,7 @@ void write_summary_lines(Analysis& a) {
     if (d.ok_alpha1)
       a.summary_lines.push_back(
           "w_c (tau divergence, alpha = 1) = " + with_error(d.w_c_alpha1, d.w_c_alpha1_error) +
-          "  (1/⟨τ⟩ linear in w, the paper's α)");
+          "  (1/⟨τ⟩ linear in w, the paper's α)" + quality(d.chi2_alpha1, d.points - 2));
     if (!s.w_c_source.empty())
       a.summary_lines.push_back("w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source +
                                 " fit's, per strain rate" +
