@@ -31,8 +31,9 @@ struct Series {
   std::vector<std::size_t> divergence_points;
   std::vector<std::string> excluded, included_with_startup;
   double largest_tau = 0; // the largest ⟨τ⟩ in the fit: runs should be >= 3 times longer
-  // The w_c used for w_c(ε̇) and the collapses: the free-α fit's unless its w_c sits at the end of
-  // the trial range (the data do not fix it), then the α = 1 fit's; w_c_source says which.
+  // The w_c used for w_c(ε̇) (the collapses fit their own): the free-α fit's unless its w_c sits at
+  // the end of the trial range (the data do not fix it), then the α = 1 fit's; w_c_source says
+  // which.
   double w_c = 0, w_c_error = 0;
   std::string w_c_source; // empty: no τ-divergence w_c
   // The w_c checked against the widths the series has (rest starts): what the runs at each width

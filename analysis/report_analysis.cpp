@@ -198,7 +198,7 @@ void write_summary_lines(Analysis& a) {
           "w_c (tau divergence, alpha = 1) = " + with_error(d.w_c_alpha1, d.w_c_alpha1_error) +
           "  (1/⟨τ⟩ linear in w, the paper's α)" + quality(d.chi2_alpha1, d.points - 2));
     if (!s.w_c_source.empty())
-      a.summary_lines.push_back("w_c used for w_c(ε̇) and the collapses: the " + s.w_c_source +
+      a.summary_lines.push_back("w_c used for w_c(ε̇): the " + s.w_c_source +
                                 " fit's, per strain rate" +
                                 (s.w_c_source != "α = 1" ? ""
                                  : d.ok ? " (the free fit's w_c is at the end of its range)"
@@ -266,8 +266,20 @@ void write_summary_lines(Analysis& a) {
                                 ") over " + std::to_string(a.w_c_divergence_vs_strain_rate.points) +
                                 " strain rates; with the paper's slope −3.75: w_max = " +
                                 with_error(a.w_max_paper_slope, a.w_max_paper_slope_error));
-    for (const auto& line : collapse_summary_lines(a.collapses))
-      a.summary_lines.push_back(line);
+    // A sweep of one strain rate cannot fix a strain-rate exponent, whatever its points: one line
+    // says so, rather than each collapse counting its points.
+    std::set<long long> rates;
+    for (const auto& x : a.series)
+      if (x.initial == "rest" && std::abs(x.density - s.density) <= 1e-9)
+        rates.insert(std::llround(x.strain_rate * 1e9));
+    if (rates.size() < 2)
+      a.summary_lines.push_back(
+          "joint collapses (Figs. 3, 7 (b)): not fitted: the strain-rate "
+          "exponents need at least two strain rates; this sweep has one (ε̇ = " +
+          format("%g", s.strain_rate) + ")");
+    else
+      for (const auto& line : collapse_summary_lines(a.collapses))
+        a.summary_lines.push_back(line);
     if (!a.collapse_left_out.empty())
       a.summary_lines.push_back("left out of the collapses (not in --collapse-rates): ε̇ = " +
                                 rate_list(a.collapse_left_out));

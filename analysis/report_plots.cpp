@@ -156,24 +156,34 @@ struct ReportPlots {
     const JointCollapse* raw_fit = a.collapses.joint.ok            ? &a.collapses.joint
                                    : a.collapses.joint_paper_nu.ok ? &a.collapses.joint_paper_nu
                                                                    : nullptr;
-    if (!raw_fit) {
-      notes.push_back("tau/chi_tau/chi_J_max _vs_distance.png and the scaling plots: no joint "
-                      "collapse of τ (" +
+    // Without a joint collapse (one strain rate, say) the raw figures use each strain rate's own
+    // τ fit, and say so.
+    auto w_c_for = [&](const Series& s, double& w_c) {
+      if (raw_fit) {
+        const int i = raw_fit->index_of(s.strain_rate);
+        if (i >= 0) w_c = raw_fit->w_c[i];
+        return i >= 0;
+      }
+      w_c = s.w_c;
+      return !s.w_c_source.empty();
+    };
+    const bool any_collapse = a.collapses.joint.ok || a.collapses.joint_paper_nu.ok;
+    if (!any_collapse)
+      notes.push_back("the scaling plots (*_scaling_paper.png, *_scaling_fitted.png): not drawn: " +
                       (a.collapses.joint.note.empty() ? std::string("no rest series")
-                                                      : a.collapses.joint.note) +
-                      ")");
-      return;
-    }
+                                                      : a.collapses.joint.note));
     for (int q = 0; q < 3; ++q) {
       const Quantity& Q = quantities[q];
-      const bool raw_has_fit = function_of(*raw_fit, q).ok;
+      const bool raw_has_fit = raw_fit && function_of(*raw_fit, q).ok;
       Figure raw;
       raw.log_x = raw.log_y = true;
-      raw.x_label = "w#dc#u − w  (the joint collapse's w#dc#u)";
+      raw.x_label = raw_fit ? "w#dc#u − w  (the joint collapse's w#dc#u)"
+                            : "w#dc#u − w  (each strain rate's own τ fit)";
       raw.y_label = Q.label;
       raw.title = std::string(Q.label) + " near the critical width";
-      raw.subtitle = std::string(raw_fit->nu_fixed ? "ν held at 3/2" : "ν fitted") +
-                     (raw_has_fit ? "; dashed: the collapse's curve" : "");
+      raw.subtitle = !raw_fit ? std::string("no joint collapse of τ")
+                              : std::string(raw_fit->nu_fixed ? "ν held at 3/2" : "ν fitted") +
+                                    (raw_has_fit ? "; dashed: the collapse's curve" : "");
       Figure collapse[2];
       for (int variant = 0; variant < 2; ++variant) {
         const JointCollapse& J = variant == 0 ? a.collapses.joint_paper_nu : a.collapses.joint;
@@ -197,15 +207,15 @@ struct ReportPlots {
                 [](const Series* x, const Series* y) { return x->strain_rate > y->strain_rate; });
       for (const Series* member : by_rate) {
         const Series& s = *member;
-        const int i_raw = raw_fit->index_of(s.strain_rate);
-        if (i_raw < 0) continue;
+        double raw_w_c = 0;
+        if (!w_c_for(s, raw_w_c)) continue;
         Curve c, scaled[2];
         const auto& members = q == 2 ? s.points : s.divergence_points;
         for (std::size_t p : members) {
           const auto& e = r.points[p];
           const double value = value_of(e, q);
           if (!(value > 0)) continue;
-          const double d = raw_fit->w_c[i_raw] - e.parameters.w;
+          const double d = raw_w_c - e.parameters.w;
           if (d > 0) c.x.push_back(d), c.y.push_back(value);
           for (int variant = 0; variant < 2; ++variant) {
             const JointCollapse& J = variant == 0 ? a.collapses.joint_paper_nu : a.collapses.joint;
@@ -232,6 +242,22 @@ struct ReportPlots {
           scaled[variant].color = c.color, scaled[variant].symbol = c.symbol,
           scaled[variant].label = c.label;
           if (!scaled[variant].x.empty()) collapse[variant].curves.push_back(scaled[variant]);
+        }
+        if (!raw_fit && q == 0) { // no collapse: the strain rate's own power law
+          Curve fit;
+          const double lo = *std::min_element(c.x.begin(), c.x.end()),
+                       hi = *std::max_element(c.x.begin(), c.x.end());
+          const bool free = s.w_c_source == "free α";
+          for (int j = 0; j <= 20 && hi > lo; ++j) {
+            const double d = lo * std::pow(hi / lo, j / 20.0);
+            fit.x.push_back(d);
+            fit.y.push_back(free ? s.divergence.amplitude * std::pow(d, -s.divergence.alpha)
+                                 : s.divergence.amplitude_alpha1 / d);
+          }
+          fit.color = c.color, fit.line_style = 2;
+          fit.label = free ? "A (w#dc#u − w)#u−α#d, α = " + format("%.2f", s.divergence.alpha)
+                           : std::string("A / (w#dc#u − w)  (α = 1)");
+          if (fit.x.size() > 1) raw.curves.push_back(fit);
         }
         if (raw_has_fit) { // the collapse's curve at this strain rate: Q = F(x) ε̇^−κ
           Curve fit;
@@ -281,12 +307,12 @@ struct ReportPlots {
       }
       if (a.collapses.joint_paper_nu.ok && !collapse[0].curves.empty())
         save(collapse[0], std::string(Q.file) + "_scaling_paper.png");
-      else
+      else if (any_collapse)
         notes.push_back(std::string(Q.file) +
                         "_scaling_paper.png: " + a.collapses.joint_paper_nu.note);
       if (a.collapses.joint.ok && F.ok && !collapse[1].curves.empty())
         save(collapse[1], std::string(Q.file) + "_scaling_fitted.png");
-      else
+      else if (any_collapse)
         notes.push_back(std::string(Q.file) + "_scaling_fitted.png: " +
                         (a.collapses.joint.ok ? F.note : a.collapses.joint.note));
     }
