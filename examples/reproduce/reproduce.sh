@@ -12,7 +12,8 @@
 # and only missing runs are done.
 #   examples/reproduce/reproduce.sh [OUT] [JOBS] [printed|as_simulated|both]
 #   (defaults: out/reproduce, nproc, both)
-# Measured on the 2-core machine: about 40 minutes for the printed reading, 30 for as_simulated
+# Measured on the 2-core machine: 488 s for the printed reading, 411 s for as_simulated (2026-12-24,
+# AMD EPYC with AVX-512; about 40 and 30 minutes on 2026-12-16, with the build of 487ccf7)
 # (README, docs/analysis.md, docs/paper-notes.md).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
