@@ -317,7 +317,7 @@ std::string short_number(double v) {
 std::vector<FitContradiction> check_fit_against_runs(double w_c, double w_c_error,
                                                      const std::function<double(double)>& tau_of,
                                                      const std::vector<WidthRuns>& widths,
-                                                     double factor) {
+                                                     double factor, const char* quantity) {
   std::vector<FitContradiction> out;
   for (const auto& x : widths) {
     if (x.runs <= 0) continue;
@@ -331,7 +331,7 @@ std::vector<FitContradiction> check_fit_against_runs(double w_c, double w_c_erro
         c.below = true, c.tau_predicted = tau;
         c.text = "w = " + short_number(x.w) + ": " + counts +
                  " runs jammed by t = " + short_number(x.horizon) +
-                 ", though the fit (w_c = " + short_number(w_c) + ") predicts ⟨τ⟩ ≈ " +
+                 ", though the fit (w_c = " + short_number(w_c) + ") predicts " + quantity + " ≈ " +
                  short_number(tau) + " there, " + short_number(x.horizon / tau) +
                  " × shorter than the horizon";
         out.push_back(c);

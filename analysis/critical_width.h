@@ -119,11 +119,13 @@ struct FitContradiction {
   bool below = true;
   std::string text; // "w = 2.25: 0 of 8 runs jammed by t = 10960, though the fit predicts …"
 };
-// tau_of(w) is the fit's ⟨τ⟩ at w < w_c.
+// tau_of(w) is the fit's ⟨τ⟩ at w < w_c; `quantity` names it in the text (⟨τ⟩, or ⟨t80⟩ for a
+// fit of the time to the jammed level).
 std::vector<FitContradiction> check_fit_against_runs(double w_c, double w_c_error,
                                                      const std::function<double(double)>& tau_of,
                                                      const std::vector<WidthRuns>& widths,
-                                                     double factor = 3);
+                                                     double factor = 3,
+                                                     const char* quantity = "⟨τ⟩");
 // "a divergence": no contradiction; else "a jump" with the bracket it lies in, in words.
 std::string transition_finding(const std::vector<FitContradiction>& contradictions,
                                const RunBracket& bracket);

@@ -576,16 +576,16 @@ fit_strain_rate_collapses(const std::vector<CollapseRate>& tau_rates,
   out.joint_paper_nu = fit_joint_collapse(tau_rates, o);
   o.fixed_nu = 0;
   out.joint_t80 = fit_joint_collapse(t80_rates, o);
-  auto check = [&](const JointCollapse& c) {
+  auto check = [&](const JointCollapse& c, const char* quantity) {
     std::vector<std::vector<FitContradiction>> flags;
     for (std::size_t i = 0; c.ok && i < c.strain_rate.size(); ++i)
       flags.push_back(check_fit_against_runs(
           c.w_c[i], c.w_c_error[i], [&](double w) { return collapse_tau(c, i, w); },
-          outcomes_of(c.strain_rate[i])));
+          outcomes_of(c.strain_rate[i]), 3, quantity));
     return flags;
   };
-  out.joint_contradictions = check(out.joint);
-  out.joint_t80_contradictions = check(out.joint_t80);
+  out.joint_contradictions = check(out.joint, "⟨τ⟩");
+  out.joint_t80_contradictions = check(out.joint_t80, "⟨t80⟩");
   return out;
 }
 
