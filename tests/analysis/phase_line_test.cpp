@@ -2,7 +2,9 @@
 //   - on real runs at a small budget (the as-simulated reading on a short tube, L = 20 and N = 80,
 //     three strain rates, precision 0.04): each value's result is the one find-wc gives when run
 //     directly on that value (the searches are deterministic given their runs), and the line is the
-//     weighted least-squares line computed here from those w_c;
+//     weighted least-squares line computed here from those w_c; the joint collapse over the
+//     searches gives each width's ⟨τ⟩ within a factor 2, and lies within a factor 2 of two
+//     markers that owe nothing to τ (where J/J̃ crosses midway, where χ_J peaks);
 //   - the same command resumes and reuses every run; another --vary, an unknown key, a value that
 //     is not a number and a value the scene refuses exit 2, naming what is wrong;
 //   - the line fit on constructed points against the closed-form weighted least squares, its
@@ -199,6 +201,45 @@ TEST(PhaseLine, ShortTubeAgreesWithFindWcRunDirectly) {
     }
   }
   EXPECT_EQ(c.points, in_fit);
+  // And against markers that owe nothing to the two-line τ: the time each run's J/J̃ first crosses
+  // midway between the unjammed level (J_st at the search's smallest width where no run jammed)
+  // and its own jammed J_st, and the time χ_J(t) peaks (the ensemble's spread is largest while
+  // its runs are jamming one by one). τ marks the start of the rise, so both come a little later;
+  // on these runs they lie within 0.9 to 1.5 times the collapse's ⟨τ⟩.
+  int marked = 0;
+  for (const auto& p : r.points) {
+    const int i = c.index_of(p.value);
+    if (i < 0) continue;
+    double unjammed = -1;
+    for (const auto& w : p.search.widths)
+      if (w.outcome.runs > 0 && w.outcome.jammed == 0 && unjammed < 0)
+        unjammed = w.summary.J_st_mean;
+    ASSERT_GT(unjammed, 0) << "ε̇ = " << p.value << ": no width where no run jammed";
+    for (const auto& w : p.search.widths) {
+      if (!w.in_fit) continue;
+      ++marked;
+      const EnsembleSummary& e = w.summary;
+      double sum = 0;
+      int n = 0;
+      for (std::size_t k = 0; k < e.runs.size(); ++k) {
+        const double mid = 0.5 * (unjammed + e.runs[k].J_st);
+        for (std::size_t j = 0; j < e.t.size(); ++j)
+          if (e.J_runs[k][j] >= mid) {
+            sum += e.t[j], ++n;
+            break;
+          }
+      }
+      const double predicted = collapse_tau(c, static_cast<std::size_t>(i), w.w);
+      ASSERT_EQ(n, static_cast<int>(e.runs.size())) << "ε̇ = " << p.value << ", w = " << w.w;
+      const std::string at = "ε̇ = " + std::to_string(p.value) + ", w = " + std::to_string(w.w) +
+                             ": the collapse's ⟨τ⟩ = " + std::to_string(predicted);
+      EXPECT_GT(sum / n, 0.5 * predicted) << at << ", midway at " << sum / n;
+      EXPECT_LT(sum / n, 2.0 * predicted) << at << ", midway at " << sum / n;
+      EXPECT_GT(e.t_chi_J_max, 0.5 * predicted) << at << ", χ_J peaks at " << e.t_chi_J_max;
+      EXPECT_LT(e.t_chi_J_max, 2.0 * predicted) << at << ", χ_J peaks at " << e.t_chi_J_max;
+    }
+  }
+  EXPECT_EQ(marked, in_fit);
   // The command on the same folder resumes: every run reused, the same summary.
   const std::string common = kScene + " --set tube.length=20 --set output.timeseries_every=20 " +
                              "--precision 0.04 --runs-per-width 4 --jobs 2 --out " + o.out_dir;
