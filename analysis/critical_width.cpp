@@ -8,6 +8,8 @@
 #include <random>
 #include <set>
 
+#include "analysis/flux_statistics.h"
+
 namespace perigran::analysis {
 
 double stokes_flux(double w, double a) {
@@ -217,17 +219,6 @@ bool fit_inverse_tau(const std::vector<double>& w, const std::vector<MeanAndErro
   return std::isfinite(w_c);
 }
 
-double standard_deviation(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  double m = 0, ss = 0;
-  for (double x : v)
-    m += x;
-  m /= static_cast<double>(v.size());
-  for (double x : v)
-    ss += (x - m) * (x - m);
-  return std::sqrt(ss / static_cast<double>(v.size() - 1));
-}
-
 } // namespace
 
 DivergenceFit fit_tau_divergence(const std::vector<double>& w,
@@ -281,9 +272,9 @@ DivergenceFit fit_tau_divergence(const std::vector<double>& w,
     if (fit.ok_alpha1 && fit_inverse_tau(w, resampled, wc, amplitude)) wc_one.push_back(wc);
   }
   fit.bootstrap = bootstrap;
-  fit.w_c_error = standard_deviation(wc_free);
-  fit.alpha_error = standard_deviation(alpha_free);
-  fit.w_c_alpha1_error = standard_deviation(wc_one);
+  fit.w_c_error = sample_standard_deviation(wc_free);
+  fit.alpha_error = sample_standard_deviation(alpha_free);
+  fit.w_c_alpha1_error = sample_standard_deviation(wc_one);
   return fit;
 }
 

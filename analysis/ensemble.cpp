@@ -57,6 +57,12 @@ Line line_from(const std::vector<double>& row) {
 }
 } // namespace
 
+std::size_t chi_J_peak_window(const EnsembleSummary& s) {
+  if (s.t.size() < 2) return 1;
+  const double dt = (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
+  return period_window(s.parameters.period, dt);
+}
+
 EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   if (run_files.empty()) throw std::runtime_error("an ensemble needs at least one run");
   EnsembleSummary s;
@@ -196,8 +202,7 @@ EnsembleSummary summarize_runs(const std::vector<std::string>& run_files) {
   // Standard error of the mean over runs: sqrt(Σ(J_st,k − mean)² / (M (M − 1))).
   s.J_st_sem = s.runs.size() > 1 ? std::sqrt(ss / (M * (M - 1))) : kNaN;
   s.tau = tau_statistics(taus);
-  const double dt = (s.t.back() - s.t.front()) / static_cast<double>(s.t.size() - 1);
-  const EnsembleMoments m = ensemble_moments(s.t, s.J_runs, period_window(s.parameters.period, dt));
+  const EnsembleMoments m = ensemble_moments(s.t, s.J_runs, chi_J_peak_window(s));
   s.J_mean = m.J_mean;
   s.chi_J = m.chi_J;
   s.chi_J_max = m.chi_J_max;

@@ -56,6 +56,10 @@ struct EnsembleSummary {
   std::vector<std::string> notes; // what a user should know (printed by the commands on stderr)
 };
 
+// The moving-average window χ_J's peak is taken over (ensemble_moments): one wave period of the
+// ensemble's time grid.
+std::size_t chi_J_peak_window(const EnsembleSummary& s);
+
 // Reads the run.h5 files (in this order) and summarizes them. The common time grid is the longest
 // run's: a run that stopped because it was jammed (run.stop_when, its "stop" event in /events/log)
 // is extended with its mean J/J̃ over its last run.stop_hold_periods periods. If a run is shorter

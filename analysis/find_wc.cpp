@@ -77,12 +77,6 @@ struct WidthState {
   std::vector<double> taus;
 };
 
-double mean_of(const std::vector<double>& v) {
-  double m = 0;
-  for (double x : v)
-    m += x;
-  return v.empty() ? NAN : m / v.size();
-}
 // Every run had its transition (or 3/4 did, the others start-up jams: analyze's rule), and the
 // horizon is at least 3 × ⟨τ⟩ (shorter, and the runs that would have jammed later are missing).
 bool timed(const WidthState& x) {

@@ -238,6 +238,23 @@ EnsembleMoments ensemble_moments(const std::vector<double>& t,
   return m;
 }
 
+double mean_of(const std::vector<double>& v) {
+  if (v.empty()) return kNaN;
+  double sum = 0;
+  for (double x : v)
+    sum += x;
+  return sum / static_cast<double>(v.size());
+}
+
+double sample_standard_deviation(const std::vector<double>& v) {
+  if (v.size() < 2) return 0;
+  const double m = mean_of(v);
+  double ss = 0;
+  for (double x : v)
+    ss += (x - m) * (x - m);
+  return std::sqrt(ss / static_cast<double>(v.size() - 1));
+}
+
 TauStatistics tau_statistics(const std::vector<double>& tau) {
   TauStatistics s;
   double sum = 0, sum2 = 0;

@@ -104,6 +104,11 @@ struct TauStatistics {
 };
 TauStatistics tau_statistics(const std::vector<double>& tau); // NaN entries are skipped
 
+// The plain mean (NaN for no values) and the sample standard deviation (1/(n − 1); 0 for fewer
+// than two values) of a list, as the fits' bootstraps and the searches use them.
+double mean_of(const std::vector<double>& v);
+double sample_standard_deviation(const std::vector<double>& v);
+
 // Samples in one wave period at spacing dt, as an odd count >= 1.
 std::size_t period_window(double period, double dt);
 

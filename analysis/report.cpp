@@ -53,12 +53,7 @@ void write_joint_collapse(std::ostream& md, const Analysis& a) {
      << "| ε̇ | own τ fit | joint, ν free | joint, ν = 3/2 | t80 collapse | the runs' bracket | "
         "flagged widths (ν free) |\n|---|---|---|---|---|---|---|\n";
   const Series& primary = a.series[a.primary];
-  std::vector<const Series*> rest;
-  for (const auto& s : a.series)
-    if (s.initial == "rest" && std::abs(s.density - primary.density) <= 1e-9) rest.push_back(&s);
-  std::sort(rest.begin(), rest.end(),
-            [](const Series* x, const Series* y) { return x->strain_rate > y->strain_rate; });
-  for (const Series* s : rest) {
+  for (const Series* s : rest_series_by_falling_rate(a, primary.density)) {
     std::string flagged;
     const int i = a.collapses.joint.index_of(s->strain_rate);
     if (i >= 0 && static_cast<std::size_t>(i) < a.collapses.joint_contradictions.size())

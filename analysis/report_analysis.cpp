@@ -470,10 +470,15 @@ void fit_divergence_widths(Analysis& a) {
   }
 }
 
+// A strain rate as given on the command line (%g) and as the sweep holds it.
+bool same_rate(double given, double held) {
+  return std::abs(given - held) <= 1e-6 * std::max(1.0, std::abs(given));
+}
+
 bool asked_for(const AnalysisOptions& options, double strain_rate) {
   if (options.collapse_strain_rates.empty()) return true;
   for (double r : options.collapse_strain_rates)
-    if (std::abs(r - strain_rate) <= 1e-6 * std::max(1.0, std::abs(r))) return true;
+    if (same_rate(r, strain_rate)) return true;
   return false;
 }
 
@@ -505,7 +510,7 @@ void fit_joint_collapses(const SweepResults& results, const AnalysisOptions& opt
   for (double r : options.collapse_strain_rates) {
     bool found = false;
     for (const Series* m : members)
-      found |= std::abs(m->strain_rate - r) <= 1e-6 * std::max(1.0, std::abs(r));
+      found |= same_rate(r, m->strain_rate);
     if (!found) a.collapse_rates_missing.push_back(r);
   }
   if (members.empty()) return;

@@ -153,6 +153,7 @@ struct ReportPlots {
       return q == 2 ? -F.prefactor : F.prefactor;
     };
     const double density = a.primary >= 0 ? a.series[a.primary].density : 0;
+    const std::vector<const Series*> by_rate = rest_series_by_falling_rate(a, density);
     const JointCollapse* raw_fit = a.collapses.joint.ok            ? &a.collapses.joint
                                    : a.collapses.joint_paper_nu.ok ? &a.collapses.joint_paper_nu
                                                                    : nullptr;
@@ -200,11 +201,6 @@ struct ReportPlots {
       }
       double x_lo[2] = {1e300, 1e300}, x_hi[2] = {0, 0}, y_at_lo = 0;
       int k = 0;
-      std::vector<const Series*> by_rate; // falling ε̇, as the paper's symbols go
-      for (const auto& s : a.series)
-        if (s.initial == "rest" && std::abs(s.density - density) <= 1e-9) by_rate.push_back(&s);
-      std::sort(by_rate.begin(), by_rate.end(),
-                [](const Series* x, const Series* y) { return x->strain_rate > y->strain_rate; });
       for (const Series* member : by_rate) {
         const Series& s = *member;
         double raw_w_c = 0;

@@ -45,6 +45,16 @@ inline std::string series_plot_name(const Series& s) {
          ", " + s.initial;
 }
 
+// The rest-start series at density ρ̄, by falling ε̇ (the order of the paper's symbols).
+inline std::vector<const Series*> rest_series_by_falling_rate(const Analysis& a, double density) {
+  std::vector<const Series*> out;
+  for (const auto& s : a.series)
+    if (s.initial == "rest" && std::abs(s.density - density) <= 1e-9) out.push_back(&s);
+  std::sort(out.begin(), out.end(),
+            [](const Series* x, const Series* y) { return x->strain_rate > y->strain_rate; });
+  return out;
+}
+
 // The legend's key to the dashed stretch after a run's jammed stop (no data of its own).
 inline Curve stopped_jammed_key() {
   Curve key;

@@ -30,13 +30,6 @@ struct Sample {
   std::vector<Point> tau, chi_tau, chi_J;
 };
 
-double mean_of(const std::vector<double>& v) {
-  double s = 0;
-  for (double x : v)
-    s += x;
-  return s / static_cast<double>(v.size());
-}
-
 // σ of log10⟨τ⟩ from the runs' spread (scaling_collapse.h).
 double log_sigma(const std::vector<double>& times, double mean) {
   const std::size_t n = times.size();
@@ -313,15 +306,6 @@ ScalingFunctionFit fit_scaling_function(const Geometry& g, const std::vector<Poi
   return fit;
 }
 
-double standard_deviation(const std::vector<double>& v) {
-  if (v.size() < 2) return 0;
-  const double m = mean_of(v);
-  double ss = 0;
-  for (double x : v)
-    ss += (x - m) * (x - m);
-  return std::sqrt(ss / static_cast<double>(v.size() - 1));
-}
-
 } // namespace
 
 double ScalingFunctionFit::log10_value(double x) const {
@@ -390,14 +374,15 @@ JointCollapse fit_joint_collapse(const std::vector<CollapseRate>& rates, const C
         }
         if (w.chi_J_max > 0) {
           double chi = w.chi_J_max;
-          if (rng && !w.J_runs.empty()) {
+          const std::size_t M = w.ensemble ? w.ensemble->J_runs.size() : 0;
+          if (rng && M > 0) {
             std::vector<std::vector<double>> runs;
-            for (std::size_t i : pick(w.J_runs.size()))
-              runs.push_back(w.J_runs[i]);
-            chi = ensemble_moments(w.t, runs, w.peak_window).chi_J_max;
+            for (std::size_t i : pick(M))
+              runs.push_back(w.ensemble->J_runs[i]);
+            chi = ensemble_moments(w.ensemble->t, runs, chi_J_peak_window(*w.ensemble)).chi_J_max;
           }
           // The peak of a variance over n runs: relative error about sqrt(2/n).
-          const double n = std::max<double>(2, static_cast<double>(w.J_runs.size()));
+          const double n = std::max<double>(2, static_cast<double>(M));
           if (chi > 0) s.chi_J.push_back({r, w.w, chi, std::sqrt(2 / n) / kLn10});
         }
       }
@@ -513,16 +498,16 @@ JointCollapse fit_joint_collapse(const std::vector<CollapseRate>& rates, const C
     if (h.ok) gamma_s.push_back(h.power), xi_s.push_back(h.prefactor);
   }
   for (std::size_t r = 0; r < k; ++r)
-    out.w_c_error.push_back(standard_deviation(w_c_samples[r]));
-  out.nu_error = out.nu_fixed ? 0 : standard_deviation(nu_s);
-  out.f.prefactor_error = standard_deviation(zeta_s);
-  out.f.power_error = standard_deviation(alpha_s);
+    out.w_c_error.push_back(sample_standard_deviation(w_c_samples[r]));
+  out.nu_error = out.nu_fixed ? 0 : sample_standard_deviation(nu_s);
+  out.f.prefactor_error = sample_standard_deviation(zeta_s);
+  out.f.power_error = sample_standard_deviation(alpha_s);
   if (out.g.ok)
-    out.g.power_error = standard_deviation(beta_s),
+    out.g.power_error = sample_standard_deviation(beta_s),
     out.g.prefactor_error = 2 * out.f.prefactor_error;
   if (out.h.ok)
-    out.h.power_error = standard_deviation(gamma_s),
-    out.h.prefactor_error = standard_deviation(xi_s);
+    out.h.power_error = sample_standard_deviation(gamma_s),
+    out.h.prefactor_error = sample_standard_deviation(xi_s);
   std::string open;
   if (out.nu_at_bound) open += "ν is at its bound; ";
   for (std::size_t r = 0; r < k; ++r)
@@ -547,9 +532,7 @@ EnsembleWidths collapse_widths(const EnsembleSummary& e, double w, bool in_tau_f
     for (const auto& run : e.runs)
       if (run.transition.found) out.tau.times.push_back(run.transition.tau);
   out.tau.chi_J_max = e.chi_J_max;
-  out.tau.t = e.t, out.tau.J_runs = e.J_runs;
-  const double dt = e.t.size() > 1 ? e.t[1] - e.t[0] : 1;
-  out.tau.peak_window = period_window(e.parameters.period, dt);
+  out.tau.ensemble = &e;
   for (const auto& run : e.runs)
     if (std::isfinite(run.transition.t_reach) && run.transition.t_reach > 0)
       out.t80.times.push_back(run.transition.t_reach);

@@ -47,13 +47,11 @@ struct CollapseWidth {
   // Each run's transition time (τ, or another time that diverges at w_c; the fit does not care
   // which). Empty unless every counted run had one: then the width is in f and g.
   std::vector<double> times;
-  // χ_J^max at this width, and for its bootstrap every run's J/J̃ on the grid t with the peak's
-  // moving-average window (flux_statistics.h, ensemble_moments). chi_J_max <= 0: not in h. Empty
-  // J_runs: the bootstrap keeps chi_J_max as it is.
+  // χ_J^max at this width (chi_J_max <= 0: not in h), and the ensemble whose runs' J/J̃ the
+  // bootstrap resamples to recompute it (not owned: it must outlive the fit; null: the bootstrap
+  // keeps chi_J_max as it is).
   double chi_J_max = 0;
-  std::vector<double> t;
-  std::vector<std::vector<double>> J_runs;
-  std::size_t peak_window = 1;
+  const EnsembleSummary* ensemble = nullptr;
 };
 
 struct CollapseRate {
